@@ -1,0 +1,41 @@
+# sinktilt: `make run` runs the default study, `make test` the test suite.
+# Both set the machine up first (idempotent): YADE from Debian, the venv from pip.
+SHELL := /bin/bash
+VENV := .venv
+PYTHON := $(VENV)/bin/python
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+PRESET ?= quick
+OUT ?= results/$(PRESET)
+
+.PHONY: setup yade venv run test bench clean
+
+setup: yade venv
+
+# YADE runs its own interpreter (/usr/bin/python3 with Debian's numpy and h5py).
+yade:
+	@if command -v yade >/dev/null && /usr/bin/python3 -c 'import h5py' 2>/dev/null; then \
+	  echo "yade: $$(command -v yade) present"; \
+	else \
+	  echo "yade: installing from Debian (yade python3-h5py)"; \
+	  $(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq yade python3-h5py; \
+	fi
+
+venv: $(VENV)/.installed
+
+$(VENV)/.installed: pyproject.toml
+	python3 -m venv $(VENV)
+	$(PYTHON) -m pip install -q --upgrade pip
+	$(PYTHON) -m pip install -q -e '.[test]'
+	touch $@
+
+run: setup
+	$(PYTHON) run.py all --preset $(PRESET) --out $(OUT)
+
+test: setup
+	$(PYTHON) -m pytest -q tests
+
+bench: setup
+	$(PYTHON) bench/run_all.py
+
+clean:
+	rm -rf $(VENV) results .pytest_cache

@@ -1,0 +1,152 @@
+"""Names, units and shapes of the raw run file and of the collected study.
+
+Plain Python (no xarray), importable by YADE's interpreter: the YADE script
+writes exactly these names, the collector reads them, the validator checks
+them.  Each entry is ``name: Var(units, long_name, dtype, dims)``.
+
+Raw run file ``DIR/runs/<run_id>.h5`` (written by ``yade_scripts/shake.py``)::
+
+    /                attrs: RUN_ATTRS (provenance, bed measurements, ...)
+                     attr 'parameters': JSON of the full parameter record
+    /series/<name>   1-D, one value per record, RUN_SERIES
+    /snapshots/initial, /snapshots/final    (if parameter snapshots is true)
+                     SNAPSHOT_FIELDS, one row per particle; attr 'time'
+
+Collected study ``DIR/study.nc`` (netCDF4): see STUDY_COORDS, STUDY_SERIES
+(the RUN_SERIES on a common ``time`` grid) and STUDY_RUN_VARS.
+"""
+
+from collections import OrderedDict
+
+#: Version of this layout, stored as the ``schema_version`` attribute of every
+#: run file, study and summary.
+SCHEMA_VERSION = "1"
+
+
+class Var(object):
+    """Declaration of one variable, coordinate or attribute.
+
+    Parameters
+    ----------
+    units : str
+        UDUNITS-style units ('1' for dimensionless numbers, '' for text).
+    long_name : str
+        Human-readable name, shown by ``ncdump -h`` and on plot axes.
+    dtype : str
+        numpy dtype name ('float64', 'int64', 'str', 'bool').
+    dims : tuple of str
+        Dimensions; ``RUN`` stands for the run dimensions of a study
+        (intruder, gamma, seed, and any other parameter a sweep varies).
+    """
+
+    def __init__(self, units, long_name, dtype="float64", dims=()):
+        self.units = units
+        self.long_name = long_name
+        self.dtype = dtype
+        self.dims = tuple(dims)
+
+    def attrs(self):
+        """The netCDF attributes of the variable: units and long_name."""
+        return {"units": self.units, "long_name": self.long_name}
+
+
+RUN = "RUN"
+
+#: Time series recorded every ``record_every`` steps from the start of shaking.
+RUN_SERIES = OrderedDict([
+    ("time", Var("s", "time since shaking started")),
+    ("depth", Var("m", "penetration depth h of the intruder's geometric centre (positive down)")),
+    ("tilt", Var("degree", "tilt of the intruder axis from vertical")),
+    ("tilt_azimuth", Var("degree", "azimuth of the tilted intruder axis, from +x towards +y")),
+    ("center_x", Var("m", "x of the intruder's geometric centre")),
+    ("center_y", Var("m", "y of the intruder's geometric centre")),
+    ("center_z", Var("m", "z of the intruder's geometric centre")),
+    ("wall_x", Var("m", "displacement of the box walls along x")),
+    ("kinetic_energy", Var("J", "kinetic energy of the bed grains (translation and rotation)")),
+    ("intruder_contacts", Var("1", "number of contacts on the intruder", "int64")),
+])
+
+#: Root attributes of a run file.  Every run file also has 'parameters' (the
+#: JSON text of the full parameter record).
+RUN_ATTRS = OrderedDict([
+    ("schema_version", Var("", "layout version of this file", "str")),
+    ("run_id", Var("", "stable id of the parameter record", "str")),
+    ("status", Var("", "'ok' for a completed run", "str")),
+    ("exit_status", Var("1", "exit status of the simulation (0 = completed)", "int64")),
+    ("yade_version", Var("", "YADE version", "str")),
+    ("script_sha256", Var("", "SHA-256 of yade_scripts/shake.py", "str")),
+    ("git_commit", Var("", "git commit of the repository ('' if unknown)", "str")),
+    ("host", Var("", "host name", "str")),
+    ("start_time", Var("", "wall-clock start, ISO 8601 UTC", "str")),
+    ("end_time", Var("", "wall-clock end, ISO 8601 UTC", "str")),
+    ("wall_time", Var("s", "wall time of the whole run")),
+    ("shake_wall_time", Var("s", "wall time of the shaking phase")),
+    ("steps", Var("1", "time steps of the whole run", "int64")),
+    ("shake_steps", Var("1", "time steps while shaking", "int64")),
+    ("dt", Var("s", "time step")),
+    ("n_grains", Var("1", "bed grains", "int64")),
+    ("n_intruder_members", Var("1", "spheres in the intruder clump", "int64")),
+    ("amplitude", Var("m", "wall amplitude A = Gamma g / (2 pi f)^2")),
+    ("bed_key", Var("", "key of the deposited bed", "str")),
+    ("bed_reused", Var("1", "1 if the deposited bed came from the cache", "int64")),
+    ("bed_surface_z", Var("m", "bed surface height before the intruder was placed")),
+    ("bed_bulk_density", Var("kg/m^3", "bed bulk density (grain mass / bed volume)")),
+    ("bed_packing_fraction", Var("1", "bed packing (solid) fraction")),
+    ("deposit_time", Var("s", "simulated time to deposit the bed (0 if reused)")),
+    ("settle_time", Var("s", "simulated time for the intruder to come to rest")),
+    ("intruder_mass", Var("kg", "intruder mass")),
+    ("intruder_target_mass", Var("kg", "density_ratio * bed bulk density * envelope volume")),
+    ("intruder_volume", Var("m^3", "intruder envelope volume (quasi2d: width x height x slab gap)")),
+    ("intruder_start_z", Var("m", "z of the geometric centre when shaking started")),
+    ("intruder_start_tilt", Var("degree", "tilt when shaking started")),
+])
+
+#: Per-particle arrays of a snapshot group.
+SNAPSHOT_FIELDS = OrderedDict([
+    ("position", Var("m", "particle centre", "float64", ("particle", "xyz"))),
+    ("radius", Var("m", "particle radius", "float64", ("particle",))),
+    ("velocity", Var("m/s", "particle velocity", "float64", ("particle", "xyz"))),
+    ("is_intruder", Var("1", "1 for a member of the intruder clump", "int64", ("particle",))),
+])
+SNAPSHOTS = ("initial", "final")
+
+# ---------------------------------------------------------------- study.nc
+#: Coordinates of a study.  ``intruder``, ``gamma`` and ``seed`` are always
+#: dimensions; ``freq`` is a dimension when a sweep varies it, else a scalar
+#: coordinate; ``amplitude`` follows from gamma and freq.
+STUDY_COORDS = OrderedDict([
+    ("time", Var("s", "time since shaking started", "float64", ("time",))),
+    ("intruder", Var("", "intruder shape", "str", ("intruder",))),
+    ("gamma", Var("1", "dimensionless shaking acceleration Gamma", "float64", ("gamma",))),
+    ("seed", Var("1", "random seed of the bed", "int64", ("seed",))),
+    ("freq", Var("Hz", "shaking frequency", "float64", ())),
+    ("amplitude", Var("m", "wall amplitude", "float64", ("gamma",))),
+])
+#: The run dimensions every study has, in order; a sweep that varies another
+#: parameter adds it after these.
+STUDY_RUN_DIMS = ("intruder", "gamma", "seed")
+
+#: The recorded series on the common time grid: dims RUN + ('time',).
+STUDY_SERIES = OrderedDict(
+    (name, Var(v.units, v.long_name, "float64", (RUN, "time")))
+    for name, v in RUN_SERIES.items() if name != "time")
+
+#: One value per run: dims RUN.
+STUDY_RUN_VARS = OrderedDict([
+    ("run_id", Var("", "stable id of the run's parameter record", "str", (RUN,))),
+    ("status", Var("", "'ok', 'failed' or 'missing'", "str", (RUN,))),
+    ("recorded_duration", Var("s", "last recorded time of the run (NaN if none)", "float64", (RUN,))),
+    ("wall_time", Var("s", "wall time of the run", "float64", (RUN,))),
+    ("n_grains", Var("1", "bed grains", "float64", (RUN,))),
+    ("bed_surface_z", Var("m", "bed surface height before the intruder was placed", "float64", (RUN,))),
+    ("bed_bulk_density", Var("kg/m^3", "bed bulk density", "float64", (RUN,))),
+    ("bed_packing_fraction", Var("1", "bed packing fraction", "float64", (RUN,))),
+    ("intruder_mass", Var("kg", "intruder mass", "float64", (RUN,))),
+    ("intruder_height", Var("m", "intruder height, ring not counted", "float64", (RUN,))),
+    ("intruder_diameter", Var("m", "intruder diameter (quasi2d: width)", "float64", (RUN,))),
+    ("provenance", Var("", "JSON: parameters, YADE version, script hash, commit, host, times, exit status",
+                       "str", (RUN,))),
+])
+
+#: Attributes every study carries.
+STUDY_ATTRS = ("schema_version", "title", "preset", "sweep", "failed_runs", "missing_runs")

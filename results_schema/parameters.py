@@ -1,0 +1,334 @@
+"""The parameters of one run: names, defaults, units, checks and the run id.
+
+This module is the single declaration of every run parameter.  It is plain
+Python (standard library only) because two interpreters import it: YADE's
+``/usr/bin/python3.11`` (``yade_scripts/shake.py`` passes :data:`DEFAULTS` to
+``readParamsFromTable``) and the project's virtual environment (the
+orchestrator validates sweeps and computes run ids with it).
+
+A run is a parameter record.  Its id is a hash of the canonical,
+type-normalised record (every parameter, defaults filled in), so ``1`` and
+``1.0`` give the same id, and changing a default gives new ids rather than
+silently mixing old and new physics under one name.
+"""
+
+import hashlib
+import json
+import math
+from collections import OrderedDict
+
+#: Bump when the meaning of a parameter changes without its name changing.
+PARAMETERS_VERSION = 1
+
+
+class Param(object):
+    """One run parameter.
+
+    Parameters
+    ----------
+    name : str
+        The name used in JSON files, yade-batch tables and sweeps.
+    default : float, int, str or bool
+        The default; its Python type is the parameter's type.
+    units : str
+        Units of the value ('' for dimensionless or text).
+    doc : str
+        One line saying what the parameter means.
+    choices : tuple of str, optional
+        Allowed values of a text parameter.
+    minimum, maximum : float, optional
+        Inclusive bounds of a numeric parameter.
+    strict_minimum : bool
+        If True the value must be strictly greater than ``minimum``.
+    in_id : bool
+        False for parameters that do not change the physics or the recorded
+        series (paths, caches), which are left out of the run id.
+    """
+
+    def __init__(self, name, default, units, doc, choices=None, minimum=None,
+                 maximum=None, strict_minimum=False, in_id=True):
+        self.name = name
+        self.default = default
+        self.kind = type(default)
+        self.units = units
+        self.doc = doc
+        self.choices = choices
+        self.minimum = minimum
+        self.maximum = maximum
+        self.strict_minimum = strict_minimum
+        self.in_id = in_id
+
+
+_P = Param
+#: Every parameter, in a stable order.  The defaults describe the bare demo
+#: scene (``yade -n -x yade_scripts/shake.py``): a small 3D bed, about a minute.
+PARAMETER_LIST = [
+    # --- bed ---
+    _P("geometry", "3d", "", "bed geometry: '3d' box, or 'quasi2d' one-grain slab between two walls",
+       choices=("3d", "quasi2d")),
+    _P("n_grains", 1000, "", "number of bed grains", minimum=10, maximum=10000000),
+    _P("grain_diameter", 0.004, "m", "mean grain diameter", minimum=0.0, strict_minimum=True),
+    _P("grain_spread", 0.2, "", "grain diameters uniform in d*(1-spread) .. d*(1+spread)",
+       minimum=0.0, maximum=0.9),
+    _P("box_x", 0.06, "m", "inner box length along the shaking direction x", minimum=0.0, strict_minimum=True),
+    _P("box_y", 0.03, "m", "inner box width along y (3d only; quasi2d uses slab_gap)",
+       minimum=0.0, strict_minimum=True),
+    _P("slab_gap", 1.05, "", "quasi2d: wall-to-wall gap in units of the largest grain diameter",
+       minimum=1.0, maximum=1.9),
+    _P("grain_density", 1050.0, "kg/m^3", "grain material density", minimum=0.0, strict_minimum=True),
+    _P("friction", 0.3, "", "contact friction coefficient mu (grains, intruder, walls)", minimum=0.0),
+    _P("restitution", 0.5, "", "normal coefficient of restitution of a binary contact",
+       minimum=0.0, maximum=1.0, strict_minimum=True),
+    _P("contact_time", 0.001, "s", "duration of a binary grain-grain collision (sets the stiffness)",
+       minimum=0.0, strict_minimum=True),
+    _P("timestep_fraction", 0.08, "", "time step as a fraction of contact_time",
+       minimum=0.0, maximum=0.3, strict_minimum=True),
+    _P("deposit_damping", 0.4, "", "NewtonIntegrator damping while depositing and settling (0 while shaking)",
+       minimum=0.0, maximum=0.9),
+    _P("rest_unbalanced", 0.01, "", "at rest when YADE's unbalancedForce is below this ...",
+       minimum=0.0, strict_minimum=True),
+    _P("rest_speed", 0.005, "m/s", "... and no grain moves faster than this", minimum=0.0, strict_minimum=True),
+    _P("settle_max_time", 4.0, "s", "give up (error) if deposition or settling takes longer than this",
+       minimum=0.0, strict_minimum=True),
+    # --- intruder ---
+    _P("intruder", "noring", "", "intruder shape: 'noring' flat cylinder, 'ring' with foundation ring, "
+       "'none' bare bed", choices=("noring", "ring", "none")),
+    _P("intruder_diameter", 0.016, "m", "cylinder diameter (quasi2d: square width)", minimum=0.0,
+       strict_minimum=True),
+    _P("intruder_height", 0.016, "m", "cylinder height, ring not counted", minimum=0.0, strict_minimum=True),
+    _P("ring_height_ratio", 5.0 / 44.0, "", "ring height / intruder height (paper: 5/44)",
+       minimum=0.0, maximum=1.0, strict_minimum=True),
+    _P("ring_thickness_ratio", 3.0 / 44.0, "", "ring wall thickness / intruder diameter (paper: 3/44)",
+       minimum=0.0, maximum=0.5, strict_minimum=True),
+    _P("member_diameter_ratio", 1.0, "", "intruder member spheres' diameter / grain_diameter",
+       minimum=0.1, maximum=3.0),
+    _P("density_ratio", 1.0, "", "intruder mass / (bed bulk density * envelope volume); 1 = isodense",
+       minimum=0.0, strict_minimum=True),
+    _P("drop_height", 0.001, "m", "gap between the intruder's lowest point and the local surface at placement",
+       minimum=0.0),
+    _P("initial_tilt", 0.0, "degree", "intruder placed rotated by this angle about y", minimum=-90.0,
+       maximum=90.0),
+    # --- shaking ---
+    _P("gamma", 0.5, "", "dimensionless peak acceleration Gamma = A (2 pi f)^2 / g", minimum=0.0, maximum=20.0),
+    _P("freq", 5.0, "Hz", "shaking frequency f", minimum=0.0, strict_minimum=True),
+    _P("duration", 1.0, "s", "shaking duration", minimum=0.0, strict_minimum=True),
+    _P("gravity", 9.81, "m/s^2", "gravitational acceleration g", minimum=0.0, strict_minimum=True),
+    _P("record_every", 0, "", "record the series every this many steps (0: 40 records per shaking cycle)",
+       minimum=0),
+    _P("seed", 1, "", "random seed of the bed (grain sizes and initial cloud)", minimum=0),
+    # --- output (not part of the run id) ---
+    _P("out", "", "", "output HDF5 path ('' : sinktilt_demo.h5 in the current directory)", in_id=False),
+    _P("bed_cache", "auto", "", "directory of deposited beds to reuse ('auto': beds/ beside the output's "
+       "runs/ folder, or ~/.cache/sinktilt/beds; 'none': never reuse)", in_id=False),
+    _P("snapshots", True, "", "store particle positions at the start and end of shaking", in_id=False),
+    _P("vtk_dir", "", "", "if set, write VTK files of the start and end of shaking there", in_id=False),
+]
+del _P
+
+#: name -> Param
+PARAMETERS = OrderedDict((p.name, p) for p in PARAMETER_LIST)
+#: name -> default, the form ``readParamsFromTable(**DEFAULTS)`` takes.
+DEFAULTS = OrderedDict((p.name, p.default) for p in PARAMETER_LIST)
+#: the parameters that make up a run id
+ID_PARAMETERS = tuple(p.name for p in PARAMETER_LIST if p.in_id)
+
+
+class ParameterError(ValueError):
+    """Bad run parameters; ``problems`` lists every one of them."""
+
+    def __init__(self, problems, where=""):
+        self.problems = list(problems)
+        prefix = (where + ": ") if where else ""
+        ValueError.__init__(self, prefix + "; ".join(self.problems))
+
+
+def _coerce(param, value):
+    """Return ``value`` as ``param``'s type, or raise ValueError with a reason."""
+    kind = param.kind
+    if kind is bool:
+        if isinstance(value, bool):
+            return value
+        if isinstance(value, (int, float)) and value in (0, 1):
+            return bool(value)
+        if isinstance(value, str) and value.strip().lower() in ("true", "false", "1", "0", "yes", "no"):
+            return value.strip().lower() in ("true", "1", "yes")
+        raise ValueError("expected true or false")
+    if kind is str:
+        if not isinstance(value, str):
+            raise ValueError("expected text")
+        return value
+    if isinstance(value, bool):
+        raise ValueError("expected a number, got a boolean")
+    if isinstance(value, str):
+        text = value.strip()
+        try:
+            value = int(text) if kind is int else float(text)
+        except ValueError:
+            raise ValueError("expected a number")
+    if not isinstance(value, (int, float)):
+        raise ValueError("expected a number")
+    if kind is int:
+        if isinstance(value, float):
+            if not value.is_integer():
+                raise ValueError("expected a whole number")
+        return int(value)
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError("expected a finite number")
+    return value
+
+
+def _check_range(param, value):
+    """Return a reason string if ``value`` is outside ``param``'s bounds, else None."""
+    if param.choices is not None and value not in param.choices:
+        return "must be one of %s" % ", ".join(repr(c) for c in param.choices)
+    if param.minimum is not None:
+        if param.strict_minimum and not value > param.minimum:
+            return "must be > %g" % param.minimum
+        if not param.strict_minimum and value < param.minimum:
+            return "must be >= %g" % param.minimum
+    if param.maximum is not None and value > param.maximum:
+        return "must be <= %g" % param.maximum
+    return None
+
+
+def normalize(values, where=""):
+    """Return the full, type-normalised parameter record for ``values``.
+
+    Parameters
+    ----------
+    values : mapping
+        Any subset of the parameters (name -> value); values may be text, as
+        in a yade-batch table.
+    where : str
+        Where the values came from (a file, a table line), put in front of
+        the error message.
+
+    Returns
+    -------
+    collections.OrderedDict
+        Every parameter, in declaration order, defaults filled in.
+
+    Raises
+    ------
+    ParameterError
+        Listing every unknown name, bad type, out-of-range value and
+        inconsistency at once, each naming the parameter and the value.
+    """
+    problems = []
+    record = OrderedDict(DEFAULTS)
+    for name, value in values.items():
+        if name not in PARAMETERS:
+            problems.append("unknown parameter %r (value %r)" % (name, value))
+            continue
+        param = PARAMETERS[name]
+        try:
+            coerced = _coerce(param, value)
+        except ValueError as err:
+            problems.append("parameter %r = %r: %s" % (name, value, err))
+            continue
+        reason = _check_range(param, coerced)
+        if reason:
+            problems.append("parameter %r = %r: %s" % (name, value, reason))
+            continue
+        record[name] = coerced
+    if not problems:
+        problems.extend(consistency_problems(record))
+    if problems:
+        raise ParameterError(problems, where)
+    return record
+
+
+def estimated_bed_height(record):
+    """Rough bed height (m) before deposition, from the grain volume.
+
+    Uses a packing fraction of 0.60 in 3D and an area fraction of 0.80 in the
+    one-grain slab; the real height is measured after deposition.
+    """
+    d = record["grain_diameter"]
+    s = record["grain_spread"]
+    # mean of d^3 for d uniform in [d(1-s), d(1+s)]
+    mean_d3 = d ** 3 * (1.0 + s * s)
+    grain_volume = math.pi / 6.0 * mean_d3
+    if record["geometry"] == "quasi2d":
+        mean_d2 = d ** 2 * (1.0 + s * s / 3.0)
+        return record["n_grains"] * math.pi / 4.0 * mean_d2 / (0.80 * record["box_x"])
+    return record["n_grains"] * grain_volume / (0.60 * record["box_x"] * record["box_y"])
+
+
+def consistency_problems(record):
+    """Problems that involve several parameters at once (list of str)."""
+    problems = []
+    if record["intruder"] != "none":
+        width = record["intruder_diameter"]
+        if record["box_x"] < 3.0 * width:
+            problems.append(
+                "parameter 'box_x' = %r: the box must be at least 3 intruder widths "
+                "(3 * intruder_diameter = %g m) along the shaking direction" % (record["box_x"], 3 * width))
+        if record["geometry"] == "3d" and record["box_y"] < width + 2 * record["grain_diameter"]:
+            problems.append(
+                "parameter 'box_y' = %r: the box must be wider than the intruder plus two grains (%g m)"
+                % (record["box_y"], width + 2 * record["grain_diameter"]))
+        height = estimated_bed_height(record)
+        if height < record["intruder_height"]:
+            problems.append(
+                "parameter 'n_grains' = %r: the bed (about %.4g m deep) is shallower than the intruder "
+                "(intruder_height = %g m)" % (record["n_grains"], height, record["intruder_height"]))
+        members_across = width / (record["grain_diameter"] * record["member_diameter_ratio"])
+        if members_across < 2.0:
+            problems.append(
+                "parameter 'intruder_diameter' = %r: narrower than two member spheres (%g m)"
+                % (width, 2 * record["grain_diameter"] * record["member_diameter_ratio"]))
+    if record["box_x"] < 4 * record["grain_diameter"]:
+        problems.append("parameter 'box_x' = %r: narrower than 4 grains" % record["box_x"])
+    return problems
+
+
+def _canonical_value(value):
+    # repr of a float is the shortest round-trip form, so 0.1 stays '0.1'
+    # and 1 (normalised to 1.0 for a float parameter) hashes like 1.0.
+    if isinstance(value, float):
+        return repr(value)
+    return value
+
+
+def canonical_json(record):
+    """The canonical text a run id hashes: sorted keys, id parameters only."""
+    data = dict((name, _canonical_value(record[name])) for name in ID_PARAMETERS)
+    data["parameters_version"] = PARAMETERS_VERSION
+    return json.dumps(data, sort_keys=True, separators=(",", ":"))
+
+
+def run_id(values):
+    """Stable id of a run: 16 hex digits of the SHA-256 of its canonical record.
+
+    Parameters
+    ----------
+    values : mapping
+        Any subset of the parameters; normalised first.
+
+    Returns
+    -------
+    str
+    """
+    record = normalize(values)
+    return hashlib.sha256(canonical_json(record).encode("utf-8")).hexdigest()[:16]
+
+
+def shaking_amplitude(gamma, freq, gravity=9.81):
+    """Wall amplitude A = Gamma g / (2 pi f)^2 (m)."""
+    return gamma * gravity / (2.0 * math.pi * freq) ** 2
+
+
+#: the parameters that fix a deposited bed: runs sharing them share the bed
+BED_PARAMETERS = ("geometry", "n_grains", "grain_diameter", "grain_spread", "box_x", "box_y", "slab_gap",
+                  "grain_density", "friction", "restitution", "contact_time", "timestep_fraction",
+                  "deposit_damping", "rest_unbalanced", "rest_speed", "gravity", "seed")
+
+
+def bed_key(record):
+    """Stable key of the deposited bed a run starts from (16 hex digits)."""
+    data = dict((name, _canonical_value(record[name])) for name in BED_PARAMETERS)
+    data["parameters_version"] = PARAMETERS_VERSION
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]

@@ -1,0 +1,103 @@
+"""Validation of a raw run file (``DIR/runs/<run_id>.h5``).
+
+Needs only h5py and numpy, so YADE's interpreter can check what it wrote and
+the orchestrator can decide whether a run is done ("done" means the file
+exists and validates).
+"""
+
+import json
+import os
+
+from . import layout
+from . import parameters as _parameters
+
+
+def read_parameters(h5):
+    """Return the parameter record stored in an open run file (dict)."""
+    return json.loads(h5.attrs["parameters"])
+
+
+def validate_run_file(path, expected_run_id=None):
+    """Check a run file against :mod:`results_schema.layout`.
+
+    Parameters
+    ----------
+    path : str
+        The HDF5 file.
+    expected_run_id : str, optional
+        If given, the file's ``run_id`` attribute must equal it.
+
+    Returns
+    -------
+    list of str
+        Every problem found; empty if the file is valid.
+    """
+    import h5py
+    import numpy as np
+
+    if not os.path.exists(path):
+        return ["%s: no such file" % path]
+    problems = []
+    try:
+        h5 = h5py.File(path, "r")
+    except (OSError, IOError) as err:
+        return ["%s: not a readable HDF5 file (%s)" % (path, err)]
+    with h5:
+        attrs = h5.attrs
+        for name in layout.RUN_ATTRS:
+            if name not in attrs:
+                problems.append("%s: attribute %r missing" % (path, name))
+        if "parameters" not in attrs:
+            problems.append("%s: attribute 'parameters' missing" % path)
+        else:
+            try:
+                record = _parameters.normalize(read_parameters(h5))
+                if "run_id" in attrs and _parameters.run_id(record) != _text(attrs["run_id"]):
+                    problems.append("%s: run_id %r does not match its parameters" % (path, _text(attrs["run_id"])))
+            except (ValueError, TypeError) as err:
+                problems.append("%s: stored parameters do not validate: %s" % (path, err))
+        if "schema_version" in attrs and _text(attrs["schema_version"]) != layout.SCHEMA_VERSION:
+            problems.append("%s: schema_version %r, expected %r"
+                            % (path, _text(attrs["schema_version"]), layout.SCHEMA_VERSION))
+        if "status" in attrs and _text(attrs["status"]) != "ok":
+            problems.append("%s: status %r" % (path, _text(attrs["status"])))
+        if expected_run_id is not None and "run_id" in attrs and _text(attrs["run_id"]) != expected_run_id:
+            problems.append("%s: run_id %r, expected %r" % (path, _text(attrs["run_id"]), expected_run_id))
+        if "series" not in h5:
+            problems.append("%s: group 'series' missing" % path)
+            return problems
+        series = h5["series"]
+        lengths = set()
+        for name, var in layout.RUN_SERIES.items():
+            if name not in series:
+                problems.append("%s: series %r missing" % (path, name))
+                continue
+            data = series[name]
+            if data.ndim != 1:
+                problems.append("%s: series %r has %d dimensions, expected 1" % (path, name, data.ndim))
+            lengths.add(data.shape[0] if data.ndim else -1)
+            if _text(data.attrs.get("units", "")) != var.units:
+                problems.append("%s: series %r units %r, expected %r"
+                                % (path, name, _text(data.attrs.get("units", "")), var.units))
+        if len(lengths) > 1:
+            problems.append("%s: series have different lengths %s" % (path, sorted(lengths)))
+        if "time" in series and series["time"].ndim == 1:
+            time = series["time"][()]
+            if time.size < 2:
+                problems.append("%s: fewer than 2 records" % path)
+            elif not np.all(np.diff(time) > 0):
+                problems.append("%s: time is not increasing" % path)
+        if "snapshots" in h5:
+            for snap in h5["snapshots"]:
+                group = h5["snapshots"][snap]
+                for field in layout.SNAPSHOT_FIELDS:
+                    if field not in group:
+                        problems.append("%s: snapshot %r lacks %r" % (path, snap, field))
+    return problems
+
+
+def _text(value):
+    """HDF5 string attributes may come back as bytes; return str."""
+    if isinstance(value, bytes):
+        return value.decode("utf-8")
+    return str(value)
