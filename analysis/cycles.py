@@ -1,0 +1,168 @@
+"""Shaking-cycle bookkeeping: whole-cycle means and the initial slope.
+
+The walls oscillate at ``freq``; every recorded series carries that
+oscillation.  Averaging over *whole* cycles removes it without a filter
+choice, so final values and times are all taken from cycle means.
+"""
+
+import numpy as np
+
+# Samples closer than this fraction of a cycle to a cycle boundary are put in
+# the later cycle, so that t = k / f computed in floating point (0.19999...)
+# does not land in the previous cycle.
+_BOUNDARY_EPS = 1e-6
+
+
+def _clean(t, y):
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if t.shape != y.shape or t.ndim != 1:
+        raise ValueError("t and y must be 1-D arrays of the same length, got %s and %s"
+                         % (t.shape, y.shape))
+    return t, y
+
+
+def cycle_index(t, freq, t0=0.0):
+    """Index of the shaking cycle each sample belongs to.
+
+    Parameters
+    ----------
+    t : array_like
+        Times (s).
+    freq : float
+        Shaking frequency (Hz).
+    t0 : float
+        Start of cycle 0 (s), the start of shaking.
+
+    Returns
+    -------
+    numpy.ndarray of int
+        ``floor((t - t0) * freq)``; cycle k covers ``[t0 + k/f, t0 + (k+1)/f)``.
+    """
+    t = np.asarray(t, dtype=float)
+    return np.floor((t - t0) * freq + _BOUNDARY_EPS).astype(int)
+
+
+def cycle_means(t, y, freq, t0=0.0, min_fraction=0.5):
+    """Mean and standard deviation of ``y`` over each whole shaking cycle.
+
+    Parameters
+    ----------
+    t : array_like
+        Times (s), increasing.
+    y : array_like
+        Series on ``t`` (any units); NaN samples are ignored.
+    freq : float
+        Shaking frequency (Hz).
+    t0 : float
+        Start of the first cycle (s).
+    min_fraction : float
+        A cycle whose finite samples are fewer than this fraction of the
+        typical samples per cycle gets a NaN mean (too little data).
+
+    Returns
+    -------
+    t_mid : numpy.ndarray
+        Mid time of each whole cycle (s).
+    mean : numpy.ndarray
+        Cycle mean of ``y`` (units of ``y``).
+    std : numpy.ndarray
+        Sample standard deviation within the cycle (units of ``y``).
+
+    Notes
+    -----
+    Only cycles the record covers completely are returned: the last partial
+    cycle is dropped.  A record shorter than one cycle gives empty arrays.
+    """
+    t, y = _clean(t, y)
+    if not (freq > 0):
+        raise ValueError("freq must be positive, got %r" % (freq,))
+    if t.size < 2:
+        return np.empty(0), np.empty(0), np.empty(0)
+    dt = np.nanmedian(np.diff(t))
+    period = 1.0 / freq
+    # A cycle counts as covered when the record reaches its end to within
+    # half a sample interval (samples sit at the left edge of their interval).
+    n_whole = int(np.floor((t[-1] - t0 + 0.5 * dt) * freq + _BOUNDARY_EPS))
+    if n_whole <= 0:
+        return np.empty(0), np.empty(0), np.empty(0)
+    k = cycle_index(t, freq, t0)
+    keep = (k >= 0) & (k < n_whole)
+    k, yk = k[keep], y[keep]
+    good = np.isfinite(yk)
+    count_all = np.bincount(k, minlength=n_whole).astype(float)
+    count = np.bincount(k[good], minlength=n_whole).astype(float)
+    s1 = np.bincount(k[good], weights=yk[good], minlength=n_whole)
+    s2 = np.bincount(k[good], weights=yk[good] ** 2, minlength=n_whole)
+    expected = np.median(count_all[count_all > 0]) if np.any(count_all > 0) else 0.0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = s1 / count
+        var = np.maximum(s2 / count - mean ** 2, 0.0) * count / np.maximum(count - 1, 1)
+    bad = count < max(1.0, min_fraction * expected)
+    mean[bad] = np.nan
+    var[bad] = np.nan
+    t_mid = t0 + (np.arange(n_whole) + 0.5) * period
+    return t_mid, mean, np.sqrt(var)
+
+
+def initial_slope(t, h, freq=None, n_cycles=3, degree=3, window=None):
+    """Initial rate of change of a series, free of the shaking oscillation.
+
+    The mean motion is modelled as a polynomial ``P(t) = c1 t + ... + cd t**d``
+    with ``P(0) = 0`` (depth is 0 when shaking starts, by convention).  With
+    ``freq`` given, P is fitted (least squares) to the means of the first
+    ``n_cycles`` whole cycles, each compared with the mean of P over the same
+    samples; whole-cycle means cancel the oscillation at ``freq`` and its
+    harmonics exactly.  The slope is ``c1 = P'(0)``.
+
+    Parameters
+    ----------
+    t : array_like
+        Times (s) since shaking started (t[0] = 0 is the start).
+    h : array_like
+        Series (e.g. depth, m); NaN samples are ignored.
+    freq : float, optional
+        Shaking frequency (Hz).  Without it, P is fitted to the raw samples of
+        the first ``window`` seconds (default 10 % of the record).
+    n_cycles : int
+        Number of whole cycles used when ``freq`` is given (>= ``degree``).
+    degree : int
+        Degree of P.  The default 3 cycles and degree 3 determine P from the
+        first three cycle means: unbiased to about 1 % for a saturating curve
+        whose time constant is >= 3 cycles, and biased low (about 4 % at one
+        cycle) for faster sinks, which cycle means cannot resolve.
+    window : float, optional
+        Length of the raw window (s) when ``freq`` is None.
+
+    Returns
+    -------
+    float
+        dh/dt at the start (units of h per second); NaN if too few cycles or
+        samples are available.
+    """
+    t, h = _clean(t, h)
+    t_rel = t - t[0]
+    powers = np.arange(1, degree + 1)
+    if freq:
+        k = cycle_index(t_rel, freq)
+        rows, means = [], []
+        t_mid, cm, _ = cycle_means(t_rel, h, freq)
+        for kk in range(min(n_cycles, cm.size)):
+            sel = (k == kk) & np.isfinite(h)
+            if not np.isfinite(cm[kk]) or not np.any(sel):
+                continue
+            rows.append([np.mean(t_rel[sel] ** j) for j in powers])
+            means.append(np.mean(h[sel]))
+        X, y = np.array(rows), np.array(means)
+        if len(rows) < degree:
+            return float("nan")
+    else:
+        if window is None:
+            window = 0.1 * t_rel[-1]
+        sel = (t_rel <= window * (1 + 1e-9)) & np.isfinite(h)
+        X = np.column_stack([t_rel[sel] ** j for j in powers])
+        y = h[sel]
+        if y.size < degree + 2:
+            return float("nan")
+    coef, *_ = np.linalg.lstsq(X, y, rcond=None)
+    return float(coef[0])
