@@ -1,0 +1,151 @@
+"""The intruder as a YADE clump, and the tracker of its centre and tilt.
+
+A clump's local axes are its principal axes of inertia, not the cylinder's
+axis, so nothing here reads the clump's local z.  At creation we store the
+intruder's axis and geometric centre in the clump's local frame; afterwards
+``axis(t) = q(t) a_local`` and ``centre(t) = pos(t) + q(t) c_local``, i.e. both
+follow the rotation since creation.
+
+Mass and inertia are set explicitly (isodense by default): mass =
+``density_ratio`` x the bed's measured bulk density x the envelope volume,
+inertia that of the uniform envelope (:mod:`intruder_geometry`), expressed in
+the clump's principal frame.  The member spheres keep the grain material, so
+their contacts have the same stiffness as grain contacts.
+"""
+
+import math
+
+import numpy as np
+
+from yade import O, utils
+from yade.minieigenHP import Vector3, Matrix3
+
+import intruder_geometry
+
+
+def shape_for(record):
+    """The :class:`intruder_geometry.IntruderShape` of a parameter record."""
+    member_r = record["grain_diameter"] * record["member_diameter_ratio"] / 2.0
+    ring = record["intruder"] == "ring"
+    if record["geometry"] == "quasi2d":
+        from scene import box_width_y
+        return intruder_geometry.square(
+            record["intruder_diameter"], record["intruder_height"], box_width_y(record), member_r, ring=ring,
+            ring_height_ratio=record["ring_height_ratio"], ring_thickness_ratio=record["ring_thickness_ratio"])
+    return intruder_geometry.cylinder(
+        record["intruder_diameter"], record["intruder_height"], member_r, ring=ring,
+        ring_height_ratio=record["ring_height_ratio"], ring_thickness_ratio=record["ring_thickness_ratio"])
+
+
+def _vec(a):
+    return Vector3(float(a[0]), float(a[1]), float(a[2]))
+
+
+def _arr(v):
+    return np.array([v[0], v[1], v[2]], dtype=float)
+
+
+class Intruder(object):
+    """A clump intruder placed in the scene.
+
+    Parameters
+    ----------
+    record : dict
+        The run's parameter record.
+    material : int
+        Material id for the member spheres.
+    centre : sequence of 3 float
+        Where the geometric centre goes (m).
+    bulk_density : float
+        The bed's bulk density (kg/m^3), for the isodense mass.
+    """
+
+    def __init__(self, record, material, centre, bulk_density):
+        self.shape = shape_for(record)
+        rot = intruder_geometry.rotation_y(record["initial_tilt"])
+        centre = np.asarray(centre, dtype=float)
+        world = centre + self.shape.centers.dot(rot.T)
+        spheres = [utils.sphere(_vec(p), self.shape.radius, material=material) for p in world]
+        self.clump_id, self.member_ids = O.bodies.appendClumped(spheres)
+        clump = O.bodies[self.clump_id]
+        self.target_mass = record["density_ratio"] * bulk_density * self.shape.volume
+        self._set_mass_and_inertia(clump, rot)
+        q = clump.state.ori
+        q_inv = q.conjugate()
+        self.axis_local = q_inv * _vec(rot.dot([0.0, 0.0, 1.0]))
+        self.centre_local = q_inv * (_vec(centre) - clump.state.pos)
+        # the uniform envelope's centre of mass differs from the members' by this much
+        self.com_offset = _arr(clump.state.pos) - (centre + rot.dot(self.shape.com))
+
+    def _set_mass_and_inertia(self, clump, rot):
+        """Uniform-body mass and inertia, in the clump's principal frame."""
+        inertia_world = rot.dot(self.shape.inertia * self.target_mass).dot(rot.T)
+        r_local = np.array(clump.state.ori.toRotationMatrix(), dtype=float).reshape(3, 3)
+        local = r_local.T.dot(inertia_world).dot(r_local)
+        clump.state.mass = self.target_mass
+        clump.state.inertia = Vector3(float(local[0, 0]), float(local[1, 1]), float(local[2, 2]))
+        # off-diagonal terms would mean the member lattice and the envelope
+        # have different principal axes; they are zero by symmetry here
+        self.inertia_offdiag = float(np.abs(local - np.diag(np.diag(local))).max() / max(np.diag(local)))
+
+    @property
+    def mass(self):
+        """The clump's mass (kg)."""
+        return O.bodies[self.clump_id].state.mass
+
+    def centre(self):
+        """Geometric centre (ring not counted) in world coordinates (ndarray, m)."""
+        st = O.bodies[self.clump_id].state
+        return _arr(st.pos + st.ori * self.centre_local)
+
+    def axis(self):
+        """The intruder's own axis in world coordinates (unit ndarray)."""
+        return _arr(O.bodies[self.clump_id].state.ori * self.axis_local)
+
+    def tilt(self):
+        """(tilt from vertical, azimuth), degrees."""
+        return intruder_geometry.tilt_and_azimuth(self.axis())
+
+    def lowest_point(self):
+        """Lowest member surface point, z (m)."""
+        return min(O.bodies[i].state.pos[2] for i in self.member_ids) - self.shape.radius
+
+    def contacts(self):
+        """Number of real contacts on the intruder's members."""
+        n = 0
+        for i in self.member_ids:
+            n += len(O.interactions.withBody(i))
+        return n
+
+    def kinetic_energy(self):
+        """Translational plus rotational kinetic energy of the clump (J)."""
+        st = O.bodies[self.clump_id].state
+        # angular velocity in the principal frame, where the inertia is diagonal
+        w = st.ori.conjugate() * st.angVel
+        rot = 0.5 * (st.inertia[0] * w[0] ** 2 + st.inertia[1] * w[1] ** 2 + st.inertia[2] * w[2] ** 2)
+        return 0.5 * st.mass * st.vel.squaredNorm() + rot
+
+    def speed(self):
+        """Speed of the clump's centre of mass (m/s)."""
+        return O.bodies[self.clump_id].state.vel.norm()
+
+
+def placement_centre(record, shape, surface_z_at):
+    """Where to put the geometric centre: box centre, lowest point drop_height above the surface.
+
+    Parameters
+    ----------
+    record : dict
+    shape : intruder_geometry.IntruderShape
+    surface_z_at : callable
+        ``surface_z_at(x, y, half_width, half_depth)`` -> local surface height.
+    """
+    from scene import box_width_y
+    x, y = record["box_x"] / 2.0, box_width_y(record) / 2.0
+    rot = intruder_geometry.rotation_y(record["initial_tilt"])
+    pts = shape.centers.dot(rot.T)
+    half_w = np.abs(pts[:, 0]).max() + shape.radius
+    half_d = np.abs(pts[:, 1]).max() + shape.radius
+    lowest = (pts[:, 2] - shape.radius).min()
+    surface = surface_z_at(x, y, half_w, half_d)
+    return np.array([x, y, surface + record["drop_height"] - lowest])

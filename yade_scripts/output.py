@@ -1,0 +1,100 @@
+"""Write a run's HDF5 file atomically, with its provenance (runs inside YADE)."""
+
+import datetime
+import hashlib
+import json
+import os
+import socket
+import subprocess
+import time
+
+import h5py
+import numpy as np
+
+from results_schema import layout, parameters
+from results_schema.run_file import validate_run_file
+
+
+def script_hash(script_dir):
+    """SHA-256 over the YADE scripts and the parameter table, in name order."""
+    digest = hashlib.sha256()
+    files = sorted(f for f in os.listdir(script_dir) if f.endswith(".py"))
+    paths = [os.path.join(script_dir, f) for f in files]
+    paths.append(parameters.__file__)
+    for path in paths:
+        with open(path, "rb") as f:
+            digest.update(os.path.basename(path).encode() + b"\0" + f.read())
+    return digest.hexdigest()
+
+
+def git_commit(repo_dir):
+    """The repository's HEAD commit, with '-dirty' if the work tree differs; '' if unknown."""
+    try:
+        head = subprocess.run(["git", "-C", repo_dir, "rev-parse", "HEAD"], capture_output=True, text=True,
+                              timeout=10)
+        if head.returncode != 0:
+            return ""
+        dirty = subprocess.run(["git", "-C", repo_dir, "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10)
+        return head.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+def _iso(seconds):
+    return datetime.datetime.fromtimestamp(seconds, datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+def write_run_file(out, record, result, script_dir, repo_dir, started):
+    """Write ``out`` (temporary name, then rename) and check it validates.
+
+    Parameters
+    ----------
+    out : str
+        Final path of the run file.
+    record : dict
+        The normalised parameter record.
+    result : simulation.Result
+    script_dir, repo_dir : str
+        For the script hash and the git commit.
+    started : float
+        ``time.time()`` when the run started.
+    """
+    import yade.config
+    ended = time.time()
+    rid = parameters.run_id(record)
+    attrs = dict(result.attrs)
+    attrs.update({
+        "schema_version": layout.SCHEMA_VERSION, "run_id": rid, "status": "ok", "exit_status": 0,
+        "yade_version": str(yade.config.version), "script_sha256": script_hash(script_dir),
+        "git_commit": git_commit(repo_dir), "host": socket.gethostname(),
+        "start_time": _iso(started), "end_time": _iso(ended), "wall_time": ended - started,
+        "parameters": json.dumps(record),
+    })
+    tmp = "%s.tmp%d" % (out, os.getpid())
+    try:
+        with h5py.File(tmp, "w") as h5:
+            for name, value in attrs.items():
+                h5.attrs[name] = value
+            group = h5.create_group("series")
+            for name, var in layout.RUN_SERIES.items():
+                data = np.asarray(result.series[name], dtype=var.dtype if var.dtype != "str" else None)
+                ds = group.create_dataset(name, data=data)
+                ds.attrs["units"] = var.units
+                ds.attrs["long_name"] = var.long_name
+            if result.snapshots:
+                snaps = h5.create_group("snapshots")
+                for stage, snap in result.snapshots.items():
+                    g = snaps.create_group(stage)
+                    g.attrs["time"] = snap["time"]
+                    for field, var in layout.SNAPSHOT_FIELDS.items():
+                        ds = g.create_dataset(field, data=snap[field], compression="gzip", compression_opts=4)
+                        ds.attrs["units"] = var.units
+                        ds.attrs["long_name"] = var.long_name
+        problems = validate_run_file(tmp, expected_run_id=rid)
+        if problems:
+            raise RuntimeError("run file does not validate: %s" % "; ".join(problems))
+        os.replace(tmp, out)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)

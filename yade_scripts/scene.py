@@ -1,0 +1,257 @@
+"""The box, the contact model, the engines and the deposited bed (runs inside YADE).
+
+The contact model is chosen here, in one place:
+
+- **Law**: linear spring-dashpot with Coulomb friction (YADE's ``ViscElMat``
+  / ``Law2_ScGeom_ViscElPhys_Basic``).  It is linear, so it costs about what
+  YADE's plain linear law does (the brief measured Hertz-Mindlin at 0.6x the
+  speed), and unlike the plain linear law it dissipates through the contact
+  itself: while shaking NewtonIntegrator damping is 0, as the paper's DEM.
+- **Stiffness** from the binary collision time ``contact_time`` (1 ms for
+  4 mm grains): a bed 25 grains deep then compresses its bottom contacts by
+  about 1 % of a diameter under its own weight, and a grain hitting at the
+  peak wall speed of Γ = 1 (0.31 m/s) overlaps by ~2.5 %.  Stiffer is more
+  faithful and proportionally slower (dt scales with contact_time).
+- **Restitution** ``restitution`` = 0.5 normal and tangential (dry plastic
+  beads), friction μ = 0.3 for every contact (grains, intruder, walls).
+- **Time step** ``timestep_fraction * contact_time`` (0.08 ms): 12 steps per
+  collision, stable with up to ~12 simultaneous contacts per grain.
+
+Deposition and settling use NewtonIntegrator damping ``deposit_damping``
+to come to rest fast; "at rest" means YADE's unbalancedForce below
+``rest_unbalanced`` and no grain faster than ``rest_speed``.
+"""
+
+import math
+import os
+
+from yade import O, utils, pack
+from yade.wrapper import (ViscElMat, ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Wall_Aabb,
+                          InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom,
+                          Ip2_ViscElMat_ViscElMat_ViscElPhys, Law2_ScGeom_ViscElPhys_Basic,
+                          NewtonIntegrator, HarmonicMotionEngine, Sphere, Wall)
+from yade.minieigenHP import Vector3
+
+
+class SettleError(RuntimeError):
+    """The bed or the intruder did not come to rest within settle_max_time."""
+
+
+def box_width_y(record):
+    """Inner width of the box along y (m): box_y in 3D, the slab gap in quasi2d."""
+    if record["geometry"] == "quasi2d":
+        return record["slab_gap"] * record["grain_diameter"] * (1.0 + record["grain_spread"])
+    return record["box_y"]
+
+
+def make_material(record):
+    """The one material of grains, intruder members and walls."""
+    e = record["restitution"]
+    return O.materials.append(ViscElMat(
+        tc=record["contact_time"], en=e, et=e, frictionAngle=math.atan(record["friction"]),
+        density=record["grain_density"], label="grains"))
+
+
+def make_walls(record, material):
+    """Bottom and side walls (top open).  Returns the wall body ids."""
+    ly = box_width_y(record)
+    walls = [utils.wall(0.0, axis=2, sense=1, material=material),
+             utils.wall(0.0, axis=0, sense=1, material=material),
+             utils.wall(record["box_x"], axis=0, sense=-1, material=material),
+             utils.wall(0.0, axis=1, sense=1, material=material),
+             utils.wall(ly, axis=1, sense=-1, material=material)]
+    return O.bodies.append(walls)
+
+
+def make_engines(record, damping):
+    """The engine list; the shaker (HarmonicMotionEngine) is added by :func:`start_shaking`."""
+    O.engines = [
+        ForceResetter(),
+        InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()], label="collider"),
+        InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()],
+                        [Ip2_ViscElMat_ViscElMat_ViscElPhys()],
+                        [Law2_ScGeom_ViscElPhys_Basic()]),
+        NewtonIntegrator(gravity=(0, 0, -record["gravity"]), damping=damping, label="newton"),
+    ]
+    O.dt = record["timestep_fraction"] * record["contact_time"]
+
+
+def grain_ids():
+    """Ids of the free spheres (bed grains), not walls, not clump members."""
+    return [b.id for b in O.bodies if isinstance(b.shape, Sphere) and not b.isClumpMember
+            and not b.isClump]
+
+
+def max_speed(ids):
+    """Largest speed among the bodies ``ids`` (m/s)."""
+    best = 0.0
+    for i in ids:
+        v = O.bodies[i].state.vel.norm()
+        if v > best:
+            best = v
+    return best
+
+
+def run_until_rest(record, ids, what, chunk_time=0.02, min_time=0.05):
+    """Run until at rest (see module docstring); return the simulated time it took.
+
+    Raises
+    ------
+    SettleError
+        If not at rest after ``settle_max_time`` simulated seconds.
+    """
+    t0 = O.time
+    chunk = max(1, int(round(chunk_time / O.dt)))
+    while True:
+        O.run(chunk, True)
+        elapsed = O.time - t0
+        if elapsed >= min_time and utils.unbalancedForce() < record["rest_unbalanced"] \
+                and max_speed(ids) < record["rest_speed"]:
+            return elapsed
+        if elapsed > record["settle_max_time"]:
+            raise SettleError("%s not at rest after %.2f s (unbalanced force %.3g, max speed %.3g m/s); "
+                              "raise settle_max_time or rest_unbalanced/rest_speed"
+                              % (what, elapsed, utils.unbalancedForce(), max_speed(ids)))
+
+
+def deposit_grains(record, material):
+    """Drop a random loose cloud of grains under gravity until at rest.
+
+    Returns
+    -------
+    float
+        Simulated deposition time (s).
+    """
+    d = record["grain_diameter"]
+    s = record["grain_spread"]
+    r_mean, r_max = d / 2.0, d / 2.0 * (1.0 + s)
+    ly = box_width_y(record)
+    height = _cloud_height(record)
+    sp = pack.SpherePack()
+    if record["geometry"] == "quasi2d":
+        y_mid = ly / 2.0
+        lo, hi = Vector3(r_max, y_mid, r_max), Vector3(record["box_x"] - r_max, y_mid, height)
+    else:
+        lo, hi = Vector3(r_max, r_max, r_max), Vector3(record["box_x"] - r_max, ly - r_max, height)
+    placed = sp.makeCloud(lo, hi, rMean=r_mean, rRelFuzz=s, num=record["n_grains"], seed=record["seed"] + 1)
+    if placed < record["n_grains"]:
+        raise SettleError("could place only %d of n_grains = %d grains in the initial cloud"
+                          % (placed, record["n_grains"]))
+    sp.toSimulation(material=material)
+    return run_until_rest(record, grain_ids(), "bed deposition", min_time=0.2)
+
+
+def _cloud_height(record):
+    """Height of the region the loose cloud is drawn in (m).
+
+    Random sequential addition jams near 0.3 (3D) and 0.5 (2D): draw at
+    0.2 / 0.35 so makeCloud always places every grain.
+    """
+    d, s = record["grain_diameter"], record["grain_spread"]
+    ly = box_width_y(record)
+    if record["geometry"] == "quasi2d":
+        area = record["n_grains"] * math.pi / 4.0 * d * d * (1.0 + s * s / 3.0)
+        return area / (0.35 * record["box_x"]) + 2 * d
+    volume = record["n_grains"] * math.pi / 6.0 * d ** 3 * (1.0 + s * s)
+    return volume / (0.20 * record["box_x"] * ly) + 2 * d
+
+
+def measure_bed(record, ids):
+    """Surface height, bulk density and packing fraction of the bed at rest.
+
+    The packing fraction is measured in a layer well inside the bed (from 3
+    grain diameters above the floor to 3 below the highest grain), where
+    the floor and the rough free surface do not bias it; the effective
+    surface height is then the grain volume spread over the box at that
+    packing, i.e. the level a fluid of the same mass and density would fill.
+
+    Returns
+    -------
+    dict
+        surface_z (m), bulk_density (kg/m^3), packing_fraction.
+    """
+    d = record["grain_diameter"]
+    ly = box_width_y(record)
+    area = record["box_x"] * ly
+    top = max(O.bodies[i].state.pos[2] + O.bodies[i].shape.radius for i in ids)
+    z_lo, z_hi = 3 * d, top - 3 * d
+    if z_hi - z_lo < 2 * d:
+        z_lo, z_hi = 0.0, top
+    solid = 0.0
+    grain_volume = 0.0
+    for i in ids:
+        b = O.bodies[i]
+        r, z = b.shape.radius, b.state.pos[2]
+        grain_volume += 4.0 / 3.0 * math.pi * r ** 3
+        solid += _sphere_slab_volume(r, z, z_lo, z_hi)
+    phi = solid / (area * (z_hi - z_lo))
+    surface = grain_volume / (phi * area)
+    return {"surface_z": surface, "packing_fraction": phi, "bulk_density": phi * record["grain_density"]}
+
+
+def _sphere_slab_volume(r, z, z_lo, z_hi):
+    """Volume of a sphere (radius r, centre height z) between z_lo and z_hi."""
+    a, b = max(z_lo, z - r), min(z_hi, z + r)
+    if b <= a:
+        return 0.0
+
+    def cap(u):  # volume of the sphere below height z + u, for -r <= u <= r
+        return math.pi * (u * r * r - u ** 3 / 3.0 + 2.0 * r ** 3 / 3.0)
+
+    return cap(b - z) - cap(a - z)
+
+
+def local_surface(ids, x, y, half_width, half_depth):
+    """Highest grain top (m) within the intruder's footprint around (x, y)."""
+    best = 0.0
+    for i in ids:
+        b = O.bodies[i]
+        p, r = b.state.pos, b.shape.radius
+        if abs(p[0] - x) <= half_width + r and abs(p[1] - y) <= half_depth + r:
+            best = max(best, p[2] + r)
+    return best
+
+
+def bed_cache_path(record, out_path):
+    """Where the deposited bed of this run is cached ('' if caching is off)."""
+    cache = record["bed_cache"]
+    if cache == "none":
+        return ""
+    if cache == "auto":
+        out_dir = os.path.dirname(os.path.abspath(out_path))
+        if os.path.basename(out_dir) == "runs":
+            cache = os.path.join(os.path.dirname(out_dir), "beds")
+        else:
+            cache = os.path.join(os.path.expanduser("~"), ".cache", "sinktilt", "beds")
+    from results_schema.parameters import bed_key
+    return os.path.join(cache, "bed-%s.yade.bz2" % bed_key(record))
+
+
+def save_bed(path):
+    """Save the whole scene atomically (another run may be reading the cache)."""
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    tmp = "%s.tmp%d.yade.bz2" % (path[:-len(".yade.bz2")], os.getpid())
+    O.save(tmp)
+    os.replace(tmp, path)
+
+
+def start_shaking(record, wall_ids):
+    """Move the walls as x(t) = A sin(2 pi f (t - t0)), t0 = now; return A (m).
+
+    HarmonicMotionEngine sets v = -A w sin(w t + fi) at the start of each
+    step and NewtonIntegrator then moves the walls by v dt, so the phase is
+    advanced by half a step: the displacement over a step is then exact to
+    second order, and x(t) matches A sin(w (t - t0)) to O(dt^2).
+    """
+    from results_schema.parameters import shaking_amplitude
+    amplitude = shaking_amplitude(record["gamma"], record["freq"], record["gravity"])
+    omega = 2.0 * math.pi * record["freq"]
+    phase = -math.pi / 2.0 - omega * O.time + omega * O.dt / 2.0
+    for i in wall_ids:
+        O.bodies[i].state.vel = Vector3(0, 0, 0)
+    engine = HarmonicMotionEngine(A=Vector3(amplitude, 0, 0), f=Vector3(record["freq"], 0, 0),
+                                  fi=Vector3(phase, 0, 0), ids=list(wall_ids), label="shaker")
+    engines = O.engines
+    engines.insert(len(engines) - 1, engine)  # before NewtonIntegrator
+    O.engines = engines
+    return amplitude

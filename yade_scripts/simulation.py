@@ -1,0 +1,229 @@
+"""The phases of one run inside YADE: bed, intruder, settling, shaking, records."""
+
+import math
+import os
+import sys
+import time
+
+import numpy as np
+
+from yade import O, utils
+from yade.minieigenHP import Vector3
+
+import scene
+from intruder import Intruder, placement_centre
+
+
+class SimulationError(RuntimeError):
+    """The run could not complete (did not settle, blew up)."""
+
+
+class Result(object):
+    """What a run produced: series (dict of lists), attrs (dict), snapshots (dict)."""
+
+    def __init__(self):
+        self.series = dict((name, []) for name in (
+            "time", "depth", "tilt", "tilt_azimuth", "center_x", "center_y", "center_z", "wall_x",
+            "kinetic_energy", "intruder_contacts"))
+        self.attrs = {}
+        self.snapshots = {}
+
+
+def _log(message):
+    sys.stdout.write("shake.py: %s\n" % message)
+    sys.stdout.flush()
+
+
+def prepare_bed(record, out, result):
+    """Deposit the bed, or load it from the cache; return (material id, wall ids)."""
+    cache = scene.bed_cache_path(record, out)
+    reused = bool(cache) and os.path.exists(cache)
+    if reused:
+        _log("reusing deposited bed %s" % cache)
+        result.attrs["deposit_time"] = 0.0
+    else:
+        O.reset()
+        material = scene.make_material(record)
+        scene.make_walls(record, material)
+        scene.make_engines(record, record["deposit_damping"])
+        t0 = time.time()
+        try:
+            result.attrs["deposit_time"] = scene.deposit_grains(record, material)
+        except scene.SettleError as err:
+            raise SimulationError(str(err))
+        _log("deposited %d grains in %.2f s simulated (%.0f s wall)"
+             % (record["n_grains"], result.attrs["deposit_time"], time.time() - t0))
+        if cache:
+            scene.save_bed(cache)
+    if cache:
+        # fresh and reused runs both continue from the saved state, so a run
+        # does not depend on whether its bed was in the cache
+        O.load(cache)
+    scene.make_engines(record, record["deposit_damping"])
+    result.attrs["bed_reused"] = int(reused)
+    from results_schema.parameters import bed_key
+    result.attrs["bed_key"] = bed_key(record)
+    walls = [b.id for b in O.bodies if isinstance(b.shape, scene.Wall)]
+    return 0, walls  # the grains' material is the scene's first and only one
+
+
+def place_intruder(record, material, bed):
+    """Create the intruder above the local surface; return the Intruder."""
+    grains = scene.grain_ids()
+
+    def surface(x, y, hw, hd):
+        return scene.local_surface(grains, x, y, hw, hd)
+
+    from intruder import shape_for
+    centre = placement_centre(record, shape_for(record), surface)
+    return Intruder(record, material, centre, bed["bulk_density"])
+
+
+def snapshot(intruder):
+    """Positions, radii, velocities of every sphere, and which belong to the intruder."""
+    members = set(intruder.member_ids) if intruder else set()
+    rows = [b for b in O.bodies if isinstance(b.shape, scene.Sphere)]
+    return {
+        "position": np.array([[b.state.pos[0], b.state.pos[1], b.state.pos[2]] for b in rows]),
+        "radius": np.array([b.shape.radius for b in rows]),
+        "velocity": np.array([[b.state.vel[0], b.state.vel[1], b.state.vel[2]] for b in rows]),
+        "is_intruder": np.array([1 if b.id in members else 0 for b in rows], dtype=np.int64),
+        "time": O.time,
+    }
+
+
+class Recorder(object):
+    """Appends one row of the series (see results_schema.layout.RUN_SERIES)."""
+
+    def __init__(self, result, intruder, wall_id, t0, z0):
+        self.result, self.intruder, self.wall_id = result, intruder, wall_id
+        self.t0, self.z0 = t0, z0
+        self.x0 = O.bodies[wall_id].state.pos[0]
+
+    def record(self):
+        s = self.result.series
+        s["time"].append(O.time - self.t0)
+        s["wall_x"].append(O.bodies[self.wall_id].state.pos[0] - self.x0)
+        total_ke = utils.kineticEnergy()
+        if self.intruder is None:
+            for name in ("center_x", "center_y", "center_z", "depth", "tilt", "tilt_azimuth"):
+                s[name].append(float("nan"))
+            s["intruder_contacts"].append(0)
+            s["kinetic_energy"].append(total_ke)
+            return
+        c = self.intruder.centre()
+        tilt, azimuth = self.intruder.tilt()
+        s["center_x"].append(c[0])
+        s["center_y"].append(c[1])
+        s["center_z"].append(c[2])
+        s["depth"].append(self.z0 - c[2])
+        s["tilt"].append(tilt)
+        s["tilt_azimuth"].append(azimuth)
+        s["intruder_contacts"].append(self.intruder.contacts())
+        s["kinetic_energy"].append(total_ke - self.intruder.kinetic_energy())
+
+
+def record_interval_steps(record):
+    """Steps between records: ``record_every``, or 40 records per shaking cycle."""
+    if record["record_every"] > 0:
+        return record["record_every"]
+    return max(1, int(round(1.0 / (40.0 * record["freq"] * O.dt))))
+
+
+def shake(record, result, intruder, walls):
+    """Shake for ``duration`` seconds, recording every few steps."""
+    newton = [e for e in O.engines if e.label == "newton"][0]
+    newton.damping = 0.0  # no numerical damping while shaking: the contacts dissipate
+    result.attrs["amplitude"] = scene.start_shaking(record, walls)
+    t0 = O.time
+    z0 = intruder.centre()[2] if intruder else 0.0
+    recorder = Recorder(result, intruder, walls[0], t0, z0)
+    every = record_interval_steps(record)
+    total = int(round(record["duration"] / O.dt))
+    done = 0
+    recorder.record()
+    started, last_log = time.time(), time.time()
+    while done < total:
+        n = min(every, total - done)
+        O.run(n, True)
+        done += n
+        recorder.record()
+        if not math.isfinite(result.series["kinetic_energy"][-1]):
+            raise SimulationError("the simulation blew up at t = %.3f s (non-finite energy)" % (O.time - t0))
+        if time.time() - last_log > 10.0:
+            last_log = time.time()
+            rate = done / (last_log - started)
+            _log("shaking t = %.2f / %.2f s, depth %.2f mm, tilt %.1f deg, %.0f steps/s, %.0f s left"
+                 % (O.time - t0, record["duration"], 1e3 * result.series["depth"][-1] if intruder else 0.0,
+                    result.series["tilt"][-1] if intruder else 0.0, rate, (total - done) / rate))
+    result.attrs["shake_steps"] = done
+    result.attrs["shake_wall_time"] = time.time() - started
+
+
+def run(record, out):
+    """Run one experiment; return a :class:`Result`.
+
+    Raises
+    ------
+    SimulationError
+    """
+    result = Result()
+    wall_started = time.time()
+    O.reset()
+    material, walls = prepare_bed(record, out, result)
+    grains = scene.grain_ids()
+    bed = scene.measure_bed(record, grains)
+    result.attrs.update({"bed_surface_z": bed["surface_z"], "bed_bulk_density": bed["bulk_density"],
+                         "bed_packing_fraction": bed["packing_fraction"], "n_grains": len(grains),
+                         "dt": O.dt})
+    intruder = None
+    if record["intruder"] != "none":
+        intruder = place_intruder(record, material, bed)
+        # Laid down upright, as the experiment's "gently depositing the cylinder
+        # in the upright position": rotation is blocked while it settles onto
+        # the rough surface and released when the shaking starts.
+        clump = O.bodies[intruder.clump_id]
+        clump.state.blockedDOFs = "XYZ"
+        try:
+            result.attrs["settle_time"] = scene.run_until_rest(record, grains + [intruder.clump_id],
+                                                               "intruder settling")
+        except scene.SettleError as err:
+            raise SimulationError(str(err))
+        clump.state.blockedDOFs = ""
+        clump.state.angVel = Vector3(0, 0, 0)
+        tilt, _ = intruder.tilt()
+        result.attrs.update({
+            "intruder_mass": intruder.mass, "intruder_target_mass": intruder.target_mass,
+            "intruder_volume": intruder.shape.volume, "n_intruder_members": len(intruder.member_ids),
+            "intruder_start_z": intruder.centre()[2], "intruder_start_tilt": tilt,
+            "intruder_com_offset_z": float(intruder.com_offset[2]),
+            "intruder_inertia_offdiag": intruder.inertia_offdiag})
+        _log("intruder (%d members, %.4g kg) settled in %.2f s; centre %.2f mm above the floor, tilt %.2f deg"
+             % (len(intruder.member_ids), intruder.mass, result.attrs["settle_time"],
+                1e3 * intruder.centre()[2], tilt))
+    else:
+        result.attrs.update({"settle_time": 0.0, "intruder_mass": 0.0, "intruder_target_mass": 0.0,
+                             "intruder_volume": 0.0, "n_intruder_members": 0, "intruder_start_z": float("nan"),
+                             "intruder_start_tilt": float("nan")})
+    if record["snapshots"]:
+        result.snapshots["initial"] = snapshot(intruder)
+    vtk = _vtk_recorder(record, "initial")
+    shake(record, result, intruder, walls)
+    if record["snapshots"]:
+        result.snapshots["final"] = snapshot(intruder)
+    if vtk:
+        _vtk_recorder(record, "final")
+    result.attrs["steps"] = O.iter
+    result.attrs["wall_time"] = time.time() - wall_started
+    return result
+
+
+def _vtk_recorder(record, stage):
+    """Write one VTK snapshot of the spheres (for ParaView) if ``vtk_dir`` is set."""
+    if not record["vtk_dir"]:
+        return False
+    from yade import export
+    os.makedirs(record["vtk_dir"], exist_ok=True)
+    vtk = export.VTKExporter(os.path.join(record["vtk_dir"], "sinktilt-%s" % stage))
+    vtk.exportSpheres(what=dict(velocity="b.state.vel", clump="1 if b.isClumpMember else 0"))
+    return True
