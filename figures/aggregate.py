@@ -1,0 +1,48 @@
+"""Per-Γ means and spreads across seeds of the summary's per-run values."""
+
+import numpy as np
+
+from . import data
+
+
+def mean_and_spread(summary, name, intruder):
+    """Per-Γ mean and spread of a per-run summary variable for one intruder.
+
+    Uses the summary's ``<name>_mean`` and ``<name>_spread`` when present,
+    else computes them over the included seeds (spread: standard deviation).
+
+    Returns
+    -------
+    mean, spread : numpy.ndarray or None
+        Over the summary's gamma, in stored units; None if neither the
+        aggregate nor the per-run variable exists.
+    """
+    mean = data.get(summary, name + "_mean")
+    spread = data.get(summary, name + "_spread")
+    runs = data.run_values(summary, name, intruder)
+    if mean is not None and intruder in data.intruders(summary):
+        m = np.asarray(mean.sel(intruder=intruder).values, dtype=float)
+    elif runs is not None:
+        m = _nanmean(np.asarray(runs.values, dtype=float))
+    else:
+        return None, None
+    if spread is not None and intruder in data.intruders(summary):
+        s = np.asarray(spread.sel(intruder=intruder).values, dtype=float)
+    elif runs is not None:
+        s = _nanstd(np.asarray(runs.values, dtype=float))
+    else:
+        s = np.full_like(m, np.nan)
+    return m, s
+
+
+def _nanmean(values):
+    count = np.isfinite(values).sum(axis=-1)
+    total = np.where(np.isfinite(values), values, 0.0).sum(axis=-1)
+    return np.where(count > 0, total / np.maximum(count, 1), np.nan)
+
+
+def _nanstd(values):
+    mean = _nanmean(values)[..., None]
+    dev = np.where(np.isfinite(values), (values - mean) ** 2, 0.0)
+    count = np.isfinite(values).sum(axis=-1)
+    return np.where(count > 1, np.sqrt(dev.sum(axis=-1) / np.maximum(count - 1, 1)), np.nan)

@@ -1,0 +1,231 @@
+"""Reading the store for the figures: study, summary, snapshots, and labels.
+
+Everything a figure needs goes through here, so that the figures read only
+``DIR/study.nc``, ``DIR/summary.nc`` and ``DIR/snapshots/`` and tolerate a
+variable that is absent (they say so on themselves instead of failing).
+"""
+
+import glob
+import json
+import os
+
+import numpy as np
+import xarray as xr
+
+STUDY_FILE = "study.nc"
+SUMMARY_FILE = "summary.nc"
+SNAPSHOT_DIR = "snapshots"
+
+#: Display order of the intruders (others follow in study order).
+INTRUDER_ORDER = ("noring", "ring")
+#: Short names of the intruders for titles and legends.
+INTRUDER_NAMES = {"noring": "No-ring", "ring": "Ring"}
+
+#: Units shown on the axes instead of the stored SI units, with the factor.
+_DISPLAY_UNITS = {"m": ("mm", 1e3), "m/s": ("mm/s", 1e3)}
+
+
+class MissingInputError(FileNotFoundError):
+    """A store file the figures or report need is absent."""
+
+
+def _open(path):
+    # load and close: the figures must not keep the store's files open
+    # (another stage may rewrite them) and read every value more than once
+    with xr.open_dataset(path) as ds:
+        return ds.load()
+
+
+def require_files(out_dir, names):
+    """Raise :class:`MissingInputError` naming every absent file of ``names``."""
+    missing = [os.path.join(out_dir, n) for n in names if not os.path.exists(os.path.join(out_dir, n))]
+    if missing:
+        raise MissingInputError(
+            "missing input file%s: %s (run `python run.py collect/analyze --out %s` first)"
+            % ("s" if len(missing) > 1 else "", ", ".join(missing), out_dir))
+
+
+def load_store(out_dir):
+    """Open the study and the summary of a store.
+
+    Parameters
+    ----------
+    out_dir : str
+        The store directory holding ``study.nc`` and ``summary.nc``.
+
+    Returns
+    -------
+    study, summary : xarray.Dataset
+        Loaded into memory, files closed.
+
+    Raises
+    ------
+    MissingInputError
+        Naming every missing file.
+    """
+    require_files(out_dir, [STUDY_FILE, SUMMARY_FILE])
+    return _open(os.path.join(out_dir, STUDY_FILE)), _open(os.path.join(out_dir, SUMMARY_FILE))
+
+
+def snapshot_paths(out_dir):
+    """Map run_id -> path of the snapshot files in ``out_dir/snapshots`` (sorted)."""
+    paths = sorted(glob.glob(os.path.join(out_dir, SNAPSHOT_DIR, "*.nc")))
+    return dict((os.path.splitext(os.path.basename(p))[0], p) for p in paths)
+
+
+def load_snapshot(path):
+    """Open one snapshot file (loaded, closed)."""
+    return _open(path)
+
+
+def get(ds, name):
+    """The variable ``name`` of ``ds`` or None if the dataset lacks it."""
+    if ds is None or name not in ds.variables:
+        return None
+    return ds[name]
+
+
+def intruders(ds):
+    """The intruder labels of a dataset, No-ring first (list of str)."""
+    if ds is None or "intruder" not in ds.coords:
+        return []
+    present = [str(v) for v in np.atleast_1d(ds["intruder"].values)]
+    ordered = [n for n in INTRUDER_ORDER if n in present]
+    return ordered + [n for n in present if n not in ordered]
+
+
+def intruder_name(intruder):
+    """Display name of an intruder label."""
+    return INTRUDER_NAMES.get(intruder, intruder)
+
+
+def ok_runs(study):
+    """Boolean DataArray (intruder, gamma, seed): the run completed ('ok')."""
+    status = get(study, "status")
+    if status is None:
+        # no status recorded: a run counts if it has any depth value
+        return study["depth"].notnull().any("time")
+    return status.astype(str) == "ok"
+
+
+def display(values, units):
+    """Values and units as shown on the axes (metres become millimetres).
+
+    Parameters
+    ----------
+    values : array_like or float
+    units : str
+        The stored units (the variable's ``units`` attribute).
+
+    Returns
+    -------
+    values : numpy.ndarray or float
+    units : str
+    """
+    shown, factor = _DISPLAY_UNITS.get(units, (units, 1.0))
+    return np.asarray(values, dtype=float) * factor, shown
+
+
+def units_of(da, default=""):
+    """The ``units`` attribute of a DataArray (``default`` if absent)."""
+    if da is None:
+        return default
+    return str(da.attrs.get("units", default))
+
+
+def axis_label(text, units):
+    """An axis label ``text [units]``; dimensionless quantities say so."""
+    if units in ("1", "", None):
+        return "%s (dimensionless)" % text
+    if units == "degree":
+        units = "°"
+    return "%s [%s]" % (text, units)
+
+
+def gamma_label(study=None):
+    """Axis label of Gamma (units from the study's ``gamma`` coordinate)."""
+    units = units_of(get(study, "gamma"), "1")
+    return axis_label("Γ = A(2πf)²/g", units)
+
+
+def intruder_height(study, intruder):
+    """Median recorded intruder height (m) of an intruder's runs, or None."""
+    height = get(study, "intruder_height")
+    if height is None or intruder not in intruders(study):
+        return None
+    values = np.asarray(height.sel(intruder=intruder).values, dtype=float)
+    values = values[np.isfinite(values)]
+    return float(np.median(values)) if values.size else None
+
+
+def gammas(ds):
+    """The Gamma values of a dataset (float array)."""
+    return np.asarray(ds["gamma"].values, dtype=float)
+
+
+def seed_count(ok, intruder):
+    """Number of seeds with at least one completed run of ``intruder``."""
+    sub = ok.sel(intruder=intruder)
+    return int(sub.any("gamma").sum()) if "seed" in sub.dims else int(bool(sub.any()))
+
+
+def provenance(study, intruder, gamma, seed):
+    """The provenance record (dict) of one run, {} if absent or unreadable."""
+    prov = get(study, "provenance")
+    if prov is None:
+        return {}
+    try:
+        text = str(prov.sel(intruder=intruder, gamma=gamma, seed=seed).values)
+        record = json.loads(text) if text.strip() else {}
+    except (KeyError, ValueError):
+        return {}
+    return record if isinstance(record, dict) else {}
+
+
+def run_values(summary, name, intruder):
+    """Per-run values of a summary variable for one intruder, or None.
+
+    Returns
+    -------
+    xarray.DataArray or None
+        Dims (gamma, seed), with runs the summary left out (``included``
+        false) set to NaN.
+    """
+    da = get(summary, name)
+    if da is None or intruder not in intruders(summary):
+        return None
+    da = da.sel(intruder=intruder)
+    included = get(summary, "included")
+    if included is not None and set(included.dims) >= set(da.dims):
+        da = da.where(included.sel(intruder=intruder).astype(bool))
+    return da
+
+
+def scalar(summary, name, intruder):
+    """A per-intruder scalar of the summary as float (NaN if absent)."""
+    da = get(summary, name)
+    if da is None:
+        return float("nan")
+    if "intruder" in da.dims:
+        if intruder not in intruders(summary):
+            return float("nan")
+        da = da.sel(intruder=intruder)
+    try:
+        return float(da.values)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def text(summary, name, intruder):
+    """A per-intruder text variable of the summary ('' if absent)."""
+    da = get(summary, name)
+    if da is None:
+        return ""
+    if "intruder" in da.dims:
+        if intruder not in intruders(summary):
+            return ""
+        da = da.sel(intruder=intruder)
+    value = da.values
+    if isinstance(value, bytes):
+        value = value.decode("utf-8", "replace")
+    return str(value) if value is not None else ""

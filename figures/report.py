@@ -1,0 +1,347 @@
+"""The study report: ``DIR/report.md`` and ``DIR/report.html``.
+
+Written from the store alone (``study.nc``, ``summary.nc`` and the figures
+already in ``DIR/figures``): this study beside the paper's values, the
+thresholds, a summary table, the figures, what failed, and the provenance.
+The same store gives the same bytes (no generation time, fixed ordering and
+number formats).
+"""
+
+import json
+import os
+from collections import OrderedDict
+
+import numpy as np
+
+from . import FIGURES, data, figure_files
+from .aggregate import mean_and_spread
+from .compare import DASH, compare, fmt
+from .markdown_html import to_html
+from .phase import SINK_FRACTION, TILT_DEG, regime
+
+REPORT_MD = "report.md"
+REPORT_HTML = "report.html"
+
+#: Provenance keys shown in the report, with their headings.
+_PROVENANCE_KEYS = OrderedDict([
+    ("yade_version", "YADE version"),
+    ("git_commit", "git commit"),
+    ("script_sha256", "SHA-256 of yade_scripts/shake.py"),
+    ("host", "host"),
+])
+#: Summary variables whose criterion attributes are listed.
+_CRITERIA_VARS = ("final_depth", "final_tilt", "sink_time", "tilt_time", "sink_time_cyclic", "tilt_time_cyclic",
+                  "initial_sink_velocity", "best_p", "included", "gamma_onset", "gamma_onset_fit", "alpha",
+                  "gamma_plateau", "gamma_tilt_onset", "gamma_tilt_plateau")
+_CRITERIA_ATTRS = ("criterion", "method", "rule", "comment", "description")
+
+
+def _cell(text):
+    """Text safe inside a Markdown table cell."""
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def _table(header, rows):
+    lines = ["| " + " | ".join(_cell(h) for h in header) + " |",
+             "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(_cell(c) for c in row) + " |" for row in rows]
+    return lines
+
+
+def _json_list(text):
+    """A JSON list attribute as a list of str ([] if absent or not JSON)."""
+    if text is None:
+        return []
+    if isinstance(text, (list, tuple, np.ndarray)):
+        return [str(t) for t in text]
+    try:
+        value = json.loads(str(text))
+    except ValueError:
+        return [t for t in str(text).replace(",", " ").split() if t]
+    if isinstance(value, list):
+        return [v if isinstance(v, str) else json.dumps(v, sort_keys=True) for v in value]
+    return [str(value)]
+
+
+def _runs(study):
+    """Every run of the study: (intruder, gamma, seed, status, run_id, provenance dict)."""
+    status = data.get(study, "status")
+    run_id = data.get(study, "run_id")
+    out = []
+    for intr in data.intruders(study):
+        for g in data.gammas(study):
+            for s in study["seed"].values:
+                sel = dict(intruder=intr, gamma=g, seed=s)
+                out.append((intr, float(g), s.item(),
+                            str(status.sel(**sel).values) if status is not None else "ok",
+                            str(run_id.sel(**sel).values) if run_id is not None else "",
+                            data.provenance(study, intr, g, s)))
+    return out
+
+
+def _spread_text(mean, spread, digits=3):
+    if not np.isfinite(mean):
+        return DASH
+    if np.isfinite(spread):
+        return "%s ± %s" % (fmt(mean, digits), fmt(spread, 2))
+    return fmt(mean, digits)
+
+
+# --------------------------------------------------------------- sections
+def _header(study, summary, out_dir, runs):
+    counts = OrderedDict()
+    for run in runs:
+        counts[run[3]] = counts.get(run[3], 0) + 1
+    status = ", ".join("%d %s" % (n, s) for s, n in sorted(counts.items()))
+    title = str(study.attrs.get("title", "")) or "sinktilt study"
+    lines = ["# sinktilt report: %s" % title, "",
+             "Store `%s`, preset `%s`, schema version %s; %d runs (%s)."
+             % (os.path.basename(os.path.abspath(out_dir)), study.attrs.get("preset", "?"),
+                study.attrs.get("schema_version", "?"), len(runs), status or "none"), "",
+             "Everything below is regenerated from `study.nc`, `summary.nc` and `snapshots/` by "
+             "`python run.py figures --out DIR` and `python run.py report --out DIR`.", ""]
+    sweep = study.attrs.get("sweep", "")
+    if sweep:
+        lines += ["Sweep: `%s`" % str(sweep).replace("`", "'"), ""]
+    return lines
+
+
+def _comparison(study, summary):
+    rows = [(r["quantity"], r["this"], r["paper"], r["difference"], r["source"], r["note"] or "")
+            for r in compare(study, summary)]
+    return (["## This study beside the paper", "",
+             "The paper's values are in `figures/paper_values.py` (from `physics.md`). Its experiments "
+             "use a 3D bed of 140 µm beads and 44 mm cylinders, its DEM a quasi-2D slab of 4 mm spheres; "
+             "this study's bed and intruder are in *Provenance* below. Differences are this study minus "
+             "the paper (for a range: the distance outside it).", ""]
+            + _table(("quantity", "this study", "paper", "difference", "paper's source", "note"), rows) + [""])
+
+
+def _thresholds(summary):
+    names = data.intruders(summary)
+    rows = []
+    for intr in names:
+        notes = []
+        cells = [data.intruder_name(intr)]
+        for var in ("gamma_onset", "gamma_onset_fit", "alpha", "gamma_plateau", "gamma_tilt_onset",
+                    "gamma_tilt_plateau"):
+            value = data.scalar(summary, var, intr)
+            if var == "alpha":
+                units = data.units_of(data.get(summary, "alpha"), "m")
+                value, _ = data.display(value, units)
+            cells.append(fmt(value))
+            reason = data.text(summary, var + "_reason", intr)
+            if reason and reason != "nan":
+                notes.append("%s: %s" % (var, reason))
+            elif data.get(summary, var) is None:
+                notes.append("%s: not in summary.nc" % var)
+        cells.append("; ".join(notes))
+        rows.append(cells)
+    alpha_units = data.display(0.0, data.units_of(data.get(summary, "alpha"), "m"))[1]
+    return (["## Thresholds found by the analysis", ""]
+            + _table(("intruder", "sinking onset Γ*", "Eq. 1 onset Γ*", "Eq. 1 slope α [%s]" % alpha_units,
+                      "depth plateau Γ", "tilt onset Γ", "tilt saturation Γ", "notes"), rows) + [""])
+
+
+def _summary_table(study, summary):
+    rows = []
+    ok = data.ok_runs(study)
+    amplitude = data.get(study, "amplitude")
+    for intr in data.intruders(summary):
+        height = data.intruder_height(study, intr)
+        depth, depth_s = mean_and_spread(summary, "final_depth", intr)
+        tilt, tilt_s = mean_and_spread(summary, "final_tilt", intr)
+        sink, sink_s = mean_and_spread(summary, "sink_time", intr)
+        ttime, ttime_s = mean_and_spread(summary, "tilt_time", intr)
+        nan = np.full(data.gammas(summary).shape, np.nan)
+        depth, depth_s, tilt, tilt_s, sink, sink_s, ttime, ttime_s = [
+            v if v is not None else nan for v in (depth, depth_s, tilt, tilt_s, sink, sink_s, ttime, ttime_s)]
+        for j, g in enumerate(data.gammas(summary)):
+            n_ok = int(ok.sel(intruder=intr, gamma=g).sum()) if intr in data.intruders(study) else 0
+            n_all = int(study["seed"].size)
+            dh = depth[j] / height if height else float("nan")
+            amp = DASH
+            if amplitude is not None and "gamma" in amplitude.dims:
+                amp = fmt(1e3 * float(amplitude.sel(gamma=g).values))
+            rows.append((data.intruder_name(intr), fmt(g), amp, "%d/%d" % (n_ok, n_all),
+                         _spread_text(1e3 * depth[j], 1e3 * depth_s[j]), fmt(dh, 2),
+                         _spread_text(tilt[j], tilt_s[j]), _spread_text(sink[j], sink_s[j]),
+                         _spread_text(ttime[j], ttime_s[j]), regime(dh, tilt[j]) or DASH))
+    return (["## Summary per intruder and Γ", "",
+             "Mean ± spread across the seeds the analysis included. Regime: tilt if θ_f ≥ %g°, else sink if "
+             "Δh ≥ %g H, else at rest (as in the phase diagram)." % (TILT_DEG, SINK_FRACTION), ""]
+            + _table(("intruder", "Γ", "A [mm]", "runs ok", "Δh [mm]", "Δh/H", "θ_f [°]", "sink time [s]",
+                      "tilt time [s]", "regime"), rows) + [""])
+
+
+def _figures(out_dir):
+    lines = ["## Figures", ""]
+    for name, (title, _) in FIGURES.items():
+        png, pdf = figure_files(name)
+        lines += ["### %s" % title, ""]
+        if os.path.exists(os.path.join(out_dir, png)):
+            lines += ["![%s](%s)" % (title, png), "", "[PDF](%s)" % pdf, ""]
+        else:
+            lines += ["Not generated: `%s` is missing (run `python run.py figures --out DIR`)." % png, ""]
+    return lines
+
+
+def _failures(study, summary, runs):
+    lines = ["## What failed", ""]
+    bad = [r for r in runs if r[3] != "ok"]
+    if bad:
+        rows = []
+        for intr, g, s, status, rid, prov in bad:
+            log = prov.get("log") or prov.get("log_path") or DASH
+            tail = prov.get("log_tail") or prov.get("last_log_lines") or ""
+            if isinstance(tail, list):
+                tail = " / ".join(str(t) for t in tail[-3:])
+            rows.append((rid or DASH, data.intruder_name(intr), fmt(g), s, status,
+                         prov.get("exit_status", DASH), log, str(tail)[:200]))
+        lines += ["%d of %d runs did not complete:" % (len(bad), len(runs)), ""]
+        lines += _table(("run id", "intruder", "Γ", "seed", "status", "exit status", "log", "last log lines"),
+                        rows) + [""]
+    else:
+        lines += ["Every run of the study completed (status ok).", ""]
+    for attr, what in (("failed_runs", "Failed runs recorded by the collector"),
+                       ("missing_runs", "Missing runs recorded by the collector")):
+        listed = _json_list(study.attrs.get(attr))
+        lines += ["- %s: %s" % (what, ", ".join("`%s`" % r for r in listed) if listed else "none")]
+    excluded = _json_list(summary.attrs.get("excluded_runs"))
+    lines += ["- Runs the analysis left out (`excluded_runs`): %s"
+              % (", ".join("`%s`" % r for r in excluded) if excluded else "none"), ""]
+    return lines
+
+
+def _parameters(runs):
+    """Parameters common to all runs and those that vary (from the provenance)."""
+    values = OrderedDict()
+    for run in runs:
+        params = run[5].get("parameters", {})
+        if isinstance(params, str):
+            try:
+                params = json.loads(params)
+            except ValueError:
+                params = {}
+        if not isinstance(params, dict):
+            continue
+        for key in sorted(params):
+            text = json.dumps(params[key], sort_keys=True)
+            values.setdefault(key, [])
+            if text not in values[key]:
+                values[key].append(text)
+    common = [(k, v[0]) for k, v in values.items() if len(v) == 1]
+    varied = [(k, ", ".join(sorted(v, key=_sort_key))) for k, v in values.items() if len(v) > 1]
+    return common, varied
+
+
+def _sort_key(text):
+    try:
+        return (0, float(json.loads(text)), text)
+    except (TypeError, ValueError):
+        return (1, 0.0, text)
+
+
+def _provenance(study, runs):
+    lines = ["## Provenance", ""]
+    rows = []
+    for key, heading in _PROVENANCE_KEYS.items():
+        seen = []
+        for run in runs:
+            value = run[5].get(key)
+            if value not in (None, "") and str(value) not in seen:
+                seen.append(str(value))
+        rows.append((heading, ", ".join("`%s`" % v for v in sorted(seen)) if seen else "not recorded"))
+    wall = data.get(study, "wall_time")
+    if wall is not None:
+        total = float(np.nansum(np.asarray(wall.values, dtype=float)))
+        rows.append(("total wall time of the runs [s]", fmt(total, 4)))
+    for attr in ("preset", "schema_version"):
+        if attr in study.attrs:
+            rows.append(("study %s" % attr, "`%s`" % study.attrs[attr]))
+    lines += _table(("item", "value"), rows) + [""]
+    common, varied = _parameters(runs)
+    if common or varied:
+        lines += ["### Run parameters", "", "Common to every run:", ""]
+        lines += _table(("parameter", "value"), common) + [""]
+        if varied:
+            lines += ["Varied across the runs:", ""] + _table(("parameter", "values"), varied) + [""]
+    else:
+        lines += ["No run parameters were recorded in the provenance.", ""]
+    return lines
+
+
+def _criteria(summary):
+    rows = []
+    for var in _CRITERIA_VARS:
+        da = data.get(summary, var)
+        if da is None:
+            continue
+        for attr in _CRITERIA_ATTRS:
+            if attr in da.attrs:
+                rows.append((var, str(da.attrs[attr])))
+    for key in sorted(summary.attrs):
+        if key in ("excluded_runs", "schema_version"):
+            continue
+        rows.append(("summary attribute `%s`" % key, str(summary.attrs[key])))
+    if not rows:
+        return []
+    return ["## Criteria of the analysis", ""] + _table(("quantity", "criterion"), rows) + [""]
+
+
+def render(out_dir):
+    """The report's Markdown text for a store (without writing it).
+
+    Parameters
+    ----------
+    out_dir : str
+
+    Returns
+    -------
+    str
+    """
+    study, summary = data.load_store(out_dir)
+    runs = _runs(study)
+    lines = []
+    lines += _header(study, summary, out_dir, runs)
+    lines += _comparison(study, summary)
+    lines += _thresholds(summary)
+    lines += _summary_table(study, summary)
+    lines += _figures(out_dir)
+    lines += _failures(study, summary, runs)
+    lines += _provenance(study, runs)
+    lines += _criteria(summary)
+    return "\n".join(lines).rstrip() + "\n"
+
+
+def _write(path, text):
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+
+
+def write_report(out_dir):
+    """Write ``DIR/report.md`` and ``DIR/report.html`` from the store.
+
+    Parameters
+    ----------
+    out_dir : str
+        The store directory (``study.nc``, ``summary.nc``; figures from
+        ``DIR/figures`` if made).
+
+    Returns
+    -------
+    str
+        Path of ``report.md`` (``report.html`` is beside it).
+
+    Raises
+    ------
+    figures.data.MissingInputError
+        If ``study.nc`` or ``summary.nc`` is absent.
+    """
+    markdown = render(out_dir)
+    md_path = os.path.join(out_dir, REPORT_MD)
+    _write(md_path, markdown)
+    _write(os.path.join(out_dir, REPORT_HTML), to_html(markdown, title="sinktilt report"))
+    return md_path

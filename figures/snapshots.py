@@ -1,0 +1,188 @@
+"""Figs. 4 and 5: initial and final configuration of one run per intruder.
+
+A cross-section in the x-z plane (x the shaking direction, z up) through the
+intruder: for a 3D bed the grains whose centre lies within one mean grain
+diameter of the intruder's mid-plane (|y − y_intruder| < d), for a quasi-2D
+slab all grains.  Grains are circles of their true radius, coloured by their
+depth below the surface at the start of shaking -- the same colour in both
+panels, so the final panel shows how the bed was stirred -- and the
+intruder's member spheres are drawn on top in a solid colour.
+
+The run shown per intruder is the one at the highest Γ with a snapshot
+file (lowest seed among those), where sinking and tilting are strongest.
+"""
+
+import numpy as np
+from matplotlib import cm, colors
+from matplotlib.collections import EllipseCollection
+import matplotlib.pyplot as plt
+
+from . import data, style
+
+#: Figure file names per intruder (the paper's Fig. 4 is No-ring, Fig. 5 Ring).
+NAMES = {"noring": "fig04_snapshot_noring", "ring": "fig05_snapshot_ring"}
+INTRUDER_FILL = "#d62728"
+BED_CMAP = "YlGnBu"
+
+
+def figure_name(intruder):
+    """File name (no extension) of the snapshot figure of an intruder."""
+    return NAMES.get(intruder, "fig04_snapshot_%s" % intruder)
+
+
+def choose_snapshot(out_dir, study, intruder):
+    """Path and attributes of the snapshot shown for ``intruder``, or None.
+
+    Returns
+    -------
+    tuple or None
+        ``(path, dataset)`` of the run at the highest Γ (lowest seed) with a
+        snapshot file whose ``intruder`` attribute matches.
+    """
+    found = []
+    for run_id, path in data.snapshot_paths(out_dir).items():
+        snap = data.load_snapshot(path)
+        if str(snap.attrs.get("intruder", "")) != intruder:
+            continue
+        found.append((-float(snap.attrs.get("gamma", np.nan)), int(snap.attrs.get("seed", 0)), run_id, path, snap))
+    if not found:
+        return None
+    found.sort(key=lambda f: (np.nan_to_num(f[0], nan=np.inf), f[1], f[2]))
+    return found[0][3], found[0][4]
+
+
+def _surface(snap, study):
+    """Bed surface height (m): the study's record of the run, else from the grains."""
+    bed = data.get(study, "bed_surface_z")
+    try:
+        z = float(bed.sel(intruder=snap.attrs["intruder"], gamma=float(snap.attrs["gamma"]),
+                          seed=int(snap.attrs["seed"])).values)
+        if np.isfinite(z):
+            return z
+    except (AttributeError, KeyError, ValueError):
+        pass
+    pos = np.asarray(snap["position"].sel(snapshot="initial").values)
+    rad = np.asarray(snap["radius"].values)
+    grains = np.asarray(snap["is_intruder"].values) == 0
+    # the top of the highest grains, robust to a few grains bouncing above
+    return float(np.percentile(pos[grains, 2] + rad[grains], 98))
+
+
+def _section(snap, which):
+    """Masks and arrays of the grains and members shown in one snapshot."""
+    pos = np.asarray(snap["position"].sel(snapshot=which).values, dtype=float)
+    rad = np.asarray(snap["radius"].values, dtype=float)
+    member = np.asarray(snap["is_intruder"].values) != 0
+    if str(snap.attrs.get("geometry", "3d")) == "quasi2d" or not member.any():
+        shown = ~member
+    else:
+        d = 2.0 * float(np.median(rad[~member])) if (~member).any() else 0.0
+        y_mid = float(np.mean(pos[member, 1]))
+        shown = (~member) & (np.abs(pos[:, 1] - y_mid) < d)
+    return pos, rad, shown, member
+
+
+def _draw(ax, snap, which, depth0, norm, cmap):
+    pos, rad, shown, member = _section(snap, which)
+    for mask, face, edge, z in ((shown, cmap(norm(depth0[shown])), "0.3", 1), (member, INTRUDER_FILL, "k", 2)):
+        if not mask.any():
+            continue
+        xy = np.column_stack([pos[mask, 0], pos[mask, 2]]) * 1e3
+        coll = EllipseCollection(2e3 * rad[mask], 2e3 * rad[mask], np.zeros(mask.sum()), units="xy",
+                                 offsets=xy, offset_transform=ax.transData, facecolors=face,
+                                 edgecolors=edge, linewidths=0.25, zorder=z)
+        ax.add_collection(coll)
+    return pos, rad
+
+
+def plot_snapshot(study, summary, out_dir, intruder):
+    """Draw the initial and final configuration of one run of ``intruder``.
+
+    Parameters
+    ----------
+    study : xarray.Dataset
+        The study (bed surface height of the run).
+    summary : xarray.Dataset
+        Unused; part of the common figure signature.
+    out_dir : str
+        The store directory; snapshots are read from ``out_dir/snapshots``.
+    intruder : str
+        ``"noring"`` or ``"ring"``.
+
+    Returns
+    -------
+    list of str
+        The PNG and PDF paths.
+    """
+    name = figure_name(intruder)
+    title = "Fig. %s - initial and final configuration, %s" % ("4" if intruder == "noring" else "5",
+                                                              data.intruder_name(intruder))
+    with style.style():
+        chosen = choose_snapshot(out_dir, study, intruder)
+        if chosen is None:
+            return style.missing_figure(out_dir, name, title,
+                                        "no snapshot of a %s run in %s/snapshots/"
+                                        % (data.intruder_name(intruder), out_dir))
+        path, snap = chosen
+        surface = _surface(snap, study)
+        pos0 = np.asarray(snap["position"].sel(snapshot="initial").values, dtype=float)
+        grains = np.asarray(snap["is_intruder"].values) == 0
+        depth0 = (surface - pos0[:, 2]) * 1e3
+        top = max(float(np.nanmax(depth0[grains])), 1e-6) if grains.any() else 1.0
+        norm = colors.Normalize(vmin=0.0, vmax=top)
+        cmap = plt.get_cmap(BED_CMAP)
+        rad = np.asarray(snap["radius"].values, dtype=float)
+        every = np.concatenate([pos0, np.asarray(snap["position"].sel(snapshot="final").values, dtype=float)])
+        r2 = np.concatenate([rad, rad])
+        xlim = (1e3 * np.nanmin(every[:, 0] - r2), 1e3 * np.nanmax(every[:, 0] + r2))
+        zlim = (1e3 * np.nanmin(every[:, 2] - r2), 1e3 * np.nanmax(every[:, 2] + r2))
+        aspect = (xlim[1] - xlim[0]) / max(zlim[1] - zlim[0], 1e-9)
+        stacked = aspect > 1.5
+        fig, axes = plt.subplots(2 if stacked else 1, 1 if stacked else 2, layout="constrained",
+                                 figsize=(7.5, 2 * (6.3 / aspect + 0.8) + 0.6) if stacked
+                                 else (9.0, 3.9 / aspect + 1.1))
+        geometry = str(snap.attrs.get("geometry", "3d"))
+        for ax, which, tag in zip(np.ravel(axes), ("initial", "final"), ("(a)", "(b)")):
+            _draw(ax, snap, which, depth0, norm, cmap)
+            ax.axhline(1e3 * surface, color="0.4", ls="--", lw=0.7)
+            ax.text(xlim[1], 1e3 * surface, "surface at t = 0 ", ha="right", va="bottom", fontsize=6.5,
+                    color="0.3")
+            ax.set_xlim(*xlim)
+            ax.set_ylim(*zlim)
+            ax.set_aspect("equal")
+            ax.grid(False)
+            ax.set_xlabel(data.axis_label("x (shaking direction)", "mm"))
+            ax.set_ylabel(data.axis_label("z (up)", "mm"))
+            t = float(snap.attrs.get("time_%s" % which, np.nan))
+            ax.set_title("%s %s, t = %.2f s" % (tag, which, t), fontsize=8.5)
+        bar = fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=np.ravel(axes).tolist(),
+                           shrink=0.8, pad=0.02)
+        bar.set_label(data.axis_label("grain depth below the surface at t = 0", "mm"))
+        section = ("quasi-2D slab, all grains" if geometry == "quasi2d"
+                   else "3D bed, grains with |y − y_intruder| < 1 grain diameter")
+        gamma = float(snap.attrs.get("gamma", np.nan))
+        amplitude = float(snap.attrs.get("amplitude", np.nan))
+        # f from Gamma = A (2 pi f)^2 / g: the snapshot carries no frequency
+        freq = np.sqrt(gamma * 9.81 / amplitude) / (2 * np.pi) if amplitude > 0 else float("nan")
+        fig.suptitle("%s\nΓ = %g, A = %.2f mm, f = %.3g Hz, seed %s; %s; intruder in red"
+                     % (title, gamma, 1e3 * amplitude, freq, snap.attrs.get("seed", "?"), section), fontsize=8.5)
+        return style.save(fig, out_dir, name)
+
+
+def plot_snapshots(study, summary, out_dir):
+    """Figs. 4 and 5 for every intruder of the study.
+
+    Parameters
+    ----------
+    study, summary : xarray.Dataset
+    out_dir : str
+
+    Returns
+    -------
+    list of str
+        PNG and PDF paths, two per intruder.
+    """
+    paths = []
+    for intruder in data.intruders(study):
+        paths += plot_snapshot(study, summary, out_dir, intruder)
+    return paths
