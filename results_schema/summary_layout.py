@@ -1,0 +1,126 @@
+"""Names, units and shapes of the analysis summary ``DIR/summary.nc``.
+
+Plain Python (no xarray), like :mod:`results_schema.layout`, whose
+:class:`~results_schema.layout.Var` it uses.  ``analysis.pipeline`` writes
+exactly these names; ``results_schema.validate`` checks them.
+
+Three levels:
+
+* per run, dims ``RUN`` (intruder, gamma, seed, and any other run dimension
+  of the study): the values of one run (NaN for a run left out);
+* per (intruder, gamma), across seeds: mean, spread (standard deviation) and
+  95 % confidence half-width;
+* per intruder, across Gamma: the thresholds, each with a ``*_reason`` text
+  ("" when found) and a ``*_spread`` across per-seed estimates.
+
+A study with run dimensions beyond intruder, gamma and seed gives the
+per-(intruder, gamma) and per-intruder variables those extra dimensions too,
+after the listed ones.  Every variable carries ``units`` and ``long_name``; the
+rule that defines it is in its ``criterion`` attribute where one applies.
+"""
+
+from collections import OrderedDict
+
+from .layout import RUN, STUDY_COORDS, Var
+
+#: Dims of the per-(intruder, gamma) statistics across seeds.
+PER_GAMMA = ("intruder", "gamma")
+#: Dims of the per-intruder thresholds across Gamma.
+PER_INTRUDER = ("intruder",)
+
+#: Coordinates of a summary: those of the study without time.
+SUMMARY_COORDS = OrderedDict((name, v) for name, v in STUDY_COORDS.items() if name != "time")
+
+
+def _run(units, long_name, dtype="float64"):
+    return Var(units, long_name, dtype, (RUN,))
+
+
+def _gam(units, long_name, dtype="float64"):
+    return Var(units, long_name, dtype, PER_GAMMA)
+
+
+def _intr(units, long_name, dtype="float64"):
+    return Var(units, long_name, dtype, PER_INTRUDER)
+
+
+SUMMARY_VARS = OrderedDict([
+    # ---------------------------------------------------------------- per run
+    ("run_id", _run("", "stable id of the run's parameter record", "str")),
+    ("status", _run("", "run status in the study ('ok', 'failed', 'missing')", "str")),
+    ("included", _run("1", "1 = analysed, 0 = left out", "int64")),
+    ("exclusion_reason", _run("", "why the run was left out ('' if analysed)", "str")),
+    ("final_depth", _run("m", "final penetration depth (mean over the last whole cycles)")),
+    ("final_depth_std", _run("m", "spread of the final depth (std of the averaged cycle means)")),
+    ("final_tilt", _run("degree", "final tilt from vertical (mean over the last whole cycles)")),
+    ("final_tilt_std", _run("degree", "spread of the final tilt (std of the averaged cycle means)")),
+    ("final_cycles", _run("1", "number of whole cycles averaged for the final values", "int64")),
+    ("sink_time", _run("s", "sink time: cycle-mean depth stays within a band of the final depth")),
+    ("tilt_time", _run("s", "tilt time: cycle-mean tilt stays within a band of the final tilt")),
+    ("sink_time_cyclic", _run("s", "sink time, paper's criterion: onset of purely cyclic depth")),
+    ("tilt_time_cyclic", _run("s", "tilt time, paper's criterion: onset of purely cyclic tilt")),
+    ("initial_sink_velocity", _run("m/s", "initial sink velocity dh/dt at the start of shaking")),
+    ("fast_sink_time", _run("s", "end of the fast-sink stage")),
+    ("fast_sink_depth", _run("m", "depth at the end of the fast-sink stage")),
+    ("creep_depth", _run("m", "depth gained in the slow creep (final minus fast-sink depth)")),
+    ("creep_rate", _run("m/s", "mean sink rate during the slow creep")),
+    ("fit_p0_a", _run("1/s", "Eq. 10 (p = 0) fit: a")),
+    ("fit_p0_b", _run("m/s", "Eq. 10 (p = 0) fit: b")),
+    ("fit_p0_a_err", _run("1/s", "Eq. 10 fit: 1-sigma error of a")),
+    ("fit_p0_b_err", _run("m/s", "Eq. 10 fit: 1-sigma error of b")),
+    ("fit_p0_rms", _run("m", "Eq. 10 fit: rms residual")),
+    ("fit_p1_a", _run("1/(m s)", "Eq. 11 (p = 1) fit: a")),
+    ("fit_p1_b", _run("m/s", "Eq. 11 (p = 1) fit: b")),
+    ("fit_p1_a_err", _run("1/(m s)", "Eq. 11 fit: 1-sigma error of a")),
+    ("fit_p1_b_err", _run("m/s", "Eq. 11 fit: 1-sigma error of b")),
+    ("fit_p1_rms", _run("m", "Eq. 11 fit: rms residual")),
+    ("best_p", _run("1", "density exponent p minimising Eq. 12 (paper's recipe)")),
+    ("best_p_sq_residual", _run("m^2", "sum of squared residuals of Eq. 12 at best_p")),
+    # ------------------------------------------------- per (intruder, gamma)
+    ("n_seeds", _gam("1", "number of analysed seeds", "int64")),
+    ("final_depth_mean", _gam("m", "final depth, mean over seeds")),
+    ("final_depth_spread", _gam("m", "final depth, standard deviation over seeds")),
+    ("final_depth_ci95", _gam("m", "final depth, 95 % confidence half-width of the mean")),
+    ("final_tilt_mean", _gam("degree", "final tilt, mean over seeds")),
+    ("final_tilt_spread", _gam("degree", "final tilt, standard deviation over seeds")),
+    ("final_tilt_ci95", _gam("degree", "final tilt, 95 % confidence half-width of the mean")),
+    ("sink_time_mean", _gam("s", "sink time, mean over seeds")),
+    ("sink_time_spread", _gam("s", "sink time, standard deviation over seeds")),
+    ("tilt_time_mean", _gam("s", "tilt time, mean over seeds")),
+    ("tilt_time_spread", _gam("s", "tilt time, standard deviation over seeds")),
+    ("sink_time_cyclic_mean", _gam("s", "sink time (cyclic criterion), mean over seeds")),
+    ("sink_time_cyclic_spread", _gam("s", "sink time (cyclic criterion), standard deviation over seeds")),
+    ("tilt_time_cyclic_mean", _gam("s", "tilt time (cyclic criterion), mean over seeds")),
+    ("tilt_time_cyclic_spread", _gam("s", "tilt time (cyclic criterion), standard deviation over seeds")),
+    # ---------------------------------------------------------- per intruder
+    ("depth_floor", _intr("m", "noise floor of the final depth for the sinking onset")),
+    ("tilt_floor", _intr("degree", "noise floor of the final tilt for the tilt onset")),
+    ("gamma_onset", _intr("1", "sinking onset Gamma* (lowest Gamma above the depth floor)")),
+    ("gamma_onset_spread", _intr("1", "sinking onset, standard deviation of per-seed estimates")),
+    ("gamma_onset_reason", _intr("", "why gamma_onset is NaN ('' if found)", "str")),
+    ("gamma_onset_fit", _intr("1", "Gamma* of the Eq. 1 fit h_f = alpha (Gamma - Gamma*)")),
+    ("gamma_onset_fit_err", _intr("1", "1-sigma error of gamma_onset_fit")),
+    ("alpha", _intr("m", "slope alpha of the Eq. 1 fit")),
+    ("alpha_err", _intr("m", "1-sigma error of alpha")),
+    ("alpha_reason", _intr("", "why the Eq. 1 fit is NaN ('' if fitted)", "str")),
+    ("gamma_plateau", _intr("1", "Gamma from which the final depth saturates")),
+    ("gamma_plateau_spread", _intr("1", "plateau Gamma, standard deviation of per-seed estimates")),
+    ("gamma_plateau_reason", _intr("", "why gamma_plateau is NaN ('' if found)", "str")),
+    ("plateau_depth", _intr("m", "mean final depth over the plateau")),
+    ("gamma_tilt_onset", _intr("1", "tilt onset Gamma (lowest Gamma above the tilt floor)")),
+    ("gamma_tilt_onset_spread", _intr("1", "tilt onset, standard deviation of per-seed estimates")),
+    ("gamma_tilt_onset_reason", _intr("", "why gamma_tilt_onset is NaN ('' if found)", "str")),
+    ("gamma_tilt_plateau", _intr("1", "Gamma from which the final tilt saturates")),
+    ("gamma_tilt_plateau_spread", _intr("1", "tilt saturation Gamma, standard deviation of per-seed estimates")),
+    ("gamma_tilt_plateau_reason", _intr("", "why gamma_tilt_plateau is NaN ('' if found)", "str")),
+    ("plateau_tilt", _intr("degree", "mean final tilt over the tilt plateau")),
+])
+
+#: Root attributes every summary carries.
+SUMMARY_ATTRS = OrderedDict([
+    ("schema_version", Var("", "layout version (results_schema.layout.SCHEMA_VERSION)", "str")),
+    ("title", Var("", "what the file is", "str")),
+    ("study_schema_version", Var("", "schema_version of the analysed study", "str")),
+    ("excluded_runs", Var("", "JSON list of the runs left out: run_id, run coordinates, status, reason", "str")),
+    ("analysis_options", Var("", "JSON of the analysis parameters used", "str")),
+])
