@@ -1,1 +1,19 @@
-"""sinktilt orchestrator."""
+"""sinktilt orchestrator: sweeps, presets, executors, resume and collection.
+
+One module per job:
+
+``store``      the paths of a study directory (runs/, logs/, beds/, ...)
+``atomic``     write-then-rename helpers
+``records``    a run record: full parameters and their stable id
+``sweep``      sweep specs (products and explicit lists) and TOML sweep files
+``presets``    the presets shipped as TOML files under ``presets/``
+``cost``       estimated cost of a run or sweep in core-seconds
+``table``      yade-batch job tables (write and read)
+``journal``    the JSON-lines journal ``DIR/journal.jsonl``
+``lock``       the lock that keeps a second orchestrator off a directory
+``runner``     run one YADE process (timeout, log, outcome)
+``executors``  local process pool, yade-batch, Dask
+``sweeping``   resume logic: what is done, what runs, failure records
+``collect``    run files -> ``DIR/study.nc`` and ``DIR/snapshots/``
+``cli``        the ``run.py`` command line
+"""

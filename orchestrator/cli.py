@@ -1,0 +1,331 @@
+"""The command line of ``run.py``: the whole study, or one stage of it."""
+
+import argparse
+import importlib
+import os
+import shlex
+import sys
+import textwrap
+
+from . import cost as costs
+from .executors.base import EXECUTORS, default_jobs, make_executor
+from .lock import LockedError, StoreLock
+from .store import REPO_ROOT, Store
+from .sweep import SweepError
+
+STAGES = ("all", "sweep", "collect", "analyze", "figures", "report", "table", "presets")
+#: the stages other packages provide: stage -> (module, function)
+EXTERNAL = {
+    "analyze": ("analysis.pipeline", "analyze_store"),
+    "figures": ("figures", "make_figures"),
+    "report": ("figures.report", "write_report"),
+}
+
+EPILOG = """\
+stages:
+  all       (default) sweep, collect, analyze, figures, report
+  sweep     run the runs not yet done into DIR/runs/ (missing or invalid ones only)
+  collect   gather DIR/runs/*.h5 into DIR/study.nc (and DIR/snapshots/)
+  analyze   DIR/study.nc -> DIR/summary.nc (analysis.pipeline)
+  figures   the figures from the store (figures.make_figures)
+  report    DIR/report.md (figures.report)
+  table     write DIR/jobs.table for yade-batch and print the command that runs it
+  presets   list the presets with their run counts and estimated cost
+
+The runs of a study come from --preset NAME (presets/NAME.toml), --sweep FILE.toml
+(a sweep file of your own, same format) or --table FILE (a yade-batch table).
+Every stage is resumable: rerunning does only what is missing.  A study
+directory DIR holds runs/ (one HDF5 file per run), logs/, beds/, journal.jsonl
+(start and end of every run), failures.json, study.nc and summary.nc.
+
+examples:
+  python run.py presets
+  python run.py --preset quick --out results/quick
+  python run.py sweep --preset smoke --out /tmp/smoke --jobs 2 --timeout 600
+  python run.py table --preset paper2d --out results/paper2d    # then run the printed yade-batch command
+  python run.py collect --out results/paper2d
+  python run.py sweep --preset paper3d --out /shared/p3d --executor dask --scheduler tcp://head:8786
+"""
+
+
+class InputProblems(Exception):
+    """Bad input found before anything started; ``problems`` lists all of it."""
+
+    def __init__(self, problems):
+        self.problems = list(problems)
+        Exception.__init__(self, "; ".join(self.problems))
+
+
+def build_parser():
+    """The argparse parser of ``run.py``."""
+    parser = argparse.ArgumentParser(
+        prog="run.py", formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EPILOG,
+        description=wrap("sinktilt: YADE DEM study of intruders sinking or tilting in a laterally shaken "
+                         "granular bed. Runs a sweep of YADE simulations, collects them into a labelled "
+                         "xarray store (netCDF4/HDF5), analyses them and makes the figures and the report."))
+    parser.add_argument("stage", nargs="?", default="all", choices=STAGES, metavar="STAGE",
+                        help="one of: %s (default: all)" % ", ".join(STAGES))
+    source = parser.add_mutually_exclusive_group()
+    source.add_argument("--preset", metavar="NAME", help="a preset, presets/NAME.toml (see `run.py presets`)")
+    source.add_argument("--sweep", metavar="FILE.toml", help="your own sweep file (same format as the presets)")
+    source.add_argument("--table", metavar="FILE", help="a yade-batch table whose lines are the runs")
+    parser.add_argument("--out", metavar="DIR", help="the study directory")
+    parser.add_argument("--executor", choices=EXECUTORS, default="local",
+                        help="local: a pool of processes on this machine (default); yade-batch: YADE's batch "
+                             "runner on DIR/jobs.table; dask: a Dask cluster (--scheduler) or a LocalCluster")
+    parser.add_argument("--jobs", type=int, metavar="N",
+                        help="runs at a time, each single-threaded (default: the %d cores here)" % default_jobs())
+    parser.add_argument("--scheduler", metavar="ADDR",
+                        help="with --executor dask: address of a running Dask scheduler, e.g. tcp://head:8786 "
+                             "(default: start a LocalCluster of --jobs workers)")
+    parser.add_argument("--timeout", type=float, metavar="S", help="kill a run after S seconds (it is recorded "
+                                                                    "as failed; default: no limit)")
+    parser.add_argument("--runs", metavar="ID[,ID...]",
+                        help="sweep only these run ids (as printed for failed runs)")
+    parser.add_argument("--force", action="store_true", help="collect: rebuild study.nc even if up to date")
+    return parser
+
+
+def say(text):
+    """Print a message line (standard output, flushed)."""
+    sys.stdout.write(text + "\n")
+    sys.stdout.flush()
+
+
+def load_source(args):
+    """The Sweep named by --preset, --sweep or --table (None if none given).
+
+    Raises
+    ------
+    orchestrator.sweep.SweepError
+    """
+    if args.preset:
+        from .presets import load_preset
+        return load_preset(args.preset)
+    if args.sweep:
+        from .sweep import load_sweep_file
+        return load_sweep_file(args.sweep, kind="sweep")
+    if args.table:
+        from .table import sweep_from_table
+        return sweep_from_table(args.table)
+    return None
+
+
+def source_arguments(args):
+    """The command-line words naming the sweep source (for printed commands)."""
+    if args.preset:
+        return ["--preset", args.preset]
+    if args.sweep:
+        return ["--sweep", args.sweep]
+    if args.table:
+        return ["--table", args.table]
+    return []
+
+
+def rerun_command(args):
+    """``f(run_ids) -> str``: the command that reruns the given runs."""
+    def command(run_ids):
+        words = ["python", "run.py", "sweep"] + source_arguments(args) + ["--out", args.out]
+        if args.executor != "local":
+            words += ["--executor", args.executor]
+        if args.scheduler:
+            words += ["--scheduler", args.scheduler]
+        if args.timeout:
+            words += ["--timeout", "%g" % args.timeout]
+        words += ["--runs", ",".join(run_ids)]
+        return " ".join(shlex.quote(w) for w in words)
+    return command
+
+
+def check_arguments(args):
+    """Problems of the command line itself (list of str)."""
+    problems = []
+    if args.stage != "presets" and not args.out:
+        problems.append("stage %r needs --out DIR (the study directory)" % args.stage)
+    if args.stage in ("all", "sweep", "table") and not (args.preset or args.sweep or args.table):
+        problems.append("stage %r needs the runs: --preset NAME, --sweep FILE.toml or --table FILE "
+                        "(see `python run.py presets`)" % args.stage)
+    if args.jobs is not None and args.jobs < 1:
+        problems.append("--jobs %d: must be at least 1" % args.jobs)
+    if args.timeout is not None and not args.timeout > 0:
+        problems.append("--timeout %g: must be a positive number of seconds" % args.timeout)
+    if args.scheduler and args.executor != "dask":
+        problems.append("--scheduler needs --executor dask")
+    if args.out and os.path.exists(args.out) and not os.path.isdir(args.out):
+        problems.append("--out %s: exists and is not a directory" % args.out)
+    return problems
+
+
+def stage_presets(args):
+    """List the presets: runs, beds, estimated core-seconds and wall time."""
+    from .presets import PRESETS_DIR, load_preset, preset_names
+    jobs = args.jobs or default_jobs()
+    names = preset_names()
+    say("presets in %s (cost from %.2g particle-steps per core-second; wall time on %d cores):"
+        % (PRESETS_DIR, costs.THROUGHPUT, jobs))
+    say("  %-9s %5s %5s %14s %12s  %s" % ("name", "runs", "beds", "core-seconds", "wall", "title"))
+    bad = []
+    for name in names:
+        try:
+            sweep = load_preset(name)
+        except SweepError as err:
+            bad.extend(err.problems)
+            say("  %-9s (does not load: %d problems, below)" % (name, len(err.problems)))
+            continue
+        cost = costs.sweep_cost(sweep.records)
+        say("  %-9s %5d %5d %14.0f %12s  %s" % (
+            name, cost["runs"], cost["beds"], cost["core_seconds"],
+            costs.format_seconds(costs.wall_estimate(cost, jobs)), sweep.title))
+    if bad:
+        raise InputProblems(bad)
+    return 0
+
+
+def stage_table(args, sweep, store):
+    """Write DIR/jobs.table (runs not done) and print the yade-batch command."""
+    from .sweeping import make_tasks, plan, write_sweep_file
+    from .table import batch_command, shell_join, write_table
+    store.ensure_dirs()
+    write_sweep_file(sweep, store, say)
+    done, todo = plan(sweep, store, _only(args))
+    tasks = make_tasks(sweep, store, [r for r, _ in todo])
+    write_table(store.table_path, [(t.run_id, t.params, t.out_path) for t in tasks], REPO_ROOT,
+                title="sinktilt yade-batch job table: sweep %r, %d of %d runs (the ones not done yet)\n"
+                      "run from the repository root (%s):\n  %s\nthen: python run.py collect --out %s"
+                      % (sweep.name, len(tasks), len(done) + len(todo), REPO_ROOT,
+                         shell_join(batch_command(store, args.jobs or default_jobs(), REPO_ROOT)), args.out))
+    say("wrote %s: %d runs to do (%d of the sweep's %d are done)"
+        % (store.table_path, len(tasks), len(done), len(done) + len(todo)))
+    say("run it from %s with:\n  %s" % (REPO_ROOT, shell_join(batch_command(store, args.jobs or default_jobs(),
+                                                                         REPO_ROOT))))
+    say("then collect with:\n  python run.py collect --out %s" % args.out)
+    return 0
+
+
+def _only(args):
+    if not args.runs:
+        return None
+    return [r.strip() for r in args.runs.split(",") if r.strip()]
+
+
+def stage_external(stage, out):
+    """Call another package's stage (analysis, figures, report), imported only now."""
+    module_name, function_name = EXTERNAL[stage]
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as err:
+        raise StageUnavailable("stage %r needs %s.%s(out_dir), which cannot be imported yet (%s)"
+                               % (stage, module_name, function_name, err))
+    function = getattr(module, function_name, None)
+    if function is None:
+        raise StageUnavailable("stage %r needs %s.%s(out_dir), which %s does not define yet"
+                               % (stage, module_name, function_name, module_name))
+    result = function(out)
+    if isinstance(result, (list, tuple)):
+        say("%s: %d files%s" % (stage, len(result), "".join("\n  " + str(p) for p in result)))
+    else:
+        say("%s: wrote %s" % (stage, result))
+    return result
+
+
+class StageUnavailable(RuntimeError):
+    """A stage's provider is not there (yet)."""
+
+
+def main(argv=None):
+    """Run ``run.py`` with ``argv``; return the exit status.
+
+    0: done; 1: done, but some runs failed or a stage failed; 2: bad input
+    (every problem listed, nothing started).
+    """
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return _main(args)
+    except InputProblems as err:
+        say("run.py: nothing started; %d problem%s:" % (len(err.problems), "" if len(err.problems) == 1 else "s"))
+        for problem in err.problems:
+            say("  - " + problem)
+        return 2
+    except StageUnavailable as err:
+        say("run.py: " + str(err))
+        return 1
+    except KeyboardInterrupt:
+        say("run.py: interrupted; running runs were stopped and journalled; rerun the same command to resume")
+        return 130
+
+
+def _main(args):
+    if args.stage == "presets":
+        problems = check_arguments(args)
+        if problems:
+            raise InputProblems(problems)
+        return stage_presets(args)
+    problems = check_arguments(args)
+    sweep = None
+    try:
+        sweep = load_source(args)
+    except SweepError as err:
+        problems.extend(err.problems)
+    only = _only(args)
+    if sweep is not None and only:
+        unknown = [i for i in only if i not in sweep.by_id()]
+        problems.extend("--runs: %r is not a run of sweep %r" % (i, sweep.name) for i in unknown)
+    if problems:
+        raise InputProblems(problems)
+    store = Store(args.out)
+    executor = None
+    if args.stage in ("all", "sweep"):
+        try:
+            executor = make_executor(args.executor, args.jobs, args.scheduler, args.timeout)
+        except ValueError as err:
+            raise InputProblems([str(err)])
+        problems.extend(executor.preflight(store))
+    if args.stage == "table":
+        from .table import path_problems
+        problems.extend(path_problems(store.root, "--out"))
+    lock = StoreLock(store.lock_path)
+    if not problems:
+        try:
+            lock.acquire()
+        except LockedError as err:
+            problems.append(str(err))
+    if problems:
+        if executor is not None:
+            executor.close()
+        raise InputProblems(problems)
+    try:
+        return _run_stages(args, sweep, store, executor, only)
+    finally:
+        if executor is not None:
+            executor.close()
+        lock.release()
+
+
+def _run_stages(args, sweep, store, executor, only):
+    from .collect import CollectError, collect
+    from .sweeping import run_sweep
+    status = 0
+    stages = ["sweep", "collect", "analyze", "figures", "report"] if args.stage == "all" else [args.stage]
+    for stage in stages:
+        if stage == "table":
+            return stage_table(args, sweep, store)
+        if stage == "sweep":
+            result = run_sweep(sweep, store, executor, timeout=args.timeout, only=only, say=say,
+                               rerun_command=rerun_command(args))
+            if result.failures:
+                status = 1
+        elif stage == "collect":
+            try:
+                collect(store, sweep, say=say, force=args.force)
+            except CollectError as err:
+                say("collect: " + str(err))
+                return 1
+        else:
+            stage_external(stage, store.root)
+    return status
+
+
+def wrap(text):
+    """Wrap a paragraph to 78 columns."""
+    return "\n".join(textwrap.wrap(text, 78))

@@ -1,0 +1,411 @@
+"""Collect the run files of a study into ``DIR/study.nc`` and ``DIR/snapshots/``.
+
+The study puts every run on a common time grid: the coarsest record interval
+among the runs, from 0 to the longest recorded time, by linear interpolation;
+a run's values past its last record (and failed or missing runs) are NaN.
+Its dimensions are intruder, gamma, seed and any other parameter the sweep
+varies (declaration order), then time; ``freq`` is a dimension only if
+varied, else a scalar coordinate; ``amplitude`` follows from gamma (and freq
+and gravity where those vary).  Names, units and long names come from
+:mod:`results_schema.layout`; the result is checked with
+:func:`results_schema.validate.validate` before it is written (atomically).
+"""
+
+import hashlib
+import json
+import os
+from collections import OrderedDict
+
+import h5py
+import numpy as np
+import xarray as xr
+
+from results_schema import layout
+from results_schema import parameters as P
+from results_schema.run_file import validate_run_file
+from results_schema.validate import validate
+
+from .atomic import atomic_path
+from .journal import last_ends, now_iso, read_journal
+from .records import RunRecord
+from .sweep import Sweep
+from .sweeping import stored_sweep
+
+#: bump when collection changes what it writes from the same inputs
+COLLECTOR_VERSION = 1
+
+
+class CollectError(RuntimeError):
+    """Collection could not produce a valid study."""
+
+
+class RunData(object):
+    """What collection needs from one valid run file."""
+
+    def __init__(self, path):
+        self.path = path
+        with h5py.File(path, "r") as h5:
+            self.attrs = OrderedDict((k, _py(v)) for k, v in h5.attrs.items())
+            self.params = json.loads(self.attrs.pop("parameters"))
+            self.series = OrderedDict((name, np.asarray(h5["series"][name][()], dtype="float64"))
+                                      for name in layout.RUN_SERIES)
+            self.has_snapshots = "snapshots" in h5 and len(h5["snapshots"]) > 0
+
+
+def _py(value):
+    """An HDF5 attribute as plain Python (JSON-able)."""
+    if isinstance(value, bytes):
+        return value.decode("utf-8", "replace")
+    if isinstance(value, np.ndarray):
+        return [_py(v) for v in value.tolist()]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def sweep_from_files(store):
+    """A sweep of the valid run files found in ``DIR/runs`` (when no sweep is recorded)."""
+    records = []
+    if os.path.isdir(store.runs_dir):
+        for name in sorted(os.listdir(store.runs_dir)):
+            if not name.endswith(".h5"):
+                continue
+            path = os.path.join(store.runs_dir, name)
+            if validate_run_file(path):
+                continue
+            with h5py.File(path, "r") as h5:
+                params = json.loads(_py(h5.attrs["parameters"]))
+            records.append(RunRecord(P.normalize(params), path))
+    return Sweep("", records, {}, "runs found in %s" % store.runs_dir, kind="files", source=store.runs_dir)
+
+
+def run_states(sweep, store):
+    """Status of every run of the sweep.
+
+    Returns
+    -------
+    OrderedDict
+        run_id -> (status, RunData or None, last journal ``end`` entry or None);
+        status is 'ok' (valid file), 'failed' (last attempt failed) or
+        'missing' (never attempted, or interrupted).
+    """
+    ends = last_ends(read_journal(store.journal_path))
+    states = OrderedDict()
+    for record in sweep.records:
+        path = store.run_file(record.run_id)
+        end = ends.get(record.run_id)
+        if os.path.exists(path) and not validate_run_file(path, expected_run_id=record.run_id):
+            states[record.run_id] = ("ok", RunData(path), end)
+        elif end is not None and end.get("outcome") in ("failed", "timeout"):
+            states[record.run_id] = ("failed", None, end)
+        else:
+            states[record.run_id] = ("missing", None, end)
+    return states
+
+
+def _coord_values(sweep, name):
+    kind = P.PARAMETERS[name].kind
+    values = sorted(set(r.params[name] for r in sweep.records))
+    if kind is float:
+        return np.array(values, dtype="float64")
+    if kind in (int, bool):
+        return np.array([int(v) for v in values], dtype="int64")
+    return np.array(values, dtype=object)
+
+
+def _coord_attrs(name):
+    if name in layout.STUDY_COORDS:
+        return layout.STUDY_COORDS[name].attrs()
+    param = P.PARAMETERS[name]
+    units = param.units or ("" if param.kind is str else "1")
+    return {"units": units, "long_name": param.doc}
+
+
+def time_grid(runs):
+    """The common time grid (s) of a list of :class:`RunData`.
+
+    The step is the coarsest record interval among the runs (each run's
+    median interval), from 0 to the longest recorded time.
+    """
+    if not runs:
+        return np.zeros(0)
+    steps = [float(np.median(np.diff(r.series["time"]))) for r in runs]
+    step = max(steps)
+    end = max(float(r.series["time"][-1]) for r in runs)
+    count = int(np.floor(end / step + 1e-6)) + 1
+    return np.arange(count) * step
+
+
+def interpolate(grid, time, values):
+    """``values(time)`` linearly interpolated on ``grid``, NaN outside the recorded span."""
+    out = np.full(grid.shape, np.nan)
+    if time.size == 0:
+        return out
+    tol = 1e-9 * max(1.0, abs(float(time[-1])))
+    inside = (grid >= time[0] - tol) & (grid <= time[-1] + tol)
+    out[inside] = np.interp(grid[inside], time, values)
+    return out
+
+
+def provenance(record, status, data, end, store):
+    """The JSON text of a run's provenance."""
+    info = OrderedDict([("run_id", record.run_id), ("status", status), ("parameters", record.params)])
+    if data is not None:
+        info["file"] = os.path.relpath(data.path, store.root) if store else data.path
+        info["attributes"] = data.attrs
+    if end is not None and status != "ok":
+        info["last_attempt"] = OrderedDict((k, end.get(k)) for k in (
+            "outcome", "exit_status", "message", "log", "log_tail", "start", "end", "host"))
+    return json.dumps(info, default=str)
+
+
+def build_study(sweep, states, store=None):
+    """Build the study dataset (not written).
+
+    Parameters
+    ----------
+    sweep : Sweep
+    states : mapping
+        As returned by :func:`run_states`.
+    store : Store, optional
+        For relative file names in the provenance.
+
+    Returns
+    -------
+    xarray.Dataset
+    """
+    extra = list(sweep.extra_dims)
+    dims = list(layout.STUDY_RUN_DIMS) + extra
+    coords = OrderedDict()
+    for name in dims:
+        coords[name] = (name, _coord_values(sweep, name), _coord_attrs(name))
+    shape = tuple(len(coords[d][1]) for d in dims)
+    index = dict((d, dict((v, i) for i, v in enumerate(coords[d][1].tolist()))) for d in dims)
+
+    ok_runs = [data for status, data, _ in states.values() if status == "ok"]
+    grid = time_grid(ok_runs)
+    time_attrs = dict(layout.STUDY_COORDS["time"].attrs())
+    time_attrs["comment"] = ("common grid: the coarsest record interval among the runs, from 0 to the longest "
+                             "run; linear interpolation; NaN past a run's end and for failed or missing runs")
+    coords["time"] = ("time", grid, time_attrs)
+
+    data_vars = OrderedDict()
+    for name, var in layout.STUDY_SERIES.items():
+        data_vars[name] = np.full(shape + (grid.size,), np.nan)
+    run_vars = OrderedDict()
+    for name, var in layout.STUDY_RUN_VARS.items():
+        if var.dtype == "str":
+            run_vars[name] = np.full(shape, "", dtype=object)
+        else:
+            run_vars[name] = np.full(shape, np.nan)
+    run_vars["status"][...] = "missing"
+    by_id = sweep.by_id()
+    failed, missing = [], []
+    for run_id, (status, data, end) in states.items():
+        record = by_id[run_id]
+        cell = tuple(index[d][_key(record.params[d])] for d in dims)
+        run_vars["run_id"][cell] = run_id
+        run_vars["status"][cell] = status
+        run_vars["provenance"][cell] = provenance(record, status, data, end, store)
+        if status == "failed":
+            failed.append(run_id)
+        elif status == "missing":
+            missing.append(run_id)
+        if data is None:
+            continue
+        time = data.series["time"]
+        for name in layout.STUDY_SERIES:
+            data_vars[name][cell] = interpolate(grid, time, data.series[name])
+        for name, var in layout.STUDY_RUN_VARS.items():
+            if name in ("run_id", "status", "provenance"):
+                continue
+            if name == "recorded_duration":
+                run_vars[name][cell] = float(time[-1])
+                continue
+            value = data.attrs.get(name, record.params.get(name))
+            if var.dtype == "str":
+                run_vars[name][cell] = "" if value is None else str(value)
+            else:
+                run_vars[name][cell] = _float(value)
+
+    variables = OrderedDict()
+    for name, var in layout.STUDY_SERIES.items():
+        variables[name] = (dims + ["time"], data_vars[name], var.attrs())
+    for name, var in layout.STUDY_RUN_VARS.items():
+        variables[name] = (dims, run_vars[name], var.attrs())
+
+    if "freq" not in extra:
+        coords["freq"] = ((), float(sweep.records[0].params["freq"]) if sweep.records else np.nan,
+                          layout.STUDY_COORDS["freq"].attrs())
+    amp_dims = ["gamma"] + [d for d in ("freq", "gravity") if d in extra]
+    grids = np.meshgrid(*[coords[d][1] for d in amp_dims], indexing="ij")
+    parts = dict(zip(amp_dims, grids))
+    freq = parts.get("freq", coords["freq"][1] if "freq" not in extra else None)
+    gravity = parts.get("gravity", float(sweep.records[0].params["gravity"]) if sweep.records else 9.81)
+    amplitude = P.shaking_amplitude(parts["gamma"], freq, gravity)
+    coords["amplitude"] = (tuple(amp_dims), np.asarray(amplitude, dtype="float64"),
+                           layout.STUDY_COORDS["amplitude"].attrs())
+
+    attrs = OrderedDict([
+        ("schema_version", layout.SCHEMA_VERSION),
+        ("title", sweep.title or "sinktilt study %s" % sweep.name),
+        ("preset", sweep.name if sweep.kind == "preset" else ""),
+        ("sweep", json.dumps(sweep.describe(), default=str)),
+        ("failed_runs", json.dumps(failed)),
+        ("missing_runs", json.dumps(missing)),
+        ("sweep_kind", sweep.kind),
+        ("varied", json.dumps(list(sweep.varied))),
+        ("created", now_iso()),
+        ("Conventions", "CF-1.8"),
+    ])
+    return xr.Dataset(variables, coords=coords, attrs=attrs)
+
+
+def _key(value):
+    if isinstance(value, bool):
+        return int(value)
+    return value
+
+
+def _float(value):
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return np.nan
+
+
+def inputs_fingerprint(sweep, states):
+    """A hash of everything a study is built from (sweep, run files, failures)."""
+    parts = [COLLECTOR_VERSION, layout.SCHEMA_VERSION, sweep.name, sweep.kind, sweep.run_ids]
+    for run_id, (status, data, end) in states.items():
+        if data is not None:
+            stat = os.stat(data.path)
+            parts.append([run_id, status, stat.st_size, stat.st_mtime_ns])
+        else:
+            parts.append([run_id, status, (end or {}).get("end")])
+    return hashlib.sha256(json.dumps(parts, default=str).encode("utf-8")).hexdigest()
+
+
+def write_netcdf(ds, path):
+    """Write ``ds`` with the netCDF4 engine, atomically (temporary name, then rename)."""
+    encoding = {}
+    for name in ds.coords:
+        encoding[name] = {"_FillValue": None}
+    for name, var in ds.data_vars.items():
+        if var.dtype.kind == "f":
+            encoding[name] = {"_FillValue": np.nan, "zlib": True, "complevel": 4}
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+
+
+def collect(store, sweep=None, say=print, force=False):
+    """Collect ``store``'s runs into ``DIR/study.nc`` and ``DIR/snapshots/``.
+
+    Parameters
+    ----------
+    store : Store
+    sweep : Sweep, optional
+        Default: the sweep recorded in ``DIR/sweep.json``, else the valid run
+        files found in ``DIR/runs``.
+    say : callable
+    force : bool
+        Rebuild even if ``study.nc`` is up to date.
+
+    Returns
+    -------
+    str
+        The path of ``study.nc``.
+
+    Raises
+    ------
+    CollectError
+        If there is nothing to collect, or the built dataset does not
+        validate (a bug: every problem is listed).
+    """
+    if sweep is None:
+        sweep = stored_sweep(store)
+    if sweep is None:
+        sweep = sweep_from_files(store)
+        say("collect: no sweep recorded in %s; collecting the %d valid run files in %s"
+            % (store.sweep_path, len(sweep.records), store.runs_dir))
+    if not sweep.records:
+        raise CollectError("nothing to collect in %s: no sweep and no valid run files" % store.root)
+    states = run_states(sweep, store)
+    snapshots = write_snapshots(sweep, states, store)
+    fingerprint = inputs_fingerprint(sweep, states)
+    if not force and os.path.exists(store.study_path):
+        try:
+            with xr.open_dataset(store.study_path, engine="netcdf4") as old:
+                if old.attrs.get("inputs_sha256") == fingerprint:
+                    say("collect: %s is up to date (%d runs)" % (store.study_path, len(states)))
+                    return store.study_path
+        except (OSError, ValueError):
+            pass
+    ds = build_study(sweep, states, store)
+    ds.attrs["inputs_sha256"] = fingerprint
+    problems = validate(ds, kind="study")
+    if problems:
+        raise CollectError("the collected study does not validate:\n" + "\n".join("  - " + p for p in problems))
+    write_netcdf(ds, store.study_path)
+    counts = OrderedDict((s, 0) for s in ("ok", "failed", "missing"))
+    for status, _, _ in states.values():
+        counts[status] += 1
+    say("collect: wrote %s (%s; %d time points; %d snapshot files)"
+        % (store.study_path, ", ".join("%d %s" % (n, s) for s, n in counts.items()), ds.sizes["time"],
+           snapshots))
+    return store.study_path
+
+
+def write_snapshots(sweep, states, store):
+    """Write ``DIR/snapshots/<run_id>.nc`` for every ok run with snapshots; return how many exist."""
+    count = 0
+    by_id = sweep.by_id()
+    for run_id, (status, data, _) in states.items():
+        if status != "ok" or not data.has_snapshots:
+            continue
+        path = store.snapshot_file(run_id)
+        if not (os.path.exists(path) and os.path.getmtime(path) >= os.path.getmtime(data.path)):
+            ds = build_snapshot(data, by_id[run_id])
+            os.makedirs(store.snapshots_dir, exist_ok=True)
+            write_netcdf(ds, path)
+        count += 1
+    return count
+
+
+def build_snapshot(data, record):
+    """The snapshot dataset of one run (dims snapshot, particle, xyz)."""
+    groups = OrderedDict()
+    times = OrderedDict()
+    with h5py.File(data.path, "r") as h5:
+        for name in layout.SNAPSHOTS:
+            if name in h5["snapshots"]:
+                group = h5["snapshots"][name]
+                groups[name] = dict((f, np.asarray(group[f][()])) for f in layout.SNAPSHOT_FIELDS)
+                times[name] = _float(_py(group.attrs.get("time", np.nan)))
+    count = max(len(g["radius"]) for g in groups.values())
+    variables = OrderedDict()
+    for field, var in layout.SNAPSHOT_FIELDS.items():
+        integer = var.dtype.startswith("int")
+        shape = (len(layout.SNAPSHOTS), count) + ((3,) if "xyz" in var.dims else ())
+        # -1 marks "no particle" where the two snapshots differ in size
+        array = np.full(shape, -1 if integer else np.nan, dtype="int64" if integer else "float64")
+        for i, name in enumerate(layout.SNAPSHOTS):
+            if name in groups:
+                values = groups[name][field]
+                array[i, :len(values)] = values
+        variables[field] = (("snapshot",) + var.dims, array, var.attrs())
+    coords = {
+        "snapshot": ("snapshot", np.array(layout.SNAPSHOTS, dtype=object),
+                     {"units": "", "long_name": "when: start ('initial') or end ('final') of shaking"}),
+        "particle": ("particle", np.arange(count, dtype="int64"), {"units": "1", "long_name": "particle index"}),
+        "xyz": ("xyz", np.array(["x", "y", "z"], dtype=object), {"units": "", "long_name": "component"}),
+    }
+    params = record.params
+    attrs = OrderedDict([
+        ("schema_version", layout.SCHEMA_VERSION), ("run_id", record.run_id), ("intruder", params["intruder"]),
+        ("gamma", params["gamma"]), ("seed", params["seed"]),
+        ("amplitude", P.shaking_amplitude(params["gamma"], params["freq"], params["gravity"])),
+        ("geometry", params["geometry"]),
+        ("time_initial", times.get("initial", np.nan)), ("time_final", times.get("final", np.nan)),
+    ])
+    return xr.Dataset(variables, coords=coords, attrs=attrs)

@@ -1,0 +1,78 @@
+"""The JSON-lines journal ``DIR/journal.jsonl``: what happened to every run.
+
+One JSON object per line, appended and flushed as things happen, so the
+journal survives a crash of the orchestrator.  Events:
+
+``sweep_start``  a sweep begins (sweep name, runs, to run, executor, jobs)
+``invalid``      a run file existed but did not validate (it is redone)
+``start``        a run started (run_id, log, executor, host)
+``end``          a run ended (run_id, outcome ok/failed/timeout, exit_status,
+                 wall_time, log, message; failures also log_tail, params)
+``sweep_end``    the sweep finished (counts, wall time)
+"""
+
+import datetime
+import json
+import os
+import threading
+
+
+def now_iso():
+    """The current UTC time, ISO 8601 with seconds."""
+    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="milliseconds")
+
+
+class Journal(object):
+    """Append-only event log.
+
+    Parameters
+    ----------
+    path : str
+        The journal file (created if missing).
+    """
+
+    def __init__(self, path):
+        self.path = path
+        self._lock = threading.Lock()
+
+    def write(self, event, **fields):
+        """Append one event; returns the entry written (dict)."""
+        entry = {"time": fields.pop("time", None) or now_iso(), "event": event}
+        entry.update(fields)
+        line = json.dumps(entry, default=str) + "\n"
+        with self._lock:
+            # one write() of one line in append mode: lines never interleave
+            with open(self.path, "a", encoding="utf-8") as handle:
+                handle.write(line)
+                handle.flush()
+                os.fsync(handle.fileno())
+        return entry
+
+
+def read_journal(path):
+    """All entries of a journal (list of dict); [] if there is none.
+
+    A last line cut short by a crash is ignored.
+    """
+    if not os.path.exists(path):
+        return []
+    entries = []
+    with open(path, encoding="utf-8") as handle:
+        for line in handle:
+            line = line.strip()
+            if not line:
+                continue
+            try:
+                entries.append(json.loads(line))
+            except ValueError:
+                continue
+    return entries
+
+
+def last_ends(entries):
+    """run_id -> the last ``end`` entry of that run."""
+    ends = {}
+    for entry in entries:
+        if entry.get("event") == "end" and "run_id" in entry:
+            ends[entry["run_id"]] = entry
+    return ends

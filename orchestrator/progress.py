@@ -1,0 +1,84 @@
+"""Progress of a sweep: a tqdm bar on a terminal, plain log lines otherwise."""
+
+import sys
+import threading
+import time
+
+
+class Progress(object):
+    """Counts runs done, failed and running, and shows them.
+
+    Parameters
+    ----------
+    total : int
+        Runs to do.
+    stream : file, optional
+        Where to write (default: standard error).
+    bar : bool, optional
+        Use a tqdm bar; default: if ``stream`` is a terminal.
+    """
+
+    def __init__(self, total, stream=None, bar=None):
+        self.total = total
+        self.stream = stream or sys.stderr
+        self.ok = self.failed = self.running = 0
+        self._lock = threading.Lock()
+        self._t0 = time.time()
+        if bar is None:
+            bar = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self._bar = None
+        if bar:
+            try:
+                from tqdm import tqdm
+                self._bar = tqdm(total=total, unit="run", file=self.stream, dynamic_ncols=True,
+                                 desc="runs", smoothing=0.1)
+            except ImportError:
+                self._bar = None
+
+    def started(self, label):
+        """A run started."""
+        with self._lock:
+            self.running += 1
+            if self._bar is not None:
+                self._refresh()
+            else:
+                self._line("start   %s (running %d)" % (label, self.running))
+
+    def finished(self, label, outcome, wall_time=None, message=""):
+        """A run ended with ``outcome`` ('ok', 'failed', 'timeout', ...)."""
+        with self._lock:
+            self.running = max(0, self.running - 1)
+            if outcome == "ok":
+                self.ok += 1
+            else:
+                self.failed += 1
+            done = self.ok + self.failed
+            if self._bar is not None:
+                self._bar.update(1)
+                self._refresh()
+                if outcome != "ok":
+                    self._bar.write("%s: %s %s" % (outcome.upper(), label, message), file=self.stream)
+            else:
+                took = " in %.1f s" % wall_time if wall_time is not None else ""
+                self._line("[%d/%d] %-7s %s%s%s%s" % (done, self.total, outcome, label, took,
+                                                      "; " + message if message else "", self._eta(done)))
+
+    def close(self):
+        """Close the bar."""
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
+
+    def _refresh(self):
+        self._bar.set_postfix_str("ok %d, failed %d, running %d" % (self.ok, self.failed, self.running),
+                                  refresh=True)
+
+    def _eta(self, done):
+        if not done or done >= self.total:
+            return ""
+        remaining = (time.time() - self._t0) / done * (self.total - done)
+        return " (ETA %.0f s)" % remaining
+
+    def _line(self, text):
+        self.stream.write("sweep: " + text + "\n")
+        self.stream.flush()

@@ -1,0 +1,212 @@
+"""Run one YADE process for one run: command, environment, timeout, outcome.
+
+:func:`run_one` is what every executor calls, in this process (local), in a
+Dask worker, or (for yade-batch) its equivalent is built from the table.  It
+never raises for a failed run: the outcome says what happened.
+"""
+
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+from results_schema.run_file import validate_run_file
+
+from .journal import now_iso
+
+#: Lines of a failed run's log kept in its failure record.
+TAIL_LINES = 20
+#: Seconds a timed-out run gets between SIGTERM and SIGKILL.
+KILL_GRACE = 5.0
+
+
+class RunTask(object):
+    """Everything needed to run one parameter record (picklable, for Dask).
+
+    Parameters
+    ----------
+    run_id, label : str
+    params_path, out_path, log_path : str
+        Absolute paths of the JSON parameter file, the run file and the log.
+    script : str
+        The YADE script (``yade_scripts/shake.py``).
+    cwd : str
+        Working directory of the process (the repository root).
+    timeout : float or None
+        Seconds after which the run is killed.
+    yade : str
+        The ``yade`` executable.
+    params : dict
+        The parameter record (for failure records).
+    """
+
+    def __init__(self, run_id, label, params_path, out_path, log_path, script, cwd, timeout=None,
+                 yade="yade", params=None):
+        self.run_id = run_id
+        self.label = label
+        self.params_path = params_path
+        self.out_path = out_path
+        self.log_path = log_path
+        self.script = script
+        self.cwd = cwd
+        self.timeout = timeout
+        self.yade = yade
+        self.params = dict(params or {})
+
+    def command(self):
+        """The YADE command line (list of str)."""
+        return [self.yade, "-n", "-j1", "-x", self.script, "--params", self.params_path,
+                "--out", self.out_path]
+
+
+def run_environment():
+    """Environment of a YADE run: single-threaded, no display."""
+    env = dict(os.environ)
+    env["OMP_NUM_THREADS"] = "1"
+    env.pop("DISPLAY", None)
+    # the venv's variables must not leak into YADE's own interpreter
+    for name in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV"):
+        env.pop(name, None)
+    return env
+
+
+def guarded(command):
+    """``command`` run so that it dies with the thread that started it.
+
+    The runs get their own session (so a timeout can kill the whole group),
+    which also means they would outlive a killed orchestrator or Dask worker;
+    util-linux ``setpriv --pdeathsig`` sends them SIGTERM when that happens.
+    """
+    setpriv = shutil.which("setpriv")
+    if setpriv and sys.platform.startswith("linux"):
+        return [setpriv, "--pdeathsig", "TERM"] + list(command)
+    return list(command)
+
+
+def run_one(task, on_spawn=None, on_exit=None):
+    """Run ``task`` to completion (or timeout) and return its outcome.
+
+    Parameters
+    ----------
+    task : RunTask
+    on_spawn, on_exit : callable, optional
+        Called with the ``subprocess.Popen`` after it starts and after it
+        ends, so that the caller can kill it on interruption.
+
+    Returns
+    -------
+    dict
+        ``run_id``, ``outcome`` ('ok', 'failed' or 'timeout'),
+        ``exit_status`` (int; negative: killed by that signal), ``start``,
+        ``end`` (ISO 8601), ``wall_time`` (s), ``host``, ``log``,
+        ``message``, and for a failed run ``log_tail`` (last lines).
+    """
+    os.makedirs(os.path.dirname(task.log_path), exist_ok=True)
+    start, t0 = now_iso(), time.time()
+    outcome = {"run_id": task.run_id, "start": start, "host": socket.gethostname(), "log": task.log_path}
+    timed_out = False
+    status = None
+    open(task.log_path, "w").close()
+    # append mode: YADE shares the file; our header and footer go at its end
+    with open(task.log_path, "a", encoding="utf-8") as log:
+        log.write("# sinktilt run %s (%s)\n# command: %s\n# cwd: %s\n# started %s on %s\n"
+                  % (task.run_id, task.label, " ".join(task.command()), task.cwd, start, outcome["host"]))
+        log.flush()
+        try:
+            # own session: a timeout kills YADE and anything it started
+            proc = subprocess.Popen(guarded(task.command()), stdout=log, stderr=subprocess.STDOUT,
+                                    stdin=subprocess.DEVNULL, cwd=task.cwd, env=run_environment(),
+                                    start_new_session=True)
+        except OSError as err:
+            log.write("# could not start %s: %s\n" % (task.yade, err))
+            status = 127
+            proc = None
+        if proc is not None:
+            if on_spawn:
+                on_spawn(proc)
+            try:
+                status = proc.wait(timeout=task.timeout)
+            except subprocess.TimeoutExpired:
+                timed_out = True
+                status = kill_group(proc)
+            finally:
+                if on_exit:
+                    on_exit(proc)
+        wall = time.time() - t0
+        log.write("\n# sinktilt: %s, exit status %s, wall time %.1f s\n"
+                  % ("timed out after %g s" % task.timeout if timed_out else "ended", status, wall))
+    outcome.update(end=now_iso(), wall_time=wall, exit_status=status)
+    return judge(task, outcome, status, timed_out)
+
+
+def judge(task, outcome, status, timed_out=False):
+    """Decide a run's outcome from its exit status and its run file.
+
+    "Done" means the run file validates; a failed run's invalid file is moved
+    to ``<run_id>.h5.invalid`` and the last lines of its log are attached.
+
+    Parameters
+    ----------
+    task : RunTask
+    outcome : dict
+        Filled in with ``outcome``, ``message`` and, on failure, ``log_tail``.
+    status : int or None
+        Exit status (negative: killed by that signal).
+    timed_out : bool
+
+    Returns
+    -------
+    dict
+        ``outcome``.
+    """
+    problems = validate_run_file(task.out_path, expected_run_id=task.run_id)
+    if not problems:
+        # "done" means the file validates, whatever happened at exit
+        outcome["outcome"] = "ok"
+        outcome["message"] = "" if status == 0 and not timed_out else (
+            "exit status %s%s, but the run file validates" % (status, " (timed out)" if timed_out else ""))
+        return outcome
+    if timed_out:
+        outcome["outcome"] = "timeout"
+        outcome["message"] = "killed after the timeout of %g s" % task.timeout
+    elif status != 0:
+        outcome["outcome"] = "failed"
+        outcome["message"] = "exit status %s" % status
+    else:
+        outcome["outcome"] = "failed"
+        outcome["message"] = "exit status 0 but the run file is not valid: " + "; ".join(problems[:3])
+    if os.path.exists(task.out_path):
+        # keep it for inspection, out of the way of the next attempt
+        shutil.move(task.out_path, task.out_path + ".invalid")
+    outcome["log_tail"] = log_tail(task.log_path)
+    return outcome
+
+
+def kill_group(proc):
+    """SIGTERM the process group of ``proc``, SIGKILL after a grace period; return its status."""
+    for sig, wait in ((signal.SIGTERM, KILL_GRACE), (signal.SIGKILL, None)):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            pass
+        try:
+            return proc.wait(timeout=wait)
+        except subprocess.TimeoutExpired:
+            continue
+    return proc.wait()
+
+
+def log_tail(path, lines=TAIL_LINES):
+    """The last ``lines`` lines of a text file (list of str, [] if unreadable)."""
+    try:
+        with open(path, "rb") as handle:
+            handle.seek(0, os.SEEK_END)
+            size = handle.tell()
+            handle.seek(max(0, size - 64 * 1024))
+            text = handle.read().decode("utf-8", "replace")
+    except OSError:
+        return []
+    return text.splitlines()[-lines:]

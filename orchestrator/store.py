@@ -1,0 +1,68 @@
+"""The paths of a study directory ``DIR`` (the ``--out`` of ``run.py``).
+
+::
+
+    DIR/runs/<run_id>.h5     raw run, written by yade_scripts/shake.py
+    DIR/runs/<run_id>.json   the parameter file passed to YADE
+    DIR/logs/<run_id>.log    the run's output
+    DIR/beds/                deposited beds (the YADE script caches them)
+    DIR/snapshots/<id>.nc    particle snapshots for figures (collect)
+    DIR/study.nc             the collected study
+    DIR/sweep.json           the sweep this directory holds
+    DIR/journal.jsonl        start, end and outcome of every run
+    DIR/failures.json        the failed runs of the last sweep
+    DIR/jobs.table           yade-batch job table
+    DIR/.lock                held by the orchestrator working on DIR
+"""
+
+import os
+
+#: The repository root (the parent of this package); YADE runs from here.
+REPO_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+#: The single-run YADE script.
+SCRIPT = os.path.join(REPO_ROOT, "yade_scripts", "shake.py")
+
+
+class Store(object):
+    """Paths of one study directory.
+
+    Parameters
+    ----------
+    root : str
+        The study directory; made absolute so that runs started elsewhere
+        (Dask workers, yade-batch) write to the same place.
+    """
+
+    def __init__(self, root):
+        self.root = os.path.abspath(root)
+        self.runs_dir = os.path.join(self.root, "runs")
+        self.logs_dir = os.path.join(self.root, "logs")
+        self.beds_dir = os.path.join(self.root, "beds")
+        self.snapshots_dir = os.path.join(self.root, "snapshots")
+        self.study_path = os.path.join(self.root, "study.nc")
+        self.sweep_path = os.path.join(self.root, "sweep.json")
+        self.journal_path = os.path.join(self.root, "journal.jsonl")
+        self.failures_path = os.path.join(self.root, "failures.json")
+        self.table_path = os.path.join(self.root, "jobs.table")
+        self.lock_path = os.path.join(self.root, ".lock")
+
+    def run_file(self, run_id):
+        """Path of the raw run file of ``run_id``."""
+        return os.path.join(self.runs_dir, run_id + ".h5")
+
+    def params_file(self, run_id):
+        """Path of the JSON parameter file of ``run_id``."""
+        return os.path.join(self.runs_dir, run_id + ".json")
+
+    def log_file(self, run_id):
+        """Path of the log of ``run_id``."""
+        return os.path.join(self.logs_dir, run_id + ".log")
+
+    def snapshot_file(self, run_id):
+        """Path of the collected snapshot file of ``run_id``."""
+        return os.path.join(self.snapshots_dir, run_id + ".nc")
+
+    def ensure_dirs(self):
+        """Create DIR, runs/ and logs/ if missing."""
+        for path in (self.root, self.runs_dir, self.logs_dir):
+            os.makedirs(path, exist_ok=True)

@@ -1,0 +1,316 @@
+"""Run a sweep into a study directory: resume, journal, failure records.
+
+"Done" means the run file exists and validates.  A sweep runs only the runs
+that are not done (missing, or with a file that does not validate, which is
+moved to ``<run_id>.h5.invalid`` and redone, and said so), records each
+start and end in ``DIR/journal.jsonl``, keeps going when a run fails, and
+writes the failed runs (id, parameters, exit status, log, last log lines)
+to ``DIR/failures.json``.
+"""
+
+import json
+import os
+import shutil
+import socket
+import sys
+import threading
+import time
+from collections import OrderedDict
+
+from results_schema.run_file import validate_run_file
+
+from . import atomic
+from .journal import Journal, last_ends, read_journal
+from .progress import Progress
+from .runner import RunTask
+from .store import REPO_ROOT, SCRIPT
+from .sweep import Sweep
+
+
+class SweepResult(object):
+    """What a sweep did.
+
+    Attributes
+    ----------
+    total : int
+        Runs in the sweep (or the ``--runs`` subset).
+    already_done : list of str
+        Ids that were done before it started.
+    ran : list of str
+        Ids it ran.
+    invalid : dict
+        run_id -> problems of the file that was redone.
+    ok : list of str
+    failures : list of dict
+        Failure records of the runs that are not done at the end.
+    wall_time : float
+    """
+
+    def __init__(self):
+        self.total = 0
+        self.already_done = []
+        self.ran = []
+        self.invalid = OrderedDict()
+        self.ok = []
+        self.failures = []
+        self.wall_time = 0.0
+
+
+def write_sweep_file(sweep, store, say=print):
+    """Record the sweep in ``DIR/sweep.json``; say so if it replaces another."""
+    old = load_sweep_json(store)
+    if old is not None and (old.get("run_ids") != sweep.run_ids or old.get("name") != sweep.name):
+        say("note: %s held sweep %r (%d runs); it now holds %r (%d runs); run files of both are kept"
+            % (store.root, old.get("name"), len(old.get("run_ids", [])), sweep.name, len(sweep.records)))
+    atomic.write_json(store.sweep_path, sweep.to_json())
+
+
+def load_sweep_json(store):
+    """The JSON of ``DIR/sweep.json`` (dict) or None."""
+    if not os.path.exists(store.sweep_path):
+        return None
+    with open(store.sweep_path, encoding="utf-8") as handle:
+        return json.load(handle)
+
+
+def stored_sweep(store):
+    """The :class:`~orchestrator.sweep.Sweep` recorded in ``DIR/sweep.json``, or None."""
+    data = load_sweep_json(store)
+    if data is None:
+        return None
+    return Sweep.from_json(data, store.sweep_path)
+
+
+def plan(sweep, store, only=None):
+    """Split a sweep into done runs and runs to do.
+
+    Parameters
+    ----------
+    sweep : Sweep
+    store : Store
+    only : iterable of str, optional
+        Consider only these run ids.
+
+    Returns
+    -------
+    done : list of RunRecord
+    todo : list of (RunRecord, str)
+        Each with its reason: 'missing' or 'invalid: <problems>'.
+    """
+    wanted = set(only) if only else None
+    done, todo = [], []
+    for record in sweep.records:
+        if wanted is not None and record.run_id not in wanted:
+            continue
+        path = store.run_file(record.run_id)
+        if not os.path.exists(path):
+            todo.append((record, "missing"))
+            continue
+        problems = validate_run_file(path, expected_run_id=record.run_id)
+        if problems:
+            todo.append((record, "invalid: " + "; ".join(problems[:3])))
+        else:
+            done.append(record)
+    return done, todo
+
+
+def bed_interleaved(records):
+    """Order runs so that consecutive runs use different beds where possible.
+
+    Runs sharing a bed (same seed and bed parameters) reuse the one that the
+    first of them deposits; starting one run per bed first means parallel
+    runs rarely deposit the same bed twice.
+    """
+    groups = OrderedDict()
+    for record in records:
+        groups.setdefault(record.bed_key, []).append(record)
+    ordered = []
+    while groups:
+        for key in list(groups):
+            ordered.append(groups[key].pop(0))
+            if not groups[key]:
+                del groups[key]
+    return ordered
+
+
+def make_tasks(sweep, store, records, timeout=None, script=SCRIPT, cwd=REPO_ROOT):
+    """Write each run's JSON parameter file and return its :class:`RunTask`."""
+    tasks = []
+    for record in records:
+        params = OrderedDict(record.params)
+        params["out"] = store.run_file(record.run_id)
+        atomic.write_json(store.params_file(record.run_id), params)
+        tasks.append(RunTask(record.run_id, sweep.label(record), store.params_file(record.run_id),
+                             store.run_file(record.run_id), store.log_file(record.run_id), script, cwd,
+                             timeout=timeout, yade="yade", params=params))
+    return tasks
+
+
+class _Events(object):
+    """Journal and progress updates as runs start and end (thread-safe)."""
+
+    def __init__(self, journal, progress, executor_name, result):
+        self.journal = journal
+        self.progress = progress
+        self.executor = executor_name
+        self.result = result
+        self.started_ids = set()
+        self.ended_ids = set()
+        self.lock = threading.Lock()
+
+    def started(self, task, time=None, host=None):
+        with self.lock:
+            if task.run_id in self.started_ids or task.run_id in self.ended_ids:
+                return
+            self.started_ids.add(task.run_id)
+        self.journal.write("start", run_id=task.run_id, label=task.label, log=task.log_path,
+                           executor=self.executor, host=host or socket.gethostname(), time=time)
+        self.progress.started(task.label)
+
+    def finished(self, task, outcome):
+        with self.lock:
+            if task.run_id in self.ended_ids:
+                return
+            first_start = task.run_id not in self.started_ids
+        if first_start:
+            self.started(task, time=outcome.get("start"), host=outcome.get("host"))
+        with self.lock:
+            self.ended_ids.add(task.run_id)
+            self.result.ran.append(task.run_id)
+            if outcome.get("outcome") == "ok":
+                self.result.ok.append(task.run_id)
+        fields = dict(outcome)
+        fields.pop("run_id", None)
+        fields["label"] = task.label
+        if outcome.get("outcome") != "ok":
+            fields["params"] = task.params
+        self.journal.write("end", run_id=task.run_id, **fields)
+        self.progress.finished(task.label, outcome.get("outcome", "failed"), outcome.get("wall_time"),
+                               outcome.get("message", ""))
+
+    def interrupted(self, tasks):
+        for task in tasks:
+            if task.run_id in self.started_ids and task.run_id not in self.ended_ids:
+                self.journal.write("end", run_id=task.run_id, label=task.label, outcome="interrupted",
+                                   log=task.log_path, message="the orchestrator was interrupted")
+
+
+def failure_records(sweep, store, only=None):
+    """Failure records of the runs not done whose last attempt failed.
+
+    Returns
+    -------
+    list of dict
+        run_id, label, outcome, exit_status, message, log, log_tail, params,
+        start, end: from the run's last ``end`` entry in the journal.
+    """
+    ends = last_ends(read_journal(store.journal_path))
+    wanted = set(only) if only else None
+    records = []
+    for record in sweep.records:
+        if wanted is not None and record.run_id not in wanted:
+            continue
+        end = ends.get(record.run_id)
+        if end is None or end.get("outcome") == "ok":
+            continue
+        if not validate_run_file(store.run_file(record.run_id), expected_run_id=record.run_id):
+            continue
+        records.append(OrderedDict([
+            ("run_id", record.run_id), ("label", sweep.label(record)), ("outcome", end.get("outcome")),
+            ("exit_status", end.get("exit_status")), ("message", end.get("message", "")),
+            ("log", end.get("log", store.log_file(record.run_id))), ("log_tail", end.get("log_tail", [])),
+            ("params", record.params), ("start", end.get("start")), ("end", end.get("end")),
+        ]))
+    return records
+
+
+def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=None, bar=None,
+              say=print, rerun_command=None):
+    """Run what is not done of ``sweep`` into ``store`` with ``executor``.
+
+    Parameters
+    ----------
+    sweep : Sweep
+    store : Store
+    executor : orchestrator.executors.Executor
+        Its ``preflight`` must already have passed.
+    timeout : float, optional
+        Per-run timeout in seconds.
+    only : list of str, optional
+        Run only these ids (they must be in the sweep).
+    progress_stream : file, optional
+        Where progress goes (default standard error).
+    bar : bool, optional
+        Force the progress bar on or off (default: on a terminal).
+    say : callable
+        Prints a message line.
+    rerun_command : callable, optional
+        ``rerun_command(run_ids) -> str``, the command that reruns failed runs.
+
+    Returns
+    -------
+    SweepResult
+    """
+    result = SweepResult()
+    t0 = time.time()
+    store.ensure_dirs()
+    write_sweep_file(sweep, store, say)
+    done, todo = plan(sweep, store, only)
+    result.total = len(done) + len(todo)
+    result.already_done = [r.run_id for r in done]
+    missing = [r for r, why in todo if why == "missing"]
+    invalid = [(r, why) for r, why in todo if why != "missing"]
+    say("sweep %r: %d runs; %d done, %d to run (%d missing, %d invalid)"
+        % (sweep.name, result.total, len(done), len(todo), len(missing), len(invalid)))
+    journal = Journal(store.journal_path)
+    for record, why in invalid:
+        say("  run %s (%s): its run file is %s; it is redone" % (record.run_id, sweep.label(record), why))
+        result.invalid[record.run_id] = why
+        journal.write("invalid", run_id=record.run_id, label=sweep.label(record), problems=why)
+        path = store.run_file(record.run_id)
+        if os.path.exists(path):
+            shutil.move(path, path + ".invalid")
+    if todo:
+        records = bed_interleaved([r for r, _ in todo])
+        tasks = make_tasks(sweep, store, records, timeout)
+        journal.write("sweep_start", sweep=sweep.name, runs=result.total, to_run=len(tasks),
+                      executor=executor.describe(), jobs=executor.jobs, pid=os.getpid(),
+                      host=socket.gethostname(), command=" ".join(sys.argv))
+        say("running %d runs with %s%s" % (len(tasks), executor.describe(),
+                                           ", timeout %g s per run" % timeout if timeout else ""))
+        progress = Progress(len(tasks), progress_stream, bar)
+        events = _Events(journal, progress, executor.name, result)
+        try:
+            executor.run(tasks, events, store)
+        except BaseException:
+            events.interrupted(tasks)
+            journal.write("sweep_end", sweep=sweep.name, outcome="interrupted",
+                          wall_time=time.time() - t0)
+            raise
+        finally:
+            progress.close()
+    result.failures = failure_records(sweep, store, only)
+    atomic.write_json(store.failures_path, result.failures)
+    result.wall_time = time.time() - t0
+    if todo:
+        journal.write("sweep_end", sweep=sweep.name, outcome="ok" if not result.failures else "failures",
+                      ran=len(result.ran), ok=len(result.ok), failed=len(result.failures),
+                      wall_time=result.wall_time)
+    report(result, store, say, rerun_command)
+    return result
+
+
+def report(result, store, say=print, rerun_command=None):
+    """Print the end of a sweep: counts, what failed, how to rerun it."""
+    say("sweep done in %.1f s: %d ran (%d ok), %d were already done, %d failed"
+        % (result.wall_time, len(result.ran), len(result.ok), len(result.already_done), len(result.failures)))
+    if not result.failures:
+        return
+    say("failed runs (records in %s, journal %s):" % (store.failures_path, store.journal_path))
+    for failure in result.failures:
+        say("  %s (%s): %s %s; log %s" % (failure["run_id"], failure["label"], failure["outcome"],
+                                          failure["message"], failure["log"]))
+        for line in failure["log_tail"][-5:]:
+            say("      | " + line)
+    if rerun_command:
+        say("rerun them with: " + rerun_command([f["run_id"] for f in result.failures]))
