@@ -303,7 +303,8 @@ def fast_slow_split(t, h, freq, fraction=FAST_FRACTION, v0=None, final=None):
         that time), ``creep_depth`` (m, final minus fast-sink depth) and
         ``creep_rate`` (m/s, creep depth over the time from the end of the fast
         stage to the middle of the final averaging window).  All NaN when
-        the intruder does not sink (v0 <= 0) or the rate never drops.
+        the intruder does not sink (v0 <= 0 or final <= 0) or the rate never
+        drops.
     """
     nan = float("nan")
     out = dict(fast_sink_time=nan, fast_sink_depth=nan, creep_depth=nan, creep_rate=nan)
@@ -313,7 +314,7 @@ def fast_slow_split(t, h, freq, fraction=FAST_FRACTION, v0=None, final=None):
         final, _, n_final = final_value(t, h, freq)
     else:
         n_final = None
-    if not (np.isfinite(v0) and v0 > 0 and np.isfinite(final)):
+    if not (np.isfinite(v0) and v0 > 0 and np.isfinite(final) and final > 0):
         return out
     tm, m, _ = cycle_means(t, h, freq)
     ok = np.isfinite(m)

@@ -210,7 +210,7 @@ def _integrate(t, rhs, jac):
     # stiff method by itself and is the fastest of scipy's choices here.
     max_step = t_end / 20.0
     sol = solve_ivp(rhs, (0.0, t_end), [0.0, 0.0], method="LSODA", t_eval=t, jac=jac,
-                    rtol=1e-8, atol=[1e-12, 1e-10], max_step=max_step)
+                    rtol=1e-6, atol=[1e-10, 1e-8], max_step=max_step)
     if not sol.success:
         raise RuntimeError("Eq. 7 integration failed: %s" % sol.message)
     return sol.y[0]

@@ -1,0 +1,105 @@
+"""Known answers for per-run values (analysis.cycles, analysis.final)."""
+
+import numpy as np
+import pytest
+
+from analysis import cycles, final
+
+FREQ = 5.0
+PERIOD = 1.0 / FREQ
+T = np.arange(0.0, 8.0 + 1e-9, 0.005)
+H, RATE = 0.04, 1.5  # final depth (m), 1/s
+# The mean of exp(-a t) over one cycle centred on t is exp(-a t) * S.
+S = np.sinh(RATE * PERIOD / 2) / (RATE * PERIOD / 2)
+
+
+def _depth(seed=0, osc=5e-4, noise=2e-4):
+    rng = np.random.default_rng(seed)
+    return H * -np.expm1(-RATE * T) + osc * np.sin(2 * np.pi * FREQ * T) + rng.normal(0, noise, T.size)
+
+
+def test_cycle_means_cancel_the_oscillation_and_drop_partial_cycles():
+    t = np.arange(0.0, 2.1 + 1e-9, 0.005)  # 10.5 cycles recorded
+    y = 3.0 + 0.7 * np.sin(2 * np.pi * FREQ * t + 0.4) + 0.2 * np.cos(4 * np.pi * FREQ * t)
+    tm, m, s = cycles.cycle_means(t, y, FREQ)
+    assert tm.size == 10
+    np.testing.assert_allclose(tm, (np.arange(10) + 0.5) * PERIOD)
+    np.testing.assert_allclose(m, 3.0, atol=1e-12)
+    assert np.all(s > 0.4)
+
+
+def test_cycle_means_nan_cycle():
+    y = np.ones_like(T)
+    y[(T >= 1.0) & (T < 1.2)] = np.nan
+    _, m, _ = cycles.cycle_means(T, y, FREQ)
+    assert np.isnan(m[5]) and np.all(m[:5] == 1.0) and m.size == 40
+
+
+def test_final_value_and_spread():
+    mean, std, n = final.final_value(T, _depth(), FREQ)
+    assert n == 5
+    assert mean == pytest.approx(H, abs=1e-4)
+    assert 0 < std < 1e-4
+    # a short record averages at most its last quarter
+    short = T <= 1.6
+    assert final.final_value(T[short], _depth()[short], FREQ)[2] == 2
+
+
+def test_sink_time_band_known_answer():
+    # |m - H| = H S exp(-a t) reaches the 5 % band at ln(S / 0.05) / a
+    expected = np.log(S / final.REL_BAND) / RATE
+    for seed in range(3):
+        assert final.sink_time(T, _depth(seed), FREQ) == pytest.approx(expected, abs=0.05)
+
+
+def test_sink_time_cyclic_known_answer():
+    # cycle-to-cycle change 2 H S sinh(a T / 2) exp(-a t) at the boundary t
+    tol = final.REL_TOL * H
+    expected = np.log(2 * H * S * np.sinh(RATE * PERIOD / 2) / tol) / RATE
+    # noise on a cycle-to-cycle change shifts the crossing: within one cycle
+    for seed in range(3):
+        assert final.sink_time_cyclic(T, _depth(seed), FREQ) == pytest.approx(expected, abs=PERIOD)
+
+
+def test_tilt_time_known_answer():
+    rng = np.random.default_rng(4)
+    theta_f, tau = 25.0, 0.5
+    theta = theta_f * -np.expm1(-T / tau) + 0.5 * np.sin(2 * np.pi * FREQ * T) + rng.normal(0, 0.2, T.size)
+    s = np.sinh(PERIOD / (2 * tau)) / (PERIOD / (2 * tau))
+    assert final.tilt_time(T, theta, FREQ) == pytest.approx(tau * np.log(s / final.REL_BAND), abs=0.05)
+    tol = final.REL_TOL * theta_f
+    cyc = tau * np.log(2 * theta_f * s * np.sinh(PERIOD / (2 * tau)) / tol)
+    assert final.tilt_time_cyclic(T, theta, FREQ) == pytest.approx(cyc, abs=PERIOD)
+
+
+def test_no_motion_settles_at_once_and_steady_drift_never():
+    rng = np.random.default_rng(7)
+    still = rng.normal(0, 2e-4, T.size)
+    assert final.sink_time(T, still, FREQ) == 0.0
+    assert final.sink_time_cyclic(T, still, FREQ) == pytest.approx(0.5 * PERIOD + 0.5 * PERIOD)
+    drift = 0.005 * T  # 1 mm per cycle, never cyclic
+    assert np.isnan(final.sink_time_cyclic(T, drift, FREQ))
+    assert np.isnan(final.sink_time(T, drift, FREQ))
+
+
+def test_initial_sink_velocity():
+    for seed in range(3):
+        v0 = final.initial_sink_velocity(T, _depth(seed), FREQ)
+        assert v0 == pytest.approx(H * RATE, rel=0.03)
+    # without the frequency: raw polynomial over the first 10 % of the record
+    clean = H * -np.expm1(-RATE * T)
+    assert cycles.initial_slope(T, clean) == pytest.approx(H * RATE, rel=0.01)
+
+
+def test_fast_slow_split_known_answer():
+    # the cycle-averaged rate falls below 10 % of v0 at ln(10 c) / a, depth 0.9 H
+    c = 2 * S * np.sinh(RATE * PERIOD / 2) / (RATE * PERIOD)
+    split = final.fast_slow_split(T, _depth(1), FREQ)
+    assert split["fast_sink_time"] == pytest.approx(np.log(10 * c) / RATE, abs=0.1)
+    assert split["fast_sink_depth"] == pytest.approx(0.9 * H, rel=0.03)
+    assert split["creep_depth"] == pytest.approx(0.1 * H, rel=0.3)
+    assert split["creep_rate"] > 0
+    # a run that does not sink has no fast stage
+    rng = np.random.default_rng(2)
+    assert np.isnan(final.fast_slow_split(T, -1e-3 * np.ones_like(T) + rng.normal(0, 1e-5, T.size),
+                                          FREQ)["fast_sink_time"])

@@ -1,0 +1,187 @@
+"""analysis.pipeline end to end: a synthetic store with known answers, and the real smoke store."""
+
+import hashlib
+import json
+import os
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from analysis.pipeline import analyze_store
+from results_schema import layout, summary_layout
+from results_schema.synthetic import synthetic_final_depth, synthetic_final_tilt, write_synthetic_store
+
+FAILED = ("ring", 0.6, 2)
+MISSING = ("noring", 1.2, 1)
+STEP = 0.15  # the synthetic Gamma grid's step above 0.3
+
+
+def _md5(path):
+    with open(path, "rb") as f:
+        return hashlib.md5(f.read()).hexdigest()
+
+
+def _schema_problems(ds):
+    """Problems against summary_layout: results_schema.validate when present, and a direct check."""
+    problems = []
+    try:
+        from results_schema.validate import validate
+    except ImportError:
+        validate = None
+    if validate is not None:
+        problems += validate(ds, kind="summary")
+    run_dims = list(layout.STUDY_RUN_DIMS)
+    for name, var in summary_layout.SUMMARY_VARS.items():
+        if name not in ds:
+            problems.append("missing %s" % name)
+            continue
+        dims = []
+        for d in var.dims:
+            dims += run_dims if d == layout.RUN else [d]
+        if tuple(ds[name].dims) != tuple(dims):
+            problems.append("%s dims %s != %s" % (name, ds[name].dims, dims))
+        if ds[name].attrs.get("units") != var.units or not ds[name].attrs.get("long_name"):
+            problems.append("%s units/long_name" % name)
+    for name in summary_layout.SUMMARY_COORDS:
+        if name not in ds.coords:
+            problems.append("missing coordinate %s" % name)
+    for name in summary_layout.SUMMARY_ATTRS:
+        if name not in ds.attrs:
+            problems.append("missing attribute %s" % name)
+    return problems
+
+
+@pytest.fixture(scope="module")
+def synthetic(tmp_path_factory):
+    out = str(tmp_path_factory.mktemp("synthetic_store"))
+    write_synthetic_store(out, failed=[FAILED], missing=[MISSING])
+    path = analyze_store(out)
+    with xr.open_dataset(path) as ds:
+        summary = ds.load()
+    return out, path, summary
+
+
+def test_summary_validates(synthetic):
+    _, path, s = synthetic
+    assert path.endswith("summary.nc")
+    assert _schema_problems(s) == []
+    assert s.attrs["schema_version"] == layout.SCHEMA_VERSION
+    assert "criterion" in s["gamma_plateau"].attrs and "criterion" in s["sink_time"].attrs
+
+
+def test_failed_and_missing_runs_left_out_and_named(synthetic):
+    _, _, s = synthetic
+    excluded = json.loads(s.attrs["excluded_runs"])
+    assert sorted((e["intruder"], e["gamma"], e["seed"], e["status"]) for e in excluded) == \
+        sorted([FAILED + ("failed",), MISSING + ("missing",)])
+    for intr, g, seed in (FAILED, MISSING):
+        run = s.sel(intruder=intr, gamma=g, seed=seed)
+        assert int(run["included"]) == 0
+        assert str(run["exclusion_reason"].values) != ""
+        assert np.isnan(float(run["final_depth"]))
+        assert int(s["n_seeds"].sel(intruder=intr, gamma=g)) == 1
+    assert int(s["included"].sum()) == s["included"].size - 2
+
+
+def test_known_final_values_and_times(synthetic):
+    out, _, s = synthetic
+    with xr.open_dataset(os.path.join(out, "study.nc")) as study:
+        truth = json.loads(study.attrs["synthetic_truth"])
+    inc = s["included"] == 1
+    for g in s.gamma.values:
+        expected = synthetic_final_depth(g, truth["onset"], truth["plateau"], truth["height"])
+        fd = s["final_depth"].sel(gamma=g).where(inc.sel(gamma=g))
+        np.testing.assert_allclose(fd.values[np.isfinite(fd.values)], expected, atol=3e-4)
+    # band sink time of h = dh (1 - exp(-k t)): ln(S / 0.05) / k, S the cycle-mean factor
+    k, period = truth["sink_rate"], 1.0 / truth["freq"]
+    S = np.sinh(k * period / 2) / (k * period / 2)
+    sinking = s["final_depth"] > 0.01
+    st = s["sink_time"].where(sinking).values
+    np.testing.assert_allclose(st[np.isfinite(st)], np.log(S / 0.05) / k, atol=0.05)
+    # band tilt time of theta_f (1 - exp(-t / tau)), band max(5 %, 1 degree)
+    tau = truth["tilt_tau"]
+    s_t = np.sinh(period / (2 * tau)) / (period / (2 * tau))
+    for g in s.gamma.values:
+        theta_f = synthetic_final_tilt("ring", g, truth["onset"], truth["plateau"], truth["ring_tilt"])
+        if theta_f < 5:
+            continue
+        band = max(0.05 * theta_f, 1.0)
+        tt = s["tilt_time"].sel(intruder="ring", gamma=g).where(inc.sel(intruder="ring", gamma=g)).values
+        np.testing.assert_allclose(tt[np.isfinite(tt)], tau * np.log(s_t * theta_f / band), atol=0.05)
+    # Eq. 10 fits recover the rate; p = 0 preferred
+    a = s["fit_p0_a"].where(sinking).values
+    np.testing.assert_allclose(a[np.isfinite(a)], k, rtol=0.02)
+    bp = s["best_p"].where(sinking).values
+    assert np.all(bp[np.isfinite(bp)] <= 0.1)
+    # below the onset nothing is fitted
+    assert np.all(np.isnan(s["fit_p0_a"].sel(gamma=0.1).values))
+
+
+def test_known_thresholds(synthetic):
+    out, _, s = synthetic
+    with xr.open_dataset(os.path.join(out, "study.nc")) as study:
+        truth = json.loads(study.attrs["synthetic_truth"])
+    for intr in ("noring", "ring"):
+        i = s.sel(intruder=intr)
+        assert abs(float(i["gamma_onset"]) - truth["onset"]) <= STEP + 1e-9
+        assert abs(float(i["gamma_plateau"]) - truth["plateau"]) <= STEP + 1e-9
+        assert abs(float(i["gamma_onset_fit"]) - truth["onset"]) <= 0.02
+        assert float(i["alpha"]) == pytest.approx(truth["height"] / (truth["plateau"] - truth["onset"]), rel=0.05)
+        assert str(i["gamma_onset_reason"].values) == "" and str(i["gamma_plateau_reason"].values) == ""
+    ring = s.sel(intruder="ring")
+    assert abs(float(ring["gamma_tilt_onset"]) - truth["onset"]) <= STEP + 1e-9
+    assert abs(float(ring["gamma_tilt_plateau"]) - truth["plateau"]) <= STEP + 1e-9
+    assert float(ring["plateau_tilt"]) == pytest.approx(truth["ring_tilt"], abs=1.0)
+    noring = s.sel(intruder="noring")
+    assert np.isnan(float(noring["gamma_tilt_onset"]))
+    assert "floor" in str(noring["gamma_tilt_onset_reason"].values)
+
+
+def test_rerun_gives_the_same_files(synthetic):
+    out, path, s = synthetic
+    csv = os.path.join(out, "summary.csv")
+    before = _md5(path), _md5(csv)
+    analyze_store(out)
+    assert (_md5(path), _md5(csv)) == before
+    with open(csv) as f:
+        lines = f.read().splitlines()
+    assert lines[0].startswith("intruder,gamma,seed,")
+    assert len(lines) == 1 + s["included"].size
+    assert not [n for n in os.listdir(out) if ".tmp" in n]
+
+
+def test_short_single_run_store(tmp_path):
+    # the shape of a smoke sweep: one intruder, one Gamma, one seed, 2.5 cycles
+    write_synthetic_store(str(tmp_path), intruders=("noring",), gammas=(0.6,), seeds=(1,), duration=0.5)
+    with xr.open_dataset(analyze_store(str(tmp_path))) as s:
+        assert _schema_problems(s) == []
+        assert int(s["included"].sum()) == 1
+        assert np.isfinite(float(s["final_depth"].squeeze()))
+        assert np.isnan(float(s["gamma_plateau"].squeeze()))
+        assert str(s["gamma_plateau_reason"].squeeze().values) != ""
+
+
+def test_missing_study_is_reported(tmp_path):
+    with pytest.raises(FileNotFoundError, match="study.nc"):
+        analyze_store(str(tmp_path))
+
+
+def test_smoke_store_end_to_end(request, tmp_path):
+    """The real YADE smoke sweep (fixture from tests/conftest.py) into a valid summary."""
+    try:
+        store = request.getfixturevalue("smoke_store")
+    except pytest.FixtureLookupError:
+        pytest.skip("tests/conftest.py provides no 'smoke_store' fixture yet")
+    # analyse a copy: the fixture's store may be shared with other tests
+    import shutil
+    shutil.copy(os.path.join(str(store), "study.nc"), str(tmp_path / "study.nc"))
+    path = analyze_store(str(tmp_path))
+    with xr.open_dataset(path) as s:
+        assert _schema_problems(s) == []
+        with xr.open_dataset(str(tmp_path / "study.nc")) as study:
+            ok = (study["status"] == "ok") & study["depth"].notnull().any("time")
+            assert int(s["included"].sum()) == int(ok.sum())
+        inc = s["included"] == 1
+        assert bool(np.isfinite(s["final_depth"].where(inc)).sum() == inc.sum())
+    assert os.path.exists(str(tmp_path / "summary.csv"))

@@ -1,0 +1,123 @@
+"""Known answers for the thresholds across Gamma (analysis.thresholds)."""
+
+import numpy as np
+import pytest
+
+from analysis import thresholds as thr
+
+HEIGHT = 0.044  # m
+
+
+def _dh(gamma, onset, plateau, noise=0.0, seed=0):
+    """Eq. 1 capped at the intruder height: alpha (Gamma - Gamma*) up to the plateau."""
+    rng = np.random.default_rng(seed)
+    alpha = HEIGHT / (plateau - onset)
+    dh = np.clip(alpha * (gamma - onset), 0.0, HEIGHT)
+    return dh + rng.normal(0.0, noise, gamma.size)
+
+
+@pytest.mark.parametrize("onset,plateau,step", [(0.3, 0.75, 0.1), (0.3, 0.75, 0.15), (0.42, 0.95, 0.15),
+                                                 (0.27, 0.8, 0.05)])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_onset_and_plateau_within_one_step(onset, plateau, step, seed):
+    gamma = np.round(np.arange(0.1, 1.3 + 1e-9, step), 10)
+    noise = 5e-4
+    dh = _dh(gamma, onset, plateau, noise, seed)
+    floor = thr.noise_floor(0.1 * HEIGHT, [noise])
+    alpha = HEIGHT / (plateau - onset)
+    g_on, reason = thr.gamma_onset(gamma, dh, floor)
+    assert reason == ""
+    # the rule's value is the first grid Gamma past the floor crossing,
+    # onset + floor / alpha: within one step above it ...
+    crossing = onset + floor / alpha
+    assert -0.01 <= g_on - crossing <= step + 0.01
+    # ... hence within one step of the true onset whenever floor / alpha is
+    # below a step (all cases here but the fine 0.05 grid)
+    if floor / alpha < step:
+        assert abs(g_on - onset) <= step + 1e-9
+    g_pl, level, reason = thr.gamma_plateau(gamma, dh, noise=noise, onset=g_on)
+    assert reason == ""
+    assert abs(g_pl - plateau) <= step + 1e-9
+    assert level == pytest.approx(HEIGHT, rel=0.03)
+    # Eq. 1's intercept has no such bias: within one step always
+    fit = thr.fit_eq1(gamma, dh, g_on, g_pl)
+    assert fit["reason"] == ""
+    assert abs(fit["gamma_star"] - onset) <= step
+    assert fit["alpha"] == pytest.approx(alpha, rel=0.15)
+
+
+def test_eq1_fit_exact_without_noise():
+    gamma = np.array([0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9, 1.05, 1.2])
+    dh = _dh(gamma, 0.3, 0.75)
+    fit = thr.fit_eq1(gamma, dh, 0.45, 0.75)
+    assert fit["n_points"] == 2
+    assert fit["gamma_star"] == pytest.approx(0.3, abs=1e-12)
+    assert fit["alpha"] == pytest.approx(HEIGHT / 0.45, rel=1e-12)
+    assert np.isnan(fit["alpha_err"])  # two points: no error estimate
+
+
+def test_range_without_plateau_is_nan_with_reason():
+    # Ring-like: still rising at the top of the range
+    gamma = np.round(np.arange(0.1, 1.21, 0.1), 10)
+    dh = _dh(gamma, 0.3, 1.6)
+    g_on, _ = thr.gamma_onset(gamma, dh, 0.1 * HEIGHT)
+    g_pl, level, reason = thr.gamma_plateau(gamma, dh, onset=g_on)
+    assert np.isnan(g_pl) and np.isnan(level)
+    assert "does not reach a plateau" in reason
+    # a single flat step at the top is not a plateau either
+    dh2 = dh.copy()
+    dh2[-1] = dh2[-2]
+    g_pl2, _, reason2 = thr.gamma_plateau(gamma, dh2, onset=g_on)
+    assert np.isnan(g_pl2) and "only 2" in reason2
+    # the fit then uses every point above the onset
+    fit = thr.fit_eq1(gamma, dh, g_on)
+    assert fit["gamma_star"] == pytest.approx(0.3, abs=1e-9)
+    assert fit["n_points"] == int(np.sum(gamma >= g_on - 1e-12))
+
+
+def test_no_onset_in_range():
+    gamma = np.linspace(0.1, 1.2, 9)
+    rng = np.random.default_rng(3)
+    dh = rng.normal(0.0, 3e-4, gamma.size)
+    g_on, reason = thr.gamma_onset(gamma, dh, 0.1 * HEIGHT)
+    assert np.isnan(g_on) and "floor" in reason
+    g_pl, _, reason = thr.gamma_plateau(gamma, dh, onset=g_on)
+    assert np.isnan(g_pl) and "no onset" in reason
+    assert thr.fit_eq1(gamma, dh, g_on)["reason"] == "no onset in range"
+
+
+def test_onset_below_range_and_outlier_below_onset():
+    gamma = np.linspace(0.4, 1.2, 9)
+    g_on, reason = thr.gamma_onset(gamma, _dh(gamma, 0.3, 0.75), 0.1 * HEIGHT)
+    assert np.isnan(g_on) and "below the range" in reason
+    # one spurious deep run below the onset does not move it: the rule needs
+    # every higher Gamma above the floor
+    gamma = np.array([0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9])
+    dh = _dh(gamma, 0.3, 0.75)
+    dh[1] = 0.01
+    assert thr.gamma_onset(gamma, dh, 0.1 * HEIGHT)[0] == 0.45
+
+
+def test_tilt_onset_and_saturation():
+    # Ring tilt: none below 0.25, steep rise, saturating at 25 degree from 0.75
+    gamma = np.round(np.arange(0.1, 1.25, 0.05), 10)
+    rng = np.random.default_rng(1)
+    theta = 25.0 * np.clip((gamma - 0.25) / 0.5, 0, 1) + np.abs(rng.normal(0, 0.5, gamma.size))
+    floor = thr.noise_floor(thr.TILT_FLOOR, [0.5])
+    g_on, _ = thr.gamma_onset(gamma, theta, floor)
+    assert abs(g_on - 0.25) <= 0.05 + 0.05  # the floor (5 degree) is crossed one step in
+    g_pl, level, reason = thr.gamma_plateau(gamma, theta, noise=0.5, onset=g_on)
+    assert reason == "" and abs(g_pl - 0.75) <= 0.05 + 1e-9
+    assert level == pytest.approx(25.0, abs=1.0)
+
+
+def test_seed_statistics():
+    v = np.array([[1.0, 3.0, np.nan], [2.0, np.nan, np.nan], [np.nan, np.nan, np.nan]])
+    mean, spread, ci, n = thr.seed_statistics(v, axis=1)
+    np.testing.assert_allclose(mean[:2], [2.0, 2.0])
+    assert np.isnan(mean[2])
+    assert spread[0] == pytest.approx(np.sqrt(2.0))
+    assert np.isnan(spread[1]) and np.isnan(ci[1])
+    # t(0.975, 1) = 12.706
+    assert ci[0] == pytest.approx(12.706 * np.sqrt(2.0) / np.sqrt(2.0), rel=1e-3)
+    np.testing.assert_array_equal(n, [2, 1, 0])
