@@ -92,6 +92,8 @@ RUN_ATTRS = OrderedDict([
     ("bed_surface_z", Var("m", "bed surface height before the intruder was placed")),
     ("bed_bulk_density", Var("kg/m^3", "bed bulk density (grain mass / bed volume)")),
     ("bed_packing_fraction", Var("1", "bed packing (solid) fraction")),
+    ("bed_density_layer_lo", Var("m", "bottom of the layer the packing fraction is measured in")),
+    ("bed_density_layer_hi", Var("m", "top of the layer the packing fraction is measured in")),
     ("deposit_time", Var("s", "simulated time to deposit the bed (0 if reused)")),
     ("settle_time", Var("s", "simulated time for the intruder to come to rest")),
     ("intruder_mass", Var("kg", "intruder mass")),
@@ -99,6 +101,7 @@ RUN_ATTRS = OrderedDict([
     ("intruder_volume", Var("m^3", "intruder envelope volume (quasi2d: width x height x slab gap)")),
     ("intruder_start_z", Var("m", "z of the geometric centre when shaking started")),
     ("intruder_start_tilt", Var("degree", "tilt when shaking started")),
+    ("intruder_com_offset_z", Var("m", "members' centre of mass minus the uniform envelope's, along z")),
 ])
 
 #: Per-particle arrays of a snapshot group.

@@ -159,8 +159,8 @@ def _cloud_height(record):
 def measure_bed(record, ids):
     """Surface height, bulk density and packing fraction of the bed at rest.
 
-    The packing fraction is measured in a layer well inside the bed (from 3
-    grain diameters above the floor to 3 below the highest grain), where
+    The packing fraction is measured in a layer well inside the bed
+    (:func:`density_layer`), where
     the floor and the rough free surface do not bias it; the effective
     surface height is then the grain volume spread over the box at that
     packing, i.e. the level a fluid of the same mass and density would fill.
@@ -174,9 +174,7 @@ def measure_bed(record, ids):
     ly = box_width_y(record)
     area = record["box_x"] * ly
     top = max(O.bodies[i].state.pos[2] + O.bodies[i].shape.radius for i in ids)
-    z_lo, z_hi = 3 * d, top - 3 * d
-    if z_hi - z_lo < 2 * d:
-        z_lo, z_hi = 0.0, top
+    z_lo, z_hi = density_layer(top, d)
     solid = 0.0
     grain_volume = 0.0
     for i in ids:
@@ -186,7 +184,20 @@ def measure_bed(record, ids):
         solid += _sphere_slab_volume(r, z, z_lo, z_hi)
     phi = solid / (area * (z_hi - z_lo))
     surface = grain_volume / (phi * area)
-    return {"surface_z": surface, "packing_fraction": phi, "bulk_density": phi * record["grain_density"]}
+    return {"surface_z": surface, "packing_fraction": phi, "bulk_density": phi * record["grain_density"],
+            "layer": (z_lo, z_hi)}
+
+
+def density_layer(top, d):
+    """The layer (z_lo, z_hi) the packing fraction is measured in.
+
+    1.5 grains above the floor to 2.5 below the highest grain top; in a bed
+    too shallow for that (under ~6 grains), its middle half.
+    """
+    z_lo, z_hi = 1.5 * d, top - 2.5 * d
+    if z_hi - z_lo < 2 * d:
+        z_lo, z_hi = 0.25 * top, 0.75 * top
+    return z_lo, z_hi
 
 
 def _sphere_slab_volume(r, z, z_lo, z_hi):

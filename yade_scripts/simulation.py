@@ -175,22 +175,27 @@ def run(record, out):
     bed = scene.measure_bed(record, grains)
     result.attrs.update({"bed_surface_z": bed["surface_z"], "bed_bulk_density": bed["bulk_density"],
                          "bed_packing_fraction": bed["packing_fraction"], "n_grains": len(grains),
+                         "bed_density_layer_lo": bed["layer"][0], "bed_density_layer_hi": bed["layer"][1],
                          "dt": O.dt})
     intruder = None
     if record["intruder"] != "none":
         intruder = place_intruder(record, material, bed)
         # Laid down upright, as the experiment's "gently depositing the cylinder
         # in the upright position": rotation is blocked while it settles onto
-        # the rough surface and released when the shaking starts.
+        # the rough surface (else a small intruder rolls off the first bump);
+        # released, it may still rock onto a stable footing, so it settles
+        # a second time free before the shaking starts.
         clump = O.bodies[intruder.clump_id]
-        clump.state.blockedDOFs = "XYZ"
+        moving = grains + [intruder.clump_id]
         try:
-            result.attrs["settle_time"] = scene.run_until_rest(record, grains + [intruder.clump_id],
-                                                               "intruder settling")
+            clump.state.blockedDOFs = "XYZ"
+            settle_time = scene.run_until_rest(record, moving, "intruder settling (upright)")
+            clump.state.blockedDOFs = ""
+            clump.state.angVel = Vector3(0, 0, 0)
+            settle_time += scene.run_until_rest(record, moving, "intruder settling (free)")
         except scene.SettleError as err:
             raise SimulationError(str(err))
-        clump.state.blockedDOFs = ""
-        clump.state.angVel = Vector3(0, 0, 0)
+        result.attrs["settle_time"] = settle_time
         tilt, _ = intruder.tilt()
         result.attrs.update({
             "intruder_mass": intruder.mass, "intruder_target_mass": intruder.target_mass,
@@ -204,7 +209,7 @@ def run(record, out):
     else:
         result.attrs.update({"settle_time": 0.0, "intruder_mass": 0.0, "intruder_target_mass": 0.0,
                              "intruder_volume": 0.0, "n_intruder_members": 0, "intruder_start_z": float("nan"),
-                             "intruder_start_tilt": float("nan")})
+                             "intruder_start_tilt": float("nan"), "intruder_com_offset_z": 0.0})
     if record["snapshots"]:
         result.snapshots["initial"] = snapshot(intruder)
     vtk = _vtk_recorder(record, "initial")

@@ -1,0 +1,224 @@
+"""The YADE run script, run for real on tiny beds."""
+
+import json
+import math
+import os
+
+import h5py
+import numpy as np
+import pytest
+
+from results_schema import layout, parameters
+from results_schema.run_file import validate_run_file
+from tests.yade_run import REPO, SHAKE, TINY_2D, TINY_3D, run_shake, run_yade
+
+
+def _params(base, tmp_path, **kw):
+    p = dict(base, bed_cache=str(tmp_path / "beds"))
+    p.update(kw)
+    return p
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """Four tiny real runs: quasi2d ring at Gamma 0.5 and 0, 3D noring at Gamma 0 (twice, for the cache)."""
+    tmp = tmp_path_factory.mktemp("shake")
+    out = {}
+    specs = {
+        "ring_shaken": _params(TINY_2D, tmp, intruder="ring", gamma=0.5),
+        "ring_still": _params(TINY_2D, tmp, intruder="ring", gamma=0.0),
+        "cyl_first": _params(TINY_3D, tmp, intruder="noring", gamma=0.0),
+        "cyl_second": _params(TINY_3D, tmp, intruder="noring", gamma=0.3),
+    }
+    for name, params in specs.items():  # in order: cyl_second finds cyl_first's bed
+        path = tmp / (name + ".h5")
+        proc = run_shake(params, path, tmp)
+        assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+        out[name] = (path, params, proc)
+    return out
+
+
+def test_run_file_layout(runs):
+    path, params, _ = runs["ring_shaken"]
+    assert validate_run_file(str(path)) == []
+    with h5py.File(path, "r") as h5:
+        for name in layout.RUN_ATTRS:
+            assert name in h5.attrs, name
+        stored = json.loads(h5.attrs["parameters"])
+        assert stored == dict(parameters.normalize(dict(params, out=str(path))))
+        assert h5.attrs["run_id"] == parameters.run_id(params)
+        assert h5.attrs["yade_version"].startswith("20")
+        assert len(h5.attrs["script_sha256"]) == 64
+        assert h5.attrs["exit_status"] == 0
+        n = h5["series/time"].shape[0]
+        # every round(1 / (40 f dt)) steps over 0.3 s (a shorter last interval), plus t = 0
+        dt = h5.attrs["dt"]
+        every = round(1.0 / (40 * 5.0 * dt))
+        assert n == 1 + math.ceil(round(0.3 / dt) / every)
+        for name, var in layout.RUN_SERIES.items():
+            assert h5["series"][name].shape == (n,)
+            assert h5["series"][name].attrs["units"] == var.units
+        assert h5["series/time"][0] == 0.0
+        assert h5["series/time"][-1] == pytest.approx(0.3, abs=1e-6)
+        assert h5["series/depth"][0] == 0.0
+        for stage in layout.SNAPSHOTS:
+            snap = h5["snapshots"][stage]
+            n_particles = snap["radius"].shape[0]
+            assert snap["position"].shape == (n_particles, 3)
+            assert snap["is_intruder"][()].sum() == h5.attrs["n_intruder_members"]
+            assert n_particles == h5.attrs["n_grains"] + h5.attrs["n_intruder_members"]
+        assert h5.attrs["n_grains"] == 300
+        # the shaken ring moves: the recorded depth is not a constant
+        assert np.ptp(h5["series/depth"][()]) > 1e-5
+
+
+def test_wall_follows_sine(runs):
+    path, params, _ = runs["ring_shaken"]
+    with h5py.File(path, "r") as h5:
+        t = h5["series/time"][()]
+        wall = h5["series/wall_x"][()]
+        amplitude = h5.attrs["amplitude"]
+    assert amplitude == pytest.approx(0.5 * 9.81 / (2 * math.pi * 5.0) ** 2, rel=1e-12)
+    expected = amplitude * np.sin(2 * math.pi * 5.0 * t)
+    assert np.abs(wall - expected).max() < 0.01 * amplitude
+
+
+@pytest.mark.parametrize("name", ["ring_still", "cyl_first"])
+def test_gamma_zero_stays_put(runs, name):
+    path, params, _ = runs[name]
+    params = parameters.normalize(params)
+    with h5py.File(path, "r") as h5:
+        s = h5["series"]
+        moved = np.sqrt((s["center_x"][()] - s["center_x"][0]) ** 2 + (s["center_y"][()] - s["center_y"][0]) ** 2
+                        + (s["center_z"][()] - s["center_z"][0]) ** 2)
+        tilt_change = np.abs(s["tilt"][()] - s["tilt"][0])
+        wall = s["wall_x"][()]
+    assert moved.max() < params["grain_diameter"]
+    assert tilt_change.max() < 2.0
+    assert np.abs(wall).max() == 0.0
+
+
+def _packing_from_snapshot(h5, record):
+    """Packing fraction of the bed at the start of shaking, recomputed from the stored particles.
+
+    Uses the script's measuring layer (stored in the file) but integrates the
+    spheres' cross-sections numerically, independently of the script.
+    """
+    snap = h5["snapshots/initial"]
+    grains = snap["is_intruder"][()] == 0
+    r = snap["radius"][()][grains]
+    z = snap["position"][()][grains, 2]
+    z_lo, z_hi = h5.attrs["bed_density_layer_lo"], h5.attrs["bed_density_layer_hi"]
+    zz = np.linspace(z_lo, z_hi, 4001)
+    dz = zz[1] - zz[0]
+    solid = 0.0
+    for ri, zi in zip(r, z):
+        solid += (np.pi * np.clip(ri ** 2 - (zz - zi) ** 2, 0, None)).sum() * dz
+    width = record["box_y"] if record["geometry"] == "3d" else \
+        record["slab_gap"] * record["grain_diameter"] * (1 + record["grain_spread"])
+    return solid / (record["box_x"] * width * (z_hi - z_lo)), width
+
+
+@pytest.mark.parametrize("name", ["ring_shaken", "cyl_first"])
+def test_isodense_mass(runs, name):
+    path, params, _ = runs[name]
+    record = parameters.normalize(params)
+    with h5py.File(path, "r") as h5:
+        phi, width = _packing_from_snapshot(h5, record)
+        mass = h5.attrs["intruder_mass"]
+        rho = h5.attrs["bed_bulk_density"]
+        stored_phi = h5.attrs["bed_packing_fraction"]
+    # the bed measured before the intruder was laid on it: it compacts a little since
+    assert phi == pytest.approx(stored_phi, rel=0.03)
+    assert rho == pytest.approx(stored_phi * record["grain_density"], rel=1e-9)
+    assert 0.45 < phi < 0.65  # a loose-to-random packing
+    if record["geometry"] == "3d":
+        volume = math.pi * (record["intruder_diameter"] / 2) ** 2 * record["intruder_height"]
+    else:  # the square plus two feet of whole members, one slab thick
+        d = record["grain_diameter"]
+        feet = [max(1, round(record["ring_thickness_ratio"] * record["intruder_diameter"] / d)),
+                max(1, round(record["ring_height_ratio"] * record["intruder_height"] / d))]
+        volume = (record["intruder_diameter"] * record["intruder_height"] + 2 * feet[0] * feet[1] * d * d) * width
+    assert mass == pytest.approx(rho * volume, rel=0.01)
+
+
+def test_tilt_read_back_after_known_rotation(tmp_path):
+    out = tmp_path / "tilt.json"
+    proc = run_yade(os.path.join(REPO, "tests", "yade_checks", "check_tilt.py"), [str(out)])
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    cases = json.loads(out.read_text())
+    assert len(cases) == 23
+    for case in cases:
+        assert case["tilt"] == pytest.approx(case["angle"], abs=0.1), case
+    # the reason the tilt is tracked from the rotation: the clump's local z is not the cylinder axis
+    assert any(abs(c.get("local_z_tilt_at_build", 0.0)) > 1.0 for c in cases)
+
+
+def test_bed_is_reused_and_faster(runs):
+    first, _, _ = runs["cyl_first"]
+    second, _, proc = runs["cyl_second"]
+    with h5py.File(first, "r") as a, h5py.File(second, "r") as b:
+        assert a.attrs["bed_reused"] == 0 and a.attrs["deposit_time"] > 0
+        assert b.attrs["bed_reused"] == 1 and b.attrs["deposit_time"] == 0
+        assert a.attrs["bed_key"] == b.attrs["bed_key"]
+        setup_first = a.attrs["wall_time"] - a.attrs["shake_wall_time"]
+        setup_second = b.attrs["wall_time"] - b.attrs["shake_wall_time"]
+        assert a.attrs["bed_bulk_density"] == b.attrs["bed_bulk_density"]
+    assert "reusing deposited bed" in proc.stdout
+    assert setup_second < setup_first
+
+
+BAD_INPUTS = [
+    ({"gamma": -0.5}, "gamma", "-0.5"),
+    ({"gamma": "strong"}, "gamma", "strong"),
+    ({"intruder": "cube"}, "intruder", "cube"),
+    ({"box_x": 0.05}, "box_x", "0.05"),  # < 3 intruder widths (0.02 m)
+    ({"n_grains": 40}, "n_grains", "40"),  # bed shallower than the intruder
+    ({"shaking_power": 3}, "shaking_power", "3"),
+]
+
+
+@pytest.mark.parametrize("change,name,value", BAD_INPUTS)
+def test_bad_input_stops_before_simulating(tmp_path, change, name, value):
+    out = tmp_path / "bad.h5"
+    proc = run_shake(dict(TINY_2D, **change), out, tmp_path)
+    assert proc.returncode == 2
+    assert "'%s'" % name in proc.stderr and value in proc.stderr, proc.stderr
+    assert "deposited" not in proc.stdout
+    assert not out.exists()
+    assert os.listdir(tmp_path) == ["bad.h5.json"]
+
+
+@pytest.mark.parametrize("out", ["/nonexistent-folder/run.h5", "/tmp"])
+def test_unwritable_output_path(tmp_path, out):
+    proc = run_shake(TINY_2D, out, tmp_path)
+    assert proc.returncode == 2
+    assert "'out'" in proc.stderr and repr(out) in proc.stderr, proc.stderr
+
+
+def test_table_line_reads_parameters_and_rejects_unknown_names(tmp_path):
+    good = tmp_path / "good.h5"
+    keys = ["geometry", "n_grains", "grain_spread", "box_x", "intruder_diameter", "intruder_height", "duration"]
+    header = " ".join(keys + ["gamma", "intruder", "out", "bed_cache"])
+    line = " ".join(repr(TINY_2D[k]) for k in keys) + " 0.0 'noring' '%s' '%s'" % (good, tmp_path / "beds")
+    table = tmp_path / "jobs.table"
+    table.write_text("%s\n%s\n" % (header, line))
+    proc = run_yade(SHAKE, env={"YADE_BATCH": "%s:2" % table})
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    with h5py.File(good, "r") as h5:
+        assert json.loads(h5.attrs["parameters"])["n_grains"] == 300
+    unknown = tmp_path / "unknown.table"
+    unknown.write_text("foo gamma shaking\n1 0.2 3\n")
+    bad = run_yade(SHAKE, env={"YADE_BATCH": "%s:2" % unknown})
+    assert bad.returncode == 2
+    assert "unknown parameter 'foo'" in bad.stderr and "unknown parameter 'shaking'" in bad.stderr
+
+
+def test_bare_demo_runs(tmp_path):
+    """``yade -n -x yade_scripts/shake.py`` alone: the documented demo (about a minute)."""
+    proc = run_yade(SHAKE, cwd=str(tmp_path), env={"HOME": str(tmp_path)})
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    demo = tmp_path / "sinktilt_demo.h5"
+    assert validate_run_file(str(demo)) == []
+    with h5py.File(demo, "r") as h5:
+        assert h5.attrs["run_id"] == parameters.run_id({})

@@ -1,0 +1,45 @@
+"""Start the real YADE script from the tests (no mocks: YADE must be installed)."""
+
+import json
+import os
+import shutil
+import subprocess
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SHAKE = os.path.join(REPO, "yade_scripts", "shake.py")
+
+#: A tiny quasi-2D bed (300 grains, 5 x 5 member intruder): a few seconds a run.
+TINY_2D = {
+    "geometry": "quasi2d", "n_grains": 300, "grain_spread": 0.01, "box_x": 0.10,
+    "intruder_diameter": 0.02, "intruder_height": 0.02, "ring_height_ratio": 0.2, "ring_thickness_ratio": 0.2,
+    "duration": 0.3,
+}
+#: A tiny 3D bed (500 grains, 12 mm cylinder).
+TINY_3D = {
+    "geometry": "3d", "n_grains": 500, "box_x": 0.05, "box_y": 0.03,
+    "intruder_diameter": 0.012, "intruder_height": 0.012, "duration": 0.2,
+}
+
+
+def yade_executable():
+    """Path of ``yade``; raises (the test fails, it does not skip) when missing."""
+    path = shutil.which("yade")
+    if not path:
+        raise RuntimeError("yade is not installed: run `make setup` (apt-get install yade python3-h5py)")
+    return path
+
+
+def run_yade(script, args=(), cwd=None, env=None, timeout=600):
+    """Run ``yade -n -x script args`` single-threaded; return the CompletedProcess."""
+    full_env = dict(os.environ, OMP_NUM_THREADS="1")
+    full_env.update(env or {})
+    return subprocess.run([yade_executable(), "-j1", "-n", "-x", script] + list(args), cwd=cwd or REPO,
+                          env=full_env, capture_output=True, text=True, timeout=timeout)
+
+
+def run_shake(params, out, tmp_path, env=None):
+    """Write ``params`` to JSON beside ``out`` and run shake.py on it."""
+    json_path = os.path.join(str(tmp_path), os.path.basename(str(out)) + ".json")
+    with open(json_path, "w") as f:
+        json.dump(params, f)
+    return run_yade(SHAKE, ["--params", json_path, "--out", str(out)], env=env)
