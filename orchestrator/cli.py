@@ -161,8 +161,8 @@ def stage_presets(args):
     from .presets import PRESETS_DIR, load_preset, preset_names
     jobs = args.jobs or default_jobs()
     names = preset_names()
-    say("presets in %s (cost from %.2g particle-steps per core-second; wall time on %d cores):"
-        % (PRESETS_DIR, costs.THROUGHPUT, jobs))
+    say("presets in %s (cost from %s particle-steps per core-second; wall time on %d cores):"
+        % (PRESETS_DIR, ", ".join("%.2g in %s" % (v, k) for k, v in costs.THROUGHPUT.items()), jobs))
     say("  %-9s %5s %5s %14s %12s  %s" % ("name", "runs", "beds", "core-seconds", "wall", "title"))
     bad = []
     for name in names:

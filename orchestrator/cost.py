@@ -9,9 +9,11 @@ are the intruder's settling (SETTLE_TIME simulated) and the shaking
 
 import math
 
-#: particle-steps per core-second (../shared/physics.md: 3D bed of ~4300
-#: spheres, one core, Debian YADE 2023.02a).
-THROUGHPUT = 1.4e6
+#: particle-steps per core-second, by geometry: 3D from ../shared/physics.md
+#: (a bed of ~4300 spheres, one core, Debian YADE 2023.02a); quasi2d measured
+#: here with yade_scripts/shake.py (shaking phase: shake_steps x particles /
+#: shake_wall_time of the run files).
+THROUGHPUT = {"3d": 1.4e6, "quasi2d": 0.45e6}
 #: seconds of one core to start YADE, build the scene and write the file
 STARTUP = 2.0
 #: simulated seconds to deposit a bed
@@ -37,16 +39,21 @@ def intruder_members(params):
     return int(round(math.pi / 4.0 * across * across * up))
 
 
+def throughput(params):
+    """Particle-steps per core-second for the geometry of ``params``."""
+    return THROUGHPUT[params["geometry"]]
+
+
 def run_cost(params):
     """Core-seconds of one run, deposition of its bed not counted."""
     particles = params["n_grains"] + intruder_members(params)
     steps = (SETTLE_TIME + params["duration"]) / time_step(params)
-    return particles * steps / THROUGHPUT + STARTUP
+    return particles * steps / throughput(params) + STARTUP
 
 
 def deposit_cost(params):
     """Core-seconds to deposit the bed of ``params`` once."""
-    return params["n_grains"] * DEPOSIT_TIME / time_step(params) / THROUGHPUT
+    return params["n_grains"] * DEPOSIT_TIME / time_step(params) / throughput(params)
 
 
 def sweep_cost(records):

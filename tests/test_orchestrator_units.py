@@ -1,0 +1,333 @@
+"""Sweeps, ids, presets, tables, journal, lock and input checks (no YADE run needed)."""
+
+import io
+import json
+import os
+import time
+
+import pytest
+
+from orchestrator import cost as costs
+from orchestrator.journal import Journal, last_ends, read_journal
+from orchestrator.lock import LockedError, StoreLock
+from orchestrator.presets import load_preset, preset_names
+from orchestrator.progress import Progress
+from orchestrator.records import make_record
+from orchestrator.sweep import SweepError, load_sweep_file
+from orchestrator.sweeping import bed_interleaved
+from orchestrator.table import read_table, sweep_from_table, write_table
+from results_schema.parameters import run_id
+
+from .conftest import REPO, run_py
+
+SMOKE_BASE = """
+[base]
+geometry = "quasi2d"
+n_grains = 300
+grain_diameter = 0.004
+grain_spread = 0.01
+box_x = 0.10
+intruder_diameter = 0.02
+intruder_height = 0.02
+"""
+
+
+# ---------------------------------------------------------------- run ids
+def test_run_ids_are_pinned():
+    # golden values: they change only when results_schema.parameters changes a default
+    assert run_id({}) == "fa971fbacf181820"
+    smoke = load_preset("smoke")
+    assert [(r.run_id, smoke.label(r)) for r in smoke.records] == [
+        ("69ba924647c2f7fc", "intruder=noring gamma=0.2 seed=1"),
+        ("8527849e46f4215e", "intruder=noring gamma=1 seed=1"),
+        ("db5b4a65fe254350", "intruder=ring gamma=0.2 seed=1"),
+        ("b0dae31127986035", "intruder=ring gamma=1 seed=1"),
+    ]
+
+
+def test_run_id_ignores_number_types_order_and_paths():
+    assert run_id({"gamma": 1}) == run_id({"gamma": 1.0}) == run_id({"gamma": "1.0"})
+    assert run_id({"seed": 2.0}) == run_id({"seed": 2})
+    assert run_id({"gamma": 0.3, "seed": 4, "intruder": "ring"}) == run_id({"intruder": "ring", "seed": 4,
+                                                                            "gamma": 0.3})
+    assert run_id({"out": "/a/b.h5", "bed_cache": "none"}) == run_id({})
+    assert run_id({"gamma": 0.3}) != run_id({"gamma": 0.30000001})
+
+
+# ---------------------------------------------------------------- sweeps
+def write(tmp_path, text, name="s.toml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+def test_product_and_explicit_runs(tmp_path):
+    path = write(tmp_path, 'title = "t"\n' + SMOKE_BASE + """
+[product]
+intruder = ["noring", "ring"]
+gamma = [0.2, 0.6, 1]
+seed = [1, 2]
+
+[[runs]]
+intruder = "ring"
+gamma = 0.4
+friction = 0.5
+""")
+    sweep = load_sweep_file(path)
+    assert len(sweep.records) == 2 * 3 * 2 + 1 and sweep.title == "t" and sweep.name == "s"
+    assert len(set(sweep.run_ids)) == 13
+    assert sweep.varied == ("friction", "intruder", "gamma", "seed")
+    assert sweep.extra_dims == ("friction",)
+    gammas = sorted(set(r.params["gamma"] for r in sweep.records))
+    assert gammas == [0.2, 0.4, 0.6, 1.0] and all(isinstance(g, float) for g in gammas)
+
+
+def test_several_products_union(tmp_path):
+    path = write(tmp_path, SMOKE_BASE + """
+[[product]]
+intruder = ["noring"]
+gamma = [0.2, 0.4]
+[[product]]
+intruder = ["ring"]
+gamma = [0.8]
+""")
+    sweep = load_sweep_file(path)
+    assert sorted((r.params["intruder"], r.params["gamma"]) for r in sweep.records) == [
+        ("noring", 0.2), ("noring", 0.4), ("ring", 0.8)]
+
+
+def test_every_problem_of_a_sweep_file_at_once_with_lines(tmp_path):
+    path = write(tmp_path, SMOKE_BASE + """gama = 0.3
+out = "x.h5"
+
+[product]
+gamma = [0.2, -1.0]
+intruder = ["noring", "square"]
+seed = []
+
+[[runs]]
+gamma = 1
+[[runs]]
+gamma = 1.0
+""")
+    with pytest.raises(SweepError) as info:
+        load_sweep_file(path)
+    text = str(info.value)
+    problems = info.value.problems
+    assert "%s:10: [base] gama: unknown parameter 'gama' (did you mean 'gamma'?)" % path in text
+    assert "%s:11: [base] out: parameter 'out' is set by the orchestrator" % path in text
+    assert "%s:16: [product] seed: empty list" % path in text
+    assert "%s:14: [product] gamma: parameter 'gamma' = -1.0: must be >= 0" % path in text
+    assert "%s:15: [product] intruder: parameter 'intruder' = 'square': must be one of" % path in text
+    assert "is the same run as" in text  # gamma = 1 and 1.0 are one run
+    assert len(problems) == 6, problems
+
+
+def test_consistency_problems_name_the_field_and_the_runs(tmp_path):
+    path = write(tmp_path, SMOKE_BASE.replace("box_x = 0.10", "box_x = 0.05") + '[product]\ngamma = [0.1, 0.2]\n')
+    with pytest.raises(SweepError) as info:
+        load_sweep_file(path)
+    assert len(info.value.problems) == 1
+    assert "%s:7: [base] box_x: parameter 'box_x' = 0.05: the box must be at least 3 intruder widths" % path \
+        in info.value.problems[0]
+    assert "in 2 runs" in info.value.problems[0]
+
+
+def test_toml_syntax_error_names_the_line(tmp_path):
+    path = write(tmp_path, '[base]\ngamma = 0.3\nseed = 1 2\n')
+    with pytest.raises(SweepError, match=r"TOML syntax error: .*line 3"):
+        load_sweep_file(path)
+    with pytest.raises(SweepError, match="cannot read"):
+        load_sweep_file(str(tmp_path / "absent.toml"))
+    with pytest.raises(SweepError, match="unknown top-level key 'prodcut'"):
+        load_sweep_file(write(tmp_path, "[prodcut]\ngamma = [1]\n", "t.toml"))
+
+
+# ---------------------------------------------------------------- presets
+def test_presets_load_and_are_sized():
+    assert set(preset_names()) >= {"smoke", "quick", "paper2d", "paper3d"}
+    for name in preset_names():
+        load_preset(name)
+    smoke, quick, paper2d, paper3d = (load_preset(n) for n in ("smoke", "quick", "paper2d", "paper3d"))
+    for sweep in (smoke, quick, paper2d, paper3d):
+        assert {r.params["intruder"] for r in sweep.records} == {"noring", "ring"}, sweep.name
+    assert len({r.params["gamma"] for r in smoke.records}) == 2
+    assert costs.wall_estimate(costs.sweep_cost(smoke.records), 2) < 180
+    quick_gammas = sorted({r.params["gamma"] for r in quick.records})
+    assert quick_gammas[0] < 0.3 < quick_gammas[-1] and quick_gammas[-1] > 0.75
+    assert costs.wall_estimate(costs.sweep_cost(quick.records), 2) <= 15 * 60
+    gammas = sorted({r.params["gamma"] for r in paper2d.records})
+    assert gammas[0] == 0.1 and gammas[-1] == 1.3 and len(gammas) >= 7
+    assert sum(1 for g in gammas if 0.2 <= g <= 0.4) >= 4  # denser near the onset
+    assert {r.params["seed"] for r in paper2d.records} == {1, 2, 3}
+    p = paper2d.records[0].params
+    assert (p["geometry"], p["n_grains"], p["grain_diameter"], p["grain_spread"], p["box_x"]) == \
+        ("quasi2d", 2000, 0.004, 0.01, 0.30)
+    assert (p["intruder_diameter"], p["intruder_height"], p["ring_height_ratio"]) == (0.04, 0.04, 0.2)
+    assert paper3d.records[0].params["geometry"] == "3d"
+    assert costs.sweep_cost(paper3d.records)["core_seconds"] > 100 * costs.sweep_cost(paper2d.records)[
+        "core_seconds"] / 10
+
+
+def test_cost_model():
+    record = make_record({"geometry": "quasi2d", "n_grains": 1000, "box_x": 0.2, "duration": 2.0})
+    dt = 1e-3 * 0.08
+    members = costs.intruder_members(record.params)
+    throughput = costs.throughput(record.params)
+    expected = (1000 + members) * (costs.SETTLE_TIME + 2.0) / dt / throughput + costs.STARTUP
+    assert costs.run_cost(record.params) == pytest.approx(expected)
+    total = costs.sweep_cost([record, make_record(dict(record.params, gamma=0.9))])
+    assert total["runs"] == 2 and total["beds"] == 1  # the second run reuses the bed
+    assert total["core_seconds"] == pytest.approx(2 * expected + costs.deposit_cost(record.params))
+
+
+def test_presets_stage_lists_runs_and_cost():
+    done = run_py("presets")
+    assert done.returncode == 0, done
+    for name, runs in (("smoke", 4), ("quick", None), ("paper2d", 66), ("paper3d", 66)):
+        line = [l for l in done.output.splitlines() if l.strip().startswith(name + " ")]
+        assert line, done.output
+        if runs:
+            assert line[0].split()[1] == str(runs)
+    assert "core-seconds" in done.output
+
+
+def test_help_explains_itself():
+    done = run_py("--help")
+    assert done.returncode == 0
+    for word in ("sweep", "collect", "analyze", "figures", "report", "table", "presets", "--executor",
+                 "--scheduler", "--timeout", "--jobs", "--preset", "--out"):
+        assert word in done.output
+
+
+# ---------------------------------------------------------------- tables
+def test_table_round_trip(tmp_path):
+    sweep = load_preset("smoke")
+    rows = [(r.run_id, r.params, str(tmp_path / "runs" / (r.run_id + ".h5"))) for r in sweep.records]
+    table = str(tmp_path / "jobs.table")
+    write_table(table, rows, REPO, title="hello\nworld")
+    text = open(table).read()
+    assert text.startswith("# hello\n# world\n") and "'quasi2d'" in text
+    back, problems = read_table(table)
+    assert problems == [] and len(back) == 4
+    assert sweep_from_table(table).run_ids == sweep.run_ids
+
+
+def test_bad_table_lines_are_all_reported(tmp_path):
+    table = tmp_path / "bad.table"
+    table.write_text("description gamma intruder colour\n"
+                     "a 0.3 'ring' 1\n"
+                     "b -1 'ring' 1\n"
+                     "c 0.3 ring 1\n"
+                     "d 0.3\n")
+    with pytest.raises(SweepError) as info:
+        sweep_from_table(str(table))
+    text = str(info.value)
+    assert "bad.table:1: column 'colour' is not a parameter" in text
+    assert "bad.table:3: column 'gamma': parameter 'gamma' = -1: must be >= 0" in text
+    assert "bad.table:4: column 'intruder': cannot read value 'ring'" in text
+    assert "bad.table:5: 2 values for 4 columns" in text
+
+
+# ---------------------------------------------------------------- journal, lock, progress, order
+def test_journal_appends_and_survives_a_cut_line(tmp_path):
+    path = str(tmp_path / "journal.jsonl")
+    journal = Journal(path)
+    journal.write("start", run_id="a")
+    journal.write("end", run_id="a", outcome="failed")
+    journal.write("end", run_id="a", outcome="ok")
+    with open(path, "a") as handle:
+        handle.write('{"event": "end", "run_id": "b", "outc')
+    entries = read_journal(path)
+    assert [e["event"] for e in entries] == ["start", "end", "end"] and all("time" in e for e in entries)
+    assert last_ends(entries)["a"]["outcome"] == "ok" and "b" not in last_ends(entries)
+
+
+def test_lock_refuses_a_second_holder(tmp_path):
+    path = str(tmp_path / "d" / ".lock")
+    first = StoreLock(path).acquire()
+    with pytest.raises(LockedError, match="in use by another orchestrator .*pid %d" % os.getpid()):
+        StoreLock(path).acquire()
+    first.release()
+    with StoreLock(path) as again:
+        assert again.held
+
+
+def test_second_orchestrator_refuses_clearly(tmp_path):
+    out = tmp_path / "store"
+    lock = StoreLock(str(out / ".lock")).acquire()
+    try:
+        done = run_py("collect", "--out", out)
+    finally:
+        lock.release()
+    assert done.returncode == 2, done
+    assert "is in use by another orchestrator (pid %d" % os.getpid() in done.output
+
+
+def test_progress_plain_lines_and_bar():
+    stream = io.StringIO()
+    progress = Progress(2, stream=stream, bar=False)
+    progress.started("run a")
+    progress.finished("run a", "ok", 1.5)
+    progress.started("run b")
+    progress.finished("run b", "failed", 2.0, "exit status 3")
+    lines = stream.getvalue().splitlines()
+    assert lines[0] == "sweep: start   run a (running 1)"
+    assert lines[1].startswith("sweep: [1/2] ok      run a in 1.5 s")
+    assert lines[3].startswith("sweep: [2/2] failed  run b in 2.0 s; exit status 3")
+    stream = io.StringIO()
+    progress = Progress(2, stream=stream, bar=True)
+    progress.started("a")
+    progress.finished("a", "ok")
+    progress.close()
+    assert "1/2" in stream.getvalue() and "ok 1, failed 0" in stream.getvalue()
+
+
+def test_runs_sharing_a_bed_are_spread_out():
+    records = [make_record({"seed": s, "gamma": g}) for s in (1, 2) for g in (0.1, 0.2, 0.3)]
+    order = bed_interleaved(records)
+    assert [r.params["seed"] for r in order] == [1, 2, 1, 2, 1, 2]
+
+
+# ---------------------------------------------------------------- bad input on the command line
+def test_bad_input_is_reported_all_at_once_and_nothing_starts(tmp_path):
+    sweep = write(tmp_path, SMOKE_BASE + '[product]\ngamma = [-1]\nshape = ["x"]\n')
+    out = tmp_path / "out"
+    done = run_py("sweep", "--sweep", sweep, "--out", out, "--jobs", "0", "--timeout", "-3",
+                  "--scheduler", "tcp://x:1")
+    assert done.returncode == 2, done
+    assert "nothing started; 5 problems" in done.output, done
+    for text in ("--jobs 0: must be at least 1", "--timeout -3", "--scheduler needs --executor dask",
+                 "[product] gamma: parameter 'gamma' = -1", "[product] shape: unknown parameter 'shape'"):
+        assert text in done.output, done
+    assert not out.exists()
+    done = run_py("sweep", "--preset", "nosuch", "--out", out)
+    assert done.returncode == 2 and "no preset 'nosuch' (presets: paper2d, paper3d, quick, smoke" in done.output
+    done = run_py("sweep", "--out", out)
+    assert done.returncode == 2 and "needs the runs: --preset NAME" in done.output
+    assert not out.exists()
+
+
+def test_missing_yade_stops_before_anything(tmp_path):
+    out = tmp_path / "out"
+    done = run_py("sweep", "--preset", "smoke", "--out", out, env={"PATH": str(tmp_path)})
+    assert done.returncode == 2, done
+    assert "the 'yade' program is not on PATH" in done.output
+    done = run_py("sweep", "--preset", "smoke", "--out", out, "--executor", "yade-batch", env={"PATH": str(tmp_path)})
+    assert "the 'yade-batch' program is not on PATH" in done.output and "the 'yade' program" in done.output
+    assert not os.path.exists(out / "journal.jsonl") and not os.path.exists(out / "runs")
+
+
+def test_unreachable_dask_scheduler_is_reported_quickly(tmp_path):
+    t0 = time.time()
+    done = run_py("sweep", "--preset", "smoke", "--out", tmp_path / "out", "--executor", "dask",
+                  "--scheduler", "tcp://127.0.0.1:9")
+    assert done.returncode == 2, done
+    assert "--scheduler tcp://127.0.0.1:9: no Dask scheduler reachable within 5 s" in done.output
+    assert time.time() - t0 < 30
+    assert not (tmp_path / "out" / "journal.jsonl").exists()
+
+
+def test_table_stage_needs_paths_a_table_can_hold(tmp_path):
+    done = run_py("table", "--preset", "smoke", "--out", tmp_path / "a b")
+    assert done.returncode == 2 and "contains blanks" in done.output, done
