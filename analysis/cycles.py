@@ -43,15 +43,48 @@ def cycle_index(t, freq, t0=0.0):
     return np.floor((t - t0) * freq + _BOUNDARY_EPS).astype(int)
 
 
+def n_whole_cycles(t, freq, t0=0.0):
+    """Number of whole shaking cycles a record covers.
+
+    Each sample stands for the interval up to the next one, so a cycle
+    counts as covered when ``t[-1] + dt`` reaches its end (``dt`` the median
+    sampling interval): a record of 0 .. 0.3968 s sampled every 4.96 ms holds
+    two 5 Hz cycles.
+
+    Parameters
+    ----------
+    t : array_like
+        Times (s), increasing.
+    freq : float
+        Shaking frequency (Hz).
+    t0 : float
+        Start of the first cycle (s).
+
+    Returns
+    -------
+    int
+    """
+    t = np.asarray(t, dtype=float)
+    if t.size < 2:
+        return 0
+    dt = float(np.median(np.diff(t)))
+    return max(0, int(np.floor((t[-1] + dt - t0) * freq + _BOUNDARY_EPS)))
+
+
 def cycle_means(t, y, freq, t0=0.0, min_fraction=0.5):
     """Mean and standard deviation of ``y`` over each whole shaking cycle.
+
+    The mean is the exact time average, over ``[t0 + k/f, t0 + (k+1)/f]``,
+    of the piecewise-linear interpolant of the samples (trapezoids, with the
+    cycle boundaries interpolated), so it cancels an oscillation at ``freq``
+    even when the sampling interval does not divide the period.
 
     Parameters
     ----------
     t : array_like
         Times (s), increasing.
     y : array_like
-        Series on ``t`` (any units); NaN samples are ignored.
+        Series on ``t`` (any units); NaN samples are skipped (interpolated over).
     freq : float
         Shaking frequency (Hz).
     t0 : float
@@ -71,33 +104,46 @@ def cycle_means(t, y, freq, t0=0.0, min_fraction=0.5):
 
     Notes
     -----
-    Only cycles the record covers completely are returned: the last partial
-    cycle is dropped.  A record shorter than one cycle gives empty arrays.
+    Only cycles the record covers (:func:`n_whole_cycles`) are returned: the
+    last partial cycle is dropped.  A record shorter than one cycle gives
+    empty arrays.
     """
     t, y = _clean(t, y)
     if not (freq > 0):
         raise ValueError("freq must be positive, got %r" % (freq,))
-    if t.size < 2:
-        return np.empty(0), np.empty(0), np.empty(0)
-    dt = np.nanmedian(np.diff(t))
-    period = 1.0 / freq
-    # A cycle counts as covered when the record reaches its end to within
-    # half a sample interval (samples sit at the left edge of their interval).
-    n_whole = int(np.floor((t[-1] - t0 + 0.5 * dt) * freq + _BOUNDARY_EPS))
+    empty = (np.empty(0), np.empty(0), np.empty(0))
+    n_whole = n_whole_cycles(t, freq, t0)
     if n_whole <= 0:
-        return np.empty(0), np.empty(0), np.empty(0)
+        return empty
+    period = 1.0 / freq
     k = cycle_index(t, freq, t0)
     keep = (k >= 0) & (k < n_whole)
-    k, yk = k[keep], y[keep]
+    kk, yk = k[keep], y[keep]
     good = np.isfinite(yk)
-    count_all = np.bincount(k, minlength=n_whole).astype(float)
-    count = np.bincount(k[good], minlength=n_whole).astype(float)
-    s1 = np.bincount(k[good], weights=yk[good], minlength=n_whole)
-    s2 = np.bincount(k[good], weights=yk[good] ** 2, minlength=n_whole)
+    count_all = np.bincount(kk, minlength=n_whole).astype(float)
+    count = np.bincount(kk[good], minlength=n_whole).astype(float)
+    s1 = np.bincount(kk[good], weights=yk[good], minlength=n_whole)
+    s2 = np.bincount(kk[good], weights=yk[good] ** 2, minlength=n_whole)
     expected = np.median(count_all[count_all > 0]) if np.any(count_all > 0) else 0.0
     with np.errstate(invalid="ignore", divide="ignore"):
-        mean = s1 / count
-        var = np.maximum(s2 / count - mean ** 2, 0.0) * count / np.maximum(count - 1, 1)
+        smean = s1 / count
+        var = np.maximum(s2 / count - smean ** 2, 0.0) * count / np.maximum(count - 1, 1)
+    finite = np.isfinite(y)
+    mean = np.full(n_whole, np.nan)
+    if np.count_nonzero(finite) >= 2:
+        tf, yf = t[finite], y[finite]
+        bounds = t0 + np.arange(n_whole + 1) * period
+        tt = np.union1d(tf, bounds)
+        yy = np.interp(tt, tf, yf)
+        # the last cycle may end up to one sample interval after the last
+        # sample: continue the last segment there rather than hold its value
+        after = tt > tf[-1]
+        if np.any(after):
+            slope = (yf[-1] - yf[-2]) / (tf[-1] - tf[-2])
+            yy[after] = yf[-1] + slope * (tt[after] - tf[-1])
+        cum = np.concatenate([[0.0], np.cumsum(np.diff(tt) * 0.5 * (yy[1:] + yy[:-1]))])
+        ib = np.searchsorted(tt, bounds)
+        mean = (cum[ib[1:]] - cum[ib[:-1]]) / period
     bad = count < max(1.0, min_fraction * expected)
     mean[bad] = np.nan
     var[bad] = np.nan
@@ -111,9 +157,9 @@ def initial_slope(t, h, freq=None, n_cycles=3, degree=3, window=None):
     The mean motion is modelled as a polynomial ``P(t) = c1 t + ... + cd t**d``
     with ``P(0) = 0`` (depth is 0 when shaking starts, by convention).  With
     ``freq`` given, P is fitted (least squares) to the means of the first
-    ``n_cycles`` whole cycles, each compared with the mean of P over the same
-    samples; whole-cycle means cancel the oscillation at ``freq`` and its
-    harmonics exactly.  The slope is ``c1 = P'(0)``.
+    ``n_cycles`` whole cycles (:func:`cycle_means`), each compared with the
+    exact mean of P over the same cycle; whole-cycle means cancel the
+    oscillation at ``freq`` and its harmonics.  The slope is ``c1 = P'(0)``.
 
     Parameters
     ----------
@@ -125,7 +171,9 @@ def initial_slope(t, h, freq=None, n_cycles=3, degree=3, window=None):
         Shaking frequency (Hz).  Without it, P is fitted to the raw samples of
         the first ``window`` seconds (default 10 % of the record).
     n_cycles : int
-        Number of whole cycles used when ``freq`` is given (>= ``degree``).
+        Number of whole cycles used when ``freq`` is given.  A record with
+        fewer whole cycles than ``degree`` gets a polynomial of degree equal
+        to its number of cycles (one cycle: the mean over the cycle / (T/2)).
     degree : int
         Degree of P.  The default 3 cycles and degree 3 determine P from the
         first three cycle means: unbiased to about 1 % for a saturating curve
@@ -137,25 +185,26 @@ def initial_slope(t, h, freq=None, n_cycles=3, degree=3, window=None):
     Returns
     -------
     float
-        dh/dt at the start (units of h per second); NaN if too few cycles or
-        samples are available.
+        dh/dt at the start (units of h per second); NaN without a whole cycle
+        (or, without ``freq``, with too few samples).
     """
     t, h = _clean(t, h)
     t_rel = t - t[0]
     powers = np.arange(1, degree + 1)
     if freq:
-        k = cycle_index(t_rel, freq)
-        rows, means = [], []
-        t_mid, cm, _ = cycle_means(t_rel, h, freq)
-        for kk in range(min(n_cycles, cm.size)):
-            sel = (k == kk) & np.isfinite(h)
-            if not np.isfinite(cm[kk]) or not np.any(sel):
-                continue
-            rows.append([np.mean(t_rel[sel] ** j) for j in powers])
-            means.append(np.mean(h[sel]))
-        X, y = np.array(rows), np.array(means)
-        if len(rows) < degree:
+        _, cm, _ = cycle_means(t_rel, h, freq)
+        period = 1.0 / freq
+        kk = np.arange(min(n_cycles, cm.size))
+        ok = np.isfinite(cm[kk])
+        # exact cycle mean of t**j over [k T, (k+1) T]
+        X = np.column_stack([((kk + 1.0) ** (j + 1) - kk ** (j + 1.0)) * period ** j / (j + 1.0)
+                             for j in powers])[ok]
+        y = cm[kk][ok]
+        if y.size == 0:
             return float("nan")
+        if y.size < degree:
+            # a short record: as many coefficients as cycle means
+            X = X[:, :y.size]
     else:
         if window is None:
             window = 0.1 * t_rel[-1]

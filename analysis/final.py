@@ -269,7 +269,7 @@ def initial_sink_velocity(t, h, freq):
     Returns
     -------
     float
-        Initial sink velocity (m/s); NaN with fewer than three whole cycles.
+        Initial sink velocity (m/s); NaN without a whole cycle.
     """
     return initial_slope(t, h, freq=freq)
 

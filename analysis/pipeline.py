@@ -74,7 +74,12 @@ def _criteria(o):
         tilt_time=band % (o["rel_band"], "%g degree" % o["tilt_abs_band"], o["noise_factor"]),
         sink_time_cyclic=cyc % (o["rel_tol"], "%g m" % o["depth_abs_tol"], o["noise_factor"]),
         tilt_time_cyclic=cyc % (o["rel_tol"], "%g degree" % o["tilt_abs_tol"], o["noise_factor"]),
-        initial_sink_velocity="P'(0) of the cubic P (P(0) = 0) through the means of the first 3 whole cycles",
+        depth_settled="1 if sink_time_cyclic is defined: the cycle-mean depth changes by less than its "
+                      "tolerance over every cycle from some boundary to the end; 0 if still moving at the end, "
+                      "with fewer than 2 whole cycles, or left out",
+        tilt_settled="as depth_settled, for the tilt (tilt_time_cyclic)",
+        initial_sink_velocity="P'(0) of the cubic P (P(0) = 0) fitted to the means of the first 3 whole cycles "
+                              "(degree = number of cycles for shorter records)",
         fast_sink_time="first cycle boundary where the cycle-averaged sink rate falls below %g "
                        "initial_sink_velocity (log-linear interpolation); NaN as fit_p0_a"
                        % o["fast_fraction"],
@@ -155,6 +160,8 @@ def analyze_run(t, depth, tilt, freq, options=None):
                                                  noise=d_noise, **cyc)
     r["tilt_time_cyclic"] = fin.tilt_time_cyclic(t, tilt, freq, abs_tol=o["tilt_abs_tol"], final=ft,
                                                  noise=t_noise, **cyc)
+    r["depth_settled"] = int(np.isfinite(r["sink_time_cyclic"]))
+    r["tilt_settled"] = int(np.isfinite(r["tilt_time_cyclic"]))
     v0 = fin.initial_sink_velocity(t, depth, freq)
     r["initial_sink_velocity"] = v0
     # Fits and the fast/slow split only mean something for a run that sinks.
@@ -282,8 +289,10 @@ def analyze_study(study, options=None):
     run_names = [n for n, v in summary_layout.SUMMARY_VARS.items() if v.dims == (layout.RUN,)]
     res = dict((n, np.full(shape, np.nan)) for n in run_names
                if summary_layout.SUMMARY_VARS[n].dtype == "float64")
+    # per-run counts and flags: 0 for a run left out
+    ints = dict((n, np.zeros(shape, dtype=np.int64)) for n in run_names
+                if summary_layout.SUMMARY_VARS[n].dtype == "int64" and n != "included")
     included = np.zeros(shape, dtype=np.int64)
-    final_cycles = np.zeros(shape, dtype=np.int64)
     reasons = np.empty(shape, dtype=object)
     excluded = []
     for idx in np.ndindex(*shape):
@@ -297,9 +306,8 @@ def analyze_study(study, options=None):
             continue
         included[idx] = 1
         r = analyze_run(t, dvals[idx], tilt[idx], float(freq[idx]), o)
-        final_cycles[idx] = r.pop("final_cycles")
         for n, v in r.items():
-            res[n][idx] = v
+            (ints if n in ints else res)[n][idx] = v
 
     coords = dict((d, template[d]) for d in run_dims)
     for name in summary_layout.SUMMARY_COORDS:
@@ -315,9 +323,9 @@ def analyze_study(study, options=None):
     put("status", run_dims, status.astype(str))
     put("included", run_dims, included)
     put("exclusion_reason", run_dims, reasons.astype(str))
-    put("final_cycles", run_dims, final_cycles)
-    for n in res:
-        put(n, run_dims, res[n])
+    for n in run_names:
+        if n in res or n in ints:
+            put(n, run_dims, res[n] if n in res else ints[n])
 
     # ------------------------------------------------ across seeds
     seed_axis = run_dims.index("seed")

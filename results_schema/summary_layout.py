@@ -59,6 +59,8 @@ SUMMARY_VARS = OrderedDict([
     ("tilt_time", _run("s", "tilt time: cycle-mean tilt stays within a band of the final tilt")),
     ("sink_time_cyclic", _run("s", "sink time, paper's criterion: onset of purely cyclic depth")),
     ("tilt_time_cyclic", _run("s", "tilt time, paper's criterion: onset of purely cyclic tilt")),
+    ("depth_settled", _run("1", "1 if the depth is purely cyclic by the end of the record, else 0", "int64")),
+    ("tilt_settled", _run("1", "1 if the tilt is purely cyclic by the end of the record, else 0", "int64")),
     ("initial_sink_velocity", _run("m/s", "initial sink velocity dh/dt at the start of shaking")),
     ("fast_sink_time", _run("s", "end of the fast-sink stage")),
     ("fast_sink_depth", _run("m", "depth at the end of the fast-sink stage")),

@@ -28,11 +28,22 @@ def test_cycle_means_cancel_the_oscillation_and_drop_partial_cycles():
     assert np.all(s > 0.4)
 
 
+def test_cycle_means_exact_for_uneven_sampling():
+    # 4.96 ms does not divide 0.2 s; the record ends at 0.3968 s yet covers two
+    # cycles (the collector's grid of the smoke preset)
+    t = np.arange(81) * 0.00496
+    y = 2.0 + 0.5 * t + 0.7 * np.sin(2 * np.pi * FREQ * t + 0.4)
+    tm, m, _ = cycles.cycle_means(t, y, FREQ)
+    assert m.size == 2
+    np.testing.assert_allclose(m, 2.0 + 0.5 * tm, atol=3e-3)
+
+
 def test_cycle_means_nan_cycle():
     y = np.ones_like(T)
     y[(T >= 1.0) & (T < 1.2)] = np.nan
     _, m, _ = cycles.cycle_means(T, y, FREQ)
-    assert np.isnan(m[5]) and np.all(m[:5] == 1.0) and m.size == 40
+    assert np.isnan(m[5]) and m.size == 40
+    np.testing.assert_allclose(m[:5], 1.0, rtol=1e-12)
 
 
 def test_final_value_and_spread():
@@ -86,6 +97,11 @@ def test_initial_sink_velocity():
     for seed in range(3):
         v0 = final.initial_sink_velocity(T, _depth(seed), FREQ)
         assert v0 == pytest.approx(H * RATE, rel=0.03)
+    # a record of one or two cycles: a lower degree, still exact for a straight line
+    for n_cycles in (1, 2):
+        t = np.arange(0.0, n_cycles * PERIOD, 0.005)
+        line = 0.02 * t + 1e-3 * np.sin(2 * np.pi * FREQ * t)
+        assert cycles.initial_slope(t, line, freq=FREQ) == pytest.approx(0.02, rel=1e-3)
     # without the frequency: raw polynomial over the first 10 % of the record
     clean = H * -np.expm1(-RATE * T)
     assert cycles.initial_slope(T, clean) == pytest.approx(H * RATE, rel=0.01)

@@ -114,6 +114,9 @@ def test_known_final_values_and_times(synthetic):
     np.testing.assert_allclose(a[np.isfinite(a)], k, rtol=0.02)
     bp = s["best_p"].where(sinking).values
     assert np.all(bp[np.isfinite(bp)] <= 0.1)
+    # every included synthetic run has settled well before its end (8 s)
+    assert np.all(s["depth_settled"].values[inc.values] == 1)
+    assert np.all(s["tilt_settled"].sel(intruder="ring").values[inc.sel(intruder="ring").values] == 1)
     # below the onset nothing is fitted
     assert np.all(np.isnan(s["fit_p0_a"].sel(gamma=0.1).values))
 
