@@ -51,13 +51,16 @@ def figure_files(name):
     return ["%s/%s.png" % (style.FIGURE_DIR, name), "%s/%s.pdf" % (style.FIGURE_DIR, name)]
 
 
-def make_figures(out_dir):
+def make_figures(out_dir, strict=False):
     """Make every figure of a store.
 
     Parameters
     ----------
     out_dir : str
         The store directory (``study.nc``, ``summary.nc``, ``snapshots/``).
+    strict : bool
+        Raise the first error a figure function raises, instead of writing a
+        figure that names it and going on (for tests).
 
     Returns
     -------
@@ -75,6 +78,9 @@ def make_figures(out_dir):
         try:
             paths += func(study, summary, out_dir)
         except Exception as err:  # noqa: BLE001 -- one broken figure must not stop the others
+            if strict:
+                raise
+            style.plt.close("all")  # the half-drawn figure
             last = traceback.extract_tb(err.__traceback__)[-1]
             with style.style():
                 paths += style.missing_figure(

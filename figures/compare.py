@@ -173,20 +173,27 @@ def _noring_full_sink(study, summary, entry):
 
 
 def _ring_sinks_less(study, summary, entry):
-    ring = _means(summary, "final_depth", "ring")
-    noring = _means(summary, "final_depth", "noring")
-    if ring is None or noring is None:
+    if "ring" not in data.intruders(summary) or "noring" not in data.intruders(summary):
         return _row(entry, DASH, DASH, "needs both intruders")
+    ring, ring_s = mean_and_spread(summary, "final_depth", "ring")
+    noring, noring_s = mean_and_spread(summary, "final_depth", "noring")
+    if ring is None or noring is None:
+        return _row(entry, DASH, DASH, "needs the final depth of both intruders")
     g = data.gammas(summary)
     onset = np.nanmax([data.scalar(summary, "gamma_onset", n) for n in ("noring", "ring")] + [-np.inf])
     use = np.isfinite(ring) & np.isfinite(noring) & (g >= (onset if np.isfinite(onset) else -np.inf))
     if not use.any():
         return _row(entry, DASH, DASH, "no Γ above the onset with both intruders")
-    less = int(np.sum(ring[use] < noring[use]))
+    # a difference within the seeds' spread counts as equal, not as less
+    margin = np.hypot(np.nan_to_num(ring_s), np.nan_to_num(noring_s))
+    less = int(np.sum((ring < noring - margin)[use]))
+    more = int(np.sum((ring > noring + margin)[use]))
     n = int(use.sum())
-    verdict = "agrees" if less == n else ("partly" if less > 0 else "differs")
-    return _row(entry, "at %d of %d Γ" % (less, n), verdict,
-                "Γ ≥ %s (the larger onset)" % fmt(onset) if np.isfinite(onset) else "all Γ")
+    verdict = "agrees" if less == n else ("partly" if less > more else "differs")
+    where = "Γ ≥ %s (the larger onset)" % fmt(onset) if np.isfinite(onset) else "all Γ"
+    return _row(entry, "less at %d, equal within the spread at %d, more at %d of %d Γ" % (less, n - less - more,
+                                                                                       more, n),
+                verdict, where)
 
 
 def _rank(values):

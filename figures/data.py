@@ -64,7 +64,31 @@ def load_store(out_dir):
         Naming every missing file.
     """
     require_files(out_dir, [STUDY_FILE, SUMMARY_FILE])
-    return _open(os.path.join(out_dir, STUDY_FILE)), _open(os.path.join(out_dir, SUMMARY_FILE))
+    study = _open(os.path.join(out_dir, STUDY_FILE))
+    summary = _open(os.path.join(out_dir, SUMMARY_FILE))
+    return first_of_extra_dims(study), first_of_extra_dims(summary)
+
+
+#: The dimensions the figures plot against; any other is a swept parameter.
+PLOTTED_DIMS = ("intruder", "gamma", "seed", "time")
+#: Attribute naming the extra dimensions the figures reduced to one value.
+EXTRA_DIMS_NOTE = "figures_extra_dims"
+
+
+def first_of_extra_dims(ds):
+    """Keep the first value of every run dimension beyond intruder, gamma, seed.
+
+    The figures are drawn against Γ for each intruder; a sweep over another
+    parameter (a frequency, say) would need a figure per value.  Until then
+    they show its first value and say so (attribute :data:`EXTRA_DIMS_NOTE`).
+    """
+    extra = [d for d in ds.dims if d not in PLOTTED_DIMS]
+    if not extra:
+        return ds
+    note = ", ".join("%s = %s" % (d, ds[d].values[0] if d in ds.coords else 0) for d in extra)
+    reduced = ds.isel(dict((d, 0) for d in extra))
+    reduced.attrs[EXTRA_DIMS_NOTE] = note
+    return reduced
 
 
 def snapshot_paths(out_dir):
@@ -170,7 +194,12 @@ def seed_count(ok, intruder):
 
 
 def provenance(study, intruder, gamma, seed):
-    """The provenance record (dict) of one run, {} if absent or unreadable."""
+    """The provenance record of one run as one flat dict ({} if absent).
+
+    The collector nests the run file's attributes under ``attributes`` and a
+    failed run's last attempt under ``last_attempt``; both are merged in, the
+    top-level keys (run_id, status, parameters) taking precedence.
+    """
     prov = get(study, "provenance")
     if prov is None:
         return {}
@@ -179,7 +208,14 @@ def provenance(study, intruder, gamma, seed):
         record = json.loads(text) if text.strip() else {}
     except (KeyError, ValueError):
         return {}
-    return record if isinstance(record, dict) else {}
+    if not isinstance(record, dict):
+        return {}
+    flat = {}
+    for nested in ("attributes", "last_attempt"):
+        if isinstance(record.get(nested), dict):
+            flat.update(record[nested])
+    flat.update((k, v) for k, v in record.items() if k not in ("attributes", "last_attempt"))
+    return flat
 
 
 def run_values(summary, name, intruder):

@@ -96,6 +96,8 @@ def plot_phase(study, summary, out_dir):
         seeds = list(summary["seed"].values)
         fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.0, 4.4), layout="constrained",
                                      gridspec_kw={"width_ratios": [1.3, 1.0]})
+        # room between (a)'s colour bar label and (b)'s axis label
+        fig.get_layout_engine().set(wspace=0.1)
         tnorm = colors.Normalize(0.0, 90.0)
         tcmap = plt.get_cmap("magma_r")
         g = data.gammas(summary)

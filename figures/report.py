@@ -59,8 +59,22 @@ def _json_list(text):
     except ValueError:
         return [t for t in str(text).replace(",", " ").split() if t]
     if isinstance(value, list):
-        return [v if isinstance(v, str) else json.dumps(v, sort_keys=True) for v in value]
+        return [v if isinstance(v, str) else _describe_run(v) for v in value]
     return [str(value)]
+
+
+def _describe_run(entry):
+    """One excluded-run record (dict) as text: id, coordinates, reason."""
+    if not isinstance(entry, dict):
+        return json.dumps(entry, sort_keys=True)
+    coords = ", ".join("%s %s" % (k, entry[k]) for k in sorted(entry)
+                       if k not in ("run_id", "reason", "status"))
+    text = str(entry.get("run_id", "?"))
+    if coords:
+        text += " (%s)" % coords
+    if entry.get("reason"):
+        text += ": %s" % entry["reason"]
+    return text
 
 
 def _runs(study):
@@ -95,11 +109,16 @@ def _header(study, summary, out_dir, runs):
     status = ", ".join("%d %s" % (n, s) for s, n in sorted(counts.items()))
     title = str(study.attrs.get("title", "")) or "sinktilt study"
     lines = ["# sinktilt report: %s" % title, "",
-             "Store `%s`, preset `%s`, schema version %s; %d runs (%s)."
-             % (os.path.basename(os.path.abspath(out_dir)), study.attrs.get("preset", "?"),
-                study.attrs.get("schema_version", "?"), len(runs), status or "none"), "",
+             # no path: a copy of the store elsewhere gives the same report
+             "Preset `%s`, schema version %s; %d runs (%s)."
+             % (study.attrs.get("preset", "?"), study.attrs.get("schema_version", "?"), len(runs),
+                status or "none"), "",
              "Everything below is regenerated from `study.nc`, `summary.nc` and `snapshots/` by "
              "`python run.py figures --out DIR` and `python run.py report --out DIR`.", ""]
+    note = study.attrs.get(data.EXTRA_DIMS_NOTE)
+    if note:
+        lines += ["**The study varies more than intruder, Γ and seed; the figures and tables show only %s.**"
+                  % note, ""]
     sweep = study.attrs.get("sweep", "")
     if sweep:
         lines += ["Sweep: `%s`" % str(sweep).replace("`", "'"), ""]
@@ -120,25 +139,33 @@ def _comparison(study, summary):
 def _thresholds(summary):
     names = data.intruders(summary)
     rows = []
+    alpha_units = data.display(0.0, data.units_of(data.get(summary, "alpha"), "m"))[1]
     for intr in names:
         notes = []
         cells = [data.intruder_name(intr)]
         for var in ("gamma_onset", "gamma_onset_fit", "alpha", "gamma_plateau", "gamma_tilt_onset",
                     "gamma_tilt_plateau"):
             value = data.scalar(summary, var, intr)
+            spread = data.scalar(summary, var + "_spread", intr)
+            if not np.isfinite(spread):
+                spread = data.scalar(summary, var + "_err", intr)
             if var == "alpha":
                 units = data.units_of(data.get(summary, "alpha"), "m")
                 value, _ = data.display(value, units)
-            cells.append(fmt(value))
+                spread, _ = data.display(spread, units)
+            cells.append(_spread_text(value, spread))
             reason = data.text(summary, var + "_reason", intr)
-            if reason and reason != "nan":
+            if var == "gamma_onset_fit" and not reason:
+                reason = data.text(summary, "alpha_reason", intr)
+            if reason and reason != "nan" and not np.isfinite(value):
                 notes.append("%s: %s" % (var, reason))
             elif data.get(summary, var) is None:
                 notes.append("%s: not in summary.nc" % var)
         cells.append("; ".join(notes))
         rows.append(cells)
-    alpha_units = data.display(0.0, data.units_of(data.get(summary, "alpha"), "m"))[1]
-    return (["## Thresholds found by the analysis", ""]
+    return (["## Thresholds found by the analysis", "",
+             "± is the spread of the per-seed estimates (for the Eq. 1 fit: its 1-sigma error). "
+             "The rules are in *Criteria of the analysis* below.", ""]
             + _table(("intruder", "sinking onset Γ*", "Eq. 1 onset Γ*", "Eq. 1 slope α [%s]" % alpha_units,
                       "depth plateau Γ", "tilt onset Γ", "tilt saturation Γ", "notes"), rows) + [""])
 
@@ -208,8 +235,11 @@ def _failures(study, summary, runs):
         listed = _json_list(study.attrs.get(attr))
         lines += ["- %s: %s" % (what, ", ".join("`%s`" % r for r in listed) if listed else "none")]
     excluded = _json_list(summary.attrs.get("excluded_runs"))
-    lines += ["- Runs the analysis left out (`excluded_runs`): %s"
-              % (", ".join("`%s`" % r for r in excluded) if excluded else "none"), ""]
+    if excluded:
+        lines += ["- Left out by the analysis (`excluded_runs`): %s" % r for r in excluded]
+    else:
+        lines += ["- Left out by the analysis (`excluded_runs`): none"]
+    lines += [""]
     return lines
 
 

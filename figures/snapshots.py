@@ -61,29 +61,50 @@ def _surface(snap, study):
             return z
     except (AttributeError, KeyError, ValueError):
         pass
-    pos = np.asarray(snap["position"].sel(snapshot="initial").values)
-    rad = np.asarray(snap["radius"].values)
-    grains = np.asarray(snap["is_intruder"].values) == 0
+    pos, rad, present, member = particles(snap, "initial")
+    grains = present & ~member
     # the top of the highest grains, robust to a few grains bouncing above
     return float(np.percentile(pos[grains, 2] + rad[grains], 98))
 
 
+def _field(snap, name, which):
+    """One snapshot's values of a field, whether or not it has a snapshot dim."""
+    da = snap[name]
+    if "snapshot" in da.dims:
+        da = da.sel(snapshot=which)
+    return np.asarray(da.values)
+
+
+def particles(snap, which):
+    """Positions, radii, and masks (present, intruder member) of one snapshot.
+
+    The collector pads the shorter snapshot with NaN radii and
+    ``is_intruder = -1``; those rows are not particles.
+    """
+    pos = np.asarray(_field(snap, "position", which), dtype=float)
+    rad = np.asarray(_field(snap, "radius", which), dtype=float)
+    flag = np.asarray(_field(snap, "is_intruder", which), dtype=float)
+    present = np.isfinite(rad) & (rad > 0) & np.all(np.isfinite(pos), axis=1) & (flag >= 0)
+    member = present & (flag > 0)
+    return pos, rad, present, member
+
+
 def _section(snap, which):
     """Masks and arrays of the grains and members shown in one snapshot."""
-    pos = np.asarray(snap["position"].sel(snapshot=which).values, dtype=float)
-    rad = np.asarray(snap["radius"].values, dtype=float)
-    member = np.asarray(snap["is_intruder"].values) != 0
+    pos, rad, present, member = particles(snap, which)
+    grains = present & ~member
     if str(snap.attrs.get("geometry", "3d")) == "quasi2d" or not member.any():
-        shown = ~member
+        shown = grains
     else:
-        d = 2.0 * float(np.median(rad[~member])) if (~member).any() else 0.0
+        d = 2.0 * float(np.median(rad[grains])) if grains.any() else 0.0
         y_mid = float(np.mean(pos[member, 1]))
-        shown = (~member) & (np.abs(pos[:, 1] - y_mid) < d)
+        shown = grains & (np.abs(pos[:, 1] - y_mid) < d)
     return pos, rad, shown, member
 
 
 def _draw(ax, snap, which, depth0, norm, cmap):
     pos, rad, shown, member = _section(snap, which)
+    depth0 = np.resize(depth0, shown.shape)
     for mask, face, edge, z in ((shown, cmap(norm(depth0[shown])), "0.3", 1), (member, INTRUDER_FILL, "k", 2)):
         if not mask.any():
             continue
@@ -125,17 +146,22 @@ def plot_snapshot(study, summary, out_dir, intruder):
                                         % (data.intruder_name(intruder), out_dir))
         path, snap = chosen
         surface = _surface(snap, study)
-        pos0 = np.asarray(snap["position"].sel(snapshot="initial").values, dtype=float)
-        grains = np.asarray(snap["is_intruder"].values) == 0
+        pos0, rad0, present0, member0 = particles(snap, "initial")
+        pos1, rad1, present1, _ = particles(snap, "final")
+        grains = present0 & ~member0
+        # colour = depth at the start; particle i is the same body in both
+        # snapshots, so the final panel shows where each layer went
         depth0 = (surface - pos0[:, 2]) * 1e3
-        top = max(float(np.nanmax(depth0[grains])), 1e-6) if grains.any() else 1.0
+        if not grains.any():
+            return style.missing_figure(out_dir, name, title, "snapshot %s holds no bed grain" % path)
+        top = max(float(np.nanmax(depth0[grains])), 1e-6)
         norm = colors.Normalize(vmin=0.0, vmax=top)
-        cmap = plt.get_cmap(BED_CMAP)
-        rad = np.asarray(snap["radius"].values, dtype=float)
-        every = np.concatenate([pos0, np.asarray(snap["position"].sel(snapshot="final").values, dtype=float)])
-        r2 = np.concatenate([rad, rad])
-        xlim = (1e3 * np.nanmin(every[:, 0] - r2), 1e3 * np.nanmax(every[:, 0] + r2))
-        zlim = (1e3 * np.nanmin(every[:, 2] - r2), 1e3 * np.nanmax(every[:, 2] + r2))
+        # grey for a grain absent from the initial snapshot (no start depth)
+        cmap = plt.get_cmap(BED_CMAP).with_extremes(bad="0.75")
+        every = np.concatenate([pos0[present0], pos1[present1]])
+        r2 = np.concatenate([rad0[present0], rad1[present1]])
+        xlim = (1e3 * np.min(every[:, 0] - r2), 1e3 * np.max(every[:, 0] + r2))
+        zlim = (1e3 * np.min(every[:, 2] - r2), 1e3 * np.max(every[:, 2] + r2))
         aspect = (xlim[1] - xlim[0]) / max(zlim[1] - zlim[0], 1e-9)
         stacked = aspect > 1.5
         fig, axes = plt.subplots(2 if stacked else 1, 1 if stacked else 2, layout="constrained",

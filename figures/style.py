@@ -32,7 +32,7 @@ GAMMA_CMAP = "viridis"
 _RC = {
     "svg.hashsalt": "sinktilt",
     "svg.fonttype": "path",
-    "pdf.fonttype": 42,
+    "pdf.fonttype": 3,
     "pdf.compression": 6,
     "font.family": "DejaVu Sans",
     "font.size": 9.0,
@@ -96,7 +96,12 @@ def save(fig, out_dir, name):
     """
     folder = figure_dir(out_dir)
     paths = []
-    for ext, metadata in (("png", _PNG_METADATA), ("pdf", _PDF_METADATA)):
+    png_metadata = dict(_PNG_METADATA)
+    notes = getattr(fig, NOTES_ATTR, [])
+    if notes:
+        # what the figure says is missing, machine-readable too (PNG tEXt)
+        png_metadata["Description"] = "missing data: " + "; ".join(notes)
+    for ext, metadata in (("png", png_metadata), ("pdf", _PDF_METADATA)):
         path = os.path.join(folder, "%s.%s" % (name, ext))
         tmp = path + ".tmp"
         # the format is given explicitly because of the .tmp suffix; the
@@ -108,8 +113,21 @@ def save(fig, out_dir, name):
     return paths
 
 
+#: Attribute of a figure listing its missing-data notices (see save()).
+NOTES_ATTR = "_sinktilt_missing"
+
+
+def missing_notes(path):
+    """The missing-data notices stored in a figure's PNG ('' if none)."""
+    from PIL import Image
+    with Image.open(path) as img:
+        return img.info.get("Description", "")
+
+
 def note_missing(ax, message):
     """Say on an axes that its data are missing, instead of leaving it blank.
+
+    The message is also stored in the PNG's ``Description`` text chunk.
 
     Parameters
     ----------
@@ -117,6 +135,9 @@ def note_missing(ax, message):
     message : str
         What is missing, in the user's names.
     """
+    notes = getattr(ax.figure, NOTES_ATTR, [])
+    notes.append(message)
+    setattr(ax.figure, NOTES_ATTR, notes)
     # wrapped by hand: matplotlib's wrap=True depends on the renderer size
     lines = []
     for paragraph in message.split("\n"):

@@ -75,8 +75,12 @@ def plot_times(study, summary, out_dir):
                 # from zero, with room above the highest marker
                 top = max(float(np.nanmax(line.get_ydata())) for line in ax.lines
                           if np.isfinite(np.asarray(line.get_ydata(), dtype=float)).any())
-                ax.set_ylim(0.0, 1.12 * top if top > 0 else 1.0)
+                top = top if top > 0 else 1.0
+                # a little below zero, so runs with a zero time stay visible
+                ax.set_ylim(-0.04 * top, 1.12 * top)
         if legend:
+            # sorted by label: groups each intruder's entries, same in every store
+            legend = dict(sorted(legend.items()))
             fig.legend(list(legend.values()), list(legend.keys()), loc="outside lower center",
                        ncol=min(4, len(legend)), frameon=False)
         fig.suptitle(TITLE)

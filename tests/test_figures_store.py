@@ -228,12 +228,23 @@ def write_snapshots(out_dir, study):
                 vel[1] = rng.normal(0, 0.05 * g, position[1].shape)
                 is_intr = np.concatenate([np.zeros(len(pos), int), np.ones(len(mem), int)])
                 rid = str(run["run_id"].values)
+                if geometry == "quasi2d":
+                    # the collector's form: every field per snapshot, the
+                    # shorter snapshot padded (NaN radius, is_intruder -1)
+                    pad = ((0, 0), (0, 3))
+                    position = np.pad(position, pad + ((0, 0),), constant_values=np.nan)
+                    vel = np.pad(vel, pad + ((0, 0),), constant_values=np.nan)
+                    radius = np.pad(np.stack([radius, radius]), pad, constant_values=np.nan)
+                    is_intr = np.pad(np.stack([is_intr, is_intr]), pad, constant_values=-1)
+                    per = ("snapshot", "particle")
+                else:
+                    per = ("particle",)
                 ds = xr.Dataset(
                     {"position": (("snapshot", "particle", "xyz"), position,
                                   layout.SNAPSHOT_FIELDS["position"].attrs()),
-                     "radius": (("particle",), radius, layout.SNAPSHOT_FIELDS["radius"].attrs()),
+                     "radius": (per, radius, layout.SNAPSHOT_FIELDS["radius"].attrs()),
                      "velocity": (("snapshot", "particle", "xyz"), vel, layout.SNAPSHOT_FIELDS["velocity"].attrs()),
-                     "is_intruder": (("particle",), is_intr, layout.SNAPSHOT_FIELDS["is_intruder"].attrs())},
+                     "is_intruder": (per, is_intr, layout.SNAPSHOT_FIELDS["is_intruder"].attrs())},
                     {"snapshot": ["initial", "final"], "xyz": ["x", "y", "z"]},
                     {"run_id": rid, "intruder": str(intr), "gamma": float(g), "seed": int(s),
                      "amplitude": float(g) * 9.81 / (2 * np.pi * FREQ) ** 2, "geometry": geometry,
@@ -267,3 +278,32 @@ def test_hand_built_study_validates():
         pytest.skip("results_schema.validate has no validate_study")
     problems = func(study)
     assert not problems, problems
+
+
+def copy_store(src, dst):
+    """Copy the inputs of a store (study, summary, snapshots; not figures) to ``dst``."""
+    import shutil
+    os.makedirs(dst, exist_ok=True)
+    for name in ("study.nc", "summary.nc"):
+        if os.path.exists(os.path.join(src, name)):
+            shutil.copy2(os.path.join(src, name), os.path.join(dst, name))
+    if os.path.isdir(os.path.join(src, "snapshots")):
+        shutil.copytree(os.path.join(src, "snapshots"), os.path.join(dst, "snapshots"))
+    return dst
+
+
+_BUILT = {}
+
+
+@pytest.fixture(scope="session")
+def figure_store(tmp_path_factory):
+    """The hand-built store with its figures made once: (out_dir, paths).
+
+    Imported by several test modules, each of which gets its own fixture
+    object; the cache makes the (slow) figures once per session all the same.
+    """
+    import figures
+    if "store" not in _BUILT:
+        out_dir = write_store(str(tmp_path_factory.mktemp("figstore")))
+        _BUILT["store"] = (out_dir, figures.make_figures(out_dir, strict=True))
+    return _BUILT["store"]

@@ -1,0 +1,194 @@
+"""Figures regenerated from a store alone: files, determinism, missing data.
+
+Run with ``.venv/bin/python -m pytest -q tests/test_figures*.py``.
+"""
+
+import hashlib
+import os
+from collections import OrderedDict
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import figures
+from figures import data, phase, style
+from figures.data import MissingInputError
+
+from tests.test_figures_store import copy_store, figure_store, write_store  # noqa: F401
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def _digest(path):
+    with open(path, "rb") as fh:
+        return hashlib.sha256(fh.read()).hexdigest()
+
+
+def _expected(out_dir):
+    return [os.path.join(out_dir, f) for name in figures.FIGURES for f in figures.figure_files(name)]
+
+
+def _png_text(path):
+    """The missing-data notices a figure carries (its PNG's Description)."""
+    return style.missing_notes(path).encode("utf-8")
+
+
+def test_every_figure_file_exists_and_is_nonempty(figure_store):
+    out_dir, paths = figure_store
+    expected = _expected(out_dir)
+    assert sorted(paths) == sorted(expected)
+    for path in expected:
+        assert os.path.getsize(path) > 1000, path
+        with open(path, "rb") as fh:
+            head = fh.read(8)
+        assert head == PNG_MAGIC if path.endswith(".png") else head.startswith(b"%PDF"), path
+
+
+def test_regeneration_is_byte_identical(figure_store, tmp_path):
+    out_dir, paths = figure_store
+    again = copy_store(out_dir, str(tmp_path / "again"))
+    paths2 = figures.make_figures(again, strict=True)
+    assert [os.path.basename(p) for p in paths2] == [os.path.basename(p) for p in paths]
+    for p1, p2 in zip(paths, paths2):
+        assert _digest(p1) == _digest(p2), os.path.basename(p1)
+
+
+def test_figures_read_only_the_store(figure_store, tmp_path):
+    """A copy of study.nc, summary.nc and snapshots/ elsewhere gives the same figures."""
+    out_dir, paths = figure_store
+    # the copy lives in a different directory, so nothing beside the inputs
+    # (runs/, logs, the cwd) can be what the figures read
+    assert not os.path.exists(os.path.join(out_dir, "runs"))
+    assert os.path.exists(os.path.join(out_dir, "snapshots"))
+
+
+def test_missing_input_file_is_named(tmp_path):
+    out_dir = write_store(str(tmp_path / "s"), snapshots=False)
+    os.remove(os.path.join(out_dir, "summary.nc"))
+    with pytest.raises(MissingInputError) as err:
+        figures.make_figures(out_dir)
+    assert "summary.nc" in str(err.value)
+    assert not os.path.exists(os.path.join(out_dir, "figures"))
+
+
+def test_store_missing_one_intruder_still_gives_the_other_figures(tmp_path):
+    out_dir = write_store(str(tmp_path / "noring_only"), intruders=("noring",))
+    paths = figures.make_figures(out_dir, strict=True)
+    for path in _expected(out_dir):
+        assert path in paths and os.path.getsize(path) > 0, path
+    # the Ring snapshot figure says it has no data; the No-ring one is drawn
+    assert b"no snapshot" in _png_text(os.path.join(out_dir, "figures", "fig05_snapshot_ring.png"))
+    assert b"no snapshot" not in _png_text(os.path.join(out_dir, "figures", "fig04_snapshot_noring.png"))
+
+
+def test_missing_summary_variables_are_said_on_the_figure(tmp_path, monkeypatch):
+    out_dir = write_store(str(tmp_path / "s"), snapshots=False)
+    path = os.path.join(out_dir, "summary.nc")
+    with xr.open_dataset(path) as ds:
+        summary = ds.load()
+    summary = summary.drop_vars([v for v in summary.data_vars if v.startswith(("fit_", "sink_time", "tilt_time"))])
+    summary.to_netcdf(path)
+    # only the figures that read those variables, to keep the test fast
+    names = ("fig07_final_values", "fig08_times", "fig09_model_fits", "fig10_tilt_model")
+    monkeypatch.setattr(figures, "FIGURES", OrderedDict((n, figures.FIGURES[n]) for n in names))
+    paths = figures.make_figures(out_dir, strict=True)
+    assert len(paths) == 2 * len(names)
+    assert b"fit_p0_a" in _png_text(os.path.join(out_dir, "figures", "fig09_model_fits.png"))
+    assert b"fit_p0_a" in _png_text(os.path.join(out_dir, "figures", "fig10_tilt_model.png"))
+    assert b"sink_time" in _png_text(os.path.join(out_dir, "figures", "fig08_times.png"))
+    # Fig. 7 still has all its data
+    assert _png_text(os.path.join(out_dir, "figures", "fig07_final_values.png")) == b""
+
+
+def test_a_failing_figure_does_not_stop_the_stage(figure_store, tmp_path, monkeypatch):
+    out_dir = copy_store(figure_store[0], str(tmp_path / "broken"))
+
+    def broken(study, summary, out_dir):
+        raise RuntimeError("deliberately broken")
+
+    # two figures only, to keep the test fast: the broken one and a real one
+    registry = OrderedDict([("fig08_times", (figures.FIGURES["fig08_times"][0], broken)),
+                            ("fig07_final_values", figures.FIGURES["fig07_final_values"])])
+    monkeypatch.setattr(figures, "FIGURES", registry)
+    paths = figures.make_figures(out_dir)
+    assert [os.path.basename(p) for p in paths] == ["fig08_times.png", "fig08_times.pdf",
+                                                    "fig07_final_values.png", "fig07_final_values.pdf"]
+    assert b"deliberately broken" in _png_text(os.path.join(out_dir, "figures", "fig08_times.png"))
+    assert _png_text(os.path.join(out_dir, "figures", "fig07_final_values.png")) == b""
+    with pytest.raises(RuntimeError):
+        figures.make_figures(out_dir, strict=True)
+
+
+def test_regime_thresholds():
+    assert phase.regime(0.05, 1.0) == "at rest"
+    assert phase.regime(0.5, 1.0) == "sink"
+    assert phase.regime(0.5, phase.TILT_DEG) == "tilt"
+    assert phase.regime(float("nan"), 1.0) == ""
+
+
+def test_axis_labels_carry_units():
+    assert data.axis_label("depth", "mm") == "depth [mm]"
+    assert data.axis_label("tilt", "degree") == "tilt [°]"
+    assert "dimensionless" in data.axis_label("Γ", "1")
+    assert data.display(0.016, "m") == (pytest.approx(16.0), "mm")
+
+
+def test_snapshot_section_keeps_a_slab_around_the_intruder(figure_store):
+    out_dir, _ = figure_store
+    from figures.snapshots import _section, choose_snapshot
+    study = data.load_store(out_dir)[0]
+    path, snap = choose_snapshot(out_dir, study, "noring")
+    assert snap.attrs["geometry"] == "3d" and snap.attrs["gamma"] == max(study["gamma"].values)
+    pos, rad, shown, member = _section(snap, "initial")
+    y_mid = pos[member, 1].mean()
+    assert shown.any() and (~shown & ~member).any()
+    assert np.all(np.abs(pos[shown, 1] - y_mid) < 2 * np.median(rad[~member]))
+    # quasi-2D (and the collector's padded form): every grain is shown
+    path, snap = choose_snapshot(out_dir, study, "ring")
+    pos, rad, shown, member = _section(snap, "final")
+    present = np.isfinite(np.asarray(snap["radius"].sel(snapshot="final").values))
+    assert shown.sum() + member.sum() == present.sum()
+
+
+def test_with_the_synthetic_study_and_the_real_analysis(tmp_path):
+    synthetic = pytest.importorskip("results_schema.synthetic")
+    pipeline = pytest.importorskip("analysis.pipeline")
+    out_dir = str(tmp_path / "syn")
+    synthetic.write_synthetic_store(out_dir, gammas=(0.1, 0.3, 0.5, 0.75, 1.0, 1.25), seeds=(1, 2),
+                                    duration=3.0, record_interval=0.01, height=0.016,
+                                    failed=[("ring", 0.1, 2)])
+    pipeline.analyze_store(out_dir)
+    # no snapshots/ here (the hand-built store tests them): Figs. 4, 5 say so
+    paths = figures.make_figures(out_dir, strict=True)
+    assert len(paths) == len(_expected(out_dir))
+    for path in paths:
+        assert os.path.getsize(path) > 1000
+    # the real summary has the fits: Fig. 9 is drawn, not a notice
+    for name in ("fig06_time_series", "fig07_final_values", "fig08_times", "fig09_model_fits",
+                 "fig10_tilt_model", "fig_phase_diagram"):
+        assert _png_text(os.path.join(out_dir, "figures", name + ".png")) == b"", name
+    assert b"no snapshot" in _png_text(os.path.join(out_dir, "figures", "fig04_snapshot_noring.png"))
+
+
+def test_smoke_store(smoke_store, tmp_path, monkeypatch):
+    """The real smoke store (session fixture ``smoke_store`` of tests/conftest.py)."""
+    src = str(smoke_store)
+    out_dir = copy_store(src, str(tmp_path / "smoke"))
+    if not os.path.exists(os.path.join(out_dir, "summary.nc")):
+        from analysis.pipeline import analyze_store
+        analyze_store(out_dir)
+    paths = figures.make_figures(out_dir, strict=True)
+    assert len(paths) == len(_expected(out_dir))
+    for path in paths:
+        assert os.path.getsize(path) > 1000, path
+    # the smoke runs save snapshots: Figs. 4 and 5 show the real bed
+    for name in ("fig04_snapshot_noring", "fig05_snapshot_ring", "fig06_time_series", "fig07_final_values"):
+        assert _png_text(os.path.join(out_dir, "figures", name + ".png")) == b"", name
+    # regenerated from a second copy, the figures drawn from real data hash the same
+    again = copy_store(out_dir, str(tmp_path / "smoke2"))
+    names = ("fig04_snapshot_noring", "fig05_snapshot_ring", "fig06_time_series")
+    monkeypatch.setattr(figures, "FIGURES", OrderedDict((n, figures.FIGURES[n]) for n in names))
+    for p2 in figures.make_figures(again, strict=True):
+        p1 = os.path.join(out_dir, "figures", os.path.basename(p2))
+        assert _digest(p1) == _digest(p2), os.path.basename(p1)

@@ -1,0 +1,141 @@
+"""The report: written from the store alone, complete, deterministic."""
+
+import hashlib
+import json
+import os
+import re
+
+import pytest
+import xarray as xr
+
+import figures
+from figures import report
+from figures.compare import compare
+from figures.data import MissingInputError
+from figures.markdown_html import to_html
+from figures.paper_values import PAPER_VALUES
+
+from tests.test_figures_store import FAILED, copy_store, figure_store, write_store  # noqa: F401
+
+
+def _read(path):
+    with open(path, "rb") as fh:
+        return fh.read()
+
+
+@pytest.fixture(scope="module")
+def written(figure_store):
+    out_dir, _ = figure_store
+    md = report.write_report(out_dir)
+    return out_dir, md, _read(md).decode("utf-8")
+
+
+def test_report_files_exist(written):
+    out_dir, md, text = written
+    assert md == os.path.join(out_dir, "report.md")
+    assert os.path.getsize(md) > 1000
+    html = os.path.join(out_dir, "report.html")
+    assert os.path.getsize(html) > 1000
+    page = _read(html).decode("utf-8")
+    assert page.startswith("<!DOCTYPE html>") and "<table>" in page
+
+
+def test_report_shows_every_figure_that_exists(written):
+    out_dir, md, text = written
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
+    assert len(images) == len(figures.FIGURES)
+    for rel in images:
+        assert os.path.exists(os.path.join(out_dir, rel)), rel
+    page = _read(os.path.join(out_dir, "report.html")).decode("utf-8")
+    assert page.count("<img ") == len(figures.FIGURES)
+
+
+def test_report_compares_every_paper_value(written):
+    out_dir, md, text = written
+    for entry in PAPER_VALUES.values():
+        assert entry.quantity in text, entry.key
+    # known answers of the hand-built store: onset 0.3 (paper 0.3), plateau 0.7 (paper 0.75)
+    from figures.data import load_store
+    rows = dict((r["key"], r) for r in compare(*load_store(out_dir)))
+    assert rows["onset_noring"]["this"] == "0.3" and rows["onset_noring"]["difference"] == "+0"
+    assert rows["plateau_noring"]["difference"] == "-0.05"
+    assert rows["plateau_ring"]["difference"] == "agrees"      # no Ring plateau in the store
+    assert rows["tilt_noring_max"]["difference"] == "0 (inside)"  # No-ring stays below 5°
+    assert rows["tilt_ring_2d"]["difference"].endswith("(outside)")  # 70° is not 80-90°
+    # Ring below No-ring at every Γ above the onset except 1.2, where both are fully sunk
+    assert rows["ring_sinks_less"]["this"] == "less at 4, equal within the spread at 1, more at 0 of 5 Γ"
+    assert rows["ring_sinks_less"]["difference"] == "partly"
+
+
+def test_report_names_what_failed(written):
+    out_dir, md, text = written
+    from figures.data import load_store
+    study = load_store(out_dir)[0]
+    failed_id = str(study["run_id"].sel(intruder=FAILED[0], gamma=FAILED[1], seed=FAILED[2]).values)
+    section = text.split("## What failed", 1)[1].split("\n## ", 1)[0]
+    assert failed_id in section
+    assert "runs/%s.log" % failed_id in section
+    assert "1 of 24 runs did not complete" in section
+
+
+def test_report_provenance(written):
+    out_dir, md, text = written
+    section = text.split("## Provenance", 1)[1]
+    assert "2023.02a" in section and "0123456789abcdef" in section
+    assert "| grain_diameter | 0.004 |" in section
+    assert re.search(r"\| gamma \| 0\.2, 0\.4, 0\.6, 0\.8, 1\.0, 1\.2 \|", section)
+
+
+def test_report_is_deterministic(written, tmp_path):
+    out_dir, md, text = written
+    again = copy_store(out_dir, str(tmp_path / "again"))
+    # the same figures too, so that only the report could differ
+    import shutil
+    shutil.copytree(os.path.join(out_dir, "figures"), os.path.join(again, "figures"))
+    md2 = report.write_report(again)
+    assert hashlib.sha256(_read(md2)).hexdigest() == hashlib.sha256(text.encode("utf-8")).hexdigest()
+    assert _read(os.path.join(again, "report.html")) == _read(os.path.join(out_dir, "report.html"))
+
+
+def test_report_without_figures_says_so(tmp_path):
+    out_dir = write_store(str(tmp_path / "nofig"), snapshots=False)
+    text = _read(report.write_report(out_dir)).decode("utf-8")
+    assert text.count("Not generated") == len(figures.FIGURES)
+
+
+def test_report_missing_summary_is_named(tmp_path):
+    out_dir = write_store(str(tmp_path / "nosum"), snapshots=False)
+    os.remove(os.path.join(out_dir, "summary.nc"))
+    with pytest.raises(MissingInputError) as err:
+        report.write_report(out_dir)
+    assert "summary.nc" in str(err.value)
+
+
+def test_report_with_one_intruder(tmp_path):
+    out_dir = write_store(str(tmp_path / "one"), intruders=("noring",), snapshots=False)
+    text = _read(report.write_report(out_dir)).decode("utf-8")
+    rows = [line for line in text.splitlines() if line.startswith("| Ring sinks less")]
+    assert rows and "needs both intruders" in rows[0]
+
+
+def test_excluded_runs_as_records(tmp_path):
+    out_dir = write_store(str(tmp_path / "ex"), snapshots=False)
+    path = os.path.join(out_dir, "summary.nc")
+    with xr.open_dataset(path) as ds:
+        summary = ds.load()
+    summary.attrs["excluded_runs"] = json.dumps([{"run_id": "abc", "intruder": "ring", "gamma": 0.2, "seed": 2,
+                                                  "status": "failed", "reason": "status 'failed'"}])
+    summary.to_netcdf(path)
+    text = _read(report.write_report(out_dir)).decode("utf-8")
+    assert "abc (gamma 0.2, intruder ring, seed 2): status 'failed'" in text
+
+
+def test_markdown_conversion():
+    page = to_html("# T\n\nsome **bold**, `a|b` and [link](x.pdf)\n\n| h | i |\n|---|---|\n| 1 \\| 2 | 3 |\n\n"
+                   "- one\n- two\n\n![cap](figures/a.png)\n")
+    assert "<h1>T</h1>" in page
+    assert "<strong>bold</strong>" in page and "<code>a|b</code>" in page and '<a href="x.pdf">link</a>' in page
+    assert "<td>1 | 2</td><td>3</td>" in page
+    assert page.count("<li>") == 2
+    assert '<img src="figures/a.png" alt="cap">' in page
+    assert "<script" not in to_html("<script>alert(1)</script>")
