@@ -4,6 +4,7 @@ import argparse
 import importlib
 import os
 import shlex
+import signal
 import sys
 import textwrap
 
@@ -240,6 +241,8 @@ def main(argv=None):
     """
     parser = build_parser()
     args = parser.parse_args(argv)
+    # a batch system's SIGTERM stops the runs as Ctrl-C does, journalled
+    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         return _main(args)
     except InputProblems as err:
@@ -253,6 +256,12 @@ def main(argv=None):
     except KeyboardInterrupt:
         say("run.py: interrupted; running runs were stopped and journalled; rerun the same command to resume")
         return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _terminate(signum, frame):
+    raise KeyboardInterrupt("signal %d" % signum)
 
 
 def _main(args):

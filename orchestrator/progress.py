@@ -1,5 +1,6 @@
 """Progress of a sweep: a tqdm bar on a terminal, plain log lines otherwise."""
 
+import os
 import sys
 import threading
 import time
@@ -25,7 +26,7 @@ class Progress(object):
         self._lock = threading.Lock()
         self._t0 = time.time()
         if bar is None:
-            bar = hasattr(self.stream, "isatty") and self.stream.isatty()
+            bar = hasattr(self.stream, "isatty") and self.stream.isatty() and _columns(self.stream) >= 40
         self._bar = None
         if bar:
             try:
@@ -82,3 +83,11 @@ class Progress(object):
     def _line(self, text):
         self.stream.write("sweep: " + text + "\n")
         self.stream.flush()
+
+
+def _columns(stream):
+    """Width of the terminal behind ``stream`` (0 if unknown: a bar would not show)."""
+    try:
+        return os.get_terminal_size(stream.fileno()).columns
+    except (OSError, ValueError, AttributeError):
+        return 0
