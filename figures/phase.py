@@ -120,7 +120,8 @@ def plot_phase(study, summary, out_dir):
         ax.set_ylabel("intruder (seeds side by side)")
         ax.set_xlabel(data.gamma_label(study))
         step = float(np.min(np.diff(g))) if g.size > 1 else 0.1
-        ax.set_xlim(float(g.min()) - 0.6 * step, float(g.max()) + 0.6 * step)
+        margin = 0.6 * min(step, 0.15)  # a wide Γ step must not leave half the panel empty
+        ax.set_xlim(float(g.min()) - margin, float(g.max()) + margin)
         ax.set_title("(a) regime (marker), θ_f (fill), Δh/H (size)")
         bar = fig.colorbar(cm.ScalarMappable(norm=tnorm, cmap=tcmap), ax=ax, pad=0.01, shrink=0.9)
         bar.set_label(data.axis_label("final tilt θ_f", "degree"))

@@ -119,10 +119,38 @@ def _header(study, summary, out_dir, runs):
     if note:
         lines += ["**The study varies more than intruder, Γ and seed; the figures and tables show only %s.**"
                   % note, ""]
-    sweep = study.attrs.get("sweep", "")
-    if sweep:
-        lines += ["Sweep: `%s`" % str(sweep).replace("`", "'"), ""]
+    lines += _sweep_lines(study.attrs.get("sweep", ""))
     return lines
+
+
+def _sweep_lines(sweep):
+    """The study's sweep attribute as a few readable lines."""
+    if not sweep:
+        return []
+    try:
+        spec = json.loads(str(sweep))
+    except ValueError:
+        spec = None
+    if not isinstance(spec, dict):
+        return ["Sweep: `%s`" % str(sweep).replace("`", "'"), ""]
+    lines = []
+    if spec.get("name") or spec.get("title"):
+        lines.append("- Sweep `%s` (%s): %s" % (spec.get("name", "?"), spec.get("kind", "?"), spec.get("title", "")))
+    if spec.get("source"):
+        lines.append("- Defined in `%s`" % os.path.basename(str(spec["source"])))
+    inner = spec.get("spec") if isinstance(spec.get("spec"), dict) else spec
+    base = inner.get("base")
+    if isinstance(base, dict) and base:
+        lines.append("- Set for every run: %s" % ", ".join("%s = %s" % (k, json.dumps(base[k], sort_keys=True))
+                                                           for k in sorted(base)))
+    for product in inner.get("product", []) or []:
+        if isinstance(product, dict):
+            lines.append("- Product of: %s" % "; ".join("%s in %s" % (k, json.dumps(v)) for k, v in product.items()))
+    if inner.get("runs"):
+        lines.append("- Plus %d explicit runs" % len(inner["runs"]))
+    if not lines:
+        lines.append("Sweep: `%s`" % json.dumps(spec, sort_keys=True))
+    return lines + [""]
 
 
 def _comparison(study, summary):

@@ -12,6 +12,8 @@ The run shown per intruder is the one at the highest Γ with a snapshot
 file (lowest seed among those), where sinking and tilting are strongest.
 """
 
+import os
+
 import numpy as np
 from matplotlib import cm, colors
 from matplotlib.collections import EllipseCollection
@@ -142,8 +144,9 @@ def plot_snapshot(study, summary, out_dir, intruder):
         chosen = choose_snapshot(out_dir, study, intruder)
         if chosen is None:
             return style.missing_figure(out_dir, name, title,
-                                        "no snapshot of a %s run in %s/snapshots/"
-                                        % (data.intruder_name(intruder), out_dir))
+                                        # no path: the bytes must not depend on where the store is
+                                        "no snapshot of a %s run in the store's snapshots/"
+                                        % data.intruder_name(intruder))
         path, snap = chosen
         surface = _surface(snap, study)
         pos0, rad0, present0, member0 = particles(snap, "initial")
@@ -153,7 +156,7 @@ def plot_snapshot(study, summary, out_dir, intruder):
         # snapshots, so the final panel shows where each layer went
         depth0 = (surface - pos0[:, 2]) * 1e3
         if not grains.any():
-            return style.missing_figure(out_dir, name, title, "snapshot %s holds no bed grain" % path)
+            return style.missing_figure(out_dir, name, title, "snapshots/%s holds no bed grain" % os.path.basename(path))
         top = max(float(np.nanmax(depth0[grains])), 1e-6)
         norm = colors.Normalize(vmin=0.0, vmax=top)
         # grey for a grain absent from the initial snapshot (no start depth)
@@ -171,7 +174,7 @@ def plot_snapshot(study, summary, out_dir, intruder):
         for ax, which, tag in zip(np.ravel(axes), ("initial", "final"), ("(a)", "(b)")):
             _draw(ax, snap, which, depth0, norm, cmap)
             ax.axhline(1e3 * surface, color="0.4", ls="--", lw=0.7)
-            ax.text(xlim[1], 1e3 * surface, "surface at t = 0 ", ha="right", va="bottom", fontsize=6.5,
+            ax.text(xlim[1], 1e3 * surface, "surface before shaking ", ha="right", va="bottom", fontsize=6.5,
                     color="0.3")
             ax.set_xlim(*xlim)
             ax.set_ylim(*zlim)
@@ -179,11 +182,14 @@ def plot_snapshot(study, summary, out_dir, intruder):
             ax.grid(False)
             ax.set_xlabel(data.axis_label("x (shaking direction)", "mm"))
             ax.set_ylabel(data.axis_label("z (up)", "mm"))
-            t = float(snap.attrs.get("time_%s" % which, np.nan))
-            ax.set_title("%s %s, t = %.2f s" % (tag, which, t), fontsize=8.5)
+            # the snapshot times are simulation times (deposition included);
+            # what matters is how long the bed had been shaken
+            shaken = float(snap.attrs.get("time_final", np.nan)) - float(snap.attrs.get("time_initial", np.nan))
+            ax.set_title("%s start of shaking" % tag if which == "initial"
+                         else "%s end of shaking, after %.2f s" % (tag, shaken), fontsize=8.5)
         bar = fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=np.ravel(axes).tolist(),
                            shrink=0.8, pad=0.02)
-        bar.set_label(data.axis_label("grain depth below the surface at t = 0", "mm"))
+        bar.set_label(data.axis_label("grain depth below the surface at the start", "mm"))
         section = ("quasi-2D slab, all grains" if geometry == "quasi2d"
                    else "3D bed, grains with |y − y_intruder| < 1 grain diameter")
         gamma = float(snap.attrs.get("gamma", np.nan))

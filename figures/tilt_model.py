@@ -4,7 +4,7 @@ Eq. 13 with D and S replaced by D/cos θ(t) and S/cos θ(t), θ(t) rising from
 0 to θ_max over the Ring's measured tilt time, θ_max = 0 … π/3 in steps of
 π/15 (``analysis.model.tilt_family``).  a and b are the p = 0 fit of the
 run shown in Fig. 9 (from ``summary.nc``).  The paper's inset, the last three
-seconds, is a side panel here.  Where the study has a Ring run at the same Γ,
+seconds (or the last half, if the model settles sooner), is a side panel here.  Where the study has a Ring run at the same Γ,
 Eq. 13 driven by that run's measured θ(t) is drawn too, with its measured
 depth, over the recorded time.
 """
@@ -88,7 +88,8 @@ def plot_tilt_model(study, summary, out_dir):
             tilt_time, tilt_note = DEFAULT_TILT_TIME, "no Ring tilt time in summary.nc; default"
         duration = float(np.nanmax(study["time"].values))
         # long enough to settle: several relaxation times 1/a beyond the ramp
-        t_end = max(duration, tilt_time + 5.0 / a, 4.0)
+        t_end = max(duration, tilt_time + 6.0 / a)
+        tail = min(3.0, 0.5 * t_end)
         t = np.linspace(0.0, t_end, 600)
         family = model.tilt_family(t, a, b, theta_max_values=THETA_MAX, tilt_time=tilt_time)
         # the paper's inset as a side panel: inside, it hid the measured curves
@@ -96,7 +97,7 @@ def plot_tilt_model(study, summary, out_dir):
                                         gridspec_kw={"width_ratios": [2.2, 1.0]})
         norm = colors.Normalize(vmin=0.0, vmax=float(np.degrees(THETA_MAX[-1])))
         cmap = plt.get_cmap("plasma_r")
-        last = t >= t_end - 3.0
+        last = t >= t_end - tail
         for theta_max in sorted(family):
             h = data.display(family[theta_max], "m")[0]
             color = cmap(0.1 + 0.8 * norm(np.degrees(theta_max)))
@@ -119,7 +120,7 @@ def plot_tilt_model(study, summary, out_dir):
         ax.set_title("Eq. 13, a = %.3g 1/s, b = %.3g mm/s (No-ring Γ = %g, seed %s, p = 0 fit);\n"
                      "θ(t): half-cosine ramp over %.2f s (%s)"
                      % (a, 1e3 * b, run["gamma"], run["seed"], tilt_time, tilt_note), fontsize=8)
-        inset.set_title("the model's last 3 s (the paper's inset)", fontsize=8)
+        inset.set_title("the model's last %.2g s (the paper's inset: last 3 s)" % tail, fontsize=8)
         inset.set_xlabel(data.axis_label("t", "s"))
         inset.set_ylabel(data.axis_label("h", "mm"))
         bar = fig.colorbar(cm.ScalarMappable(norm=norm, cmap=colors.ListedColormap(

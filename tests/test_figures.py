@@ -46,21 +46,13 @@ def test_every_figure_file_exists_and_is_nonempty(figure_store):
 
 
 def test_regeneration_is_byte_identical(figure_store, tmp_path):
+    """Regenerated from a copy of the inputs alone, elsewhere: the same bytes."""
     out_dir, paths = figure_store
     again = copy_store(out_dir, str(tmp_path / "again"))
     paths2 = figures.make_figures(again, strict=True)
     assert [os.path.basename(p) for p in paths2] == [os.path.basename(p) for p in paths]
     for p1, p2 in zip(paths, paths2):
         assert _digest(p1) == _digest(p2), os.path.basename(p1)
-
-
-def test_figures_read_only_the_store(figure_store, tmp_path):
-    """A copy of study.nc, summary.nc and snapshots/ elsewhere gives the same figures."""
-    out_dir, paths = figure_store
-    # the copy lives in a different directory, so nothing beside the inputs
-    # (runs/, logs, the cwd) can be what the figures read
-    assert not os.path.exists(os.path.join(out_dir, "runs"))
-    assert os.path.exists(os.path.join(out_dir, "snapshots"))
 
 
 def test_missing_input_file_is_named(tmp_path):
@@ -72,7 +64,7 @@ def test_missing_input_file_is_named(tmp_path):
     assert not os.path.exists(os.path.join(out_dir, "figures"))
 
 
-def test_store_missing_one_intruder_still_gives_the_other_figures(tmp_path):
+def test_store_missing_one_intruder_still_gives_the_other_figures(tmp_path, monkeypatch):
     out_dir = write_store(str(tmp_path / "noring_only"), intruders=("noring",))
     paths = figures.make_figures(out_dir, strict=True)
     for path in _expected(out_dir):
@@ -80,6 +72,11 @@ def test_store_missing_one_intruder_still_gives_the_other_figures(tmp_path):
     # the Ring snapshot figure says it has no data; the No-ring one is drawn
     assert b"no snapshot" in _png_text(os.path.join(out_dir, "figures", "fig05_snapshot_ring.png"))
     assert b"no snapshot" not in _png_text(os.path.join(out_dir, "figures", "fig04_snapshot_noring.png"))
+    # a notice does not depend on where the store is either
+    again = copy_store(out_dir, str(tmp_path / "elsewhere"))
+    monkeypatch.setattr(figures, "FIGURES", OrderedDict([("fig05_snapshot_ring", figures.FIGURES["fig05_snapshot_ring"])]))
+    for p2 in figures.make_figures(again, strict=True):
+        assert _digest(p2) == _digest(os.path.join(out_dir, "figures", os.path.basename(p2)))
 
 
 def test_missing_summary_variables_are_said_on_the_figure(tmp_path, monkeypatch):
