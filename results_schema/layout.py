@@ -63,6 +63,7 @@ RUN_SERIES = OrderedDict([
     ("center_z", Var("m", "z of the intruder's geometric centre")),
     ("wall_x", Var("m", "displacement of the box walls along x")),
     ("kinetic_energy", Var("J", "kinetic energy of the bed grains (translation and rotation)")),
+    ("surface_slip", Var("m", "mean x displacement of the surface grains relative to the box walls")),
     ("intruder_contacts", Var("1", "number of contacts on the intruder", "int64")),
 ])
 

@@ -24,7 +24,7 @@ class Result(object):
     def __init__(self):
         self.series = dict((name, []) for name in (
             "time", "depth", "tilt", "tilt_azimuth", "center_x", "center_y", "center_z", "wall_x",
-            "kinetic_energy", "intruder_contacts"))
+            "kinetic_energy", "surface_slip", "intruder_contacts"))
         self.attrs = {}
         self.snapshots = {}
 
@@ -95,15 +95,31 @@ def snapshot(intruder):
 class Recorder(object):
     """Appends one row of the series (see results_schema.layout.RUN_SERIES)."""
 
-    def __init__(self, result, intruder, wall_id, t0, z0):
+    def __init__(self, result, intruder, wall_id, t0, z0, surface_ids):
         self.result, self.intruder, self.wall_id = result, intruder, wall_id
         self.t0, self.z0 = t0, z0
         self.x0 = O.bodies[wall_id].state.pos[0]
+        self.surface_ids = surface_ids
+        self.surface_x0 = sum(O.bodies[i].state.pos[0] for i in surface_ids) / max(1, len(surface_ids))
+
+    def surface_slip(self, wall_x):
+        """How far the surface layer has slid along x relative to the box (m).
+
+        Below the fluidization threshold the bed moves with the box and this
+        stays near 0; above it the top layers lag and it oscillates (the
+        Coulomb picture: sliding when Gamma exceeds the bulk friction).
+        """
+        if not self.surface_ids:
+            return float("nan")
+        mean_x = sum(O.bodies[i].state.pos[0] for i in self.surface_ids) / len(self.surface_ids)
+        return mean_x - self.surface_x0 - wall_x
 
     def record(self):
         s = self.result.series
         s["time"].append(O.time - self.t0)
-        s["wall_x"].append(O.bodies[self.wall_id].state.pos[0] - self.x0)
+        wall_x = O.bodies[self.wall_id].state.pos[0] - self.x0
+        s["wall_x"].append(wall_x)
+        s["surface_slip"].append(self.surface_slip(wall_x))
         total_ke = utils.kineticEnergy()
         if self.intruder is None:
             for name in ("center_x", "center_y", "center_z", "depth", "tilt", "tilt_azimuth"):
@@ -123,6 +139,18 @@ class Recorder(object):
         s["kinetic_energy"].append(total_ke - self.intruder.kinetic_energy())
 
 
+def surface_grains(record, result):
+    """Ids of the grains in the top two diameters of the bed, away from the side walls."""
+    top = result.attrs["bed_surface_z"] - 2.0 * record["grain_diameter"]
+    margin = 2.0 * record["grain_diameter"]
+    ids = []
+    for i in scene.grain_ids():
+        p = O.bodies[i].state.pos
+        if p[2] > top and margin < p[0] < record["box_x"] - margin:
+            ids.append(i)
+    return ids
+
+
 def record_interval_steps(record):
     """Steps between records: ``record_every``, or 40 records per shaking cycle."""
     if record["record_every"] > 0:
@@ -137,7 +165,7 @@ def shake(record, result, intruder, walls):
     result.attrs["amplitude"] = scene.start_shaking(record, walls)
     t0 = O.time
     z0 = intruder.centre()[2] if intruder else 0.0
-    recorder = Recorder(result, intruder, walls[0], t0, z0)
+    recorder = Recorder(result, intruder, walls[0], t0, z0, surface_grains(record, result))
     every = record_interval_steps(record)
     total = int(round(record["duration"] / O.dt))
     done = 0
