@@ -63,7 +63,7 @@ def choose_fit_run(study, summary, intruder="noring"):
                 best_p=value("best_p"), slope=value("initial_sink_velocity"), h_eq=value("final_depth"))
 
 
-def _model():
+def analysis_model():
     """The analysis's model module, or None if it is not importable."""
     try:
         from analysis import model
@@ -91,7 +91,7 @@ def plot_model_fits(study, summary, out_dir):
         The PNG and PDF paths.
     """
     with style.style():
-        model = _model()
+        model = analysis_model()
         run = choose_fit_run(study, summary)
         if model is None:
             return style.missing_figure(out_dir, NAME, TITLE, "analysis.model is not importable")

@@ -14,7 +14,7 @@ from matplotlib import cm, colors
 import matplotlib.pyplot as plt
 
 from . import data, style
-from .model_fits import choose_fit_run, _model
+from .model_fits import analysis_model, choose_fit_run
 
 NAME = "fig10_tilt_model"
 TITLE = "Fig. 10 - Eq. 13 with D/cos θ(t) and S/cos θ(t), θ_max = 0 … π/3 in steps of π/15"
@@ -74,7 +74,7 @@ def plot_tilt_model(study, summary, out_dir):
         The PNG and PDF paths.
     """
     with style.style():
-        model = _model()
+        model = analysis_model()
         run = choose_fit_run(study, summary)
         if model is None or not hasattr(model, "tilt_family"):
             return style.missing_figure(out_dir, NAME, TITLE, "analysis.model.tilt_family is not importable")
