@@ -312,7 +312,6 @@ def _main(args):
 
 
 def _run_stages(args, sweep, store, executor, only):
-    from .collect import CollectError, collect
     from .sweeping import run_sweep
     status = 0
     stages = ["sweep", "collect", "analyze", "figures", "report"] if args.stage == "all" else [args.stage]
@@ -325,6 +324,8 @@ def _run_stages(args, sweep, store, executor, only):
             if result.failures:
                 status = 1
         elif stage == "collect":
+            # xarray is imported only for the stages that need it
+            from .collect import CollectError, collect
             try:
                 collect(store, sweep, say=say, force=args.force)
             except CollectError as err:

@@ -11,14 +11,15 @@ import math
 
 #: particle-steps per core-second, by geometry: 3D from ../shared/physics.md
 #: (a bed of ~4300 spheres, one core, Debian YADE 2023.02a); quasi2d measured
-#: here with yade_scripts/shake.py (shaking phase: shake_steps x particles /
-#: shake_wall_time of the run files).
-THROUGHPUT = {"3d": 1.4e6, "quasi2d": 0.45e6}
+#: here with yade_scripts/shake.py, shaking phase (shake_steps x particles /
+#: shake_wall_time of the run file): 0.72e6 for 527 particles on a quiet
+#: core, 0.45e6 for 325 (fixed costs per step weigh more in tiny beds).
+THROUGHPUT = {"3d": 1.4e6, "quasi2d": 0.7e6}
 #: seconds of one core to start YADE, build the scene and write the file
 STARTUP = 2.0
-#: simulated seconds to deposit a bed
-DEPOSIT_TIME = 1.0
-#: simulated seconds for the intruder to come to rest before shaking
+#: simulated seconds to deposit a bed (measured 0.34-0.64 s in quasi2d beds)
+DEPOSIT_TIME = 0.6
+#: simulated seconds for the intruder to come to rest (measured 0.3-0.55 s)
 SETTLE_TIME = 0.5
 
 
