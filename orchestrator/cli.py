@@ -290,9 +290,11 @@ def _main(args):
         except ValueError as err:
             raise InputProblems([str(err)])
         problems.extend(executor.preflight(store))
-    if args.stage == "table":
-        from .table import path_problems
-        problems.extend(path_problems(store.root, "--out"))
+    if args.stage == "table" or (executor is not None and executor.name == "yade-batch"):
+        from .table import path_problems, table_problems
+        if args.stage == "table":
+            problems.extend(path_problems(store.root, "--out"))
+        problems.extend(table_problems(sweep))
     lock = StoreLock(store.lock_path)
     if not problems:
         try:

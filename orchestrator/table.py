@@ -37,6 +37,18 @@ def path_problems(path, what):
     return problems
 
 
+def table_problems(sweep):
+    """Values of a sweep that a yade-batch table cannot hold (list of str)."""
+    problems = []
+    for record in sweep.records:
+        for name, value in record.params.items():
+            try:
+                format_value(value)
+            except ValueError as err:
+                problems.append("run %s (%s): parameter %r: %s" % (record.run_id, sweep.label(record), name, err))
+    return problems
+
+
 def format_value(value):
     """A parameter value as a table cell (a Python literal without blanks)."""
     if isinstance(value, bool):

@@ -331,3 +331,8 @@ def test_unreachable_dask_scheduler_is_reported_quickly(tmp_path):
 def test_table_stage_needs_paths_a_table_can_hold(tmp_path):
     done = run_py("table", "--preset", "smoke", "--out", tmp_path / "a b")
     assert done.returncode == 2 and "contains blanks" in done.output, done
+    sweep = write(tmp_path, '[base]\nvtk_dir = "a b"\n')
+    done = run_py("sweep", "--sweep", sweep, "--out", tmp_path / "o", "--executor", "yade-batch")
+    assert done.returncode == 2 and "parameter 'vtk_dir': value 'a b' cannot go into a yade-batch table" \
+        in done.output, done
+    assert not (tmp_path / "o").exists()
