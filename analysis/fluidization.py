@@ -1,0 +1,94 @@
+"""Where the bed starts to slide: the surface layer's slip against the box.
+
+The Coulomb picture of a dry bed shaken sideways (Clement et al., PRE 97,
+022905, 2018): the bed moves with the box as a solid while the peak inertial
+force stays below the bulk friction, Gamma < mu_eff, and its surface layers
+slide above that.  The run script records ``surface_slip``, the mean x
+displacement of the top two grain layers relative to the walls; below the
+threshold it is a micrometre-sized elastic wobble, above it a slip of a
+sizeable fraction of the wall amplitude every cycle.  These functions turn it
+into a slip amplitude per run and a sliding threshold across Gamma.
+"""
+
+import numpy as np
+
+from . import cycles
+
+
+def slip_amplitude(time, slip, freq, n_cycles=3):
+    """Half the peak-to-peak surface slip over the last whole cycles (m).
+
+    Parameters
+    ----------
+    time : array (s)
+    slip : array (m)
+        ``surface_slip`` of one run.
+    freq : float
+        Shaking frequency (Hz).
+    n_cycles : int
+        How many of the last whole cycles to use (fewer if the run is shorter).
+
+    Returns
+    -------
+    float
+        Amplitude after removing a linear drift over the window, NaN if the
+        record has no whole cycle.
+    """
+    t = np.asarray(time, dtype=float)
+    y = np.asarray(slip, dtype=float)
+    ok = np.isfinite(t) & np.isfinite(y)
+    t, y = t[ok], y[ok]
+    n = cycles.n_whole_cycles(t, freq)
+    if n < 1:
+        return float("nan")
+    use = min(n_cycles, n)
+    t_end = n / freq
+    window = (t >= t_end - use / freq) & (t <= t_end)
+    if window.sum() < 4:
+        return float("nan")
+    tw, yw = t[window], y[window]
+    trend = np.polyval(np.polyfit(tw, yw, 1), tw)
+    detrended = yw - trend
+    return 0.5 * float(detrended.max() - detrended.min())
+
+
+def sliding_threshold(gamma, amplitude, floor):
+    """Lowest Gamma from which the slip amplitude stays above ``floor``.
+
+    Parameters
+    ----------
+    gamma : array
+        Shaking strengths, any order.
+    amplitude : array (m)
+        Slip amplitude of each (seed-mean if several).
+    floor : float (m)
+        The amplitude that counts as sliding (e.g. 5 % of a grain diameter).
+
+    Returns
+    -------
+    dict
+        ``gamma_slide`` (NaN if never), ``gamma_last_solid`` (the highest Gamma
+        below it, NaN if none) and ``reason``.
+    """
+    g = np.asarray(gamma, dtype=float)
+    a = np.asarray(amplitude, dtype=float)
+    ok = np.isfinite(g) & np.isfinite(a)
+    g, a = g[ok], a[ok]
+    order = np.argsort(g)
+    g, a = g[order], a[order]
+    above = a > floor
+    if not above.any():
+        return {"gamma_slide": float("nan"), "gamma_last_solid": float(g[-1]) if g.size else float("nan"),
+                "reason": "no Gamma slides by more than %g m" % floor}
+    # the first index from which every higher Gamma also slides
+    first = len(g)
+    for i in range(len(g) - 1, -1, -1):
+        if not above[i]:
+            break
+        first = i
+    if first == len(g):
+        return {"gamma_slide": float("nan"), "gamma_last_solid": float("nan"),
+                "reason": "the highest Gamma does not slide"}
+    last_solid = float(g[first - 1]) if first > 0 else float("nan")
+    return {"gamma_slide": float(g[first]), "gamma_last_solid": last_solid,
+            "reason": "slip amplitude above %g m from this Gamma on" % floor}

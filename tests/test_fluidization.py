@@ -1,0 +1,33 @@
+"""Known answers for the bed's sliding threshold (analysis.fluidization)."""
+
+import numpy as np
+
+from analysis import fluidization
+
+
+def _slip(amplitude, drift=0.0, freq=5.0, duration=1.5, dt=0.005, noise=0.0, seed=0):
+    t = np.arange(0, duration + 1e-9, dt)
+    rng = np.random.default_rng(seed)
+    return t, amplitude * np.sin(2 * np.pi * freq * t + 0.4) + drift * t + noise * rng.standard_normal(t.size)
+
+
+def test_amplitude_of_a_drifting_sine_is_recovered():
+    t, y = _slip(1.2e-3, drift=4e-3, noise=2e-6)
+    assert abs(fluidization.slip_amplitude(t, y, 5.0) - 1.2e-3) < 0.02 * 1.2e-3
+
+
+def test_amplitude_needs_a_whole_cycle():
+    t, y = _slip(1e-3, duration=0.1)
+    assert np.isnan(fluidization.slip_amplitude(t, y, 5.0))
+
+
+def test_threshold_is_the_first_gamma_that_slides_for_good():
+    gamma = np.array([0.5, 0.1, 0.2, 0.3, 0.4, 0.6])
+    amp = np.array([2e-3, 1e-6, 3e-4, 2e-6, 8e-4, 3e-3])  # 0.2 is a lone jolt: not yet sliding
+    out = fluidization.sliding_threshold(gamma, amp, floor=2e-4)
+    assert out["gamma_slide"] == 0.4 and out["gamma_last_solid"] == 0.3
+
+
+def test_threshold_missing_when_nothing_slides():
+    out = fluidization.sliding_threshold([0.1, 0.2], [1e-6, 2e-6], floor=2e-4)
+    assert np.isnan(out["gamma_slide"]) and "no Gamma" in out["reason"]
