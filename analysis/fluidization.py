@@ -31,7 +31,7 @@ def slip_amplitude(time, slip, freq, n_cycles=3):
     Returns
     -------
     float
-        Amplitude after removing a linear drift over the window, NaN if the
+        Amplitude after removing the drift between cycle means, NaN if the
         record has no whole cycle.
     """
     t = np.asarray(time, dtype=float)
@@ -47,8 +47,12 @@ def slip_amplitude(time, slip, freq, n_cycles=3):
     if window.sum() < 4:
         return float("nan")
     tw, yw = t[window], y[window]
-    trend = np.polyval(np.polyfit(tw, yw, 1), tw)
-    detrended = yw - trend
+    # the drift from one cycle mean to the next; a least-squares line would
+    # also absorb part of the oscillation itself
+    k = np.minimum(np.floor((tw - (t_end - use / freq)) * freq + 1e-9), use - 1)
+    means = np.array([yw[k == j].mean() for j in range(use)])
+    slope = (means[-1] - means[0]) / ((use - 1) / freq) if use > 1 else 0.0
+    detrended = yw - slope * tw
     return 0.5 * float(detrended.max() - detrended.min())
 
 
