@@ -60,8 +60,9 @@ def _criteria(o):
     onset = ("lowest Gamma from which the final %s of the seed-mean curve, and at every higher Gamma, "
              "exceeds the floor %s")
     plateau = ("first Gamma of the trailing run of flat steps of the seed-mean final %s, spanning >= %d "
-               "Gammas above the onset; a step is flat if |change| <= max(%g * steepest slope * dGamma, "
-               "%g sqrt(2) noise), noise = max(median run spread, median standard error of the mean)")
+               "Gammas above the onset, with no earlier value above its level by more than one flat step; "
+               "a step is flat if |change| <= max(%g * steepest slope * dGamma, %g sqrt(2) noise), "
+               "noise = max(median run spread, median standard error of the mean)")
     seeds = "standard deviation (ddof=1) of the same rule applied to each seed's curve alone"
     return dict(
         final_depth="mean of the last min(%d, quarter of the record) whole-cycle means of depth"
@@ -99,7 +100,8 @@ def _criteria(o):
         gamma_onset=onset % ("depth", "depth_floor"),
         gamma_onset_spread=seeds,
         gamma_onset_fit="intercept of the least-squares line final_depth_mean = alpha (Gamma - Gamma*) "
-                        "over gamma_onset <= Gamma < gamma_plateau (Eq. 1)",
+                        "over gamma_onset <= Gamma < gamma_plateau (Eq. 1); NaN unless alpha > 0 and Gamma* "
+                        "lies between one step below the last Gamma under the floor and gamma_onset",
         alpha="slope of the Eq. 1 line (see gamma_onset_fit)",
         gamma_plateau=plateau % ("depth", o["plateau_min_points"], o["slope_fraction"],
                                  o["onset_noise_factor"]),

@@ -16,14 +16,17 @@ onset (``gamma_onset``, ``gamma_tilt_onset``)
 Eq. 1 fit (``gamma_onset_fit``, ``alpha``)
     Straight line ``dh = alpha (Gamma - Gamma*)`` by least squares over the
     rising points, onset <= Gamma < plateau (all above the onset when no
-    plateau); needs at least 2 points.
+    plateau); needs at least 2 points, alpha > 0, and Gamma* between one step
+    below the last Gamma under the floor and the onset (else NaN: the line
+    does not describe where sinking starts).
 plateau (``gamma_plateau``, ``gamma_tilt_plateau``)
     A step between neighbouring Gammas is flat when its change is at most
     ``max(slope_fraction * s_max * dGamma, noise_factor * sqrt(2) * noise)``,
     s_max being the steepest rise over the range.  The plateau starts at the
     first Gamma of the trailing run of flat steps, if that run spans at least
-    ``min_points`` Gammas (default 3) and lies above the onset; otherwise NaN
-    with the reason.
+    ``min_points`` Gammas (default 3), lies above the onset, and no earlier
+    value stands above its mean level by more than one flat step (the curve
+    rises into it); otherwise NaN with the reason.
 """
 
 import numpy as np
@@ -125,7 +128,8 @@ def fit_eq1(gamma, values, onset, plateau=float("nan")):
     dict
         ``alpha`` (m per unit Gamma), ``alpha_err``, ``gamma_star`` (the
         intercept Gamma*), ``gamma_star_err``, ``n_points``, ``reason``
-        ("" when fitted).  Errors are NaN with only 2 points.
+        ("" when fitted; see the module docstring for when it does not
+        apply).  Errors are NaN with only 2 points.
     """
     nan = float("nan")
     out = dict(alpha=nan, alpha_err=nan, gamma_star=nan, gamma_star_err=nan, n_points=0, reason="")
@@ -133,6 +137,7 @@ def fit_eq1(gamma, values, onset, plateau=float("nan")):
         out["reason"] = "no onset in range"
         return out
     g, v = _sorted_finite(gamma, values)
+    below = g[g < onset - 1e-12]
     sel = g >= onset - 1e-12
     if np.isfinite(plateau):
         sel &= g < plateau - 1e-12
@@ -147,7 +152,16 @@ def fit_eq1(gamma, values, onset, plateau=float("nan")):
     if not alpha > 0:
         out["reason"] = "final depth does not rise with Gamma above the onset"
         return out
-    out.update(alpha=float(alpha), gamma_star=float(-c / alpha))
+    gamma_star = float(-c / alpha)
+    # Eq. 1 applies if its line meets zero where the data left the floor:
+    # between one step below the last Gamma under the floor and the onset.
+    if below.size:
+        lo = below[-1] - (onset - below[-1])
+        if not lo - 1e-9 <= gamma_star <= onset + 1e-9:
+            out["reason"] = ("Eq. 1 does not describe the points: its line crosses zero at Gamma %.4g, outside "
+                             "[%.4g, %.4g] where the final depth leaves the floor" % (gamma_star, lo, onset))
+            return out
+    out.update(alpha=float(alpha), gamma_star=gamma_star)
     if g.size > 2:
         resid = v - X @ coef
         s2 = float(resid @ resid) / (g.size - 2)
@@ -214,7 +228,16 @@ def gamma_plateau(gamma, values, noise=0.0, onset=None, slope_fraction=SLOPE_FRA
                           "(need %d)" % (n_flat, "" if n_flat == 1 else "s", min_points))
     if onset is not None and g[start] < onset - 1e-12:
         return nan, nan, "flat stretch starts below the onset"
-    return float(g[start]), float(np.mean(v[start:])), ""
+    level = float(np.mean(v[start:]))
+    # Saturation means rising into the flat top: an earlier value standing
+    # clearly above it makes the flat stretch a dip, not a plateau.
+    tol_step = max(slope_fraction * s_max * (g[start] - g[start - 1]), tol_noise)
+    higher = np.nonzero(v[:start] > level + tol_step)[0]
+    if higher.size:
+        k = higher[np.argmax(v[higher])]
+        return nan, nan, ("no saturation: the flat stretch from Gamma %.4g (level %.4g) lies below the value "
+                          "at Gamma %.4g (%.4g)" % (g[start], level, g[k], v[k]))
+    return float(g[start]), level, ""
 
 
 def seed_statistics(values, axis=-1):

@@ -75,6 +75,19 @@ def test_range_without_plateau_is_nan_with_reason():
     assert fit["n_points"] == int(np.sum(gamma >= g_on - 1e-12))
 
 
+def test_flat_stretch_after_a_peak_is_not_a_plateau():
+    # a noisy single-seed curve: deep at 0.45, then flat lower down
+    gamma = np.array([0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.2])
+    dh = np.array([0.3, 0.6, 1.5, 6.4, 2.5, 3.0, 5.4]) * 1e-3
+    g_on, _ = thr.gamma_onset(gamma, dh, 0.002)
+    assert g_on == 0.45
+    g_pl, level, reason = thr.gamma_plateau(gamma, dh, onset=g_on)
+    assert np.isnan(g_pl) and "no saturation" in reason and "0.45" in reason
+    # nor does Eq. 1 describe it: the line through 0.45 .. 1.2 meets zero far away
+    fit = thr.fit_eq1(gamma, dh, g_on, g_pl)
+    assert np.isnan(fit["alpha"]) and "does not describe" in fit["reason"]
+
+
 def test_no_onset_in_range():
     gamma = np.linspace(0.1, 1.2, 9)
     rng = np.random.default_rng(3)
