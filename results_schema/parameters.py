@@ -7,9 +7,9 @@ Python (standard library only) because two interpreters import it: YADE's
 orchestrator validates sweeps and computes run ids with it).
 
 A run is a parameter record.  Its id is a hash of the canonical,
-type-normalised record (every parameter, defaults filled in), so ``1`` and
-``1.0`` give the same id, and changing a default gives new ids rather than
-silently mixing old and new physics under one name.
+type-normalised record, so ``1`` and ``1.0`` give the same id.  Only values
+that differ from the defaults are hashed, with a version number that is
+bumped whenever a default changes (see :func:`canonical_json`).
 """
 
 import hashlib
@@ -292,11 +292,31 @@ def _canonical_value(value):
     return value
 
 
+def _changed(record, names):
+    """The parameters among ``names`` whose value differs from the default, canonical."""
+    return dict((name, _canonical_value(record[name])) for name in names if record[name] != DEFAULTS[name])
+
+
 def canonical_json(record):
-    """The canonical text a run id hashes: sorted keys, id parameters only."""
-    data = dict((name, _canonical_value(record[name])) for name in ID_PARAMETERS)
+    """The canonical text a run id hashes.
+
+    Only the id parameters that differ from their defaults go in (sorted), with
+    :data:`PARAMETERS_VERSION`: adding a parameter whose default keeps the old
+    behaviour leaves every id as it was, so stored runs stay valid.  Changing
+    a default changes the physics of every run that relies on it: bump
+    PARAMETERS_VERSION then (``tests/test_parameters.py`` pins the defaults to
+    catch it).
+    """
+    data = _changed(record, ID_PARAMETERS)
     data["parameters_version"] = PARAMETERS_VERSION
     return json.dumps(data, sort_keys=True, separators=(",", ":"))
+
+
+def defaults_fingerprint():
+    """SHA-256 (16 hex digits) of every id parameter's default: pinned by a test."""
+    data = dict((name, _canonical_value(DEFAULTS[name])) for name in ID_PARAMETERS)
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
 
 
 def run_id(values):
@@ -327,8 +347,11 @@ BED_PARAMETERS = ("geometry", "n_grains", "grain_diameter", "grain_spread", "box
 
 
 def bed_key(record):
-    """Stable key of the deposited bed a run starts from (16 hex digits)."""
-    data = dict((name, _canonical_value(record[name])) for name in BED_PARAMETERS)
+    """Stable key of the deposited bed a run starts from (16 hex digits).
+
+    Hashes the bed parameters that differ from their defaults, as run ids do.
+    """
+    data = _changed(record, BED_PARAMETERS)
     data["parameters_version"] = PARAMETERS_VERSION
     text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]

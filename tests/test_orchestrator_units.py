@@ -34,14 +34,15 @@ intruder_height = 0.02
 
 # ---------------------------------------------------------------- run ids
 def test_run_ids_are_pinned():
-    # golden values: they change only when results_schema.parameters changes a default
-    assert run_id({}) == "fa971fbacf181820"
+    # golden values: they change only when results_schema.parameters bumps PARAMETERS_VERSION
+    # or a preset changes
+    assert run_id({}) == "b7658a1a25714ace"
     smoke = load_preset("smoke")
     assert [(r.run_id, smoke.label(r)) for r in smoke.records] == [
-        ("69ba924647c2f7fc", "intruder=noring gamma=0.2 seed=1"),
-        ("8527849e46f4215e", "intruder=noring gamma=1 seed=1"),
-        ("db5b4a65fe254350", "intruder=ring gamma=0.2 seed=1"),
-        ("b0dae31127986035", "intruder=ring gamma=1 seed=1"),
+        ("e995f7fcaed6f31f", "intruder=noring gamma=0.2 seed=1"),
+        ("94dd45aaa310a839", "intruder=noring gamma=1 seed=1"),
+        ("f7f7f028267771e8", "intruder=ring gamma=0.2 seed=1"),
+        ("19716e57f5403c34", "intruder=ring gamma=1 seed=1"),
     ]
 
 
