@@ -21,6 +21,7 @@ import numpy as np
 from results_schema import layout, summary_layout
 
 from . import final as fin
+from . import fluidization
 from . import model
 from . import thresholds as thr
 
@@ -42,6 +43,8 @@ DEFAULT_OPTIONS = dict(
     slope_fraction=thr.SLOPE_FRACTION,
     plateau_min_points=thr.PLATEAU_MIN_POINTS,
     recipe_variant="slope",
+    slip_cycles=3,
+    slip_floor=2e-4,
     gravity=model.G,
 )
 
@@ -75,6 +78,10 @@ def _criteria(o):
         tilt_time=band % (o["rel_band"], "%g degree" % o["tilt_abs_band"], o["noise_factor"]),
         sink_time_cyclic=cyc % (o["rel_tol"], "%g m" % o["depth_abs_tol"], o["noise_factor"]),
         tilt_time_cyclic=cyc % (o["rel_tol"], "%g degree" % o["tilt_abs_tol"], o["noise_factor"]),
+        surface_slip_amplitude="half the peak-to-peak surface_slip over the last %d whole cycles, after "
+                               "removing the drift between cycle means" % o["slip_cycles"],
+        gamma_slide="lowest Gamma from which the seed-mean surface_slip_amplitude, and at every higher Gamma, "
+                    "exceeds %g m (the Coulomb threshold Gamma = mu_eff of the packing)" % o["slip_floor"],
         depth_settled="1 if sink_time_cyclic is defined: the cycle-mean depth changes by less than its "
                       "tolerance over every cycle from some boundary to the end; 0 if still moving at the end, "
                       "with fewer than 2 whole cycles, or left out",
@@ -310,6 +317,13 @@ def analyze_study(study, options=None):
         r = analyze_run(t, dvals[idx], tilt[idx], float(freq[idx]), o)
         for n, v in r.items():
             (ints if n in ints else res)[n][idx] = v
+    # the bed's own sliding is measured whether or not there is an intruder to analyse
+    if "surface_slip" in study.variables:
+        slip = study["surface_slip"].transpose(*(run_dims + ("time",))).values
+        for idx in np.ndindex(*shape):
+            if str(status[idx]) == "ok":
+                res["surface_slip_amplitude"][idx] = fluidization.slip_amplitude(
+                    t, slip[idx], float(freq[idx]), o["slip_cycles"])
 
     coords = dict((d, template[d]) for d in run_dims)
     for name in summary_layout.SUMMARY_COORDS:
@@ -396,6 +410,20 @@ def analyze_study(study, options=None):
             a = np.asarray(lst, dtype=float)
             a = a[np.isfinite(a)]
             iv[n + "_spread"][idx] = float(np.std(a, ddof=1)) if a.size > 1 else np.nan
+    # the sliding threshold of the bed surface, on the seed-mean slip amplitude
+    slip_l = np.transpose(res["surface_slip_amplitude"], order_run)
+    for n in ("gamma_slide", "gamma_last_solid"):
+        iv[n] = np.full(intr_shape, np.nan)
+    iv["gamma_slide_reason"] = np.full(intr_shape, "", dtype=object)
+    for idx in np.ndindex(*intr_shape):
+        with np.errstate(invalid="ignore"):
+            amp = np.nanmean(slip_l[idx], axis=-1) if np.isfinite(slip_l[idx]).any() else slip_l[idx][..., 0]
+        found = fluidization.sliding_threshold(gamma, amp, o["slip_floor"])
+        iv["gamma_slide"][idx] = found["gamma_slide"]
+        iv["gamma_last_solid"][idx] = found["gamma_last_solid"]
+        iv["gamma_slide_reason"][idx] = "" if np.isfinite(found["gamma_slide"]) else found["reason"]
+    float_names += ["gamma_slide", "gamma_last_solid"]
+    text_names += ["gamma_slide_reason"]
     for n in float_names:
         put(n, intr_dims, iv[n])
     for n in text_names:

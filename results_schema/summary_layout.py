@@ -77,6 +77,7 @@ SUMMARY_VARS = OrderedDict([
     ("fit_p1_b_err", _run("m/s", "Eq. 11 fit: 1-sigma error of b")),
     ("fit_p1_rms", _run("m", "Eq. 11 fit: rms residual")),
     ("best_p", _run("1", "density exponent p minimising Eq. 12 (paper's recipe)")),
+    ("surface_slip_amplitude", _run("m", "amplitude of the bed surface's slip against the box, last cycles")),
     ("best_p_sq_residual", _run("m^2", "sum of squared residuals of Eq. 12 at best_p")),
     # ------------------------------------------------- per (intruder, gamma)
     ("n_seeds", _gam("1", "number of analysed seeds", "int64")),
@@ -115,6 +116,9 @@ SUMMARY_VARS = OrderedDict([
     ("gamma_tilt_plateau", _intr("1", "Gamma from which the final tilt saturates")),
     ("gamma_tilt_plateau_spread", _intr("1", "tilt saturation Gamma, standard deviation of per-seed estimates")),
     ("gamma_tilt_plateau_reason", _intr("", "why gamma_tilt_plateau is NaN ('' if found)", "str")),
+    ("gamma_slide", _intr("1", "lowest Gamma from which the bed surface slides against the box")),
+    ("gamma_last_solid", _intr("1", "highest Gamma below gamma_slide at which the surface moves with the box")),
+    ("gamma_slide_reason", _intr("", "why gamma_slide is NaN ('' if found)", "str")),
     ("plateau_tilt", _intr("degree", "mean final tilt over the tilt plateau")),
 ])
 
