@@ -5,6 +5,7 @@ other tests work on copies of it with one or two runs removed, so each runs
 only one or two tiny YADE simulations (the deposited bed is reused).
 """
 
+import datetime
 import json
 import os
 import shlex
@@ -170,8 +171,10 @@ def test_dask_local_cluster(store_copy, smoke_store):
     assert sorted(starts(out, before)) == sorted([IDS[0], IDS[3]])
     finished = ends(out, before)
     assert [e["outcome"] for e in finished] == ["ok", "ok"]
-    # gathered as each finished: one end entry per run, written as it came
-    assert finished[0]["time"] < finished[1]["time"]
+    # gathered as each finished: each end is journalled within moments of the run's own end
+    for entry in finished:
+        lag = datetime.datetime.fromisoformat(entry["time"]) - datetime.datetime.fromisoformat(entry["end"])
+        assert lag.total_seconds() < 3, entry
     assert run_py("collect", "--out", out).returncode == 0
     _same_shape(out, smoke_store)
 
