@@ -44,7 +44,7 @@ DEFAULT_OPTIONS = dict(
     plateau_min_points=thr.PLATEAU_MIN_POINTS,
     recipe_variant="slope",
     slip_cycles=3,
-    slip_floor=2e-4,
+    slip_ratio=0.5,
     gravity=model.G,
 )
 
@@ -81,7 +81,8 @@ def _criteria(o):
         surface_slip_amplitude="half the peak-to-peak surface_slip over the last %d whole cycles, after "
                                "removing the drift between cycle means" % o["slip_cycles"],
         gamma_slide="lowest Gamma from which the seed-mean surface_slip_amplitude, and at every higher Gamma, "
-                    "exceeds %g m (the Coulomb threshold Gamma = mu_eff of the packing)" % o["slip_floor"],
+                    "exceeds %g of the wall amplitude (the Coulomb threshold Gamma = mu_eff of the packing)"
+                    % o["slip_ratio"],
         depth_settled="1 if sink_time_cyclic is defined: the cycle-mean depth changes by less than its "
                       "tolerance over every cycle from some boundary to the end; 0 if still moving at the end, "
                       "with fewer than 2 whole cycles, or left out",
@@ -411,6 +412,9 @@ def analyze_study(study, options=None):
             a = a[np.isfinite(a)]
             iv[n + "_spread"][idx] = float(np.std(a, ddof=1)) if a.size > 1 else np.nan
     # the sliding threshold of the bed surface, on the seed-mean slip amplitude
+    # relative to the wall amplitude A = Gamma g / (2 pi f)^2
+    f_med = _median(freq)
+    wall_amplitude = gamma * o["gravity"] / (2 * np.pi * f_med) ** 2
     slip_l = np.transpose(res["surface_slip_amplitude"], order_run)
     for n in ("gamma_slide", "gamma_last_solid"):
         iv[n] = np.full(intr_shape, np.nan)
@@ -418,7 +422,7 @@ def analyze_study(study, options=None):
     for idx in np.ndindex(*intr_shape):
         with np.errstate(invalid="ignore"):
             amp = np.nanmean(slip_l[idx], axis=-1) if np.isfinite(slip_l[idx]).any() else slip_l[idx][..., 0]
-        found = fluidization.sliding_threshold(gamma, amp, o["slip_floor"])
+        found = fluidization.sliding_threshold(gamma, amp / wall_amplitude, o["slip_ratio"])
         iv["gamma_slide"][idx] = found["gamma_slide"]
         iv["gamma_last_solid"][idx] = found["gamma_last_solid"]
         iv["gamma_slide_reason"][idx] = "" if np.isfinite(found["gamma_slide"]) else found["reason"]

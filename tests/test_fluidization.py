@@ -23,11 +23,11 @@ def test_amplitude_needs_a_whole_cycle():
 
 def test_threshold_is_the_first_gamma_that_slides_for_good():
     gamma = np.array([0.5, 0.1, 0.2, 0.3, 0.4, 0.6])
-    amp = np.array([2e-3, 1e-6, 3e-4, 2e-6, 8e-4, 3e-3])  # 0.2 is a lone jolt: not yet sliding
-    out = fluidization.sliding_threshold(gamma, amp, floor=2e-4)
+    ratio = np.array([1.1, 0.3, 0.7, 0.3, 0.9, 1.2])  # 0.2 is a lone jolt: not yet sliding
+    out = fluidization.sliding_threshold(gamma, ratio, floor=0.5)
     assert out["gamma_slide"] == 0.4 and out["gamma_last_solid"] == 0.3
 
 
 def test_threshold_missing_when_nothing_slides():
-    out = fluidization.sliding_threshold([0.1, 0.2], [1e-6, 2e-6], floor=2e-4)
-    assert np.isnan(out["gamma_slide"]) and "no Gamma" in out["reason"]
+    out = fluidization.sliding_threshold([0.1, 0.2], [0.2, 0.3], floor=0.5)
+    assert np.isnan(out["gamma_slide"]) and "never" in out["reason"]
