@@ -18,6 +18,7 @@ __all__ = ["make_figures", "FIGURES", "figure_files"]
 
 
 def _registry():
+    from .bed_slip import NAME as FB, TITLE as TB, plot_bed_slip
     from .final_values import NAME as F7, TITLE as T7, plot_final_values
     from .model_fits import NAME as F9, TITLE as T9, plot_model_fits
     from .phase import NAME as FP, TITLE as TP, plot_phase
@@ -39,6 +40,7 @@ def _registry():
         (F9, (T9, plot_model_fits)),
         (F10, (T10, plot_tilt_model)),
         (FP, (TP, plot_phase)),
+        (FB, (TB, plot_bed_slip)),
     ])
 
 

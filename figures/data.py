@@ -19,7 +19,7 @@ SNAPSHOT_DIR = "snapshots"
 #: Display order of the intruders (others follow in study order).
 INTRUDER_ORDER = ("noring", "ring")
 #: Short names of the intruders for titles and legends.
-INTRUDER_NAMES = {"noring": "No-ring", "ring": "Ring"}
+INTRUDER_NAMES = {"noring": "No-ring", "ring": "Ring", "none": "bare bed"}
 
 #: Units shown on the axes instead of the stored SI units, with the factor.
 _DISPLAY_UNITS = {"m": ("mm", 1e3), "m/s": ("mm/s", 1e3)}
