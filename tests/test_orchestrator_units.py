@@ -1,7 +1,6 @@
 """Sweeps, ids, presets, tables, journal, lock and input checks (no YADE run needed)."""
 
 import io
-import json
 import os
 import time
 

@@ -88,3 +88,31 @@ def test_figures_and_report_regenerate_from_the_archive(tmp_path, name):
     for fig in os.listdir(os.path.join(VALIDATION, name, "figures")):
         assert (copy / "figures" / fig).stat().st_size > 0
     assert (copy / "report.md").stat().st_size > 1000
+
+
+DEFAULTS = dict(slab_gap=1.05, restitution=0.5, contact_time=0.001, timestep_fraction=0.08)
+
+
+def test_runs_are_deterministic_across_studies(lite):
+    sens = _open("sensitivity").squeeze("gamma")
+    for intruder in ("noring", "ring"):
+        again = sens["final_depth"].sel(intruder=intruder, seed=1, **DEFAULTS)
+        # the raw series are bit-identical (same run id); the studies' common time
+        # grids differ (the dt/2 run records at other times), hence 1e-3
+        assert float(again) == pytest.approx(float(lite["final_depth"].sel(intruder=intruder, gamma=0.5)),
+                                             rel=1e-3)
+
+
+def test_halving_the_time_step_lowers_the_depth_below_every_seed():
+    sens = _open("sensitivity").squeeze("gamma")
+    for intruder in ("noring", "ring"):
+        seeds = sens["final_depth"].sel(intruder=intruder, **DEFAULTS).values
+        half = float(sens["final_depth"].sel(intruder=intruder, seed=1, **dict(DEFAULTS, timestep_fraction=0.04)))
+        assert np.isfinite(seeds).all() and half < seeds.min()
+
+
+def test_small_3d_cylinders_topple_at_strong_shaking():
+    s = _open("3d-small")
+    tilt = s["final_tilt_mean"].sel(gamma=[0.8, 1.2])
+    assert float(tilt.min()) > 70.0
+    assert float(s["final_tilt_mean"].sel(intruder="ring", gamma=0.2)) < 5.0
