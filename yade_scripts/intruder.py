@@ -13,12 +13,11 @@ the clump's principal frame.  The member spheres keep the grain material, so
 their contacts have the same stiffness as grain contacts.
 """
 
-import math
 
 import numpy as np
 
 from yade import O, utils
-from yade.minieigenHP import Vector3, Matrix3
+from yade.minieigenHP import Vector3
 
 import intruder_geometry
 

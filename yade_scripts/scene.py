@@ -29,7 +29,7 @@ from yade import O, utils, pack
 from yade.wrapper import (ViscElMat, ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Wall_Aabb,
                           InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom,
                           Ip2_ViscElMat_ViscElMat_ViscElPhys, Law2_ScGeom_ViscElPhys_Basic,
-                          NewtonIntegrator, HarmonicMotionEngine, Sphere, Wall)
+                          NewtonIntegrator, HarmonicMotionEngine, Sphere, Wall)  # noqa: F401 (Wall: used by simulation)
 from yade.minieigenHP import Vector3
 
 
