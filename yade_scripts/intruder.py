@@ -57,10 +57,12 @@ class Intruder(object):
         Where the geometric centre goes (m).
     bulk_density : float
         The bed's bulk density (kg/m^3), for the isodense mass.
+    shape : intruder_geometry.IntruderShape, optional
+        The shape if already built (:func:`shape_for` otherwise).
     """
 
-    def __init__(self, record, material, centre, bulk_density):
-        self.shape = shape_for(record)
+    def __init__(self, record, material, centre, bulk_density, shape=None):
+        self.shape = shape if shape is not None else shape_for(record)
         rot = intruder_geometry.rotation_y(record["initial_tilt"])
         centre = np.asarray(centre, dtype=float)
         world = centre + self.shape.centers.dot(rot.T)

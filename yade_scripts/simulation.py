@@ -75,8 +75,9 @@ def place_intruder(record, material, bed):
         return scene.local_surface(grains, x, y, hw, hd)
 
     from intruder import shape_for
-    centre = placement_centre(record, shape_for(record), surface)
-    return Intruder(record, material, centre, bed["bulk_density"])
+    shape = shape_for(record)
+    centre = placement_centre(record, shape, surface)
+    return Intruder(record, material, centre, bed["bulk_density"], shape=shape)
 
 
 def snapshot(intruder):
@@ -197,8 +198,7 @@ def run(record, out):
     """
     result = Result()
     wall_started = time.time()
-    O.reset()
-    material, walls = prepare_bed(record, out, result)
+    material, walls = prepare_bed(record, out, result)  # resets or loads the scene
     grains = scene.grain_ids()
     bed = scene.measure_bed(record, grains)
     result.attrs.update({"bed_surface_z": bed["surface_z"], "bed_bulk_density": bed["bulk_density"],
