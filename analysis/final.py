@@ -23,6 +23,10 @@ cyclic time (``sink_time_cyclic``, ``tilt_time_cyclic``; the paper's criterion)
     the change of the cycle mean from one cycle to the next stays below
     ``tol = max(rel_tol |final|, abs_tol, noise_factor * sqrt(2) * noise)``
     per cycle; interpolated linearly between boundaries.
+final rate (``final_sink_rate``)
+    The least-squares slope of the last ``n_cycles`` cycle means (default
+    10, never more than half the record's cycles): how fast the depth still
+    changes when the record ends, i.e. whether the run was long enough.
 fast sink / slow creep
     The fast stage ends when the cycle-averaged sink rate first drops below
     ``fraction`` (default 0.1) of the initial sink velocity; its depth there is
@@ -49,6 +53,8 @@ TILT_ABS_TOL = 0.2
 #: Multiple of the cycle-mean noise (:func:`cycle_noise`) that a band or a
 #: tolerance never falls below.
 NOISE_FACTOR = 3.0
+#: Cycles over which the rate at the end of the record is fitted.
+RATE_CYCLES = 10
 #: Rate fraction (of the initial sink velocity) that ends the fast sink.
 FAST_FRACTION = 0.1
 
@@ -89,6 +95,39 @@ def final_value(t, y, freq, n_cycles=FINAL_CYCLES, max_fraction=0.25):
     last = last[np.isfinite(last)]
     std = float(np.std(last, ddof=1)) if last.size > 1 else 0.0
     return float(np.mean(last)), std, int(last.size)
+
+
+def final_rate(t, y, freq, n_cycles=RATE_CYCLES, max_fraction=0.5):
+    """Rate of change of a series at the end of the record, from cycle means.
+
+    Parameters
+    ----------
+    t : array_like
+        Times (s) since shaking started.
+    y : array_like
+        The series (depth in m or tilt in degree).
+    freq : float
+        Shaking frequency (Hz).
+    n_cycles : int
+        Whole cycles at the end of the record to fit a line through.
+    max_fraction : float
+        Never more than this fraction of the record's cycles (at least 2),
+        so a short record's fast stage does not enter the fit.
+
+    Returns
+    -------
+    float
+        Slope of the least-squares line through the last cycle means
+        (units of ``y`` per second); NaN with fewer than 2 whole cycles.
+    """
+    tm, m, _ = cycle_means(t, y, freq)
+    ok = np.isfinite(m)
+    tm, m = tm[ok], m[ok]
+    use = min(n_cycles, max(2, int(max_fraction * m.size)))
+    if m.size < 2:
+        return float("nan")
+    tm, m = tm[-use:], m[-use:]
+    return float(np.polyfit(tm, m, 1)[0])
 
 
 def cycle_noise(t, y, freq, fraction=0.5):

@@ -43,6 +43,7 @@ DEFAULT_OPTIONS = dict(
     slope_fraction=thr.SLOPE_FRACTION,
     plateau_min_points=thr.PLATEAU_MIN_POINTS,
     recipe_variant="slope",
+    rate_cycles=fin.RATE_CYCLES,
     slip_cycles=3,
     slip_ratio=0.5,
     gravity=model.G,
@@ -80,8 +81,11 @@ def _criteria(o):
         tilt_time_cyclic=cyc % (o["rel_tol"], "%g degree" % o["tilt_abs_tol"], o["noise_factor"]),
         surface_slip_amplitude="half the peak-to-peak surface_slip over the last %d whole cycles, after "
                                "removing the drift between cycle means" % o["slip_cycles"],
-        gamma_slide="lowest Gamma from which the seed-mean surface_slip_amplitude, and at every higher Gamma, "
-                    "exceeds %g of the wall amplitude (the Coulomb threshold Gamma = mu_eff of the packing)"
+        surface_slip_ratio="surface_slip_amplitude / (gamma gravity / (2 pi freq)^2), the run's wall amplitude",
+        final_sink_rate="slope of the least-squares line through the last min(%d, half the record) whole-cycle "
+                        "means of depth" % o["rate_cycles"],
+        gamma_slide="lowest Gamma from which the seed-mean surface_slip_ratio, and at every higher Gamma, "
+                    "exceeds %g (the Coulomb threshold Gamma = mu_eff of the packing)"
                     % o["slip_ratio"],
         depth_settled="1 if sink_time_cyclic is defined: the cycle-mean depth changes by less than its "
                       "tolerance over every cycle from some boundary to the end; 0 if still moving at the end, "
@@ -170,6 +174,7 @@ def analyze_run(t, depth, tilt, freq, options=None):
                                                  noise=d_noise, **cyc)
     r["tilt_time_cyclic"] = fin.tilt_time_cyclic(t, tilt, freq, abs_tol=o["tilt_abs_tol"], final=ft,
                                                  noise=t_noise, **cyc)
+    r["final_sink_rate"] = fin.final_rate(t, depth, freq, n_cycles=o["rate_cycles"])
     r["depth_settled"] = int(np.isfinite(r["sink_time_cyclic"]))
     r["tilt_settled"] = int(np.isfinite(r["tilt_time_cyclic"]))
     v0 = fin.initial_sink_velocity(t, depth, freq)
@@ -325,6 +330,11 @@ def analyze_study(study, options=None):
             if str(status[idx]) == "ok":
                 res["surface_slip_amplitude"][idx] = fluidization.slip_amplitude(
                     t, slip[idx], float(freq[idx]), o["slip_cycles"])
+        # relative to the run's own wall amplitude A = Gamma g / (2 pi f)^2
+        gamma_run = np.broadcast_to(
+            template["gamma"].values.reshape([-1 if d == "gamma" else 1 for d in run_dims]), shape)
+        res["surface_slip_ratio"] = res["surface_slip_amplitude"] / (
+            gamma_run * o["gravity"] / (2 * np.pi * freq) ** 2)
 
     coords = dict((d, template[d]) for d in run_dims)
     for name in summary_layout.SUMMARY_COORDS:
@@ -411,18 +421,15 @@ def analyze_study(study, options=None):
             a = np.asarray(lst, dtype=float)
             a = a[np.isfinite(a)]
             iv[n + "_spread"][idx] = float(np.std(a, ddof=1)) if a.size > 1 else np.nan
-    # the sliding threshold of the bed surface, on the seed-mean slip amplitude
-    # relative to the wall amplitude A = Gamma g / (2 pi f)^2
-    f_med = _median(freq)
-    wall_amplitude = gamma * o["gravity"] / (2 * np.pi * f_med) ** 2
-    slip_l = np.transpose(res["surface_slip_amplitude"], order_run)
+    # the sliding threshold of the bed surface, on the seed-mean slip ratio
+    slip_l = np.transpose(res["surface_slip_ratio"], order_run)
     for n in ("gamma_slide", "gamma_last_solid"):
         iv[n] = np.full(intr_shape, np.nan)
     iv["gamma_slide_reason"] = np.full(intr_shape, "", dtype=object)
     for idx in np.ndindex(*intr_shape):
         with np.errstate(invalid="ignore"):
             amp = np.nanmean(slip_l[idx], axis=-1) if np.isfinite(slip_l[idx]).any() else slip_l[idx][..., 0]
-        found = fluidization.sliding_threshold(gamma, amp / wall_amplitude, o["slip_ratio"])
+        found = fluidization.sliding_threshold(gamma, amp, o["slip_ratio"])
         iv["gamma_slide"][idx] = found["gamma_slide"]
         iv["gamma_last_solid"][idx] = found["gamma_last_solid"]
         iv["gamma_slide_reason"][idx] = "" if np.isfinite(found["gamma_slide"]) else found["reason"]

@@ -24,9 +24,9 @@ def plot_bed_slip(study, summary, out_dir):
     Parameters
     ----------
     study : xarray.Dataset
-        The study (``surface_slip``, ``amplitude``).
+        The study (``surface_slip``).
     summary : xarray.Dataset
-        The summary (``surface_slip_amplitude``, ``gamma_slide``).
+        The summary (``surface_slip_ratio``, ``gamma_slide``).
     out_dir : str
         The store directory.
 
@@ -60,14 +60,13 @@ def plot_bed_slip(study, summary, out_dir):
             if np.isfinite(y).any():
                 ax_t.plot(study["time"].values, 1e3 * y, color=cmap(norm(g)), lw=0.8)
         fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax_t, label=data.gamma_label(study))
-        amp = data.get(summary, "surface_slip_amplitude")
-        if amp is None or not np.isfinite(amp.values).any():
-            style.note_missing(ax_g, "no surface_slip_amplitude in summary.nc (rerun the analyze stage)")
+        ratio_all = data.get(summary, "surface_slip_ratio")
+        if ratio_all is None or not np.isfinite(ratio_all.values).any():
+            style.note_missing(ax_g, "no surface_slip_ratio in summary.nc (rerun the analyze stage)")
             return style.save(fig, out_dir, NAME)
-        amp = data.first_of_extra_dims(amp)
-        wall = study["amplitude"]
+        ratio_all = data.first_of_extra_dims(ratio_all)
         for name in data.intruders(summary):
-            ratio = (amp.sel(intruder=name) / wall).mean("seed")
+            ratio = ratio_all.sel(intruder=name).mean("seed")
             color = style.INTRUDER_COLORS.get(name, "k")
             ax_g.plot(ratio["gamma"].values, ratio.values, "o-", color=color,
                       label="%s" % data.intruder_name(name))

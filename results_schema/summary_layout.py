@@ -66,6 +66,7 @@ SUMMARY_VARS = OrderedDict([
     ("fast_sink_depth", _run("m", "depth at the end of the fast-sink stage")),
     ("creep_depth", _run("m", "depth gained in the slow creep (final minus fast-sink depth)")),
     ("creep_rate", _run("m/s", "mean sink rate during the slow creep")),
+    ("final_sink_rate", _run("m/s", "sink rate at the end of the record (slope of the last cycle means)")),
     ("fit_p0_a", _run("1/s", "Eq. 10 (p = 0) fit: a")),
     ("fit_p0_b", _run("m/s", "Eq. 10 (p = 0) fit: b")),
     ("fit_p0_a_err", _run("1/s", "Eq. 10 fit: 1-sigma error of a")),
@@ -78,6 +79,7 @@ SUMMARY_VARS = OrderedDict([
     ("fit_p1_rms", _run("m", "Eq. 11 fit: rms residual")),
     ("best_p", _run("1", "density exponent p minimising Eq. 12 (paper's recipe)")),
     ("surface_slip_amplitude", _run("m", "amplitude of the bed surface's slip against the box, last cycles")),
+    ("surface_slip_ratio", _run("1", "surface_slip_amplitude over the wall amplitude A = Gamma g / (2 pi f)^2")),
     ("best_p_sq_residual", _run("m^2", "sum of squared residuals of Eq. 12 at best_p")),
     # ------------------------------------------------- per (intruder, gamma)
     ("n_seeds", _gam("1", "number of analysed seeds", "int64")),

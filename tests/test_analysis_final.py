@@ -119,3 +119,17 @@ def test_fast_slow_split_known_answer():
     rng = np.random.default_rng(2)
     assert np.isnan(final.fast_slow_split(T, -1e-3 * np.ones_like(T) + rng.normal(0, 1e-5, T.size),
                                           FREQ)["fast_sink_time"])
+
+
+def test_final_rate_known_answer():
+    # exponential approach: the cycle means of the last 10 cycles (mid-times
+    # 6.1 ... 7.9 s) are H (1 - S exp(-RATE t)); the rate is their line's slope
+    rate = final.final_rate(T, _depth(osc=5e-4, noise=0.0), FREQ)
+    tm = 6.1 + PERIOD * np.arange(10)
+    expected = np.polyfit(tm, H * (1 - S * np.exp(-RATE * tm)), 1)[0]
+    assert rate == pytest.approx(expected, rel=1e-3)
+    # a steady creep of 1 mm/s on top of an oscillation is recovered exactly
+    steady = 1e-3 * T + 5e-4 * np.sin(2 * np.pi * FREQ * T)
+    assert final.final_rate(T, steady, FREQ) == pytest.approx(1e-3, rel=1e-6)
+    # no whole cycles: undefined
+    assert np.isnan(final.final_rate(T[:20], steady[:20], FREQ))

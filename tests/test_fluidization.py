@@ -31,3 +31,19 @@ def test_threshold_is_the_first_gamma_that_slides_for_good():
 def test_threshold_missing_when_nothing_slides():
     out = fluidization.sliding_threshold([0.1, 0.2], [0.2, 0.3], floor=0.5)
     assert np.isnan(out["gamma_slide"]) and "never" in out["reason"]
+
+
+def test_pipeline_slip_ratio_and_threshold_from_a_study():
+    from analysis.pipeline import analyze_study
+    from results_schema.synthetic import make_synthetic_study
+    study = make_synthetic_study(intruders=("none",), seeds=(1,), duration=1.5)
+    gamma = study["gamma"].values
+    amplitude = gamma * 9.81 / (2 * np.pi * 5.0) ** 2
+    ratio = np.where(gamma >= 0.45, 1.1, 0.2)  # the bed slides from 0.45
+    t = study["time"].values
+    slip = (ratio * amplitude)[:, None] * np.sin(2 * np.pi * 5.0 * t)[None, :]
+    study["surface_slip"] = (("intruder", "gamma", "seed", "time"), slip[None, :, None, :])
+    summary = analyze_study(study)
+    got = summary["surface_slip_ratio"].squeeze(("intruder", "seed")).values
+    np.testing.assert_allclose(got, ratio, rtol=0.02)
+    assert float(summary["gamma_slide"].squeeze()) == 0.45

@@ -23,8 +23,7 @@ def _open(name, what="summary"):
 
 
 def _slip_ratio(name):
-    s, st = _open(name), _open(name, "study")
-    return (s["surface_slip_amplitude"] / st["amplitude"]).mean("seed").squeeze("intruder", drop=True)
+    return _open(name)["surface_slip_ratio"].mean("seed").squeeze("intruder", drop=True)
 
 
 def test_bed_sliding_threshold_rises_with_stiffness():

@@ -24,10 +24,8 @@ def slip_ratio_curves():
     curves = {}
     for name in ("bare-bed", "bare-bed-stiffness"):
         folder = os.path.join(HERE, name)
-        with xr.open_dataset(os.path.join(folder, "summary.nc")) as s, \
-                xr.open_dataset(os.path.join(folder, "study.nc")) as st:
-            ratio = (s["surface_slip_amplitude"] / st["amplitude"]).mean("seed").squeeze("intruder", drop=True)
-            ratio = ratio.load()
+        with xr.open_dataset(os.path.join(folder, "summary.nc")) as s:
+            ratio = s["surface_slip_ratio"].mean("seed").squeeze("intruder", drop=True).load()
         if "contact_time" in ratio.dims:
             for tc in ratio["contact_time"].values:
                 r = ratio.sel(contact_time=tc)
