@@ -10,7 +10,8 @@ import pytest
 
 from results_schema import layout, parameters
 from results_schema.run_file import validate_run_file
-from tests.yade_run import REPO, SHAKE, TINY_2D, TINY_3D, run_shake, run_yade
+from tests.tiny_beds import TINY_2D, TINY_3D
+from tests.yade_run import REPO, SHAKE, run_shake, run_yade
 
 
 def _params(base, tmp_path, **kw):

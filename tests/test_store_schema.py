@@ -23,17 +23,9 @@ from results_schema import layout
 from results_schema.parameters import shaking_amplitude
 from results_schema.validate import declarations, validate
 
-BASE = """
-[base]
-geometry = "quasi2d"
-n_grains = 300
-grain_diameter = 0.004
-grain_spread = 0.01
-box_x = 0.10
-intruder_diameter = 0.02
-intruder_height = 0.02
-duration = 0.4
-"""
+from .tiny_beds import base_toml
+
+BASE = base_toml(seed=None)
 
 
 def make_sweep(tmp_path, product, name="s"):

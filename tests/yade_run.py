@@ -8,19 +8,6 @@ import subprocess
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHAKE = os.path.join(REPO, "yade_scripts", "shake.py")
 
-#: A tiny quasi-2D bed (300 grains, 5 x 5 member intruder): a few seconds a run.
-TINY_2D = {
-    "geometry": "quasi2d", "n_grains": 300, "grain_spread": 0.01, "box_x": 0.10,
-    "intruder_diameter": 0.02, "intruder_height": 0.02, "ring_height_ratio": 0.2, "ring_thickness_ratio": 0.2,
-    "duration": 0.3,
-}
-#: A tiny 3D bed (500 grains, 12 mm cylinder).
-TINY_3D = {
-    "geometry": "3d", "n_grains": 500, "box_x": 0.05, "box_y": 0.03,
-    "intruder_diameter": 0.012, "intruder_height": 0.012, "duration": 0.2,
-}
-
-
 def yade_executable():
     """Path of ``yade``; raises (the test fails, it does not skip) when missing."""
     path = shutil.which("yade")

@@ -1,0 +1,35 @@
+"""The tiny beds the tests run, spelled once: the smoke preset's base.
+
+``presets/smoke.toml`` is the smallest real study (300 grains, one layer,
+5 x 5 member intruders); the YADE tests run its bed directly and the sweep
+tests write it into their own TOML files, so all of them share one bed key
+(and one cached deposition) and change together when the preset changes.
+"""
+
+import json
+import os
+import tomllib
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def smoke_base():
+    """The ``[base]`` table of ``presets/smoke.toml`` as a dict."""
+    with open(os.path.join(REPO, "presets", "smoke.toml"), "rb") as f:
+        return dict(tomllib.load(f)["base"])
+
+
+def base_toml(**overrides):
+    """A ``[base]`` TOML table: the smoke base with ``overrides`` (None drops a key)."""
+    params = dict(smoke_base(), **overrides)
+    lines = ["[base]"] + ["%s = %s" % (k, json.dumps(v)) for k, v in params.items() if v is not None]
+    return "\n".join(lines) + "\n"
+
+
+#: The tiny quasi-2D bed (300 grains, 5 x 5 member intruder): a few seconds a run.
+TINY_2D = dict(smoke_base(), duration=0.3)
+#: A tiny 3D bed (500 grains, 12 mm cylinder).
+TINY_3D = {
+    "geometry": "3d", "n_grains": 500, "box_x": 0.05, "box_y": 0.03,
+    "intruder_diameter": 0.012, "intruder_height": 0.012, "duration": 0.2,
+}
