@@ -9,12 +9,20 @@ are the intruder's settling (SETTLE_TIME simulated) and the shaking
 
 import math
 
-#: particle-steps per core-second, by geometry: 3D from ../shared/physics.md
-#: (a bed of ~4300 spheres, one core, Debian YADE 2023.02a); quasi2d measured
-#: here with yade_scripts/shake.py, shaking phase (shake_steps x particles /
-#: shake_wall_time of the run file): 0.72e6 for 527 particles on a quiet
-#: core, 0.45e6 for 325 (fixed costs per step weigh more in tiny beds).
-THROUGHPUT = {"3d": 1.4e6, "quasi2d": 0.7e6}
+#: particle-steps per core-second, by geometry, at YADE's default Verlet
+#: distance (0.5).  quasi2d: the paper's 2000-grain slab, 1 ms contacts,
+#: shake_steps x particles / shake_wall_time of validation/paper2d-lite's runs
+#: (0.77e6, two runs at once on the 2 cores; tiny beds are slower, 0.45e6 for
+#: 325 particles).  3d: bench/verlet_distance.py, 2000 grains +- 20 %, 2 cm
+#: Ring, per CPU second of the shaking phase (0.84e6); ../shared/physics.md
+#: measured 1.4e6 on a 4300-sphere bed with another contact law.
+THROUGHPUT = {"3d": 0.8e6, "quasi2d": 0.7e6}
+#: Speed-up against the Verlet distance in 3D (bench/verlet_distance.py, the
+#: same bed and Ring at Gamma 0.8, ratios from one invocation): fewer
+#: candidate pairs down to 0.1, more collider runs below it.  Interpolated
+#: linearly in log(distance); the quasi-2D slab showed no change beyond the
+#: noise, so it gets none.
+VERLET_SPEEDUP_3D = ((0.02, 0.84), (0.05, 1.18), (0.1, 1.37), (0.2, 1.2), (0.5, 1.0))
 #: seconds of one core to start YADE, build the scene and write the file
 STARTUP = 2.0
 #: simulated seconds to deposit a bed (measured 0.34-0.64 s in quasi2d beds)
@@ -41,8 +49,17 @@ def intruder_members(params):
 
 
 def throughput(params):
-    """Particle-steps per core-second for the geometry of ``params``."""
-    return THROUGHPUT[params["geometry"]]
+    """Particle-steps per core-second for the geometry and Verlet distance of ``params``."""
+    base = THROUGHPUT[params["geometry"]]
+    if params["geometry"] != "3d":
+        return base
+    x = [math.log(v) for v, _ in VERLET_SPEEDUP_3D]
+    y = [f for _, f in VERLET_SPEEDUP_3D]
+    v = min(max(math.log(params.get("verlet_distance", 0.5)), x[0]), x[-1])
+    for i in range(len(x) - 1):
+        if v <= x[i + 1]:
+            return base * (y[i] + (y[i + 1] - y[i]) * (v - x[i]) / (x[i + 1] - x[i]))
+    return base * y[-1]
 
 
 def run_cost(params):
@@ -54,7 +71,8 @@ def run_cost(params):
 
 def deposit_cost(params):
     """Core-seconds to deposit the bed of ``params`` once."""
-    return params["n_grains"] * DEPOSIT_TIME / time_step(params) / throughput(params)
+    # deposition runs at YADE's default Verlet distance, whatever the run's
+    return params["n_grains"] * DEPOSIT_TIME / time_step(params) / THROUGHPUT[params["geometry"]]
 
 
 def sweep_cost(records):

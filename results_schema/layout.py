@@ -105,6 +105,18 @@ RUN_ATTRS = OrderedDict([
     ("intruder_com_offset_z", Var("m", "members' centre of mass minus the uniform envelope's, along z")),
 ])
 
+#: Root attributes on what a run's time went on, written since the
+#: ``verlet_distance`` parameter exists; not required, so older run files
+#: stay valid (and are not rerun by a resume).
+RUN_COST_ATTRS = OrderedDict([
+    ("shake_cpu_time", Var("s", "CPU time of the shaking phase (process time: less sensitive than the wall "
+                                "time to other processes on the same cores)")),
+    ("shake_collider_runs", Var("1", "times the collider ran while shaking", "int64")),
+    ("interactions", Var("1", "interactions at the end, candidates included (YADE's len(O.interactions))",
+                         "int64")),
+    ("real_interactions", Var("1", "interactions that are real contacts at the end", "int64")),
+])
+
 #: Per-particle arrays of a snapshot group.
 SNAPSHOT_FIELDS = OrderedDict([
     ("position", Var("m", "particle centre", "float64", ("particle", "xyz"))),

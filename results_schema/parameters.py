@@ -90,6 +90,10 @@ PARAMETER_LIST = [
     _P("rest_speed", 0.005, "m/s", "... and no grain moves faster than this", minimum=0.0, strict_minimum=True),
     _P("settle_max_time", 4.0, "s", "give up (error) if deposition or settling takes longer than this",
        minimum=0.0, strict_minimum=True),
+    _P("verlet_distance", 0.5, "", "collider's Verlet distance (how far particle bounds are enlarged) as a fraction "
+       "of the smallest radius, from the intruder's settling on; smaller: fewer candidate contacts, more "
+       "collider runs (0.5 is YADE's default; bench/verlet_distance.py)", minimum=0.0, maximum=2.0,
+       strict_minimum=True),
     # --- intruder ---
     _P("intruder", "noring", "", "intruder shape: 'noring' flat cylinder, 'ring' with foundation ring, "
        "'none' bare bed", choices=("noring", "ring", "none")),

@@ -181,6 +181,18 @@ def test_cost_model():
     assert total["core_seconds"] == pytest.approx(2 * expected + costs.deposit_cost(record.params))
 
 
+def test_cost_follows_the_measured_verlet_speedup_in_3d_only():
+    base = make_record({"geometry": "3d"}).params
+    assert costs.throughput(base) == costs.THROUGHPUT["3d"]
+    assert costs.throughput(dict(base, verlet_distance=0.1)) == pytest.approx(1.37 * costs.THROUGHPUT["3d"])
+    between = costs.throughput(dict(base, verlet_distance=0.15)) / costs.THROUGHPUT["3d"]
+    assert 1.2 < between < 1.37
+    assert costs.throughput(dict(base, verlet_distance=0.001)) == pytest.approx(0.84 * costs.THROUGHPUT["3d"])
+    slab = make_record({"geometry": "quasi2d", "n_grains": 1000, "box_x": 0.2, "verlet_distance": 0.1}).params
+    assert costs.throughput(slab) == costs.THROUGHPUT["quasi2d"]
+
+
+
 def test_presets_stage_lists_runs_and_cost():
     done = run_py("presets")
     assert done.returncode == 0, done

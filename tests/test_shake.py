@@ -22,12 +22,14 @@ def _params(base, tmp_path, **kw):
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    """Four tiny real runs: quasi2d ring at Gamma 0.5 and 0, 3D noring at Gamma 0 (twice, for the cache)."""
+    """Five tiny real runs: quasi2d ring at Gamma 0.5 (Verlet distance 0.5 and 0.05) and 0,
+    3D noring at Gamma 0 (twice, for the cache)."""
     tmp = tmp_path_factory.mktemp("shake")
     out = {}
     specs = {
         "ring_shaken": _params(TINY_2D, tmp, intruder="ring", gamma=0.5),
         "ring_still": _params(TINY_2D, tmp, intruder="ring", gamma=0.0),
+        "ring_shaken_tight": _params(TINY_2D, tmp, intruder="ring", gamma=0.5, verlet_distance=0.05),
         "cyl_first": _params(TINY_3D, tmp, intruder="noring", gamma=0.0),
         "cyl_second": _params(TINY_3D, tmp, intruder="noring", gamma=0.3),
     }
@@ -37,6 +39,19 @@ def runs(tmp_path_factory):
         assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
         out[name] = (path, params, proc)
     return out
+
+
+def test_verlet_distance_trades_candidate_pairs_for_collider_runs(runs):
+    attrs = {}
+    for name in ("ring_shaken", "ring_shaken_tight"):
+        with h5py.File(runs[name][0], "r") as h5:
+            attrs[name] = dict((k, h5.attrs[k]) for k in layout.RUN_COST_ATTRS)
+            assert 0 < attrs[name]["shake_cpu_time"] <= 1.05 * h5.attrs["shake_wall_time"]
+    loose, tight = attrs["ring_shaken"], attrs["ring_shaken_tight"]
+    assert tight["shake_collider_runs"] > 2 * loose["shake_collider_runs"] > 0
+    # candidates per real contact: fewer with the tighter bounds
+    assert (tight["interactions"] / tight["real_interactions"]
+            < 0.8 * loose["interactions"] / loose["real_interactions"]), (loose, tight)
 
 
 def test_run_file_layout(runs):

@@ -63,11 +63,19 @@ def make_walls(record, material):
     return O.bodies.append(walls)
 
 
-def make_engines(record, damping):
-    """The engine list; the shaker (HarmonicMotionEngine) is added by :func:`start_shaking`."""
+def make_engines(record, damping, verlet_distance=0.5):
+    """The engine list; the shaker (HarmonicMotionEngine) is added by :func:`start_shaking`.
+
+    ``verlet_distance`` is the collider's bound enlargement as a fraction of
+    the smallest radius (YADE's default 0.5).  The collider reruns whenever a
+    particle has moved further, so no contact is missed at any value; but
+    interactions are created in another order, so runs differ at round-off
+    level (and then chaotically, as between seeds).
+    """
     O.engines = [
         ForceResetter(),
-        InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()], label="collider"),
+        InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()], verletDist=-verlet_distance,
+                              label="collider"),
         InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()],
                         [Ip2_ViscElMat_ViscElMat_ViscElPhys()],
                         [Law2_ScGeom_ViscElPhys_Basic()]),

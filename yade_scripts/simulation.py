@@ -59,7 +59,9 @@ def prepare_bed(record, out, result):
         # fresh and reused runs both continue from the saved state, so a run
         # does not depend on whether its bed was in the cache
         O.load(cache)
-    scene.make_engines(record, record["deposit_damping"])
+    # the Verlet distance changes only the cost, so it is not part of the bed
+    # key: deposition keeps YADE's default and a run sets its own from here on
+    scene.make_engines(record, record["deposit_damping"], record["verlet_distance"])
     result.attrs["bed_reused"] = int(reused)
     from results_schema.parameters import bed_key
     result.attrs["bed_key"] = bed_key(record)
@@ -164,6 +166,8 @@ def shake(record, result, intruder, walls):
     newton = [e for e in O.engines if e.label == "newton"][0]
     newton.damping = 0.0  # no numerical damping while shaking: the contacts dissipate
     result.attrs["amplitude"] = scene.start_shaking(record, walls)
+    collider = [e for e in O.engines if e.label == "collider"][0]
+    collider_runs = collider.numAction
     t0 = O.time
     z0 = intruder.centre()[2] if intruder else 0.0
     recorder = Recorder(result, intruder, walls[0], t0, z0, surface_grains(record, result))
@@ -172,6 +176,7 @@ def shake(record, result, intruder, walls):
     done = 0
     recorder.record()
     started, last_log = time.time(), time.time()
+    cpu_started = time.process_time()
     while done < total:
         n = min(every, total - done)
         O.run(n, True)
@@ -187,6 +192,11 @@ def shake(record, result, intruder, walls):
                     result.series["tilt"][-1] if intruder else 0.0, rate, (total - done) / rate))
     result.attrs["shake_steps"] = done
     result.attrs["shake_wall_time"] = time.time() - started
+    # what the time went on (results_schema.layout.RUN_COST_ATTRS)
+    result.attrs["shake_cpu_time"] = time.process_time() - cpu_started
+    result.attrs["shake_collider_runs"] = collider.numAction - collider_runs
+    result.attrs["interactions"] = len(O.interactions)
+    result.attrs["real_interactions"] = O.interactions.countReal()
 
 
 def run(record, out):
