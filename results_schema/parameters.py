@@ -75,6 +75,9 @@ PARAMETER_LIST = [
        minimum=0.0, strict_minimum=True),
     _P("slab_gap", 1.05, "", "quasi2d: wall-to-wall gap in units of the largest grain diameter",
        minimum=1.0, maximum=1.9),
+    _P("y_wall_friction_factor", 1.0, "", "friction of the two walls normal to y (quasi2d: the slab's faces) "
+       "as a multiple of the contact friction (a contact takes the smaller of its two frictions, so at most 1 "
+       "matters); 0 makes them frictionless", minimum=0.0, maximum=1.0),
     _P("grain_density", 1050.0, "kg/m^3", "grain material density", minimum=0.0, strict_minimum=True),
     _P("friction", 0.3, "", "contact friction coefficient mu (grains, intruder, walls)", minimum=0.0),
     _P("restitution", 0.5, "", "normal coefficient of restitution of a binary contact",
@@ -346,8 +349,8 @@ def shaking_amplitude(gamma, freq, gravity=9.81):
 
 #: the parameters that fix a deposited bed: runs sharing them share the bed
 BED_PARAMETERS = ("geometry", "n_grains", "grain_diameter", "grain_spread", "box_x", "box_y", "slab_gap",
-                  "grain_density", "friction", "restitution", "contact_time", "timestep_fraction",
-                  "deposit_damping", "rest_unbalanced", "rest_speed", "gravity", "seed")
+                  "y_wall_friction_factor", "grain_density", "friction", "restitution", "contact_time",
+                  "timestep_fraction", "deposit_damping", "rest_unbalanced", "rest_speed", "gravity", "seed")
 
 
 def bed_key(record):

@@ -170,6 +170,19 @@ def test_tilt_read_back_after_known_rotation(tmp_path):
     assert any(abs(c.get("local_z_tilt_at_build", 0.0)) > 1.0 for c in cases)
 
 
+def test_y_wall_friction_factor_sets_the_slab_faces_only(tmp_path):
+    out = tmp_path / "walls.json"
+    proc = run_yade(os.path.join(REPO, "tests", "yade_checks", "check_walls.py"), [str(out)])
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    by_factor = json.loads(out.read_text())
+    for factor, mu_faces in (("1.0", 0.3), ("0.0", 0.0), ("0.5", 0.15)):
+        got = by_factor[factor]
+        assert got["wall"]["1"] == pytest.approx([mu_faces, mu_faces]), got  # the two faces normal to y
+        assert got["wall"]["0"] == pytest.approx([0.3]) and got["wall"]["2"] == pytest.approx([0.3, 0.3])
+        assert got["grain"] == pytest.approx(0.3)
+    assert by_factor["1.0"]["materials"] == 1  # the default scene is unchanged: one material
+
+
 def test_bed_is_reused_and_faster(runs):
     first, _, _ = runs["cyl_first"]
     second, _, proc = runs["cyl_second"]

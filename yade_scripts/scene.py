@@ -53,13 +53,28 @@ def make_material(record):
 
 
 def make_walls(record, material):
-    """Bottom and side walls (top open).  Returns the wall body ids."""
+    """Bottom and side walls (top open).  Returns the wall body ids.
+
+    The two walls normal to y get their own material when
+    ``y_wall_friction_factor`` is not 1 (at 1 the scene keeps its single
+    material, as before the parameter existed).  A ViscElMat contact takes
+    the smaller of its two materials' friction angles (checked in
+    tests/yade_checks/check_walls.py), so the factor can only lower the
+    grain-wall friction below the grains' own: above 1 it changes nothing.
+    """
     ly = box_width_y(record)
+    y_material = material
+    factor = record["y_wall_friction_factor"]
+    if factor != 1.0:
+        e = record["restitution"]
+        y_material = O.materials.append(ViscElMat(
+            tc=record["contact_time"], en=e, et=e, frictionAngle=math.atan(factor * record["friction"]),
+            density=record["grain_density"], label="y_walls"))
     walls = [utils.wall(0.0, axis=2, sense=1, material=material),
              utils.wall(0.0, axis=0, sense=1, material=material),
              utils.wall(record["box_x"], axis=0, sense=-1, material=material),
-             utils.wall(0.0, axis=1, sense=1, material=material),
-             utils.wall(ly, axis=1, sense=-1, material=material)]
+             utils.wall(0.0, axis=1, sense=1, material=y_material),
+             utils.wall(ly, axis=1, sense=-1, material=y_material)]
     return O.bodies.append(walls)
 
 
