@@ -81,7 +81,7 @@ def _criteria(o):
         tilt_time_cyclic=cyc % (o["rel_tol"], "%g degree" % o["tilt_abs_tol"], o["noise_factor"]),
         surface_slip_amplitude="half the peak-to-peak surface_slip over the last %d whole cycles, after "
                                "removing the drift between cycle means" % o["slip_cycles"],
-        surface_slip_ratio="surface_slip_amplitude / (gamma gravity / (2 pi freq)^2), the run's wall amplitude",
+        surface_slip_ratio="surface_slip_amplitude / amplitude, the run's wall amplitude",
         final_sink_rate="slope of the least-squares line through the last min(%d, half the record) whole-cycle "
                         "means of depth" % o["rate_cycles"],
         gamma_slide="lowest Gamma from which the seed-mean surface_slip_ratio, and at every higher Gamma, "
@@ -331,10 +331,8 @@ def analyze_study(study, options=None):
                 res["surface_slip_amplitude"][idx] = fluidization.slip_amplitude(
                     t, slip[idx], float(freq[idx]), o["slip_cycles"])
         # relative to the run's own wall amplitude A = Gamma g / (2 pi f)^2
-        gamma_run = np.broadcast_to(
-            template["gamma"].values.reshape([-1 if d == "gamma" else 1 for d in run_dims]), shape)
-        res["surface_slip_ratio"] = res["surface_slip_amplitude"] / (
-            gamma_run * o["gravity"] / (2 * np.pi * freq) ** 2)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            res["surface_slip_ratio"] = res["surface_slip_amplitude"] / per_run("amplitude", np.nan, float)
 
     coords = dict((d, template[d]) for d in run_dims)
     for name in summary_layout.SUMMARY_COORDS:

@@ -2,9 +2,15 @@
 
     .venv/bin/python validation/make_figures.py
 
-Reads only the archived studies under validation/ (study.nc, summary.nc) and
-writes validation/fig_bed_stiffness.png: the bare bed's surface slip
-relative to the wall amplitude against Gamma, for each contact time.
+Reads only the archived studies under validation/ (summary.nc) and writes
+
+- validation/fig_bed_stiffness.png: the bare bed's surface slip relative to
+  the wall amplitude against Gamma, for each contact time;
+- validation/fig_paper2d_variants.png: final depth and tilt against Gamma in
+  paper2d-seeds (mean and seed spread) beside the stiff-contact and
+  frictionless-face variants, with the paper's values.
+
+A study not archived yet is left out of the figure (and said so).
 """
 
 import os
@@ -35,7 +41,71 @@ def slip_ratio_curves():
     return curves
 
 
+#: (study, label, line style) of the paper2d variants, if archived
+VARIANTS = (("paper2d-seeds", "1 ms contacts, 3 seeds (mean ± s.d.)", "-"),
+            ("paper2d-stiff", "0.25 ms contacts, seed 1", "--"),
+            ("paper2d-smooth-walls", "frictionless slab faces, seed 1", ":"))
+
+
+def _summary(name):
+    """The archived summary of ``name`` with the study's intruder_height added, or None."""
+    path = os.path.join(HERE, name, "summary.nc")
+    if not os.path.exists(path):
+        return None
+    with xr.open_dataset(path) as s, xr.open_dataset(os.path.join(HERE, name, "study.nc")) as st:
+        s = s.load()
+        s["intruder_height"] = st["intruder_height"].load()
+    return s
+
+
+def paper2d_variants():
+    """Final depth / H and final tilt against Gamma for the archived paper2d variants."""
+    with style.style():
+        fig, (ax_d, ax_t) = style.plt.subplots(1, 2, figsize=(10.0, 4.2), layout="constrained")
+        missing = []
+        for name, label, ls in VARIANTS:
+            s = _summary(name)
+            if s is None:
+                missing.append(name)
+                continue
+            for intr in s["intruder"].values:
+                color = style.INTRUDER_COLORS.get(str(intr), "k")
+                x = s.sel(intruder=intr)
+                h = float(np.nanmedian(x["intruder_height"].values))
+                g = x["gamma"].values
+                for ax, var, scale in ((ax_d, "final_depth", 1.0 / h), (ax_t, "final_tilt", 1.0)):
+                    mean = x[var + "_mean"].values * scale
+                    spread = np.nan_to_num(x[var + "_spread"].values * scale)
+                    ax.errorbar(g, mean, yerr=spread, ls=ls, marker=style.INTRUDER_MARKERS.get(str(intr), "o"),
+                                color=color, ms=4, capsize=2, lw=1.0,
+                                label="%s, %s" % ("Ring" if intr == "ring" else "No-ring", label))
+        ax_d.axvline(0.3, color="0.5", lw=0.8)
+        ax_d.text(0.31, 0.02, "paper's onset Γ ≈ 0.3", color="0.4", fontsize=8, transform=ax_d.get_xaxis_transform())
+        ax_d.set_ylabel("final depth / intruder height")
+        ax_d.set_title("(a) depth")
+        ax_t.axhspan(80, 90, color="#d62728", alpha=0.1)
+        ax_t.text(0.02, 85, "paper's DEM, Ring 80–90°", color="#d62728", fontsize=8, va="center",
+                  transform=ax_t.get_yaxis_transform())
+        ax_t.plot([1.25], [25], "*", color="#1f77b4", ms=10, label="paper's DEM, No-ring at Γ = 1.25")
+        ax_t.set_ylabel("final tilt (degree)")
+        ax_t.set_title("(b) tilt")
+        for ax in (ax_d, ax_t):
+            ax.set_xlabel("Γ = A(2πf)²/g (dimensionless)")
+        ax_t.legend(fontsize=6.5, loc="upper left")
+        if missing:
+            fig.suptitle("not archived yet: " + ", ".join(missing), fontsize=8)
+        path = os.path.join(HERE, "fig_paper2d_variants.png")
+        fig.savefig(path, metadata={"Software": None})
+        print("wrote", path)
+
+
 def main():
+    bed_stiffness()
+    paper2d_variants()
+
+
+def bed_stiffness():
+    """The bare bed's relative slip against Gamma for each contact time."""
     curves = slip_ratio_curves()
     with style.style():
         fig, ax = style.plt.subplots(figsize=(5.5, 4.0), layout="constrained")
