@@ -20,6 +20,7 @@ from collections import OrderedDict
 from results_schema.run_file import validate_run_file
 
 from . import atomic
+from . import cost
 from .journal import Journal, last_ends, read_journal
 from .progress import Progress
 from .runner import RunTask
@@ -278,6 +279,10 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
                       host=socket.gethostname(), command=" ".join(sys.argv))
         say("running %d runs with %s%s" % (len(tasks), executor.describe(),
                                            ", timeout %g s per run" % timeout if timeout else ""))
+        estimate = cost.sweep_cost(records)
+        say("estimated %.2g core-hours, about %s of wall time at %d at a time (orchestrator/cost.py)"
+            % (estimate["core_seconds"] / 3600.0, cost.format_seconds(cost.wall_estimate(estimate, executor.jobs)),
+               executor.jobs))
         progress = Progress(len(tasks), progress_stream, bar)
         events = _Events(journal, progress, executor.name, result)
         try:

@@ -8,6 +8,7 @@ only one or two tiny YADE simulations (the deposited bed is reused).
 import datetime
 import json
 import os
+import re
 import shlex
 import subprocess
 
@@ -39,6 +40,8 @@ def test_smoke_sweep_collected_validated_and_selected_by_label(smoke_run):
     out = smoke_run["out"]
     sweep_output = smoke_run["sweep"].output
     assert "sweep 'smoke': 4 runs; 0 done, 4 to run (4 missing, 0 invalid)" in sweep_output
+    assert re.search(r"estimated [0-9.e+-]+ core-hours, about [0-9.]+ (s|min) of wall time at [0-9]+ at a time",
+                     sweep_output), sweep_output
     assert "sweep: [4/4] ok" in sweep_output  # plain log lines when not on a terminal
     assert "4 ran (4 ok)" in sweep_output
     for run_id in IDS:
