@@ -9,20 +9,39 @@ are the intruder's settling (SETTLE_TIME simulated) and the shaking
 
 import math
 
-#: particle-steps per core-second, by geometry, at YADE's default Verlet
-#: distance (0.5).  quasi2d: the paper's 2000-grain slab, 1 ms contacts,
-#: shake_steps x particles / shake_wall_time of validation/paper2d-lite's runs
-#: (0.77e6, two runs at once on the 2 cores; tiny beds are slower, 0.45e6 for
-#: 325 particles).  3d: bench/verlet_distance.py, 2000 grains +- 20 %, 2 cm
-#: Ring, per CPU second of the shaking phase (0.84e6); ../shared/physics.md
-#: measured 1.4e6 on a 4300-sphere bed with another contact law.
-THROUGHPUT = {"3d": 0.8e6, "quasi2d": 0.7e6}
+#: particle-steps per core-second, by geometry, at 1 ms contacts and YADE's
+#: default Verlet distance (0.5): the median of shake_steps x particles /
+#: shake_wall_time over the runs of a campaign, two runs at once on the 2
+#: cores (bench/campaign_throughput.py): quasi2d 0.67e6 (validation
+#: paper2d-lite, 2000 grains and a 10 x 10 intruder; tiny beds are slower,
+#: 0.45e6 for 325 particles), 3d 0.49e6 (validation 3d-small, 2000 grains
+#: +- 20 %).  ../shared/physics.md measured 1.4e6 on a 4300-sphere 3D bed
+#: with another contact law and stiffness.
+THROUGHPUT = {"3d": 0.5e6, "quasi2d": 0.7e6}
 #: Speed-up against the Verlet distance in 3D (bench/verlet_distance.py, the
 #: same bed and Ring at Gamma 0.8, ratios from one invocation): fewer
-#: candidate pairs down to 0.1, more collider runs below it.  Interpolated
-#: linearly in log(distance); the quasi-2D slab showed no change beyond the
-#: noise, so it gets none.
+#: candidate pairs down to 0.1, more collider runs below it.  The quasi-2D
+#: slab showed no change beyond the noise, so it gets none.
 VERLET_SPEEDUP_3D = ((0.02, 0.84), (0.05, 1.18), (0.1, 1.37), (0.2, 1.2), (0.5, 1.0))
+#: Speed-up per step against the contact time in quasi2d (bench/campaign_throughput.py
+#: on validation bare-bed and bare-bed-stiffness: 0.76e6, 0.98e6 and 1.11e6
+#: particle-steps/s at 1, 0.5 and 0.25 ms): stiffer contacts overlap less and
+#: move less per step, so there are fewer candidate pairs and collider runs.
+#: Not measured in 3D, where the estimate stays at the 1 ms rate (conservative).
+CONTACT_SPEEDUP_QUASI2D = ((0.25e-3, 1.47), (0.5e-3, 1.3), (1e-3, 1.0))
+
+
+def _interpolate_log(table, x):
+    """Piecewise-linear interpolation of ``table`` ((x, y), ...) in log x, clamped at its ends."""
+    xs = [math.log(a) for a, _ in table]
+    ys = [b for _, b in table]
+    v = min(max(math.log(x), xs[0]), xs[-1])
+    for i in range(len(xs) - 1):
+        if v <= xs[i + 1]:
+            return ys[i] + (ys[i + 1] - ys[i]) * (v - xs[i]) / (xs[i + 1] - xs[i])
+    return ys[-1]
+
+
 #: seconds of one core to start YADE, build the scene and write the file
 STARTUP = 2.0
 #: simulated seconds to deposit a bed (measured 0.34-0.64 s in quasi2d beds)
@@ -49,23 +68,18 @@ def intruder_members(params):
 
 
 def throughput(params):
-    """Particle-steps per core-second for the geometry and Verlet distance of ``params``."""
+    """Particle-steps per core-second for the geometry, Verlet distance and contact time of ``params``."""
     base = THROUGHPUT[params["geometry"]]
-    if params["geometry"] != "3d":
-        return base
-    x = [math.log(v) for v, _ in VERLET_SPEEDUP_3D]
-    y = [f for _, f in VERLET_SPEEDUP_3D]
-    v = min(max(math.log(params.get("verlet_distance", 0.5)), x[0]), x[-1])
-    for i in range(len(x) - 1):
-        if v <= x[i + 1]:
-            return base * (y[i] + (y[i + 1] - y[i]) * (v - x[i]) / (x[i + 1] - x[i]))
-    return base * y[-1]
+    if params["geometry"] == "3d":
+        return base * _interpolate_log(VERLET_SPEEDUP_3D, params.get("verlet_distance", 0.5))
+    return base * _interpolate_log(CONTACT_SPEEDUP_QUASI2D, params["contact_time"])
 
 
 def run_cost(params):
     """Core-seconds of one run, deposition of its bed not counted."""
     particles = params["n_grains"] + intruder_members(params)
-    steps = (SETTLE_TIME + params["duration"]) / time_step(params)
+    settle = SETTLE_TIME if params["intruder"] != "none" else 0.0
+    steps = (settle + params["duration"]) / time_step(params)
     return particles * steps / throughput(params) + STARTUP
 
 

@@ -181,7 +181,7 @@ def test_cost_model():
     assert total["core_seconds"] == pytest.approx(2 * expected + costs.deposit_cost(record.params))
 
 
-def test_cost_follows_the_measured_verlet_speedup_in_3d_only():
+def test_cost_follows_the_measured_speedups():
     base = make_record({"geometry": "3d"}).params
     assert costs.throughput(base) == costs.THROUGHPUT["3d"]
     assert costs.throughput(dict(base, verlet_distance=0.1)) == pytest.approx(1.37 * costs.THROUGHPUT["3d"])
@@ -190,6 +190,15 @@ def test_cost_follows_the_measured_verlet_speedup_in_3d_only():
     assert costs.throughput(dict(base, verlet_distance=0.001)) == pytest.approx(0.84 * costs.THROUGHPUT["3d"])
     slab = make_record({"geometry": "quasi2d", "n_grains": 1000, "box_x": 0.2, "verlet_distance": 0.1}).params
     assert costs.throughput(slab) == costs.THROUGHPUT["quasi2d"]
+    # stiffer contacts: faster per step in the slab (measured), unchanged in 3D (not measured)
+    assert costs.throughput(dict(slab, contact_time=0.25e-3)) == pytest.approx(1.47 * costs.THROUGHPUT["quasi2d"])
+    assert costs.throughput(dict(base, contact_time=0.25e-3)) == costs.THROUGHPUT["3d"]
+
+
+def test_a_bare_bed_run_has_no_intruder_settling_to_pay_for():
+    bare = make_record({"geometry": "quasi2d", "n_grains": 1000, "box_x": 0.2, "intruder": "none"}).params
+    steps = bare["duration"] / costs.time_step(bare)
+    assert costs.run_cost(bare) == pytest.approx(1000 * steps / costs.throughput(bare) + costs.STARTUP)
 
 
 
