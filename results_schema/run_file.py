@@ -55,7 +55,14 @@ def validate_run_file(path, expected_run_id=None):
                 if "run_id" in attrs and _parameters.run_id(record) != _text(attrs["run_id"]):
                     problems.append("%s: run_id %r does not match its parameters" % (path, _text(attrs["run_id"])))
             except (ValueError, TypeError) as err:
-                problems.append("%s: stored parameters do not validate: %s" % (path, err))
+                hint = ""
+                if "unknown parameter" in str(err):
+                    # the run script wrote a parameter this process does not know: the
+                    # repository changed under a running sweep, or the file is newer
+                    hint = (" (written by a newer yade_scripts/ than this Python process's "
+                            "results_schema; if the repository was updated during the sweep, "
+                            "rename the .h5.invalid files back and rerun the sweep)")
+                problems.append("%s: stored parameters do not validate: %s%s" % (path, err, hint))
         if "schema_version" in attrs and _text(attrs["schema_version"]) != layout.SCHEMA_VERSION:
             problems.append("%s: schema_version %r, expected %r"
                             % (path, _text(attrs["schema_version"]), layout.SCHEMA_VERSION))

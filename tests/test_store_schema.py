@@ -218,3 +218,16 @@ def test_validate_is_generic_over_layout_modules():
     with pytest.raises(ValueError, match="no declarations for kind 'nosuch'"):
         validate(xr.Dataset(), kind="nosuch")
     assert validate("not a dataset") == ["not an xarray.Dataset: 'str'"]
+
+
+def test_a_run_file_from_a_newer_script_says_so(tmp_path, fake_run):
+    from results_schema.run_file import validate_run_file
+    _, path = fake_run(str(tmp_path), {"gamma": 0.3})
+    with h5py.File(path, "r+") as h5:
+        record = json.loads(h5.attrs["parameters"])
+        record["brand_new_parameter"] = 1.0
+        h5.attrs["parameters"] = json.dumps(record)
+    problems = validate_run_file(path)
+    assert len(problems) == 1
+    assert "unknown parameter 'brand_new_parameter'" in problems[0]
+    assert "newer yade_scripts/" in problems[0] and ".h5.invalid" in problems[0]
