@@ -215,3 +215,44 @@ def initial_slope(t, h, freq=None, n_cycles=3, degree=3, window=None):
             return float("nan")
     coef, *_ = np.linalg.lstsq(X, y, rcond=None)
     return float(coef[0])
+
+
+def oscillation_amplitude(time, y, freq, n_cycles=3):
+    """Half the peak-to-peak of a series over its last whole cycles, drift removed.
+
+    Parameters
+    ----------
+    time : array (s)
+    y : array
+        The series (any units).
+    freq : float
+        Shaking frequency (Hz).
+    n_cycles : int
+        How many of the last whole cycles to use (fewer if the run is shorter).
+
+    Returns
+    -------
+    float
+        Amplitude (units of ``y``) after removing the drift between cycle
+        means, NaN if the record has no whole cycle.
+    """
+    t = np.asarray(time, dtype=float)
+    y = np.asarray(y, dtype=float)
+    ok = np.isfinite(t) & np.isfinite(y)
+    t, y = t[ok], y[ok]
+    n = n_whole_cycles(t, freq)
+    if n < 1:
+        return float("nan")
+    use = min(n_cycles, n)
+    t_end = n / freq
+    window = (t >= t_end - use / freq) & (t <= t_end)
+    if window.sum() < 4:
+        return float("nan")
+    tw, yw = t[window], y[window]
+    # the drift from one cycle mean to the next; a least-squares line would
+    # also absorb part of the oscillation itself
+    k = np.minimum(np.floor((tw - (t_end - use / freq)) * freq + 1e-9), use - 1)
+    means = np.array([yw[k == j].mean() for j in range(use)])
+    slope = (means[-1] - means[0]) / ((use - 1) / freq) if use > 1 else 0.0
+    detrended = yw - slope * tw
+    return 0.5 * float(detrended.max() - detrended.min())

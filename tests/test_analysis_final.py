@@ -133,3 +133,11 @@ def test_final_rate_known_answer():
     assert final.final_rate(T, steady, FREQ) == pytest.approx(1e-3, rel=1e-6)
     # no whole cycles: undefined
     assert np.isnan(final.final_rate(T[:20], steady[:20], FREQ))
+
+
+def test_rocking_amplitude_is_told_from_a_steady_lean():
+    from analysis.cycles import oscillation_amplitude
+    lean = 12.0 + 0.0 * T
+    rocking = 20.0 + 15.0 * np.sin(2 * np.pi * FREQ * T + 0.3) + 0.5 * T  # rocks, and drifts
+    assert oscillation_amplitude(T, lean, FREQ) == pytest.approx(0.0, abs=1e-12)
+    assert oscillation_amplitude(T, rocking, FREQ) == pytest.approx(15.0, rel=0.01)
