@@ -47,36 +47,62 @@ def lite():
     return _open("paper2d-lite").squeeze("seed")
 
 
-def test_onsets_and_ring_tilt_thresholds(lite):
-    assert float(lite["gamma_onset"].sel(intruder="noring")) == pytest.approx(0.2)
-    assert float(lite["gamma_tilt_onset"].sel(intruder="ring")) == pytest.approx(0.2)
-    assert float(lite["gamma_tilt_plateau"].sel(intruder="ring")) == pytest.approx(0.75)
-    # the No-ring reaches no plateau in range
-    assert np.isnan(float(lite["gamma_plateau"].sel(intruder="noring")))
+@pytest.fixture(scope="module")
+def seeds():
+    return _open("paper2d-seeds")
 
 
-def test_depth_shape_and_ring_tipping(lite):
-    depth = lite["final_depth"]
-    noring = depth.sel(intruder="noring").values
+def test_onsets_and_ring_tilt_thresholds(seeds):
+    # docs/validation.md section 2: onsets low (soft bed), Ring tilt saturating at 0.75
+    assert float(seeds["gamma_onset"].sel(intruder="noring")) == pytest.approx(0.2)
+    assert float(seeds["gamma_onset"].sel(intruder="ring")) == pytest.approx(0.15)
+    assert float(seeds["gamma_tilt_onset"].sel(intruder="ring")) == pytest.approx(0.15)
+    assert float(seeds["gamma_tilt_plateau"].sel(intruder="ring")) == pytest.approx(0.75)
+    assert (seeds["n_seeds"] == 3).all()
+
+
+def test_depth_shape_and_ring_tipping(seeds):
+    mean = seeds["final_depth_mean"]
+    noring = mean.sel(intruder="noring").values
     assert noring[0] < 3e-3  # a couple of mm at Gamma = 0.1
     assert 0.4 < noring[-1] / 0.04 < 0.6  # half the intruder height at Gamma = 1.3
-    high = lite["final_tilt"].sel(intruder="ring", gamma=[0.75, 1.0, 1.3]).values
-    assert np.all(high > 90.0)
-    # documented disagreement with the experiment: the Ring sinks at least as much
-    g = lite["gamma"].values
-    above = g >= 0.2
-    assert np.all(depth.sel(intruder="ring").values[above] >= depth.sel(intruder="noring").values[above])
+    assert np.all(np.diff(noring) > -1e-3)  # rising with Gamma, within a millimetre
+    ring_tilt = seeds["final_tilt_mean"].sel(intruder="ring")
+    assert 80.0 < float(ring_tilt.sel(gamma=0.75)) < 105.0  # the paper's DEM: 80-90
+    assert np.all(ring_tilt.sel(gamma=[1.0, 1.3]).values > 100.0)  # and beyond: it goes over
+    # documented disagreement with the experiment: the Ring sinks deeper, in every seed from 0.75
+    depth = seeds["final_depth"]
+    diff = (depth.sel(intruder="ring") - depth.sel(intruder="noring")).sel(gamma=[0.75, 1.0, 1.3])
+    assert float(diff.min()) > 1e-3
+    at_least = (depth.sel(intruder="ring") > depth.sel(intruder="noring")).sel(gamma=seeds["gamma"] >= 0.15)
+    assert int(at_least.sum()) == 20 and at_least.size == 24
 
 
-def test_times(lite):
-    sink = lite["sink_time"].sel(intruder="noring").values
-    assert np.all(np.diff(sink[:4]) > 0)  # rising from Gamma 0.1 to 0.4
-    ring = lite.sel(intruder="ring")
-    ratio = (ring["sink_time"] / ring["tilt_time"]).values
-    assert 0.7 < np.nanmedian(ratio[lite["gamma"].values >= 0.2]) < 1.3
+def test_no_ring_leans_at_low_gamma_and_rocks_above(seeds):
+    noring = seeds.sel(intruder="noring")
+    rocking = noring["tilt_oscillation"].mean("seed")
+    assert float(rocking.sel(gamma=[0.1, 0.15, 0.2]).max()) < 2.0
+    assert float(rocking.sel(gamma=[0.3, 0.4, 0.5, 0.75, 1.0, 1.3]).min()) > 5.0
+    assert float(noring["final_tilt_mean"].sel(gamma=0.2)) > 5.0  # not the experiment's < 5 degrees
+    assert float(noring["final_tilt_spread"].sel(gamma=1.3)) > 25.0  # the tilt's random walk
 
 
-@pytest.mark.parametrize("name", ["paper2d-lite", "bare-bed"])
+def test_times(seeds):
+    sink = seeds["sink_time_mean"].sel(intruder="noring")
+    assert float(sink.sel(gamma=0.1)) < 0.5 and float(sink.sel(gamma=[0.4, 0.5]).min()) > 3.0
+    assert float(sink.sel(gamma=1.3)) < 2.0  # falling again at strong shaking
+    ring = seeds.sel(intruder="ring")
+    ratio = (ring["sink_time"] / ring["tilt_time"]).where(seeds["gamma"] >= 0.15)
+    assert 0.8 < float(ratio.median()) < 1.2
+
+
+def test_seed_one_is_the_first_pass(seeds, lite):
+    # same run ids: the archived depth of paper2d-seeds' seed 1 is paper2d-lite's
+    again = seeds["final_depth"].sel(seed=1, gamma=lite["gamma"])
+    np.testing.assert_allclose(again.values, lite["final_depth"].values, rtol=1e-3)
+
+
+@pytest.mark.parametrize("name", ["paper2d-seeds", "bare-bed"])
 def test_figures_and_report_regenerate_from_the_archive(tmp_path, name):
     copy = tmp_path / name
     shutil.copytree(os.path.join(VALIDATION, name), copy, ignore=shutil.ignore_patterns("figures", "report.*"))
