@@ -119,6 +119,9 @@ PARAMETER_LIST = [
     _P("gamma", 0.5, "", "dimensionless peak acceleration Gamma = A (2 pi f)^2 / g", minimum=0.0, maximum=20.0),
     _P("freq", 5.0, "Hz", "shaking frequency f", minimum=0.0, strict_minimum=True),
     _P("duration", 1.0, "s", "shaking duration", minimum=0.0, strict_minimum=True),
+    _P("ramp_cycles", 0.0, "", "cycles over which the wall amplitude grows linearly from 0 to A, counted in "
+       "the duration (0: full amplitude from the first step, the walls starting at their peak speed)",
+       minimum=0.0, maximum=1000.0),
     _P("gravity", 9.81, "m/s^2", "gravitational acceleration g", minimum=0.0, strict_minimum=True),
     _P("record_every", 0, "", "record the series every this many steps (0: 40 records per shaking cycle)",
        minimum=0),
@@ -266,6 +269,11 @@ def estimated_bed_height(record):
 def consistency_problems(record):
     """Problems that involve several parameters at once (list of str)."""
     problems = []
+    if record["ramp_cycles"] / record["freq"] > record["duration"]:
+        problems.append(
+            "parameter 'ramp_cycles' = %r: the ramp (%g s at %g Hz) is longer than the duration (%g s), "
+            "so the walls never reach the amplitude of gamma"
+            % (record["ramp_cycles"], record["ramp_cycles"] / record["freq"], record["freq"], record["duration"]))
     if record["intruder"] != "none":
         width = record["intruder_diameter"]
         if record["box_x"] < 3.0 * width:

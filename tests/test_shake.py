@@ -22,7 +22,7 @@ def _params(base, tmp_path, **kw):
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    """Five tiny real runs: quasi2d ring at Gamma 0.5 (Verlet distance 0.5 and 0.05) and 0,
+    """Six tiny real runs: quasi2d ring at Gamma 0.5 (Verlet distance 0.5 and 0.05; ramped) and 0,
     3D noring at Gamma 0 (twice, for the cache)."""
     tmp = tmp_path_factory.mktemp("shake")
     out = {}
@@ -30,6 +30,7 @@ def runs(tmp_path_factory):
         "ring_shaken": _params(TINY_2D, tmp, intruder="ring", gamma=0.5),
         "ring_still": _params(TINY_2D, tmp, intruder="ring", gamma=0.0),
         "ring_shaken_tight": _params(TINY_2D, tmp, intruder="ring", gamma=0.5, verlet_distance=0.05),
+        "ring_ramped": _params(TINY_2D, tmp, intruder="ring", gamma=0.5, ramp_cycles=1.0),
         "cyl_first": _params(TINY_3D, tmp, intruder="noring", gamma=0.0),
         "cyl_second": _params(TINY_3D, tmp, intruder="noring", gamma=0.3),
     }
@@ -97,6 +98,27 @@ def test_wall_follows_sine(runs):
     assert amplitude == pytest.approx(0.5 * 9.81 / (2 * math.pi * 5.0) ** 2, rel=1e-12)
     expected = amplitude * np.sin(2 * math.pi * 5.0 * t)
     assert np.abs(wall - expected).max() < 0.01 * amplitude
+
+
+def test_ramp_grows_the_wall_amplitude_from_zero(runs):
+    path, params, _ = runs["ring_ramped"]
+    with h5py.File(path, "r") as h5:
+        t = h5["series/time"][()]
+        wall = h5["series/wall_x"][()]
+        amplitude = h5.attrs["amplitude"]
+    omega = 2 * math.pi * 5.0
+    # over the first cycle (0.2 s) the envelope is A t / 0.2 s; full amplitude after
+    # (the walls' speed follows a(t) omega cos(omega t), so during the ramp the
+    # displacement lags a(t) sin(omega t) by (A / 0.2 s)(1 - cos(omega t)) / omega,
+    # at most A / pi, and by nothing from the end of the ramp, a whole cycle)
+    envelope = amplitude * np.minimum(1.0, t / 0.2)
+    lag = amplitude / 0.2 * (1 - np.cos(omega * np.minimum(t, 0.2))) / omega
+    assert np.abs(wall - (envelope * np.sin(omega * t) - lag)).max() < 0.03 * amplitude
+    # the walls start at a small fraction of the peak speed A omega, not at it
+    start_speed = (wall[1] - wall[0]) / (t[1] - t[0])
+    assert 0 < start_speed < 0.1 * amplitude * omega
+    # the last half cycle reaches the full amplitude
+    assert np.abs(wall[t > 0.2]).max() == pytest.approx(amplitude, rel=0.05)
 
 
 @pytest.mark.parametrize("name", ["ring_still", "cyl_first"])
@@ -204,6 +226,7 @@ BAD_INPUTS = [
     ({"box_x": 0.05}, "box_x", "0.05"),  # < 3 intruder widths (0.02 m)
     ({"n_grains": 40}, "n_grains", "40"),  # bed shallower than the intruder
     ({"shaking_power": 3}, "shaking_power", "3"),
+    ({"ramp_cycles": 2.0}, "ramp_cycles", "2.0"),  # 0.4 s of ramp in a 0.3 s run
 ]
 
 

@@ -165,7 +165,10 @@ def shake(record, result, intruder, walls):
     """Shake for ``duration`` seconds, recording every few steps."""
     newton = [e for e in O.engines if e.label == "newton"][0]
     newton.damping = 0.0  # no numerical damping while shaking: the contacts dissipate
-    result.attrs["amplitude"] = scene.start_shaking(record, walls)
+    amplitude = scene.start_shaking(record, walls)
+    result.attrs["amplitude"] = amplitude
+    shaker = [e for e in O.engines if e.label == "shaker"][0]
+    ramp_time = record["ramp_cycles"] / record["freq"]
     collider = [e for e in O.engines if e.label == "collider"][0]
     collider_runs = collider.numAction
     t0 = O.time
@@ -179,6 +182,15 @@ def shake(record, result, intruder, walls):
     cpu_started = time.process_time()
     while done < total:
         n = min(every, total - done)
+        if ramp_time > 0:
+            # the amplitude at the middle of this stretch of steps: the walls'
+            # speed then changes by about A / (ramp steps) at a time, instead
+            # of jumping from 0 to A omega at the first step.  The displacement
+            # lags a(t) sin(omega t) by up to A / (pi ramp_cycles) during the
+            # ramp (the integral of a'(t) sin), and by nothing after a ramp of
+            # whole cycles
+            t_mid = O.time - t0 + 0.5 * n * O.dt
+            shaker.A = Vector3(amplitude * min(1.0, t_mid / ramp_time), 0, 0)
         O.run(n, True)
         done += n
         recorder.record()
