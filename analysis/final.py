@@ -130,6 +130,31 @@ def final_rate(t, y, freq, n_cycles=RATE_CYCLES, max_fraction=0.5):
     return float(np.polyfit(tm, m, 1)[0])
 
 
+def gain_after(t, y, t_from, final):
+    """How much of ``final`` is gained after ``t_from``: ``final - y(t_from)``.
+
+    Parameters
+    ----------
+    t, y : array_like
+        Times (s) and the series (NaN samples skipped).
+    t_from : float
+        Time (s) from which the gain counts; y is interpolated linearly there.
+    final : float
+        The series' final value (:func:`final_value`).
+
+    Returns
+    -------
+    float
+        NaN if ``t_from`` is outside the record or ``final`` is NaN.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    ok = np.isfinite(t) & np.isfinite(y)
+    if not np.isfinite(final) or ok.sum() < 2 or not (t[ok][0] <= t_from <= t[ok][-1]):
+        return float("nan")
+    return float(final - np.interp(t_from, t[ok], y[ok]))
+
+
 def cycle_noise(t, y, freq, fraction=0.5):
     """Scatter of one cycle mean about the smooth trend (units of y).
 

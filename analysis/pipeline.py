@@ -83,6 +83,8 @@ def _criteria(o):
         surface_slip_amplitude="half the peak-to-peak surface_slip over the last %d whole cycles, after "
                                "removing the drift between cycle means" % o["slip_cycles"],
         surface_slip_ratio="surface_slip_amplitude / amplitude, the run's wall amplitude",
+        sink_after_first_cycle="final_depth minus the depth at the end of the first cycle (linear interpolation): "
+                               "the sinking that is not the start-up drop (settling, the walls' first stroke)",
         tilt_oscillation="half the peak-to-peak tilt over the last %d whole cycles, after removing the drift "
                          "between cycle means (rocking; a steady lean gives ~0)" % o["slip_cycles"],
         final_sink_rate="slope of the least-squares line through the last min(%d, half the record) whole-cycle "
@@ -178,6 +180,7 @@ def analyze_run(t, depth, tilt, freq, options=None):
     r["tilt_time_cyclic"] = fin.tilt_time_cyclic(t, tilt, freq, abs_tol=o["tilt_abs_tol"], final=ft,
                                                  noise=t_noise, **cyc)
     r["final_sink_rate"] = fin.final_rate(t, depth, freq, n_cycles=o["rate_cycles"])
+    r["sink_after_first_cycle"] = fin.gain_after(t, depth, 1.0 / freq, fd)
     r["tilt_oscillation"] = cycles.oscillation_amplitude(t, tilt, freq, o["slip_cycles"])
     r["depth_settled"] = int(np.isfinite(r["sink_time_cyclic"]))
     r["tilt_settled"] = int(np.isfinite(r["tilt_time_cyclic"]))

@@ -66,6 +66,7 @@ SUMMARY_VARS = OrderedDict([
     ("fast_sink_depth", _run("m", "depth at the end of the fast-sink stage")),
     ("creep_depth", _run("m", "depth gained in the slow creep (final minus fast-sink depth)")),
     ("creep_rate", _run("m/s", "mean sink rate during the slow creep")),
+    ("sink_after_first_cycle", _run("m", "final depth minus the depth after the first shaking cycle")),
     ("tilt_oscillation", _run("degree", "rocking: half the peak-to-peak tilt over the last cycles")),
     ("final_sink_rate", _run("m/s", "sink rate at the end of the record (slope of the last cycle means)")),
     ("fit_p0_a", _run("1/s", "Eq. 10 (p = 0) fit: a")),

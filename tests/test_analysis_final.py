@@ -141,3 +141,10 @@ def test_rocking_amplitude_is_told_from_a_steady_lean():
     rocking = 20.0 + 15.0 * np.sin(2 * np.pi * FREQ * T + 0.3) + 0.5 * T  # rocks, and drifts
     assert oscillation_amplitude(T, lean, FREQ) == pytest.approx(0.0, abs=1e-12)
     assert oscillation_amplitude(T, rocking, FREQ) == pytest.approx(15.0, rel=0.01)
+
+
+def test_gain_after_a_time():
+    y = 0.01 + 0.002 * T  # 1 cm at once, then 2 mm/s
+    assert final.gain_after(T, y, 0.2, float(y[-1])) == pytest.approx(0.002 * (8.0 - 0.2))
+    assert np.isnan(final.gain_after(T, y, 9.0, float(y[-1])))
+    assert np.isnan(final.gain_after(T, y, 0.2, float("nan")))
