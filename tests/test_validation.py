@@ -141,3 +141,27 @@ def test_small_3d_cylinders_topple_at_strong_shaking():
     tilt = s["final_tilt_mean"].sel(gamma=[0.8, 1.2])
     assert float(tilt.min()) > 70.0
     assert float(s["final_tilt_mean"].sel(intruder="ring", gamma=0.2)) < 5.0
+
+
+def test_stiff_bed_keeps_the_no_ring_upright_at_low_gamma():
+    stiff = _open("paper2d-stiff").squeeze("seed")
+    tilt = stiff["final_tilt"].sel(intruder="noring")
+    assert float(tilt.sel(gamma=[0.2, 0.3]).max()) < 5.0  # soft bed: 11.8 and 16.7 degrees
+    assert 20.0 < float(tilt.sel(gamma=1.0)) < 45.0  # the paper's DEM: ~25 at 1.25
+    assert float(stiff["final_tilt"].sel(intruder="ring", gamma=0.3)) < 5.0
+
+
+def test_sinking_after_the_first_cycle_follows_the_bed_sliding_threshold():
+    # docs/validation.md section 3: the bare bed slides from 0.15 (1 ms) and 0.3 (0.25 ms)
+    soft = _open("paper2d-seeds")["sink_after_first_cycle"].sel(intruder="noring").mean("seed")
+    assert float(soft.sel(gamma=0.1)) < 0.5e-3 and float(soft.sel(gamma=0.15)) > 1e-3
+    stiff = _open("paper2d-stiff").squeeze("seed")["sink_after_first_cycle"].sel(intruder="noring")
+    assert float(stiff.sel(gamma=0.2)) < 0.5e-3 and float(stiff.sel(gamma=0.3)) > 3e-3
+
+
+def test_five_seconds_is_long_enough_for_the_no_ring():
+    s = _open("paper2d-seeds")
+    assert int(s["depth_settled"].sum()) == 53 and int(s["included"].sum()) == 54
+    rate = s["final_sink_rate"].where(s["gamma"] >= 0.3).sel(intruder="noring").values.ravel()
+    rate = rate[np.isfinite(rate)]
+    assert abs(rate.mean()) < 2 * rate.std(ddof=1) / np.sqrt(rate.size)  # no net sinking left
