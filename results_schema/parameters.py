@@ -91,6 +91,9 @@ PARAMETER_LIST = [
     _P("rest_unbalanced", 0.01, "", "at rest when YADE's unbalancedForce is below this ...",
        minimum=0.0, strict_minimum=True),
     _P("rest_speed", 0.005, "m/s", "... and no grain moves faster than this", minimum=0.0, strict_minimum=True),
+    _P("settle_undamped", 0, "", "1: after settling with deposit_damping, the intruder settles once more with "
+       "no damping, as it will be shaken (the damping can hold a slowly creeping intruder that the rest "
+       "criterion calls at rest; it then drops in the first cycle); 0: not", choices=(0, 1)),
     _P("settle_max_time", 4.0, "s", "give up (error) if deposition or settling takes longer than this",
        minimum=0.0, strict_minimum=True),
     _P("verlet_distance", 0.5, "", "collider's Verlet distance (how far particle bounds are enlarged) as a fraction "

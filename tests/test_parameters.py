@@ -10,7 +10,7 @@ def test_defaults_are_pinned():
     # PARAMETERS_VERSION (old runs used the old physics under the same names)
     # and update the pin.  Only added a parameter whose default keeps the old
     # behaviour: update the pin; run ids do not change.
-    assert P.defaults_fingerprint() == "8bb17caa50f5f68e"
+    assert P.defaults_fingerprint() == "cb97105b48324bba"
     assert P.PARAMETERS_VERSION == 1
 
 

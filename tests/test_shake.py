@@ -22,7 +22,8 @@ def _params(base, tmp_path, **kw):
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    """Six tiny real runs: quasi2d ring at Gamma 0.5 (Verlet distance 0.5 and 0.05; ramped) and 0,
+    """Seven tiny real runs: quasi2d ring at Gamma 0.5 (Verlet distance 0.5 and 0.05; ramped) and 0
+    (settled with and without the last undamped stage),
     3D noring at Gamma 0 (twice, for the cache)."""
     tmp = tmp_path_factory.mktemp("shake")
     out = {}
@@ -31,6 +32,7 @@ def runs(tmp_path_factory):
         "ring_still": _params(TINY_2D, tmp, intruder="ring", gamma=0.0),
         "ring_shaken_tight": _params(TINY_2D, tmp, intruder="ring", gamma=0.5, verlet_distance=0.05),
         "ring_ramped": _params(TINY_2D, tmp, intruder="ring", gamma=0.5, ramp_cycles=1.0),
+        "ring_still_undamped": _params(TINY_2D, tmp, intruder="ring", gamma=0.0, settle_undamped=1),
         "cyl_first": _params(TINY_3D, tmp, intruder="noring", gamma=0.0),
         "cyl_second": _params(TINY_3D, tmp, intruder="noring", gamma=0.3),
     }
@@ -119,6 +121,18 @@ def test_ramp_grows_the_wall_amplitude_from_zero(runs):
     assert 0 < start_speed < 0.1 * amplitude * omega
     # the last half cycle reaches the full amplitude
     assert np.abs(wall[t > 0.2]).max() == pytest.approx(amplitude, rel=0.05)
+
+
+def test_settled_undamped_the_intruder_does_not_drop_when_the_shaking_starts(runs):
+    drops = {}
+    for name in ("ring_still", "ring_still_undamped"):
+        with h5py.File(runs[name][0], "r") as h5:
+            drops[name] = float(np.abs(h5["series/depth"][()]).max())
+            settle = float(h5.attrs["settle_time"])
+        if name == "ring_still_undamped":
+            assert settle > 0.1  # three settling stages of at least 0.05 s each
+    assert drops["ring_still_undamped"] < 0.2e-3, drops
+    assert drops["ring_still_undamped"] <= drops["ring_still"] + 1e-5, drops
 
 
 @pytest.mark.parametrize("name", ["ring_still", "cyl_first"])

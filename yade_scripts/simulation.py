@@ -243,6 +243,10 @@ def run(record, out):
             clump.state.blockedDOFs = ""
             clump.state.angVel = Vector3(0, 0, 0)
             settle_time += scene.run_until_rest(record, moving, "intruder settling (free)")
+            if record["settle_undamped"]:
+                newton = [e for e in O.engines if e.label == "newton"][0]
+                newton.damping = 0.0
+                settle_time += scene.run_until_rest(record, moving, "intruder settling (undamped)")
         except scene.SettleError as err:
             raise SimulationError(str(err))
         result.attrs["settle_time"] = settle_time
