@@ -8,7 +8,8 @@ Reads only the archived studies under validation/ (summary.nc) and writes
   the wall amplitude against Gamma, for each contact time;
 - validation/fig_paper2d_variants.png: final depth and tilt against Gamma in
   paper2d-seeds (mean and seed spread) beside the stiff-contact and
-  frictionless-face variants, with the paper's values.
+  ramped variants, with the paper's values, and the depth gained after the
+  first cycle (the sinking without the start-up drop).
 
 A study not archived yet is left out of the figure (and said so).
 """
@@ -44,7 +45,7 @@ def slip_ratio_curves():
 #: (study, label, line style) of the paper2d variants, if archived
 VARIANTS = (("paper2d-seeds", "1 ms contacts, 3 seeds (mean ± s.d.)", "-"),
             ("paper2d-stiff", "0.25 ms contacts, seed 1", "--"),
-            ("paper2d-smooth-walls", "frictionless slab faces, seed 1", ":"))
+            ("paper2d-ramp", "0.25 ms, ramped, settled undamped, seed 1", ":"))
 
 
 def _summary(name):
@@ -61,7 +62,7 @@ def _summary(name):
 def paper2d_variants():
     """Final depth / H and final tilt against Gamma for the archived paper2d variants."""
     with style.style():
-        fig, (ax_d, ax_t) = style.plt.subplots(1, 2, figsize=(10.0, 4.2), layout="constrained")
+        fig, (ax_d, ax_a, ax_t) = style.plt.subplots(1, 3, figsize=(14.0, 4.4), layout="constrained")
         missing = []
         for name, label, ls in VARIANTS:
             s = _summary(name)
@@ -73,23 +74,29 @@ def paper2d_variants():
                 x = s.sel(intruder=intr)
                 h = float(np.nanmedian(x["intruder_height"].values))
                 g = x["gamma"].values
-                for ax, var, scale in ((ax_d, "final_depth", 1.0 / h), (ax_t, "final_tilt", 1.0)):
-                    mean = x[var + "_mean"].values * scale
-                    spread = np.nan_to_num(x[var + "_spread"].values * scale)
+                for ax, var, scale in ((ax_d, "final_depth", 1.0 / h), (ax_a, "sink_after_first_cycle", 1.0 / h),
+                                       (ax_t, "final_tilt", 1.0)):
+                    per_seed = x[var] * scale
+                    mean = per_seed.mean("seed").values
+                    spread = np.nan_to_num(per_seed.std("seed", ddof=1).values) if x.sizes["seed"] > 1 \
+                        else np.zeros_like(mean)
                     ax.errorbar(g, mean, yerr=spread, ls=ls, marker=style.INTRUDER_MARKERS.get(str(intr), "o"),
                                 color=color, ms=4, capsize=2, lw=1.0,
                                 label="%s, %s" % ("Ring" if intr == "ring" else "No-ring", label))
         ax_d.axvline(0.3, color="0.5", lw=0.8)
         ax_d.text(0.31, 0.02, "paper's onset Γ ≈ 0.3", color="0.4", fontsize=8, transform=ax_d.get_xaxis_transform())
         ax_d.set_ylabel("final depth / intruder height")
-        ax_d.set_title("(a) depth")
+        ax_d.set_title("(a) final depth")
+        ax_a.axvline(0.3, color="0.5", lw=0.8)
+        ax_a.set_ylabel("depth gained after the first cycle / intruder height")
+        ax_a.set_title("(b) sinking after the start-up drop")
         ax_t.axhspan(80, 90, color="#d62728", alpha=0.1)
         ax_t.text(0.02, 85, "paper's DEM, Ring 80–90°", color="#d62728", fontsize=8, va="center",
                   transform=ax_t.get_yaxis_transform())
         ax_t.plot([1.25], [25], "*", color="#1f77b4", ms=10, label="paper's DEM, No-ring at Γ = 1.25")
         ax_t.set_ylabel("final tilt (degree)")
-        ax_t.set_title("(b) tilt")
-        for ax in (ax_d, ax_t):
+        ax_t.set_title("(c) final tilt")
+        for ax in (ax_d, ax_a, ax_t):
             ax.set_xlabel("Γ = A(2πf)²/g (dimensionless)")
         ax_t.legend(fontsize=6.5, loc="upper left")
         if missing:
