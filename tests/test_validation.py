@@ -165,3 +165,20 @@ def test_five_seconds_is_long_enough_for_the_no_ring():
     rate = s["final_sink_rate"].where(s["gamma"] >= 0.3).sel(intruder="noring").values.ravel()
     rate = rate[np.isfinite(rate)]
     assert abs(rate.mean()) < 2 * rate.std(ddof=1) / np.sqrt(rate.size)  # no net sinking left
+
+
+def test_comparison_figures_regenerate(tmp_path, monkeypatch):
+    sys.path.insert(0, VALIDATION)
+    try:
+        import make_figures
+    finally:
+        sys.path.remove(VALIDATION)
+    for name in ("bare-bed", "bare-bed-stiffness") + tuple(v[0] for v in make_figures.VARIANTS):
+        if os.path.isdir(os.path.join(VALIDATION, name)):
+            os.makedirs(tmp_path / name)
+            for f in ("summary.nc", "study.nc"):
+                shutil.copy(os.path.join(VALIDATION, name, f), tmp_path / name / f)
+    monkeypatch.setattr(make_figures, "HERE", str(tmp_path))
+    make_figures.main()
+    for fig in ("fig_bed_stiffness.png", "fig_paper2d_variants.png"):
+        assert (tmp_path / fig).read_bytes() == open(os.path.join(VALIDATION, fig), "rb").read(), fig
