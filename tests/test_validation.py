@@ -102,7 +102,7 @@ def test_seed_one_is_the_first_pass(seeds, lite):
     np.testing.assert_allclose(again.values, lite["final_depth"].values, rtol=1e-3)
 
 
-@pytest.mark.parametrize("name", ["paper2d-seeds", "bare-bed"])
+@pytest.mark.parametrize("name", ["paper2d-seeds", "3d-large", "bare-bed"])
 def test_figures_and_report_regenerate_from_the_archive(tmp_path, name):
     copy = tmp_path / name
     shutil.copytree(os.path.join(VALIDATION, name), copy, ignore=shutil.ignore_patterns("figures", "report.*"))
@@ -182,3 +182,18 @@ def test_comparison_figures_regenerate(tmp_path, monkeypatch):
     make_figures.main()
     for fig in ("fig_bed_stiffness.png", "fig_paper2d_variants.png"):
         assert (tmp_path / fig).read_bytes() == open(os.path.join(VALIDATION, fig), "rb").read(), fig
+
+
+def test_large_3d_cylinders_saturate_and_topple():
+    s = _open("3d-large")
+    assert (s["n_seeds"] == 2).all()
+    tilt = s["final_tilt_mean"]
+    assert float(tilt.sel(gamma=[0.8, 1.2]).min()) > 65.0
+    assert float(tilt.sel(intruder="ring", gamma=0.2)) < 10.0
+    depth = s["final_depth_mean"]
+    # saturating from 0.8: the last step adds less than a tenth
+    for intruder in ("noring", "ring"):
+        d = depth.sel(intruder=intruder)
+        assert float(d.sel(gamma=1.2) - d.sel(gamma=0.8)) < 0.1 * float(d.sel(gamma=1.2))
+    assert float((depth.sel(intruder="ring") - depth.sel(intruder="noring")).sel(gamma=[0.4, 0.8, 1.2]).min()) > 0
+    assert int(s["depth_settled"].sum()) == 16
