@@ -197,3 +197,15 @@ def test_large_3d_cylinders_saturate_and_topple():
         assert float(d.sel(gamma=1.2) - d.sel(gamma=0.8)) < 0.1 * float(d.sel(gamma=1.2))
     assert float((depth.sel(intruder="ring") - depth.sel(intruder="noring")).sel(gamma=[0.4, 0.8, 1.2]).min()) > 0
     assert int(s["depth_settled"].sum()) == 16
+
+
+def test_without_the_start_up_drop_the_onset_is_the_papers():
+    ramp = _open("paper2d-ramp").squeeze(("intruder", "seed"))
+    stiff = _open("paper2d-stiff").squeeze("seed").sel(intruder="noring")
+    depth = ramp["final_depth"]
+    # the 0.1 H = 4 mm floor is crossed between 0.2 and 0.3 (the stiff bed slides from 0.3)
+    assert float(depth.sel(gamma=0.2)) < 4e-3 < float(depth.sel(gamma=0.3))
+    # about half the depth of the runs with the start-up drop, still upright
+    for g in (0.2, 0.3):
+        assert float(depth.sel(gamma=g)) < 0.6 * float(stiff["final_depth"].sel(gamma=g))
+    assert float(ramp["final_tilt"].max()) < 10.0
