@@ -209,3 +209,10 @@ def test_without_the_start_up_drop_the_onset_is_the_papers():
     for g in (0.2, 0.3):
         assert float(depth.sel(gamma=g)) < 0.6 * float(stiff["final_depth"].sel(gamma=g))
     assert float(ramp["final_tilt"].max()) < 10.0
+
+
+def test_undamped_settling_removes_the_drop_at_gamma_zero():
+    study = _open("paper2d-settle", "study")
+    drop = np.abs(study["depth"]).max("time").squeeze(("intruder", "gamma", "seed"))
+    assert float(drop.sel(settle_undamped=0)) > 2e-3  # 2.47 mm without any shaking
+    assert float(drop.sel(settle_undamped=1)) < 0.05e-3
