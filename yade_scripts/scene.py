@@ -99,6 +99,14 @@ def make_engines(record, damping, verlet_distance=0.5):
     O.dt = record["timestep_fraction"] * record["contact_time"]
 
 
+def engine(label):
+    """The engine of ``O.engines`` with this label ('collider', 'newton', 'shaker')."""
+    for e in O.engines:
+        if e.label == label:
+            return e
+    raise KeyError("no engine labelled %r" % label)
+
+
 def grain_ids():
     """Ids of the free spheres (bed grains), not walls, not clump members."""
     return [b.id for b in O.bodies if isinstance(b.shape, Sphere) and not b.isClumpMember

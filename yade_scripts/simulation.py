@@ -163,13 +163,13 @@ def record_interval_steps(record):
 
 def shake(record, result, intruder, walls):
     """Shake for ``duration`` seconds, recording every few steps."""
-    newton = [e for e in O.engines if e.label == "newton"][0]
+    newton = scene.engine("newton")
     newton.damping = 0.0  # no numerical damping while shaking: the contacts dissipate
     amplitude = scene.start_shaking(record, walls)
     result.attrs["amplitude"] = amplitude
-    shaker = [e for e in O.engines if e.label == "shaker"][0]
+    shaker = scene.engine("shaker")
     ramp_time = record["ramp_cycles"] / record["freq"]
-    collider = [e for e in O.engines if e.label == "collider"][0]
+    collider = scene.engine("collider")
     collider_runs = collider.numAction
     t0 = O.time
     z0 = intruder.centre()[2] if intruder else 0.0
@@ -244,8 +244,7 @@ def run(record, out):
             clump.state.angVel = Vector3(0, 0, 0)
             settle_time += scene.run_until_rest(record, moving, "intruder settling (free)")
             if record["settle_undamped"]:
-                newton = [e for e in O.engines if e.label == "newton"][0]
-                newton.damping = 0.0
+                scene.engine("newton").damping = 0.0
                 settle_time += scene.run_until_rest(record, moving, "intruder settling (undamped)")
         except scene.SettleError as err:
             raise SimulationError(str(err))
