@@ -216,3 +216,11 @@ def test_undamped_settling_removes_the_drop_at_gamma_zero():
     drop = np.abs(study["depth"]).max("time").squeeze(("intruder", "gamma", "seed"))
     assert float(drop.sel(settle_undamped=0)) > 2e-3  # 2.47 mm without any shaking
     assert float(drop.sel(settle_undamped=1)) < 0.05e-3
+
+
+def test_frictionless_faces_leave_the_no_ring_tilt_near_the_seed_spread():
+    smooth = _open("paper2d-smooth-walls").squeeze("seed").sel(intruder="noring")
+    seeds = _open("paper2d-seeds").sel(intruder="noring", gamma=smooth["gamma"].values)
+    dev = (smooth["final_tilt"] - seeds["final_tilt_mean"]) / seeds["final_tilt_spread"]
+    assert float(np.abs(dev).max()) < 1.5
+    assert float(smooth["tilt_oscillation"].sel(gamma=0.3)) < 2.0  # a steady lean at 0.3
