@@ -59,8 +59,9 @@ def prepare_bed(record, out, result):
         # fresh and reused runs both continue from the saved state, so a run
         # does not depend on whether its bed was in the cache
         O.load(cache)
-    # the Verlet distance changes only the cost, so it is not part of the bed
-    # key: deposition keeps YADE's default and a run sets its own from here on
+    # the Verlet distance changes the cost, not the physics, so it is not part
+    # of the bed key: deposition keeps YADE's default and a run sets its own
+    # from here on
     scene.make_engines(record, record["deposit_damping"], record["verlet_distance"])
     result.attrs["bed_reused"] = int(reused)
     from results_schema.parameters import bed_key
@@ -167,8 +168,8 @@ def shake(record, result, intruder, walls):
     newton.damping = 0.0  # no numerical damping while shaking: the contacts dissipate
     amplitude = scene.start_shaking(record, walls)
     result.attrs["amplitude"] = amplitude
-    shaker = scene.engine("shaker")
     ramp_time = record["ramp_cycles"] / record["freq"]
+    shaker = scene.engine("shaker") if ramp_time > 0 else None
     collider = scene.engine("collider")
     collider_runs = collider.numAction
     t0 = O.time
