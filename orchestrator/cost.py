@@ -17,7 +17,9 @@ import math
 #: 0.45e6 for 325 particles), 3d 0.49e6 (validation 3d-small, 2000 grains
 #: +- 20 %).  ../shared/physics.md measured 1.4e6 on a 4300-sphere 3D bed
 #: with another contact law and stiffness.
-THROUGHPUT = {"3d": 0.5e6, "quasi2d": 0.7e6}
+#: The plane: 0.95e6 at 0.25 ms contacts (1000 grains +- 20 %, one run of
+#: bench/yade_profile_step.py: 1.05 ms a step), no contact-time correction.
+THROUGHPUT = {"3d": 0.5e6, "quasi2d": 0.7e6, "plane": 0.95e6}
 #: Speed-up against the Verlet distance in 3D (bench/verlet_distance.py, the
 #: same bed and Ring at Gamma 0.8, ratios from one invocation): fewer
 #: candidate pairs down to 0.1, more collider runs below it.  The quasi-2D
@@ -46,8 +48,9 @@ def _interpolate_log(table, x):
 STARTUP = 2.0
 #: simulated seconds to deposit a bed (measured 0.34-0.64 s in quasi2d beds)
 DEPOSIT_TIME = 0.6
-#: simulated seconds for the intruder to come to rest (measured 0.3-0.55 s)
-SETTLE_TIME = 0.5
+#: simulated seconds for the intruder to come to rest: 0.3-0.55 s with the
+#: damped settling of model 1; 0.76 s with the undamped last stage (plane, 1000 grains)
+SETTLE_TIME = 0.8
 
 
 def time_step(params):
@@ -62,7 +65,7 @@ def intruder_members(params):
     member = params["grain_diameter"] * params["member_diameter_ratio"]
     across = max(params["intruder_diameter"] / member, 1.0)
     up = max(params["intruder_height"] / member, 1.0)
-    if params["geometry"] == "quasi2d":
+    if params["geometry"] in ("quasi2d", "plane"):
         return int(round(across * up))
     return int(round(math.pi / 4.0 * across * across * up))
 
@@ -72,6 +75,8 @@ def throughput(params):
     base = THROUGHPUT[params["geometry"]]
     if params["geometry"] == "3d":
         return base * _interpolate_log(VERLET_SPEEDUP_3D, params.get("verlet_distance", 0.5))
+    if params["geometry"] == "plane":
+        return base
     return base * _interpolate_log(CONTACT_SPEEDUP_QUASI2D, params["contact_time"])
 
 

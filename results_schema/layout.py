@@ -20,7 +20,7 @@ from collections import OrderedDict
 
 #: Version of this layout, stored as the ``schema_version`` attribute of every
 #: run file, study and summary.
-SCHEMA_VERSION = "1"
+SCHEMA_VERSION = "2"
 
 
 class Var(object):
@@ -65,6 +65,12 @@ RUN_SERIES = OrderedDict([
     ("kinetic_energy", Var("J", "kinetic energy of the bed grains (translation and rotation)")),
     ("surface_slip", Var("m", "mean x displacement of the surface grains relative to the box walls")),
     ("intruder_contacts", Var("1", "number of contacts on the intruder", "int64")),
+    ("base_z", Var("m", "z of the intruder's lowest point (its base, or the feet of a Ring)")),
+    ("surface_z", Var("m", "local bed surface height beside the intruder (median column top of two windows "
+                           "flanking it)")),
+    ("immersion", Var("m", "penetration of the intruder's lowest point below the local bed surface "
+                           "(surface_z - base_z)")),
+    ("psi6", Var("1", "mean local hexatic bond order of the bed's grains (2D beds; NaN in 3D)")),
 ])
 
 #: Root attributes of a run file.  Every run file also has 'parameters' (the
@@ -103,6 +109,9 @@ RUN_ATTRS = OrderedDict([
     ("intruder_start_z", Var("m", "z of the geometric centre when shaking started")),
     ("intruder_start_tilt", Var("degree", "tilt when shaking started")),
     ("intruder_com_offset_z", Var("m", "members' centre of mass minus the uniform envelope's, along z")),
+    ("model_version", Var("1", "model version (results_schema.parameters.PARAMETERS_VERSION) that made the run",
+                          "int64")),
+    ("ramp_time", Var("s", "time over which the wall amplitude grew from 0 to A at the start of shaking")),
 ])
 
 #: Root attributes on what a run's time went on, written since the

@@ -17,8 +17,15 @@ import json
 import math
 from collections import OrderedDict
 
-#: Bump when the meaning of a parameter changes without its name changing.
-PARAMETERS_VERSION = 1
+#: The model version: bumped whenever a default or the meaning of a parameter
+#: changes, so that every run id changes with the physics.  It is stored in
+#: every run file, study and summary as ``model_version``.
+#:
+#: - 1: sessions 1-2 (impulsive start, damped settling, 1 ms contacts, the
+#:   wrong reduced mass of grain-wall and grain-intruder contacts).
+#: - 2: a 5-cycle ramp, an undamped last settling that the intruder itself
+#:   must pass, 0.25 ms contacts, every pair's e and t_c as stated.
+PARAMETERS_VERSION = 2
 
 
 class Param(object):
@@ -64,8 +71,9 @@ _P = Param
 #: scene (``yade -n -x yade_scripts/shake.py``): a small 3D bed, about a minute.
 PARAMETER_LIST = [
     # --- bed ---
-    _P("geometry", "3d", "", "bed geometry: '3d' box, or 'quasi2d' one-grain slab between two walls",
-       choices=("3d", "quasi2d")),
+    _P("geometry", "3d", "", "bed geometry: '3d' box, 'quasi2d' one-grain slab between two walls, or 'plane' "
+       "a true 2D bed (spheres held in the x-z plane by blockedDOFs, no slab walls)",
+       choices=("3d", "quasi2d", "plane")),
     _P("n_grains", 1000, "", "number of bed grains", minimum=10, maximum=10000000),
     _P("grain_diameter", 0.004, "m", "mean grain diameter", minimum=0.0, strict_minimum=True),
     _P("grain_spread", 0.2, "", "grain diameters uniform in d*(1-spread) .. d*(1+spread)",
@@ -82,7 +90,7 @@ PARAMETER_LIST = [
     _P("friction", 0.3, "", "contact friction coefficient mu (grains, intruder, walls)", minimum=0.0),
     _P("restitution", 0.5, "", "normal coefficient of restitution of a binary contact",
        minimum=0.0, maximum=1.0, strict_minimum=True),
-    _P("contact_time", 0.001, "s", "duration of a binary grain-grain collision (sets the stiffness)",
+    _P("contact_time", 0.00025, "s", "duration of a binary grain-grain collision (sets the stiffness)",
        minimum=0.0, strict_minimum=True),
     _P("timestep_fraction", 0.08, "", "time step as a fraction of contact_time",
        minimum=0.0, maximum=0.3, strict_minimum=True),
@@ -91,7 +99,7 @@ PARAMETER_LIST = [
     _P("rest_unbalanced", 0.01, "", "at rest when YADE's unbalancedForce is below this ...",
        minimum=0.0, strict_minimum=True),
     _P("rest_speed", 0.005, "m/s", "... and no grain moves faster than this", minimum=0.0, strict_minimum=True),
-    _P("settle_undamped", 0, "", "1: after settling with deposit_damping, the intruder settles once more with "
+    _P("settle_undamped", 1, "", "1: after settling with deposit_damping, the intruder settles once more with "
        "no damping, as it will be shaken (the damping can hold a slowly creeping intruder that the rest "
        "criterion calls at rest; it then drops in the first cycle); 0: not", choices=(0, 1)),
     _P("settle_max_time", 4.0, "s", "give up (error) if deposition or settling takes longer than this",
@@ -122,7 +130,7 @@ PARAMETER_LIST = [
     _P("gamma", 0.5, "", "dimensionless peak acceleration Gamma = A (2 pi f)^2 / g", minimum=0.0, maximum=20.0),
     _P("freq", 5.0, "Hz", "shaking frequency f", minimum=0.0, strict_minimum=True),
     _P("duration", 1.0, "s", "shaking duration", minimum=0.0, strict_minimum=True),
-    _P("ramp_cycles", 0.0, "", "cycles over which the wall amplitude grows linearly from 0 to A, counted in "
+    _P("ramp_cycles", 5.0, "", "cycles over which the wall amplitude grows linearly from 0 to A, counted in "
        "the duration (0: full amplitude from the first step, the walls starting at their peak speed)",
        minimum=0.0, maximum=1000.0),
     _P("gravity", 9.81, "m/s^2", "gravitational acceleration g", minimum=0.0, strict_minimum=True),
@@ -263,7 +271,7 @@ def estimated_bed_height(record):
     # mean of d^3 for d uniform in [d(1-s), d(1+s)]
     mean_d3 = d ** 3 * (1.0 + s * s)
     grain_volume = math.pi / 6.0 * mean_d3
-    if record["geometry"] == "quasi2d":
+    if record["geometry"] in ("quasi2d", "plane"):
         mean_d2 = d ** 2 * (1.0 + s * s / 3.0)
         return record["n_grains"] * math.pi / 4.0 * mean_d2 / (0.80 * record["box_x"])
     return record["n_grains"] * grain_volume / (0.60 * record["box_x"] * record["box_y"])

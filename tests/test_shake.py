@@ -22,17 +22,18 @@ def _params(base, tmp_path, **kw):
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    """Seven tiny real runs: quasi2d ring at Gamma 0.5 (Verlet distance 0.5 and 0.05; ramped) and 0
-    (settled with and without the last undamped stage),
+    """Seven tiny real runs: the smoke bed's ring at Gamma 0.5 (Verlet distance 0.5 and 0.05, unramped;
+    ramped) and 0 (settled with and without the last undamped stage),
     3D noring at Gamma 0 (twice, for the cache)."""
     tmp = tmp_path_factory.mktemp("shake")
     out = {}
     specs = {
-        "ring_shaken": _params(TINY_2D, tmp, intruder="ring", gamma=0.5),
-        "ring_still": _params(TINY_2D, tmp, intruder="ring", gamma=0.0),
-        "ring_shaken_tight": _params(TINY_2D, tmp, intruder="ring", gamma=0.5, verlet_distance=0.05),
+        "ring_shaken": _params(TINY_2D, tmp, intruder="ring", gamma=0.5, ramp_cycles=0.0),
+        "ring_still": _params(TINY_2D, tmp, intruder="ring", gamma=0.0, settle_undamped=0),
+        "ring_shaken_tight": _params(TINY_2D, tmp, intruder="ring", gamma=0.5, ramp_cycles=0.0,
+                                     verlet_distance=0.05),
         "ring_ramped": _params(TINY_2D, tmp, intruder="ring", gamma=0.5, ramp_cycles=1.0),
-        "ring_still_undamped": _params(TINY_2D, tmp, intruder="ring", gamma=0.0, settle_undamped=1),
+        "ring_still_undamped": _params(TINY_2D, tmp, intruder="ring", gamma=0.0),
         "cyl_first": _params(TINY_3D, tmp, intruder="noring", gamma=0.0),
         "cyl_second": _params(TINY_3D, tmp, intruder="noring", gamma=0.3),
     }
@@ -166,8 +167,8 @@ def _packing_from_snapshot(h5, record):
     solid = 0.0
     for ri, zi in zip(r, z):
         solid += (np.pi * np.clip(ri ** 2 - (zz - zi) ** 2, 0, None)).sum() * dz
-    width = record["box_y"] if record["geometry"] == "3d" else \
-        record["slab_gap"] * record["grain_diameter"] * (1 + record["grain_spread"])
+    width = {"3d": record["box_y"], "plane": record["grain_diameter"],
+             "quasi2d": record["slab_gap"] * record["grain_diameter"] * (1 + record["grain_spread"])}[record["geometry"]]
     return solid / (record["box_x"] * width * (z_hi - z_lo)), width
 
 

@@ -1,7 +1,7 @@
 """The tiny beds the tests run, spelled once: the smoke preset's base.
 
-``presets/smoke.toml`` is the smallest real study (300 grains, one layer,
-5 x 5 member intruders); the YADE tests run its bed directly and the sweep
+``presets/smoke.toml`` is the smallest real study (300 grains in the plane,
+5 x 5 member intruders, 1 ms contacts and a one-cycle ramp for speed); the YADE tests run its bed directly and the sweep
 tests write it into their own TOML files, so all of them share one bed key
 (and one cached deposition) and change together when the preset changes.
 """
@@ -26,10 +26,11 @@ def base_toml(**overrides):
     return "\n".join(lines) + "\n"
 
 
-#: The tiny quasi-2D bed (300 grains, 5 x 5 member intruder): a few seconds a run.
+#: The tiny 2D bed (300 grains, 5 x 5 member intruder): a few seconds a run.
 TINY_2D = dict(smoke_base(), duration=0.3)
-#: A tiny 3D bed (500 grains, 12 mm cylinder).
+#: A tiny 3D bed (500 grains, 12 mm cylinder), with the smoke bed's fast contacts and short ramp.
 TINY_3D = {
     "geometry": "3d", "n_grains": 500, "box_x": 0.05, "box_y": 0.03,
     "intruder_diameter": 0.012, "intruder_height": 0.012, "duration": 0.2,
+    "contact_time": 0.001, "ramp_cycles": 1.0,
 }

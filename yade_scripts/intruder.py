@@ -26,7 +26,7 @@ def shape_for(record):
     """The :class:`intruder_geometry.IntruderShape` of a parameter record."""
     member_r = record["grain_diameter"] * record["member_diameter_ratio"] / 2.0
     ring = record["intruder"] == "ring"
-    if record["geometry"] == "quasi2d":
+    if record["geometry"] in ("quasi2d", "plane"):
         from scene import box_width_y
         return intruder_geometry.square(
             record["intruder_diameter"], record["intruder_height"], box_width_y(record), member_r, ring=ring,
@@ -71,6 +71,11 @@ class Intruder(object):
         clump = O.bodies[self.clump_id]
         self.target_mass = record["density_ratio"] * bulk_density * self.shape.volume
         self._set_mass_and_inertia(clump, rot)
+        import scene
+        scene.set_contact_masses(clump_id=self.clump_id, member_ids=self.member_ids)
+        # how far the clump's furthest member surface reaches from its centre of mass
+        self.reach = max((O.bodies[i].state.pos - clump.state.pos).norm() for i in self.member_ids) \
+            + self.shape.radius
         q = clump.state.ori
         q_inv = q.conjugate()
         self.axis_local = q_inv * _vec(rot.dot([0.0, 0.0, 1.0]))
@@ -108,8 +113,18 @@ class Intruder(object):
         return intruder_geometry.tilt_and_azimuth(self.axis())
 
     def lowest_point(self):
-        """Lowest member surface point, z (m)."""
+        """Lowest member surface point, z (m): the base, or the feet of a Ring."""
         return min(O.bodies[i].state.pos[2] for i in self.member_ids) - self.shape.radius
+
+    def x_extent(self):
+        """(lowest, highest) x of the members' surfaces (m)."""
+        xs = [O.bodies[i].state.pos[0] for i in self.member_ids]
+        return min(xs) - self.shape.radius, max(xs) + self.shape.radius
+
+    def rim_speed(self):
+        """Upper bound of the speed of any point of the intruder (m/s)."""
+        st = O.bodies[self.clump_id].state
+        return st.vel.norm() + st.angVel.norm() * self.reach
 
     def contacts(self):
         """Number of real contacts on the intruder's members."""

@@ -7,15 +7,31 @@ The contact model is chosen here, in one place:
   YADE's plain linear law does (the brief measured Hertz-Mindlin at 0.6x the
   speed), and unlike the plain linear law it dissipates through the contact
   itself: while shaking NewtonIntegrator damping is 0, as the paper's DEM.
-- **Stiffness** from the binary collision time ``contact_time`` (1 ms for
-  4 mm grains): a bed 25 grains deep then compresses its bottom contacts by
-  about 1 % of a diameter under its own weight, and a grain hitting at the
-  peak wall speed of Γ = 1 (0.31 m/s) overlaps by ~2.5 %.  Stiffer is more
-  faithful and proportionally slower (dt scales with contact_time).
+- **Stiffness** from the binary collision time ``contact_time`` (0.25 ms for
+  4 mm grains): with 1 ms the bed rang near the drive (the surface wobbled 28 %
+  of the stroke at Gamma = 0.05 and slid from 0.15, validation/bare-bed); at
+  0.25 ms a 25-grain slab moves with the box below its sliding threshold
+  (validation/bare-bed-stiffness).  Stiffer is more faithful and
+  proportionally slower (dt scales with contact_time).
 - **Restitution** ``restitution`` = 0.5 normal and tangential (dry plastic
-  beads), friction μ = 0.3 for every contact (grains, intruder, walls).
-- **Time step** ``timestep_fraction * contact_time`` (0.08 ms): 12 steps per
+  beads), as the collision really integrates it: YADE clips the normal force
+  at zero, so its own (tc, en) are chosen by :mod:`contact_law` to give the
+  stated duration and restitution; friction μ = 0.3 for every contact (grains, intruder, walls).
+- **Every pair gets the stated e and t_c.** YADE computes a contact's
+  stiffness and damping from the two bodies' ``state.mass``; a wall has mass 0
+  (YADE then takes the grain's mass twice, i.e. the grain-grain reduced mass
+  m/2) and a clump member its own sphere's mass, so grain-wall and
+  grain-intruder contacts got the stiffness of a grain-grain pair while
+  their real reduced mass is about m: they lasted sqrt(2) t_c and restituted
+  e = 0.63 instead of 0.5.  :func:`set_contact_masses` gives walls an
+  "infinite" mass and clump members the clump's mass, so YADE's reduced mass
+  is the real one (tests/yade_checks/check_collisions.py measures all three).
+- **Time step** ``timestep_fraction * contact_time``: 12.5 steps per
   collision, stable with up to ~12 simultaneous contacts per grain.
+
+Geometries: ``3d`` (a box), ``quasi2d`` (the paper's slab, one grain thick
+between two walls normal to y) and ``plane`` (a true 2D bed: every sphere
+and the intruder held in the x-z plane by ``blockedDOFs``, no slab faces).
 
 Deposition and settling use NewtonIntegrator damping ``deposit_damping``
 to come to rest fast; "at rest" means YADE's unbalancedForce below
@@ -25,6 +41,7 @@ to come to rest fast; "at rest" means YADE's unbalancedForce below
 import math
 import os
 
+import contact_law
 from yade import O, utils, pack
 from yade.wrapper import (ViscElMat, ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Wall_Aabb,
                           InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom,
@@ -33,23 +50,67 @@ from yade.wrapper import (ViscElMat, ForceResetter, InsertionSortCollider, Bo1_S
 from yade.minieigenHP import Vector3
 
 
+#: Mass given to walls so that YADE's reduced mass of a grain-wall pair is the
+#: grain's own (a wall is kinematic: its mass moves nothing).
+WALL_MASS = 1.0e9
+#: Degrees of freedom blocked in the plane geometry: no motion along y, no
+#: rotation about x or z (YADE's blockedDOFs letters).
+PLANE_BLOCKED = "yXZ"
+
+
 class SettleError(RuntimeError):
     """The bed or the intruder did not come to rest within settle_max_time."""
 
 
+def is_two_dimensional(record):
+    """True for the one-grain-thick beds (the slab and the plane)."""
+    return record["geometry"] in ("quasi2d", "plane")
+
+
 def box_width_y(record):
-    """Inner width of the box along y (m): box_y in 3D, the slab gap in quasi2d."""
+    """Width of the bed along y (m).
+
+    box_y in 3D; the slab gap in quasi2d; in the plane, where nothing moves
+    along y, the mean grain diameter: the thickness that turns areas into the
+    volumes of the bulk density and of the intruder's envelope.
+    """
     if record["geometry"] == "quasi2d":
         return record["slab_gap"] * record["grain_diameter"] * (1.0 + record["grain_spread"])
+    if record["geometry"] == "plane":
+        return record["grain_diameter"]
     return record["box_y"]
+
+
+def set_contact_masses(wall_ids=(), clump_id=None, member_ids=()):
+    """Make YADE's reduced mass of every new contact the physical one.
+
+    Walls get :data:`WALL_MASS`; the members ``member_ids`` of clump
+    ``clump_id`` get the clump's mass (a grain hitting the intruder meets the whole body).  Only
+    contacts created afterwards are affected: YADE computes a contact's
+    stiffness once, when it is created.  Call it after the clump's mass is
+    final.
+    """
+    for i in wall_ids:
+        O.bodies[i].state.mass = WALL_MASS
+    for i in member_ids:
+        O.bodies[i].state.mass = O.bodies[clump_id].state.mass
+
+
+def viscel_material(record, friction, label):
+    """A ViscElMat whose collisions last ``contact_time`` and restitute ``restitution``.
+
+    YADE clips the normal force at zero, so its own (tc, en) are those of
+    :func:`contact_law.yade_parameters`; the tangential restitution ``et`` is
+    not clipped and is given as stated.
+    """
+    tc, en = contact_law.yade_parameters(record["contact_time"], record["restitution"])
+    return ViscElMat(tc=tc, en=en, et=record["restitution"], frictionAngle=math.atan(friction),
+                     density=record["grain_density"], label=label)
 
 
 def make_material(record):
     """The one material of grains, intruder members and walls."""
-    e = record["restitution"]
-    return O.materials.append(ViscElMat(
-        tc=record["contact_time"], en=e, et=e, frictionAngle=math.atan(record["friction"]),
-        density=record["grain_density"], label="grains"))
+    return O.materials.append(viscel_material(record, record["friction"], "grains"))
 
 
 def make_walls(record, material):
@@ -66,16 +127,16 @@ def make_walls(record, material):
     y_material = material
     factor = record["y_wall_friction_factor"]
     if factor != 1.0:
-        e = record["restitution"]
-        y_material = O.materials.append(ViscElMat(
-            tc=record["contact_time"], en=e, et=e, frictionAngle=math.atan(factor * record["friction"]),
-            density=record["grain_density"], label="y_walls"))
+        y_material = O.materials.append(viscel_material(record, factor * record["friction"], "y_walls"))
     walls = [utils.wall(0.0, axis=2, sense=1, material=material),
              utils.wall(0.0, axis=0, sense=1, material=material),
-             utils.wall(record["box_x"], axis=0, sense=-1, material=material),
-             utils.wall(0.0, axis=1, sense=1, material=y_material),
-             utils.wall(ly, axis=1, sense=-1, material=y_material)]
-    return O.bodies.append(walls)
+             utils.wall(record["box_x"], axis=0, sense=-1, material=material)]
+    if record["geometry"] != "plane":  # the plane holds its grains by blockedDOFs, not by faces
+        walls += [utils.wall(0.0, axis=1, sense=1, material=y_material),
+                  utils.wall(ly, axis=1, sense=-1, material=y_material)]
+    ids = O.bodies.append(walls)
+    set_contact_masses(wall_ids=ids)
+    return ids
 
 
 def make_engines(record, damping, verlet_distance=0.5):
@@ -107,6 +168,20 @@ def engine(label):
     raise KeyError("no engine labelled %r" % label)
 
 
+def advance(steps):
+    """Run ``steps`` time steps in this thread.
+
+    ``O.run(n, True)`` runs them in YADE's worker thread while this one
+    waits, and the wait costs CPU: in chunks of a record interval (250
+    steps) it made a step 35-45 % dearer than one long ``O.run``
+    (bench/yade_profile_step.py).  ``O.step()`` in a loop costs nothing
+    measurable beyond the steps.
+    """
+    step = O.step
+    for _ in range(steps):
+        step()
+
+
 def grain_ids():
     """Ids of the free spheres (bed grains), not walls, not clump members."""
     return [b.id for b in O.bodies if isinstance(b.shape, Sphere) and not b.isClumpMember
@@ -123,8 +198,13 @@ def max_speed(ids):
     return best
 
 
-def run_until_rest(record, ids, what, chunk_time=0.02, min_time=0.05):
+def run_until_rest(record, ids, what, chunk_time=0.02, min_time=0.05, intruder=None):
     """Run until at rest (see module docstring); return the simulated time it took.
+
+    With ``intruder`` (an :class:`intruder.Intruder`), the intruder itself must
+    also be at rest: its fastest point (centre speed plus angular speed
+    times its reach) below ``rest_speed``.  The bed's criteria alone can call
+    a slowly creeping or rocking intruder at rest.
 
     Raises
     ------
@@ -133,16 +213,22 @@ def run_until_rest(record, ids, what, chunk_time=0.02, min_time=0.05):
     """
     t0 = O.time
     chunk = max(1, int(round(chunk_time / O.dt)))
+
+    def state():
+        rim = intruder.rim_speed() if intruder is not None else 0.0
+        return utils.unbalancedForce(), max_speed(ids), rim
+
     while True:
-        O.run(chunk, True)
+        advance(chunk)
         elapsed = O.time - t0
-        if elapsed >= min_time and utils.unbalancedForce() < record["rest_unbalanced"] \
-                and max_speed(ids) < record["rest_speed"]:
+        unbalanced, speed, rim = state()
+        if elapsed >= min_time and unbalanced < record["rest_unbalanced"] \
+                and speed < record["rest_speed"] and rim < record["rest_speed"]:
             return elapsed
         if elapsed > record["settle_max_time"]:
-            raise SettleError("%s not at rest after %.2f s (unbalanced force %.3g, max speed %.3g m/s); "
-                              "raise settle_max_time or rest_unbalanced/rest_speed"
-                              % (what, elapsed, utils.unbalancedForce(), max_speed(ids)))
+            raise SettleError("%s not at rest after %.2f s (unbalanced force %.3g, max speed %.3g m/s, "
+                              "intruder's fastest point %.3g m/s); raise settle_max_time or "
+                              "rest_unbalanced/rest_speed" % (what, elapsed, unbalanced, speed, rim))
 
 
 def deposit_grains(record, material):
@@ -159,7 +245,7 @@ def deposit_grains(record, material):
     ly = box_width_y(record)
     height = _cloud_height(record)
     sp = pack.SpherePack()
-    if record["geometry"] == "quasi2d":
+    if is_two_dimensional(record):
         y_mid = ly / 2.0
         lo, hi = Vector3(r_max, y_mid, r_max), Vector3(record["box_x"] - r_max, y_mid, height)
     else:
@@ -168,7 +254,10 @@ def deposit_grains(record, material):
     if placed < record["n_grains"]:
         raise SettleError("could place only %d of n_grains = %d grains in the initial cloud"
                           % (placed, record["n_grains"]))
-    sp.toSimulation(material=material)
+    ids = sp.toSimulation(material=material)
+    if record["geometry"] == "plane":
+        for i in ids:
+            O.bodies[i].state.blockedDOFs = PLANE_BLOCKED
     return run_until_rest(record, grain_ids(), "bed deposition", min_time=0.2)
 
 
@@ -180,7 +269,7 @@ def _cloud_height(record):
     """
     d, s = record["grain_diameter"], record["grain_spread"]
     ly = box_width_y(record)
-    if record["geometry"] == "quasi2d":
+    if is_two_dimensional(record):
         area = record["n_grains"] * math.pi / 4.0 * d * d * (1.0 + s * s / 3.0)
         return area / (0.35 * record["box_x"]) + 2 * d
     volume = record["n_grains"] * math.pi / 6.0 * d ** 3 * (1.0 + s * s)

@@ -10,6 +10,7 @@ import numpy as np
 from yade import O, utils
 from yade.minieigenHP import Vector3
 
+import bed_state
 import scene
 from intruder import Intruder, placement_centre
 
@@ -22,9 +23,8 @@ class Result(object):
     """What a run produced: series (dict of lists), attrs (dict), snapshots (dict)."""
 
     def __init__(self):
-        self.series = dict((name, []) for name in (
-            "time", "depth", "tilt", "tilt_azimuth", "center_x", "center_y", "center_z", "wall_x",
-            "kinetic_energy", "surface_slip", "intruder_contacts"))
+        from results_schema.layout import RUN_SERIES
+        self.series = dict((name, []) for name in RUN_SERIES)
         self.attrs = {}
         self.snapshots = {}
 
@@ -99,9 +99,12 @@ def snapshot(intruder):
 class Recorder(object):
     """Appends one row of the series (see results_schema.layout.RUN_SERIES)."""
 
-    def __init__(self, result, intruder, wall_id, t0, z0, surface_ids):
+    def __init__(self, result, intruder, wall_id, t0, z0, surface_ids, record):
         self.result, self.intruder, self.wall_id = result, intruder, wall_id
         self.t0, self.z0 = t0, z0
+        self.params = record
+        self.grains = scene.grain_ids()
+        self.radii = np.array([O.bodies[i].shape.radius for i in self.grains])
         self.x0 = O.bodies[wall_id].state.pos[0]
         self.surface_ids = surface_ids
         self.surface_x0 = sum(O.bodies[i].state.pos[0] for i in surface_ids) / max(1, len(surface_ids))
@@ -125,12 +128,22 @@ class Recorder(object):
         s["wall_x"].append(wall_x)
         s["surface_slip"].append(self.surface_slip(wall_x))
         total_ke = utils.kineticEnergy()
+        xz = bed_state.positions_xz(self.grains)
+        s["psi6"].append(bed_state.psi6(xz, self.radii, self.params) if scene.is_two_dimensional(self.params)
+                         else float("nan"))
         if self.intruder is None:
-            for name in ("center_x", "center_y", "center_z", "depth", "tilt", "tilt_azimuth"):
+            for name in ("center_x", "center_y", "center_z", "depth", "tilt", "tilt_azimuth", "base_z",
+                         "surface_z", "immersion"):
                 s[name].append(float("nan"))
             s["intruder_contacts"].append(0)
             s["kinetic_energy"].append(total_ke)
             return
+        lo, hi = self.intruder.x_extent()
+        surface = bed_state.surface_beside(xz, self.radii, lo, hi, self.params)
+        base = self.intruder.lowest_point()
+        s["base_z"].append(base)
+        s["surface_z"].append(surface)
+        s["immersion"].append(surface - base)
         c = self.intruder.centre()
         tilt, azimuth = self.intruder.tilt()
         s["center_x"].append(c[0])
@@ -169,12 +182,13 @@ def shake(record, result, intruder, walls):
     amplitude = scene.start_shaking(record, walls)
     result.attrs["amplitude"] = amplitude
     ramp_time = record["ramp_cycles"] / record["freq"]
+    result.attrs["ramp_time"] = ramp_time
     shaker = scene.engine("shaker") if ramp_time > 0 else None
     collider = scene.engine("collider")
     collider_runs = collider.numAction
     t0 = O.time
     z0 = intruder.centre()[2] if intruder else 0.0
-    recorder = Recorder(result, intruder, walls[0], t0, z0, surface_grains(record, result))
+    recorder = Recorder(result, intruder, walls[0], t0, z0, surface_grains(record, result), record)
     every = record_interval_steps(record)
     total = int(round(record["duration"] / O.dt))
     done = 0
@@ -192,7 +206,7 @@ def shake(record, result, intruder, walls):
             # whole cycles
             t_mid = O.time - t0 + 0.5 * n * O.dt
             shaker.A = Vector3(amplitude * min(1.0, t_mid / ramp_time), 0, 0)
-        O.run(n, True)
+        scene.advance(n)
         done += n
         recorder.record()
         if not math.isfinite(result.series["kinetic_energy"][-1]):
@@ -236,17 +250,23 @@ def run(record, out):
         # the rough surface (else a small intruder rolls off the first bump);
         # released, it may still rock onto a stable footing, so it settles
         # a second time free before the shaking starts.
+        # In the plane the intruder, like every grain, never leaves the x-z
+        # plane: its free state still blocks y and the rotations about x and z.
         clump = O.bodies[intruder.clump_id]
         moving = grains + [intruder.clump_id]
+        free = scene.PLANE_BLOCKED if record["geometry"] == "plane" else ""
         try:
-            clump.state.blockedDOFs = "XYZ"
-            settle_time = scene.run_until_rest(record, moving, "intruder settling (upright)")
-            clump.state.blockedDOFs = ""
+            clump.state.blockedDOFs = "yXYZ" if free else "XYZ"  # upright: no rotation at all
+            settle_time = scene.run_until_rest(record, moving, "intruder settling (upright)", intruder=intruder)
+            clump.state.blockedDOFs = free
             clump.state.angVel = Vector3(0, 0, 0)
-            settle_time += scene.run_until_rest(record, moving, "intruder settling (free)")
+            settle_time += scene.run_until_rest(record, moving, "intruder settling (free)", intruder=intruder)
             if record["settle_undamped"]:
+                # the damping can hold a creeping intruder that then drops in
+                # the first cycle: settle once more as it will be shaken
                 scene.engine("newton").damping = 0.0
-                settle_time += scene.run_until_rest(record, moving, "intruder settling (undamped)")
+                settle_time += scene.run_until_rest(record, moving, "intruder settling (undamped)",
+                                                    intruder=intruder)
         except scene.SettleError as err:
             raise SimulationError(str(err))
         result.attrs["settle_time"] = settle_time
