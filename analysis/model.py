@@ -76,44 +76,50 @@ def h_p1(t, a, b):
 # --------------------------------------------------------------------- fits
 def _nan_fit(message):
     nan = float("nan")
-    return dict(a=nan, b=nan, a_err=nan, b_err=nan, rms=nan, h_eq=nan,
+    return dict(a=nan, b=nan, a_err=nan, b_err=nan, rms=nan, h_eq=nan, h0=nan,
                 success=False, message=message)
 
 
-def _fit_saturating(t, h, shape, k_scale, to_ab, freq):
-    """Least-squares fit of ``h = H * shape(k t)`` (+ a sinusoid at ``freq``).
+def _fit_saturating(t, h, shape, k_scale, to_ab, freq, t_start):
+    """Least-squares fit of ``h = h0 + H * shape(k (t - t_start))`` for t >= t_start (+ a sinusoid at ``freq``).
 
-    Fitting in (H, k) -- final depth and rate -- rather than (a, b) keeps the
+    Fitting in (H, k) -- sinking and rate -- rather than (a, b) keeps the
     problem well conditioned; a, b and their errors follow by the delta method.
+    The offset h0 is free: the start-up (the settling, the walls' first
+    stroke or their ramp) leaves the intruder at a depth the model does not
+    describe, and the model describes the sinking from there.
     """
     t = np.asarray(t, dtype=float)
     h = np.asarray(h, dtype=float)
-    ok = np.isfinite(t) & np.isfinite(h)
+    ok = np.isfinite(t) & np.isfinite(h) & (t >= t_start)
     t, h = t[ok], h[ok]
     if t.size < 8:
-        return _nan_fit("fewer than 8 finite samples")
-    tail = h[t >= t[0] + 0.9 * (t[-1] - t[0])]
-    H0 = float(np.mean(tail))
-    if not H0 > 0:
-        return _nan_fit("no net sinking (final depth <= 0)")
-    reached = np.nonzero(h >= 0.632 * H0)[0]
+        return _nan_fit("fewer than 8 finite samples after t = %g s" % t_start)
+    span = t[-1] - t[0]
+    h_first = float(np.mean(h[t <= t[0] + 0.1 * span]))
+    tail = h[t >= t[0] + 0.9 * span]
+    H0 = float(np.mean(tail)) - h_first
+    # with a free offset, sinking must stand out of the scatter of the record's end
+    if not H0 > np.std(tail):
+        return _nan_fit("no net sinking after t = %g s (beyond the scatter at the end)" % t_start)
+    reached = np.nonzero(h - h_first >= 0.632 * H0)[0]
     t63 = t[reached[0]] - t[0] if reached.size else (t[-1] - t[0])
     k0 = k_scale / max(t63, np.median(np.diff(t)))
 
     if freq:
         w = 2 * np.pi * freq
 
-        def model(tt, H, k, cs, cc):
-            return H * shape(k * tt) + cs * np.sin(w * tt) + cc * np.cos(w * tt)
+        def model(tt, H, k, h0, cs, cc):
+            return h0 + H * shape(k * (tt - t_start)) + cs * np.sin(w * tt) + cc * np.cos(w * tt)
 
-        p0 = [H0, k0, 0.0, 0.0]
-        lower = [0.0, 0.0, -np.inf, -np.inf]
+        p0 = [H0, k0, h_first, 0.0, 0.0]
+        lower = [0.0, 0.0, -np.inf, -np.inf, -np.inf]
     else:
-        def model(tt, H, k):
-            return H * shape(k * tt)
+        def model(tt, H, k, h0):
+            return h0 + H * shape(k * (tt - t_start))
 
-        p0 = [H0, k0]
-        lower = [0.0, 0.0]
+        p0 = [H0, k0, h_first]
+        lower = [0.0, 0.0, -np.inf]
     try:
         popt, pcov = curve_fit(model, t, h, p0=p0, bounds=(lower, np.inf), maxfev=20000)
     except (RuntimeError, ValueError) as exc:
@@ -125,7 +131,7 @@ def _fit_saturating(t, h, shape, k_scale, to_ab, freq):
     a_err = float(np.sqrt(max(ga @ cov @ ga, 0.0)))
     b_err = float(np.sqrt(max(gb @ cov @ gb, 0.0)))
     return dict(a=float(a), b=float(b), a_err=a_err, b_err=b_err,
-                rms=float(np.sqrt(np.mean(resid ** 2))), h_eq=float(H),
+                rms=float(np.sqrt(np.mean(resid ** 2))), h_eq=float(H), h0=float(popt[2]),
                 success=bool(np.all(np.isfinite(popt))), message="")
 
 
@@ -139,8 +145,11 @@ def _ab_p1(H, k):
     return k / H, k * H, np.array([-k / H ** 2, 1.0 / H]), np.array([k, H])
 
 
-def fit_p0(t, h, freq=None):
-    """Least-squares fit of Eq. 10 (p = 0) to a depth series.
+def fit_p0(t, h, freq=None, t_start=0.0):
+    """Least-squares fit of Eq. 10 (p = 0) with a free offset to a depth series.
+
+    The model is ``h = h0 + h_p0(t - t_start, a, b)`` on ``t >= t_start``:
+    Eq. 10 from the end of the start-up, starting at the depth h0.
 
     Parameters
     ----------
@@ -153,21 +162,28 @@ def fit_p0(t, h, freq=None):
         alongside as a nuisance term.  Without it the fit is still nearly
         unbiased over many cycles, since a zero-mean oscillation is almost
         orthogonal to the smooth model.
+    t_start : float
+        Start of the fitted window (s): the end of the start-up; samples
+        before it are left out.
 
     Returns
     -------
     dict
-        ``a`` (1/s), ``b`` (m/s), their 1-sigma errors ``a_err``, ``b_err``
-        (from the fit covariance scaled by the residual variance; residuals
-        correlated by an unmodelled oscillation make them optimistic),
-        ``rms`` (m, root mean square residual), ``h_eq`` = b/a (m),
-        ``success`` and ``message``.  All NaN when the series does not sink.
+        ``a`` (1/s), ``b`` (m/s, the sink velocity at ``t_start``), their
+        1-sigma errors ``a_err``, ``b_err`` (from the fit covariance scaled by
+        the residual variance; residuals correlated by an unmodelled
+        oscillation make them optimistic), ``rms`` (m, root mean square
+        residual), ``h_eq`` = b/a (m, the sinking after ``t_start``), ``h0``
+        (m, the offset), ``success`` and ``message``.  All NaN when the series
+        does not sink after ``t_start``.
     """
-    return _fit_saturating(t, h, lambda x: -np.expm1(-x), 1.0, _ab_p0, freq)
+    return _fit_saturating(t, h, lambda x: -np.expm1(-x), 1.0, _ab_p0, freq, t_start)
 
 
-def fit_p1(t, h, freq=None):
-    """Least-squares fit of Eq. 11 (p = 1) to a depth series.
+def fit_p1(t, h, freq=None, t_start=0.0):
+    """Least-squares fit of Eq. 11 (p = 1) with a free offset to a depth series.
+
+    The model is ``h = h0 + h_p1(t - t_start, a, b)`` on ``t >= t_start``.
 
     Parameters
     ----------
@@ -177,15 +193,18 @@ def fit_p1(t, h, freq=None):
         Depth (m, positive down); NaN samples are ignored.
     freq : float, optional
         Shaking frequency (Hz); see :func:`fit_p0`.
+    t_start : float
+        Start of the fitted window (s); see :func:`fit_p0`.
 
     Returns
     -------
     dict
         ``a`` (1/(m s)), ``b`` (m/s), ``a_err``, ``b_err``, ``rms`` (m),
-        ``h_eq`` = sqrt(b/a) (m), ``success``, ``message``; see :func:`fit_p0`.
+        ``h_eq`` = sqrt(b/a) (m), ``h0`` (m), ``success``, ``message``; see
+        :func:`fit_p0`.
     """
     # tanh(x) = 0.632 at x = 0.745: the initial guess of the rate.
-    return _fit_saturating(t, h, np.tanh, 0.745, _ab_p1, freq)
+    return _fit_saturating(t, h, np.tanh, 0.745, _ab_p1, freq, t_start)
 
 
 # ------------------------------------------------------------ Eq. 7 solvers

@@ -2,9 +2,14 @@
 
 ``analyze_store(out_dir)`` is what ``python run.py analyze --out DIR`` calls.
 The names written are those of :mod:`results_schema.summary_layout`; the
-rules behind them are those of :mod:`analysis.final` and
-:mod:`analysis.thresholds`, restated in each variable's ``criterion``
-attribute with the values used.
+rules behind them are those of :mod:`analysis.final`,
+:mod:`analysis.thresholds` and :mod:`analysis.regime`, restated in each
+variable's ``criterion`` attribute with the values used.
+
+A study collected before the immersion and the folded tilt were recorded
+(schema 1) is analysed too: its folded tilt is computed from ``tilt`` and the
+intruder (:mod:`results_schema.tilt`), its immersion is NaN, and its start-up
+is one cycle (no ``ramp_time``).
 
 Runs whose status is not ``'ok'``, whose depth is all NaN, or that hold no
 whole shaking cycle are left out: their per-run values are NaN, ``included``
@@ -19,11 +24,13 @@ import os
 import numpy as np
 
 from results_schema import layout, summary_layout
+from results_schema.tilt import fold_intruder_tilt
 
 from . import cycles
 from . import final as fin
 from . import fluidization
 from . import model
+from . import regime as reg
 from . import thresholds as thr
 
 #: Analysis options and their defaults (stored in the summary as JSON).
@@ -41,7 +48,7 @@ DEFAULT_OPTIONS = dict(
     depth_floor_fraction=thr.DEPTH_FLOOR_FRACTION,
     depth_floor_fallback=2e-3,
     tilt_floor=thr.TILT_FLOOR,
-    slope_fraction=thr.SLOPE_FRACTION,
+    plateau_rel_tol=thr.PLATEAU_REL_TOL,
     plateau_min_points=thr.PLATEAU_MIN_POINTS,
     recipe_variant="slope",
     rate_cycles=fin.RATE_CYCLES,
@@ -62,20 +69,37 @@ def _criteria(o):
             "mean from second differences over the last half of the record)")
     cyc = ("paper's criterion, onset of purely cyclic motion: first cycle boundary after which the change "
            "of the cycle mean per cycle stays below max(%g |final|, %s, %g sqrt(2) noise)")
-    onset = ("lowest Gamma from which the final %s of the seed-mean curve, and at every higher Gamma, "
-             "exceeds the floor %s")
-    plateau = ("first Gamma of the trailing run of flat steps of the seed-mean final %s, spanning >= %d "
-               "Gammas above the onset, with no earlier value above its level by more than one flat step; "
-               "a step is flat if |change| <= max(%g * steepest slope * dGamma, %g sqrt(2) noise), "
-               "noise = max(median run spread, median standard error of the mean)")
+    onset = ("lowest Gamma from which the seed mean of %s, and at every higher Gamma, exceeds the floor %s")
+    plateau = ("lowest Gamma v at or above the onset from which the seed-mean %s never changes by more than "
+               "tol = max(%g |value at v|, %g sqrt(2) noise) cumulatively (|value(v') - value(v)| <= tol for "
+               "every v' > v), spanning >= %d Gammas, with no lower Gamma above the onset standing above the "
+               "plateau's mean by more than tol; noise = max(median run spread, median standard error of the "
+               "mean)")
+    final = "mean of the last min(%d, quarter of the record) whole-cycle means of %s"
+    startup = "max(ramp_time of the run (0 if the study has none), one cycle 1/freq)"
+    after = ("%s minus the %s at startup_end (linear interpolation): the %s that is not the start-up's "
+             "(settling, the walls' first stroke or ramp)")
     seeds = "standard deviation (ddof=1) of the same rule applied to each seed's curve alone"
     return dict(
-        final_depth="mean of the last min(%d, quarter of the record) whole-cycle means of depth"
-                    % o["final_cycles"],
+        final_depth=final % (o["final_cycles"], "depth"),
         final_depth_std="std of the whole-cycle means averaged for final_depth",
-        final_tilt="mean of the last min(%d, quarter of the record) whole-cycle means of tilt"
-                   % o["final_cycles"],
+        final_immersion=final % (o["final_cycles"], "immersion (NaN when the study has no immersion)"),
+        final_immersion_std="std of the whole-cycle means averaged for final_immersion",
+        final_tilt=final % (o["final_cycles"], "the raw tilt"),
         final_tilt_std="std of the whole-cycle means averaged for final_tilt",
+        final_tilt_folded=final % (o["final_cycles"], "tilt_folded (the study's, else the tilt folded by "
+                                                      "results_schema.tilt.FOLD_PERIOD of the intruder)"),
+        final_tilt_folded_std="std of the whole-cycle means averaged for final_tilt_folded",
+        max_tilt_raw="maximum of the raw tilt over the record",
+        regime=reg.CRITERION,
+        fraction_tilted="k / n: n the included seeds with a regime, k those whose regime is 'tilts' or "
+                        "'topples' (final folded tilt > %g degree or toppled)" % reg.TILT_DEG,
+        fraction_tilted_lo="95 % Wilson score interval of k / n",
+        fraction_toppled="k / n: n the included seeds with a regime, k those whose regime is 'topples' "
+                         "(max_tilt_raw > %g degree)" % reg.TOPPLE_DEG,
+        startup_end=startup,
+        sink_after_startup=after % ("final_depth", "depth", "sinking"),
+        immersion_after_startup=after % ("final_immersion", "immersion", "immersion"),
         sink_time=band % (o["rel_band"], "%g m" % o["depth_abs_band"], o["noise_factor"]),
         tilt_time=band % (o["rel_band"], "%g degree" % o["tilt_abs_band"], o["noise_factor"]),
         sink_time_cyclic=cyc % (o["rel_tol"], "%g m" % o["depth_abs_tol"], o["noise_factor"]),
@@ -83,8 +107,6 @@ def _criteria(o):
         surface_slip_amplitude="half the peak-to-peak surface_slip over the last %d whole cycles, after "
                                "removing the drift between cycle means" % o["slip_cycles"],
         surface_slip_ratio="surface_slip_amplitude / amplitude, the run's wall amplitude",
-        sink_after_first_cycle="final_depth minus the depth at the end of the first cycle (linear interpolation): "
-                               "the sinking that is not the start-up drop (settling, the walls' first stroke)",
         tilt_oscillation="half the peak-to-peak tilt over the last %d whole cycles, after removing the drift "
                          "between cycle means (rocking; a steady lean gives ~0)" % o["slip_cycles"],
         final_sink_rate="slope of the least-squares line through the last min(%d, half the record) whole-cycle "
@@ -101,10 +123,14 @@ def _criteria(o):
         fast_sink_time="first cycle boundary where the cycle-averaged sink rate falls below %g "
                        "initial_sink_velocity (log-linear interpolation); NaN as fit_p0_a"
                        % o["fast_fraction"],
-        fit_p0_a="least squares of Eq. 10 plus a sinusoid at freq; NaN when the run does not sink "
-                 "beyond max(%g m, %g final_depth_std, %g noise)"
+        fit_p0_a="least squares of h = h0 + Eq. 10 at t - startup_end, plus a sinusoid at freq, over "
+                 "t >= startup_end (h0 free); NaN when sink_after_startup does not exceed "
+                 "max(%g m, %g final_depth_std, %g noise)"
                  % (o["depth_abs_band"], o["noise_factor"], o["noise_factor"]),
-        fit_p1_a="least squares of Eq. 11 plus a sinusoid at freq; NaN as fit_p0_a",
+        fit_p1_a="least squares of h = h0 + Eq. 11 at t - startup_end, plus a sinusoid at freq, over "
+                 "t >= startup_end (h0 free); NaN as fit_p0_a",
+        fit_p0_h0="the offset h0 of the fit_p0_a fit: its depth at startup_end",
+        fit_p1_h0="the offset h0 of the fit_p1_a fit: its depth at startup_end",
         best_p="Eq. 12 over p = 0, 0.1, ..., 1, Eq. 7 solved with variant '%s' (b = initial_sink_velocity, "
                "a = b / final_depth**(p+1))" % o["recipe_variant"] if o["recipe_variant"] == "slope" else
                "Eq. 12 over p = 0, 0.1, ..., 1, a and b interpolated linearly in p between the Eq. 10 "
@@ -113,20 +139,23 @@ def _criteria(o):
         final_depth_ci95="Student-t 95 % half-width of the mean over the analysed seeds",
         depth_floor="max(%g * median intruder_height (fallback %g m), %g * median final_depth_std)"
                     % (o["depth_floor_fraction"], o["depth_floor_fallback"], o["onset_noise_factor"]),
-        tilt_floor="max(%g degree, %g * median final_tilt_std)" % (o["tilt_floor"], o["onset_noise_factor"]),
-        gamma_onset=onset % ("depth", "depth_floor"),
+        tilt_floor="max(%g degree, %g * median final_tilt_folded_std)"
+                   % (o["tilt_floor"], o["onset_noise_factor"]),
+        gamma_onset=onset % ("sink_after_startup", "depth_floor"),
         gamma_onset_spread=seeds,
-        gamma_onset_fit="intercept of the least-squares line final_depth_mean = alpha (Gamma - Gamma*) "
-                        "over gamma_onset <= Gamma < gamma_plateau (Eq. 1); NaN unless alpha > 0 and Gamma* "
-                        "lies between one step below the last Gamma under the floor and gamma_onset",
+        gamma_immersion_onset=onset % ("immersion_after_startup", "depth_floor"),
+        gamma_immersion_onset_spread=seeds,
+        gamma_onset_fit="intercept of the least-squares line (seed mean of sink_after_startup) = alpha (Gamma - "
+                        "Gamma*) over gamma_onset <= Gamma < gamma_plateau (Eq. 1); NaN unless alpha > 0 and "
+                        "Gamma* lies between one step below the last Gamma under the floor and gamma_onset",
         alpha="slope of the Eq. 1 line (see gamma_onset_fit)",
-        gamma_plateau=plateau % ("depth", o["plateau_min_points"], o["slope_fraction"],
-                                 o["onset_noise_factor"]),
+        gamma_plateau=plateau % ("final depth", o["plateau_rel_tol"], o["onset_noise_factor"],
+                                 o["plateau_min_points"]),
         gamma_plateau_spread=seeds,
-        gamma_tilt_onset=onset % ("tilt", "tilt_floor"),
+        gamma_tilt_onset=onset % ("final_tilt_folded", "tilt_floor"),
         gamma_tilt_onset_spread=seeds,
-        gamma_tilt_plateau=plateau % ("tilt", o["plateau_min_points"], o["slope_fraction"],
-                                      o["onset_noise_factor"]),
+        gamma_tilt_plateau=plateau % ("final folded tilt", o["plateau_rel_tol"], o["onset_noise_factor"],
+                                      o["plateau_min_points"]),
         gamma_tilt_plateau_spread=seeds,
     )
 
@@ -138,8 +167,31 @@ def _trim(t, *series):
     return (t[:end],) + tuple(s[:end] for s in series)
 
 
-def analyze_run(t, depth, tilt, freq, options=None):
-    """All per-run values of one run.
+def startup_end(ramp_time, freq):
+    """End of the start-up (s): the later of the ramp's end and the first cycle.
+
+    Parameters
+    ----------
+    ramp_time : float
+        The run's wall ramp (s); NaN (not recorded) counts as 0.
+    freq : float
+        Shaking frequency (Hz).
+
+    Returns
+    -------
+    float
+    """
+    ramp = float(ramp_time) if np.isfinite(ramp_time) else 0.0
+    return max(ramp, 1.0 / freq)
+
+
+def _max_or_nan(y):
+    y = np.asarray(y, dtype=float)
+    return float(np.nanmax(y)) if np.isfinite(y).any() else float("nan")
+
+
+def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=None, ramp_time=0.0):
+    """All per-run values of one run (the regime apart: it needs the intruder's depth floor).
 
     Parameters
     ----------
@@ -148,25 +200,40 @@ def analyze_run(t, depth, tilt, freq, options=None):
     depth : array_like
         Penetration depth (m, positive down).
     tilt : array_like
-        Tilt from vertical (degree); may be all NaN.
+        Raw tilt from vertical (degree); may be all NaN.
     freq : float
         Shaking frequency (Hz).
     options : dict, optional
         Overrides of :data:`DEFAULT_OPTIONS`.
+    tilt_folded : array_like, optional
+        Folded tilt (degree); default the raw tilt (a body without symmetry).
+    immersion : array_like, optional
+        Immersion of the lowest point below the local surface (m); default NaN.
+    ramp_time : float
+        The run's wall ramp (s), for :func:`startup_end`.
 
     Returns
     -------
     dict
         The per-run variables of :data:`results_schema.summary_layout.SUMMARY_VARS`
-        (floats, NaN where undefined), keyed by their names.
+        but ``regime`` (floats, NaN where undefined), keyed by their names.
     """
     o = dict(DEFAULT_OPTIONS, **(options or {}))
-    t, depth, tilt = _trim(np.asarray(t, float), np.asarray(depth, float), np.asarray(tilt, float))
+    t = np.asarray(t, float)
+    nan_series = np.full(t.shape, np.nan)
+    tilt_folded = tilt if tilt_folded is None else tilt_folded
+    immersion = nan_series if immersion is None else immersion
+    t, depth, tilt, tilt_folded, immersion = _trim(t, *(np.asarray(y, float) for y in
+                                                       (depth, tilt, tilt_folded, immersion)))
     nan = float("nan")
     r = {}
     fd, fd_std, n = fin.final_value(t, depth, freq, n_cycles=o["final_cycles"])
     ft, ft_std, _ = fin.final_value(t, tilt, freq, n_cycles=o["final_cycles"])
-    r.update(final_depth=fd, final_depth_std=fd_std, final_tilt=ft, final_tilt_std=ft_std, final_cycles=n)
+    ff, ff_std, _ = fin.final_value(t, tilt_folded, freq, n_cycles=o["final_cycles"])
+    fi, fi_std, _ = fin.final_value(t, immersion, freq, n_cycles=o["final_cycles"])
+    r.update(final_depth=fd, final_depth_std=fd_std, final_tilt=ft, final_tilt_std=ft_std, final_cycles=n,
+             final_tilt_folded=ff, final_tilt_folded_std=ff_std, final_immersion=fi, final_immersion_std=fi_std,
+             max_tilt_raw=_max_or_nan(tilt))
     common = dict(rel_band=o["rel_band"], noise_factor=o["noise_factor"])
     d_noise = fin.cycle_noise(t, depth, freq)
     t_noise = fin.cycle_noise(t, tilt, freq)
@@ -180,22 +247,27 @@ def analyze_run(t, depth, tilt, freq, options=None):
     r["tilt_time_cyclic"] = fin.tilt_time_cyclic(t, tilt, freq, abs_tol=o["tilt_abs_tol"], final=ft,
                                                  noise=t_noise, **cyc)
     r["final_sink_rate"] = fin.final_rate(t, depth, freq, n_cycles=o["rate_cycles"])
-    r["sink_after_first_cycle"] = fin.gain_after(t, depth, 1.0 / freq, fd)
+    t_up = startup_end(ramp_time, freq)
+    r["startup_end"] = t_up
+    r["sink_after_startup"] = fin.gain_after(t, depth, t_up, fd)
+    r["immersion_after_startup"] = fin.gain_after(t, immersion, t_up, fi)
     r["tilt_oscillation"] = cycles.oscillation_amplitude(t, tilt, freq, o["slip_cycles"])
     r["depth_settled"] = int(np.isfinite(r["sink_time_cyclic"]))
     r["tilt_settled"] = int(np.isfinite(r["tilt_time_cyclic"]))
     v0 = fin.initial_sink_velocity(t, depth, freq)
     r["initial_sink_velocity"] = v0
-    # Fits and the fast/slow split only mean something for a run that sinks.
-    sinks = bool(np.isfinite(fd) and fd > max(o["depth_abs_band"], o["noise_factor"] * fd_std,
-                                               o["noise_factor"] * d_noise))
+    # Fits and the fast/slow split only mean something for a run that sinks
+    # after the start-up (a start-up drop alone is not the model's sinking).
+    sinks = bool(np.isfinite(r["sink_after_startup"])
+                 and r["sink_after_startup"] > max(o["depth_abs_band"], o["noise_factor"] * fd_std,
+                                                   o["noise_factor"] * d_noise))
     if sinks:
         r.update(fin.fast_slow_split(t, depth, freq, fraction=o["fast_fraction"], v0=v0, final=fd))
     else:
         r.update(fast_sink_time=nan, fast_sink_depth=nan, creep_depth=nan, creep_rate=nan)
     for name, fit in (("p0", model.fit_p0), ("p1", model.fit_p1)):
-        res = fit(t, depth, freq=freq) if sinks else model._nan_fit("does not sink")
-        for key in ("a", "b", "a_err", "b_err", "rms"):
+        res = fit(t, depth, freq=freq, t_start=t_up) if sinks else model._nan_fit("does not sink")
+        for key in ("a", "b", "a_err", "b_err", "rms", "h0"):
             r["fit_%s_%s" % (name, key)] = res[key]
     r["best_p"] = r["best_p_sq_residual"] = nan
     if sinks and np.isfinite(v0) and v0 > 0:
@@ -228,34 +300,66 @@ def _json_value(v):
     return str(v)
 
 
-def _thresholds_1d(gamma, dmean, tmean, dspread_se, tspread_se, dnoise, tnoise, dfloor, tfloor, o):
-    """Per-intruder thresholds from one seed-mean curve."""
-    out = {}
-    on, on_r = thr.gamma_onset(gamma, dmean, dfloor)
-    p_noise = max(dnoise, dspread_se)
-    pl, pl_lev, pl_r = thr.gamma_plateau(gamma, dmean, noise=p_noise, onset=on,
-                                         slope_fraction=o["slope_fraction"],
-                                         min_points=o["plateau_min_points"],
-                                         noise_factor=o["onset_noise_factor"])
-    fit = thr.fit_eq1(gamma, dmean, on, pl)
-    ton, ton_r = thr.gamma_onset(gamma, tmean, tfloor)
-    tpl, tpl_lev, tpl_r = thr.gamma_plateau(gamma, tmean, noise=max(tnoise, tspread_se), onset=ton,
-                                            slope_fraction=o["slope_fraction"],
-                                            min_points=o["plateau_min_points"],
-                                            noise_factor=o["onset_noise_factor"])
-    out.update(gamma_onset=on, gamma_onset_reason=on_r,
-               gamma_onset_fit=fit["gamma_star"], gamma_onset_fit_err=fit["gamma_star_err"],
-               alpha=fit["alpha"], alpha_err=fit["alpha_err"], alpha_reason=fit["reason"],
-               gamma_plateau=pl, gamma_plateau_reason=pl_r, plateau_depth=pl_lev,
-               gamma_tilt_onset=ton, gamma_tilt_onset_reason=ton_r,
-               gamma_tilt_plateau=tpl, gamma_tilt_plateau_reason=tpl_r, plateau_tilt=tpl_lev)
-    return out
+def _thresholds_1d(gamma, curves, spread_se, noise, floors, o):
+    """Per-intruder thresholds from one set of curves over Gamma (seed means, or one seed).
+
+    ``curves`` has ``sink`` (sinking after the start-up), ``immersion``
+    (immersion gained after the start-up), ``depth`` (final depth) and
+    ``tilt`` (final folded tilt); ``spread_se`` and ``noise`` have ``depth``
+    and ``tilt``; ``floors`` has ``depth`` and ``tilt``.
+    """
+    plateau = dict(rel_tol=o["plateau_rel_tol"], min_points=o["plateau_min_points"],
+                   noise_factor=o["onset_noise_factor"])
+    on, on_r = thr.gamma_onset(gamma, curves["sink"], floors["depth"])
+    ion, ion_r = thr.gamma_onset(gamma, curves["immersion"], floors["depth"])
+    pl, pl_lev, pl_r = thr.gamma_plateau(gamma, curves["depth"], noise=max(noise["depth"], spread_se["depth"]),
+                                         onset=on, **plateau)
+    fit = thr.fit_eq1(gamma, curves["sink"], on, pl)
+    ton, ton_r = thr.gamma_onset(gamma, curves["tilt"], floors["tilt"])
+    tpl, tpl_lev, tpl_r = thr.gamma_plateau(gamma, curves["tilt"], noise=max(noise["tilt"], spread_se["tilt"]),
+                                            onset=ton, **plateau)
+    return dict(gamma_onset=on, gamma_onset_reason=on_r,
+                gamma_immersion_onset=ion, gamma_immersion_onset_reason=ion_r,
+                gamma_onset_fit=fit["gamma_star"], gamma_onset_fit_err=fit["gamma_star_err"],
+                alpha=fit["alpha"], alpha_err=fit["alpha_err"], alpha_reason=fit["reason"],
+                gamma_plateau=pl, gamma_plateau_reason=pl_r, plateau_depth=pl_lev,
+                gamma_tilt_onset=ton, gamma_tilt_onset_reason=ton_r,
+                gamma_tilt_plateau=tpl, gamma_tilt_plateau_reason=tpl_r, plateau_tilt=tpl_lev)
 
 
 def _median(values):
     v = np.asarray(values, dtype=float)
     v = v[np.isfinite(v)]
     return float(np.median(v)) if v.size else 0.0
+
+
+def _series(study, name, run_dims, shape):
+    """A study series on run_dims + ('time',), NaN if the study lacks it."""
+    if name in study.variables:
+        return study[name].transpose(*(run_dims + ("time",))).values.astype(float)
+    return np.full(shape, np.nan)
+
+
+def _folded_tilt(study, tilt, run_dims):
+    """The study's tilt_folded, or (an older study) the raw tilt folded by intruder."""
+    if "tilt_folded" in study.variables:
+        return study["tilt_folded"].transpose(*(run_dims + ("time",))).values.astype(float)
+    folded = np.empty_like(tilt)
+    for i, intruder in enumerate(study["intruder"].values):
+        folded[i] = fold_intruder_tilt(tilt[i], str(intruder))
+    return folded
+
+
+def _seed_fractions(regimes, included, seed_axis):
+    """Fractions of the included seeds that tilt and that topple, with their Wilson intervals."""
+    judged = (included == 1) & (regimes != "")
+    n = judged.sum(axis=seed_axis)
+    tilted = (judged & np.isin(regimes, reg.TILTED)).sum(axis=seed_axis)
+    toppled = (judged & (regimes == "topples")).sum(axis=seed_axis)
+    out = {}
+    for name, k in (("fraction_tilted", tilted), ("fraction_toppled", toppled)):
+        out[name], out[name + "_lo"], out[name + "_hi"] = thr.wilson_interval(k, n)
+    return out
 
 
 def analyze_study(study, options=None):
@@ -265,7 +369,8 @@ def analyze_study(study, options=None):
     ----------
     study : xarray.Dataset
         A study (names of :mod:`results_schema.layout`): ``depth`` and ``tilt``
-        on (intruder, gamma, seed, ..., time), ``freq``, ``status``, ``run_id``.
+        on (intruder, gamma, seed, ..., time), ``freq``, ``status``, ``run_id``;
+        ``tilt_folded``, ``immersion`` and ``ramp_time`` where it has them.
     options : dict, optional
         Overrides of :data:`DEFAULT_OPTIONS`.
 
@@ -299,14 +404,16 @@ def analyze_study(study, options=None):
             return xr.broadcast(study[name], template)[0].transpose(*run_dims).values.astype(dtype)
         return np.full(shape, fill, dtype=dtype)
 
-    tilt = (study["tilt"].transpose(*(run_dims + ("time",))).values if "tilt" in study.variables
-            else np.full(depth.shape, np.nan))
     dvals = depth.values
+    tilt = _series(study, "tilt", run_dims, dvals.shape)
+    folded = _folded_tilt(study, tilt, run_dims)
+    immersion = _series(study, "immersion", run_dims, dvals.shape)
     t = study["time"].values.astype(float)
     freq = per_run("freq", np.nan, float)
     status = per_run("status", "ok", object)
     run_id = per_run("run_id", "", object)
     height = per_run("intruder_height", np.nan, float)
+    ramp = per_run("ramp_time", 0.0, float)
 
     run_names = [n for n, v in summary_layout.SUMMARY_VARS.items() if v.dims == (layout.RUN,)]
     res = dict((n, np.full(shape, np.nan)) for n in run_names
@@ -327,7 +434,8 @@ def analyze_study(study, options=None):
             excluded.append(entry)
             continue
         included[idx] = 1
-        r = analyze_run(t, dvals[idx], tilt[idx], float(freq[idx]), o)
+        r = analyze_run(t, dvals[idx], tilt[idx], float(freq[idx]), o, tilt_folded=folded[idx],
+                        immersion=immersion[idx], ramp_time=float(ramp[idx]))
         for n, v in r.items():
             (ints if n in ints else res)[n][idx] = v
     # the bed's own sliding is measured whether or not there is an intruder to analyse
@@ -351,6 +459,39 @@ def analyze_study(study, options=None):
         v = summary_layout.SUMMARY_VARS[name]
         out[name] = (dims, values, v.attrs())
 
+    # ------------------------------------------------ floors, per intruder
+    seed_axis = run_dims.index("seed")
+    gam_dims = tuple(d for d in run_dims if d != "seed")
+    intr_dims = tuple(d for d in gam_dims if d != "gamma")
+    intr_shape = tuple(template.sizes[d] for d in intr_dims)
+    # move gamma last and seed last for easy slicing
+    order_run = [run_dims.index(d) for d in intr_dims] + [run_dims.index("gamma"), seed_axis]
+    last = dict((n, np.transpose(res[n], order_run)) for n in (
+        "final_depth", "final_tilt_folded", "final_depth_std", "final_tilt_folded_std",
+        "sink_after_startup", "immersion_after_startup"))
+    height_l = np.transpose(height, order_run)
+    incl_l = np.transpose(included, order_run)
+    floors = dict(depth=np.full(intr_shape, np.nan), tilt=np.full(intr_shape, np.nan))
+    noise = dict(depth=np.zeros(intr_shape), tilt=np.zeros(intr_shape))
+    for idx in np.ndindex(*intr_shape):
+        h_med = _median(np.where(incl_l[idx] == 1, height_l[idx], np.nan))
+        abs_floor = o["depth_floor_fraction"] * h_med if h_med > 0 else o["depth_floor_fallback"]
+        noise["depth"][idx] = _median(last["final_depth_std"][idx])
+        noise["tilt"][idx] = _median(last["final_tilt_folded_std"][idx])
+        floors["depth"][idx] = thr.noise_floor(abs_floor, [noise["depth"][idx]], o["onset_noise_factor"])
+        floors["tilt"][idx] = thr.noise_floor(o["tilt_floor"], [noise["tilt"][idx]], o["onset_noise_factor"])
+
+    # ------------------------------------------------ regimes, per run
+    regimes = np.full(shape, "", dtype=object)
+    # the centre's sinking stands in for the immersion where a run has none (older studies)
+    gain = np.where(np.isfinite(res["immersion_after_startup"]), res["immersion_after_startup"],
+                    res["sink_after_startup"])
+    for idx in np.ndindex(*shape):
+        if included[idx]:
+            intr_idx = tuple(idx[run_dims.index(d)] for d in intr_dims)
+            regimes[idx] = reg.regime(gain[idx], floors["depth"][intr_idx], res["max_tilt_raw"][idx],
+                                      res["final_tilt_folded"][idx])
+
     put("run_id", run_dims, run_id.astype(str))
     put("status", run_dims, status.astype(str))
     put("included", run_dims, included)
@@ -358,11 +499,11 @@ def analyze_study(study, options=None):
     for n in run_names:
         if n in res or n in ints:
             put(n, run_dims, res[n] if n in res else ints[n])
+    put("regime", run_dims, regimes.astype(str))
 
     # ------------------------------------------------ across seeds
-    seed_axis = run_dims.index("seed")
-    gam_dims = tuple(d for d in run_dims if d != "seed")
-    for name in ("final_depth", "final_tilt", "sink_time", "tilt_time", "sink_time_cyclic", "tilt_time_cyclic"):
+    for name in ("final_depth", "final_immersion", "final_tilt", "final_tilt_folded", "sink_time", "tilt_time",
+                 "sink_time_cyclic", "tilt_time_cyclic"):
         mean, spread, ci, n = thr.seed_statistics(res[name], axis=seed_axis)
         put(name + "_mean", gam_dims, mean)
         put(name + "_spread", gam_dims, spread)
@@ -370,56 +511,49 @@ def analyze_study(study, options=None):
             put(name + "_ci95", gam_dims, ci)
         if name == "final_depth":
             put("n_seeds", gam_dims, n.astype(np.int64))
+    for name, values in _seed_fractions(regimes, included, seed_axis).items():
+        put(name, gam_dims, values)
 
     # ------------------------------------------------ across Gamma
     gamma = template["gamma"].values.astype(float)
-    intr_dims = tuple(d for d in gam_dims if d != "gamma")
-    intr_shape = tuple(template.sizes[d] for d in intr_dims)
     g_axis = gam_dims.index("gamma")
-    # move gamma last and seed last for easy slicing
-    order_run = [run_dims.index(d) for d in intr_dims] + [run_dims.index("gamma"), seed_axis]
-    runs_last = dict((n, np.transpose(res[n], order_run)) for n in ("final_depth", "final_tilt",
-                                                                      "final_depth_std", "final_tilt_std"))
-    height_l = np.transpose(height, order_run)
-    incl_l = np.transpose(included, order_run)
-    means = dict((n, np.moveaxis(out[n + "_mean"].values, g_axis, -1)) for n in ("final_depth", "final_tilt"))
+    cnt = np.moveaxis(out["n_seeds"].values, g_axis, -1)
+    means = dict((k, np.moveaxis(out[n + "_mean"].values, g_axis, -1))
+                 for k, n in (("depth", "final_depth"), ("tilt", "final_tilt_folded")))
+    for k, n in (("sink", "sink_after_startup"), ("immersion", "immersion_after_startup")):
+        means[k] = np.moveaxis(thr.seed_statistics(res[n], axis=seed_axis)[0], g_axis, -1)
     ses = {}
-    for n in ("final_depth", "final_tilt"):
+    for k, n in (("depth", "final_depth"), ("tilt", "final_tilt_folded")):
         sp = np.moveaxis(out[n + "_spread"].values, g_axis, -1)
-        cnt = np.moveaxis(out["n_seeds"].values, g_axis, -1)
         with np.errstate(invalid="ignore", divide="ignore"):
-            ses[n] = sp / np.sqrt(np.maximum(cnt, 1))
-    float_names = ["depth_floor", "tilt_floor", "gamma_onset", "gamma_onset_spread", "gamma_onset_fit",
-                   "gamma_onset_fit_err", "alpha", "alpha_err", "gamma_plateau", "gamma_plateau_spread",
-                   "plateau_depth", "gamma_tilt_onset", "gamma_tilt_onset_spread", "gamma_tilt_plateau",
-                   "gamma_tilt_plateau_spread", "plateau_tilt"]
-    text_names = ["gamma_onset_reason", "alpha_reason", "gamma_plateau_reason", "gamma_tilt_onset_reason",
-                  "gamma_tilt_plateau_reason"]
+            ses[k] = sp / np.sqrt(np.maximum(cnt, 1))
+    seed_curves = dict(sink="sink_after_startup", immersion="immersion_after_startup", depth="final_depth",
+                       tilt="final_tilt_folded")
+    float_names = ["depth_floor", "tilt_floor", "gamma_onset", "gamma_onset_spread", "gamma_immersion_onset",
+                   "gamma_immersion_onset_spread", "gamma_onset_fit", "gamma_onset_fit_err", "alpha", "alpha_err",
+                   "gamma_plateau", "gamma_plateau_spread", "plateau_depth", "gamma_tilt_onset",
+                   "gamma_tilt_onset_spread", "gamma_tilt_plateau", "gamma_tilt_plateau_spread", "plateau_tilt"]
+    text_names = ["gamma_onset_reason", "gamma_immersion_onset_reason", "alpha_reason", "gamma_plateau_reason",
+                  "gamma_tilt_onset_reason", "gamma_tilt_plateau_reason"]
     iv = dict((n, np.full(intr_shape, np.nan)) for n in float_names)
     iv.update((n, np.full(intr_shape, "", dtype=object)) for n in text_names)
     for idx in np.ndindex(*intr_shape):
-        inc = incl_l[idx] == 1
-        h_med = _median(np.where(inc, height_l[idx], np.nan))
-        abs_floor = o["depth_floor_fraction"] * h_med if h_med > 0 else o["depth_floor_fallback"]
-        dnoise = _median(runs_last["final_depth_std"][idx])
-        tnoise = _median(runs_last["final_tilt_std"][idx])
-        dfloor = thr.noise_floor(abs_floor, [dnoise], o["onset_noise_factor"])
-        tfloor = thr.noise_floor(o["tilt_floor"], [tnoise], o["onset_noise_factor"])
-        iv["depth_floor"][idx] = dfloor
-        iv["tilt_floor"][idx] = tfloor
-        vals = _thresholds_1d(gamma, means["final_depth"][idx], means["final_tilt"][idx],
-                              _median(ses["final_depth"][idx]), _median(ses["final_tilt"][idx]),
-                              dnoise, tnoise, dfloor, tfloor, o)
+        fl = dict((k, floors[k][idx]) for k in floors)
+        nz = dict((k, noise[k][idx]) for k in noise)
+        iv["depth_floor"][idx] = fl["depth"]
+        iv["tilt_floor"][idx] = fl["tilt"]
+        vals = _thresholds_1d(gamma, dict((k, means[k][idx]) for k in means),
+                              dict((k, _median(ses[k][idx])) for k in ses), nz, fl, o)
         for n, v in vals.items():
             iv[n][idx] = v
         # the same rules on each seed alone, for the spread across seeds
-        per_seed = dict(gamma_onset=[], gamma_plateau=[], gamma_tilt_onset=[], gamma_tilt_plateau=[])
-        for s in range(runs_last["final_depth"][idx].shape[-1]):
-            dcur = runs_last["final_depth"][idx][:, s]
-            tcur = runs_last["final_tilt"][idx][:, s]
-            if not np.any(np.isfinite(dcur)):
+        per_seed = dict((n, []) for n in ("gamma_onset", "gamma_immersion_onset", "gamma_plateau",
+                                          "gamma_tilt_onset", "gamma_tilt_plateau"))
+        for s in range(last["final_depth"][idx].shape[-1]):
+            if not np.any(np.isfinite(last["final_depth"][idx][:, s])):
                 continue
-            sv = _thresholds_1d(gamma, dcur, tcur, 0.0, 0.0, dnoise, tnoise, dfloor, tfloor, o)
+            curves = dict((k, last[n][idx][:, s]) for k, n in seed_curves.items())
+            sv = _thresholds_1d(gamma, curves, dict(depth=0.0, tilt=0.0), nz, fl, o)
             for n in per_seed:
                 per_seed[n].append(sv[n])
         for n, lst in per_seed.items():
@@ -450,11 +584,13 @@ def analyze_study(study, options=None):
     for name, text in crit.items():
         if name in out:
             out[name].attrs["criterion"] = text
-    for name in ("final_tilt_spread", "sink_time_spread", "tilt_time_spread", "sink_time_cyclic_spread",
-                 "tilt_time_cyclic_spread"):
+    for name in ("final_immersion_spread", "final_tilt_spread", "final_tilt_folded_spread", "sink_time_spread",
+                 "tilt_time_spread", "sink_time_cyclic_spread", "tilt_time_cyclic_spread"):
         out[name].attrs["criterion"] = crit["final_depth_spread"]
-    out["final_tilt_ci95"].attrs["criterion"] = crit["final_depth_ci95"]
-    for a, b in (("fit_p0_b", "fit_p0_a"), ("fit_p1_b", "fit_p1_a")):
+    for name in ("final_immersion_ci95", "final_tilt_ci95", "final_tilt_folded_ci95"):
+        out[name].attrs["criterion"] = crit["final_depth_ci95"]
+    for a, b in (("fit_p0_b", "fit_p0_a"), ("fit_p1_b", "fit_p1_a"), ("fraction_tilted_hi", "fraction_tilted_lo"),
+                 ("fraction_toppled_lo", "fraction_tilted_lo"), ("fraction_toppled_hi", "fraction_tilted_lo")):
         out[a].attrs["criterion"] = crit[b]
     out.attrs = dict(
         schema_version=layout.SCHEMA_VERSION,

@@ -1,4 +1,4 @@
-"""Thresholds across Gamma: sinking onset, Eq. 1 fit, plateau, tilt onset and saturation.
+"""Thresholds across Gamma: sinking onset, Eq. 1 fit, plateau, tilt onset and saturation; seed statistics.
 
 Plain functions on 1-D arrays over Gamma (one intruder; seed means or one
 seed).  Each returns its value and a reason, which is "" when a value was
@@ -20,13 +20,18 @@ Eq. 1 fit (``gamma_onset_fit``, ``alpha``)
     below the last Gamma under the floor and the onset (else NaN: the line
     does not describe where sinking starts).
 plateau (``gamma_plateau``, ``gamma_tilt_plateau``)
-    A step between neighbouring Gammas is flat when its change is at most
-    ``max(slope_fraction * s_max * dGamma, noise_factor * sqrt(2) * noise)``,
-    s_max being the steepest rise over the range.  The plateau starts at the
-    first Gamma of the trailing run of flat steps, if that run spans at least
-    ``min_points`` Gammas (default 3), lies above the onset, and no earlier
-    value stands above its mean level by more than one flat step (the curve
-    rises into it); otherwise NaN with the reason.
+    Judged by the cumulative change, not step by step (small steps can add
+    up to a large rise): the plateau starts at the lowest Gamma, at or above
+    the onset, from which the value never changes by more than the
+    tolerance ``tol = max(rel_tol |v(Gamma)|, noise_factor * sqrt(2) * noise)``
+    relative to its value there, ``|v(Gamma') - v(Gamma)| <= tol`` for every
+    higher Gamma'; it must span at least ``min_points`` Gammas (default 3),
+    and no lower Gamma above the onset may stand above its level by more
+    than ``tol`` (the curve rises into it, it is not a dip after a peak);
+    otherwise NaN with the reason.
+seed fractions (``fraction_tilted``, ``fraction_toppled``)
+    k of n seeds, with the 95 % Wilson score interval (:func:`wilson_interval`),
+    which stays inside [0, 1] and is not empty at k = 0 or k = n.
 """
 
 import numpy as np
@@ -36,8 +41,11 @@ ONSET_NOISE_FACTOR = 3.0
 DEPTH_FLOOR_FRACTION = 0.1
 #: Tilt floor (degree).
 TILT_FLOOR = 5.0
-SLOPE_FRACTION = 0.2
+#: Relative tolerance of the plateau: the cumulative change a saturated value may still make.
+PLATEAU_REL_TOL = 0.15
 PLATEAU_MIN_POINTS = 3
+#: Standard normal quantile of a two-sided 95 % interval.
+Z95 = 1.959963984540054
 
 
 def _sorted_finite(gamma, values):
@@ -173,7 +181,7 @@ def fit_eq1(gamma, values, onset, plateau=float("nan")):
     return out
 
 
-def gamma_plateau(gamma, values, noise=0.0, onset=None, slope_fraction=SLOPE_FRACTION,
+def gamma_plateau(gamma, values, noise=0.0, onset=None, rel_tol=PLATEAU_REL_TOL,
                   min_points=PLATEAU_MIN_POINTS, noise_factor=ONSET_NOISE_FACTOR):
     """Gamma from which the final value saturates (the rule in the module docstring).
 
@@ -186,14 +194,15 @@ def gamma_plateau(gamma, values, noise=0.0, onset=None, slope_fraction=SLOPE_FRA
     noise : float
         Typical spread of one final value (same units).
     onset : float, optional
-        Onset Gamma; the plateau must start above it, and without an onset
-        (NaN) there is nothing to saturate.  None: not checked.
-    slope_fraction : float
-        A step is flat when its slope is at most this fraction of the steepest.
+        Onset Gamma; the plateau must start at or above it, and without an
+        onset (NaN) there is nothing to saturate.  None: not checked.
+    rel_tol : float
+        Cumulative change allowed beyond the plateau's first Gamma, as a
+        fraction of the value there.
     min_points : int
-        Gammas the trailing flat run must span.
+        Gammas the plateau must span.
     noise_factor : float
-        Changes within ``noise_factor * sqrt(2) * noise`` count as flat.
+        Changes within ``noise_factor * sqrt(2) * noise`` are always allowed.
 
     Returns
     -------
@@ -210,34 +219,56 @@ def gamma_plateau(gamma, values, noise=0.0, onset=None, slope_fraction=SLOPE_FRA
     g, v = _sorted_finite(gamma, values)
     if g.size < min_points:
         return nan, nan, "fewer than %d Gamma values" % min_points
-    dv = np.diff(v)
-    dg = np.diff(g)
-    s_max = float(np.max(dv / dg))
-    if not s_max > 0:
-        return nan, nan, "the final value does not rise with Gamma"
     tol_noise = noise_factor * np.sqrt(2.0) * (noise if np.isfinite(noise) else 0.0)
-    flat = np.abs(dv) <= np.maximum(slope_fraction * s_max * dg, tol_noise)
-    start = g.size - 1
-    while start > 0 and flat[start - 1]:
-        start -= 1
-    n_flat = g.size - start
-    if start == 0:
-        return nan, nan, "flat over the whole range: saturated at or below the lowest Gamma"
-    if n_flat < min_points:
-        return nan, nan, ("range does not reach a plateau: flat over only %d Gamma value%s at the top "
-                          "(need %d)" % (n_flat, "" if n_flat == 1 else "s", min_points))
-    if onset is not None and g[start] < onset - 1e-12:
-        return nan, nan, "flat stretch starts below the onset"
-    level = float(np.mean(v[start:]))
-    # Saturation means rising into the flat top: an earlier value standing
-    # clearly above it makes the flat stretch a dip, not a plateau.
-    tol_step = max(slope_fraction * s_max * (g[start] - g[start - 1]), tol_noise)
-    higher = np.nonzero(v[:start] > level + tol_step)[0]
-    if higher.size:
-        k = higher[np.argmax(v[higher])]
-        return nan, nan, ("no saturation: the flat stretch from Gamma %.4g (level %.4g) lies below the value "
-                          "at Gamma %.4g (%.4g)" % (g[start], level, g[k], v[k]))
-    return float(g[start]), level, ""
+    lowest = 0 if onset is None else int(np.searchsorted(g, onset - 1e-12))
+    for i in range(lowest, g.size - min_points + 1):
+        tol = max(rel_tol * abs(v[i]), tol_noise)
+        if np.max(np.abs(v[i + 1:] - v[i])) > tol:
+            continue
+        if i == 0:
+            return nan, nan, "flat over the whole range: saturated at or below the lowest Gamma"
+        level = float(np.mean(v[i:]))
+        # Saturation means rising into the plateau: a lower value standing
+        # clearly above it makes the plateau a dip after a peak.
+        higher = lowest + np.nonzero(v[lowest:i] > level + tol)[0]
+        if higher.size:
+            k = higher[np.argmax(v[higher])]
+            return nan, nan, ("no saturation: the values from Gamma %.4g (level %.4g) lie below the value at "
+                              "Gamma %.4g (%.4g)" % (g[i], level, g[k], v[k]))
+        return float(g[i]), level, ""
+    return nan, nan, ("range does not reach a plateau: from no Gamma at or above the onset do the last %d or more "
+                      "values stay within max(%g of the value there, the noise allowance %.4g)"
+                      % (min_points, rel_tol, tol_noise))
+
+
+def wilson_interval(k, n, z=Z95):
+    """Wilson score interval of a binomial fraction k / n.
+
+    Parameters
+    ----------
+    k, n : int or array_like
+        Successes and trials (n = 0 gives NaN).
+    z : float
+        Standard normal quantile (default: two-sided 95 %).
+
+    Returns
+    -------
+    fraction, lo, hi : float or numpy.ndarray
+        ``k / n`` and the interval ``(p + z^2/2n -/+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n)``.
+    """
+    k = np.asarray(k, dtype=float)
+    n = np.asarray(n, dtype=float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        p = np.where(n > 0, k / n, np.nan)
+        z2n = z * z / n
+        centre = (p + z2n / 2.0) / (1.0 + z2n)
+        half = z * np.sqrt(p * (1.0 - p) / n + z2n / (4.0 * n)) / (1.0 + z2n)
+        # exact ends at k = 0 and k = n (the formula gives them up to rounding)
+        lo = np.where(n > 0, np.where(k == 0, 0.0, np.clip(centre - half, 0.0, 1.0)), np.nan)
+        hi = np.where(n > 0, np.where(k == n, 1.0, np.clip(centre + half, 0.0, 1.0)), np.nan)
+    if p.ndim == 0:
+        return float(p), float(lo), float(hi)
+    return p, lo, hi
 
 
 def seed_statistics(values, axis=-1):

@@ -46,3 +46,20 @@ def _nanstd(values):
     dev = np.where(np.isfinite(values), (values - mean) ** 2, 0.0)
     count = np.isfinite(values).sum(axis=-1)
     return np.where(count > 1, np.sqrt(dev.sum(axis=-1) / np.maximum(count - 1, 1)), np.nan)
+
+
+def mean_and_ci95(summary, name, intruder):
+    """Per-Γ seed mean and 95 % confidence half-width of a per-run summary variable.
+
+    Returns
+    -------
+    mean, ci95 : numpy.ndarray or None
+        From the summary's ``<name>_mean`` and ``<name>_ci95``, in stored
+        units; None if the summary lacks either or the intruder.
+    """
+    mean = data.get(summary, name + "_mean")
+    ci = data.get(summary, name + "_ci95")
+    if mean is None or ci is None or intruder not in data.intruders(summary):
+        return None, None
+    return (np.asarray(mean.sel(intruder=intruder).values, dtype=float),
+            np.asarray(ci.sel(intruder=intruder).values, dtype=float))

@@ -47,6 +47,18 @@ def _means(summary, name, intruder):
     return mean
 
 
+def _tilt_means(summary, intruder):
+    """Seed-mean final folded tilt, and a note; the raw tilt for a summary without the folded one."""
+    folded = _means(summary, "final_tilt_folded", intruder)
+    if folded is not None:
+        return folded, "folded"
+    return _means(summary, "final_tilt", intruder), "raw tilt: summary.nc has no final_tilt_folded"
+
+
+def _with(note, extra):
+    return "; ".join(n for n in (note, extra) if n)
+
+
 def _at_gamma(summary, values, target):
     """(Γ, value) at the study Γ nearest ``target`` with a finite value, and a note."""
     if values is None:
@@ -119,24 +131,25 @@ def _tilt_plateau_ring(study, summary, entry):
 
 
 def _tilt_noring_max(study, summary, entry):
-    tilt = _means(summary, "final_tilt", "noring")
+    tilt, kind = _tilt_means(summary, "noring")
     if tilt is None or not np.isfinite(tilt).any():
         return _value_row(entry, float("nan"), "no No-ring final tilt")
     idx = int(np.nanargmax(tilt))
-    return _value_row(entry, float(tilt[idx]), "at Γ = %s" % fmt(data.gammas(summary)[idx]))
+    return _value_row(entry, float(tilt[idx]), _with("at Γ = %s" % fmt(data.gammas(summary)[idx]), kind))
 
 
 def _tilt_ring_top(study, summary, entry):
-    tilt = _means(summary, "final_tilt", "ring")
+    tilt, kind = _tilt_means(summary, "ring")
     if tilt is None or not np.isfinite(tilt).any():
         return _value_row(entry, float("nan"), "no Ring final tilt")
     idx = int(np.where(np.isfinite(tilt))[0][-1])
-    return _value_row(entry, float(tilt[idx]), "at Γ = %s" % fmt(data.gammas(summary)[idx]))
+    return _value_row(entry, float(tilt[idx]), _with("at Γ = %s" % fmt(data.gammas(summary)[idx]), kind))
 
 
 def _tilt_noring_125(study, summary, entry):
-    _, value, note = _at_gamma(summary, _means(summary, "final_tilt", "noring"), 1.25)
-    return _value_row(entry, value, note)
+    tilt, kind = _tilt_means(summary, "noring")
+    _, value, note = _at_gamma(summary, tilt, 1.25)
+    return _value_row(entry, value, _with(note, kind))
 
 
 def _ring_tilt_1s(study, summary, entry):

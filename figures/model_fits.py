@@ -5,8 +5,10 @@ b the initial sink velocity, a(p) = b / h_eq^(p+1) with h_eq the final
 depth.  (The paper's other construction, a and b interpolated linearly in p
 between the two fits, mixes a's of different units, 1/s and 1/(m s), so its
 curves depend on the length unit; it is not drawn.)  The best p of the
-analysis (Eq. 12) is named in the inset.  The fitted a, b, the initial
-velocity and the final depth are read from ``summary.nc``, not refitted.
+analysis (Eq. 12) is named in the inset.  The fitted a, b, the offset h0 and
+the start of the fitted window (the end of the start-up), the initial
+velocity and the final depth are read from ``summary.nc``, not refitted; a
+summary made before the fits had an offset draws them from t = 0 with h0 = 0.
 """
 
 import numpy as np
@@ -33,9 +35,10 @@ def choose_fit_run(study, summary, intruder="noring"):
     Returns
     -------
     dict or None
-        ``gamma``, ``seed``, the fitted ``a0, b0, a1, b1``, ``best_p``,
-        ``slope`` (initial sink velocity, m/s) and ``h_eq`` (final depth, m),
-        or None if no run qualifies.
+        ``gamma``, ``seed``, the fitted ``a0, b0, a1, b1``, offsets ``h00, h01``
+        (m) and the fits' start ``t0`` (s), ``best_p``, ``slope`` (initial sink
+        velocity, m/s) and ``h_eq`` (final depth, m), or None if no run
+        qualifies.
     """
     if intruder not in data.intruders(summary) or any(data.get(summary, v) is None for v in _FIT_VARS):
         return None
@@ -58,8 +61,13 @@ def choose_fit_run(study, summary, intruder="noring"):
         da = data.run_values(summary, name, intruder)
         return float(da.transpose("gamma", "seed").values[j, k]) if da is not None else float("nan")
 
+    def zero_if_nan(name):
+        v = value(name)
+        return v if np.isfinite(v) else 0.0
+
     return dict(gamma=float(summary["gamma"].values[j]), seed=summary["seed"].values[k].item(),
                 a0=fits[0][j, k], b0=fits[1][j, k], a1=fits[2][j, k], b1=fits[3][j, k],
+                h00=zero_if_nan("fit_p0_h0"), h01=zero_if_nan("fit_p1_h0"), t0=zero_if_nan("startup_end"),
                 best_p=value("best_p"), slope=value("initial_sink_velocity"), h_eq=value("final_depth"))
 
 
@@ -106,12 +114,18 @@ def plot_model_fits(study, summary, out_dir):
         fig, ax = plt.subplots(figsize=(6.4, 5.0), layout="constrained")
         ax.plot(t, h, color="0.25", lw=0.9, label="DEM, No-ring, Γ = %g, seed %s" % (run["gamma"], run["seed"]))
         tt = np.linspace(0.0, float(t[-1]), 400)
-        p0 = data.display(model.h_p0(tt, run["a0"], run["b0"]), "m")[0]
-        p1 = data.display(model.h_p1(tt, run["a1"], run["b1"]), "m")[0]
-        ax.plot(tt, p0, color="#ff7f0e", lw=1.6, ls="--",
-                label="Eq. 10, p = 0: a = %.3g 1/s, b = %.3g mm/s" % (run["a0"], 1e3 * run["b0"]))
-        ax.plot(tt, p1, color="#2ca02c", lw=1.6, ls="-.",
-                label="Eq. 11, p = 1: a = %.3g 1/(m s), b = %.3g mm/s" % (run["a1"], 1e3 * run["b1"]))
+        # the fits start at the end of the start-up, from their offset h0
+        tf = np.linspace(run["t0"], float(t[-1]), 400)
+        p0 = data.display(run["h00"] + model.h_p0(tf - run["t0"], run["a0"], run["b0"]), "m")[0]
+        p1 = data.display(run["h01"] + model.h_p1(tf - run["t0"], run["a1"], run["b1"]), "m")[0]
+        ax.plot(tf, p0, color="#ff7f0e", lw=1.6, ls="--",
+                label="h0 + Eq. 10, p = 0: a = %.3g 1/s, b = %.3g mm/s, h0 = %.3g mm"
+                % (run["a0"], 1e3 * run["b0"], 1e3 * run["h00"]))
+        ax.plot(tf, p1, color="#2ca02c", lw=1.6, ls="-.",
+                label="h0 + Eq. 11, p = 1: a = %.3g 1/(m s), b = %.3g mm/s, h0 = %.3g mm"
+                % (run["a1"], 1e3 * run["b1"], 1e3 * run["h01"]))
+        if run["t0"] > 0:
+            ax.axvline(run["t0"], color="0.6", ls=":", lw=0.8, label="end of the start-up (fits start)")
         ax.set_xlabel(data.axis_label("time since shaking started t", data.units_of(study["time"], "s")))
         ax.set_ylabel(data.axis_label("penetration depth h", units))
         ax.set_title(TITLE, fontsize=8.5)

@@ -1,17 +1,15 @@
 """Phase diagram: the sink or tilt regime of every run.
 
 (a) The (Γ, intruder) plane: one marker per run (seeds side by side
-    vertically), its shape the regime, its fill the final tilt and its size
-    the final depth in intruder heights.  Failed or excluded runs are grey
-    crosses.
-(b) The same runs in the (Δh/H, θ_f) plane, coloured by Γ, with the
-    regime boundaries.
+    vertically), its shape the regime, its fill the final folded tilt and its
+    size the final depth in intruder heights.  Failed or excluded runs are
+    grey crosses.
+(b) The same runs in the (Δh/H, folded θ_f) plane, coloured by Γ, with the
+    tilt threshold.
 
-Regimes (stated on the figure): *tilt* if θ_f ≥ :data:`TILT_DEG`; else
-*sink* if Δh ≥ :data:`SINK_FRACTION` · H; else *at rest*.  The tilt
-threshold sits between the paper's No-ring (< 5°) and Ring (tens of
-degrees) tilts; the depth threshold above the paper's "no penetration of
-note" (5 mm of a 44 mm cylinder, 0.11 H).
+The regime of each run is the summary's ``regime`` (the rule of
+:mod:`analysis.regime`, stated in its ``criterion`` attribute); a summary
+made before it existed gets a figure that says so.
 """
 
 import numpy as np
@@ -19,54 +17,33 @@ from matplotlib import cm, colors
 from matplotlib.lines import Line2D
 import matplotlib.pyplot as plt
 
+from analysis.regime import TILT_DEG
+
 from . import data, style
 
 NAME = "fig_phase_diagram"
 TITLE = "Phase diagram - sink or tilt regime of every run"
 
-TILT_DEG = 10.0
-SINK_FRACTION = 0.15
-REGIME_MARKERS = {"at rest": "o", "sink": "v", "tilt": "^"}
-
-
-def regime(depth_over_height, tilt_deg):
-    """The regime of a run from its final depth (in intruder heights) and tilt.
-
-    Parameters
-    ----------
-    depth_over_height : float
-        Final depth Δh / H.
-    tilt_deg : float
-        Final tilt θ_f (degree).
-
-    Returns
-    -------
-    str
-        ``"tilt"``, ``"sink"``, ``"at rest"``, or ``""`` if a value is NaN.
-    """
-    if not (np.isfinite(depth_over_height) and np.isfinite(tilt_deg)):
-        return ""
-    if tilt_deg >= TILT_DEG:
-        return "tilt"
-    if depth_over_height >= SINK_FRACTION:
-        return "sink"
-    return "at rest"
+#: Marker of each regime of :data:`analysis.regime.REGIMES`.
+REGIME_MARKERS = {"at rest": "o", "sinks upright": "v", "tilts": "^", "topples": "X"}
+#: Summary variables the figure needs.
+NEEDS = ("final_depth", "final_tilt_folded", "regime")
 
 
 def run_table(study, summary):
-    """Every run as (intruder, gamma, seed, Δh/H, θ_f, regime) rows (list of tuples)."""
+    """Every run as (intruder, gamma, seed, Δh/H, folded θ_f, regime) rows (list of tuples)."""
     rows = []
-    names = data.intruders(summary)
-    for intr in names:
-        depth = data.run_values(summary, "final_depth", intr)
-        tilt = data.run_values(summary, "final_tilt", intr)
+    for intr in data.intruders(summary):
+        depth, tilt = (data.run_values(summary, n, intr) for n in NEEDS[:2])
+        # the analysis leaves the regime of a run it left out empty
+        regimes = summary["regime"].sel(intruder=intr)
         height = data.intruder_height(study, intr)
         for g in data.gammas(summary):
             for s in summary["seed"].values:
-                d = float(depth.sel(gamma=g, seed=s)) if depth is not None else float("nan")
-                t = float(tilt.sel(gamma=g, seed=s)) if tilt is not None else float("nan")
+                d = float(depth.sel(gamma=g, seed=s))
                 dh = d / height if height else float("nan")
-                rows.append((intr, float(g), s.item(), dh, t, regime(dh, t)))
+                name = str(regimes.sel(gamma=g, seed=s).values)
+                rows.append((intr, float(g), s.item(), dh, float(tilt.sel(gamma=g, seed=s)), name))
     return rows
 
 
@@ -78,7 +55,7 @@ def plot_phase(study, summary, out_dir):
     study : xarray.Dataset
         The study (intruder heights).
     summary : xarray.Dataset
-        The summary (``final_depth``, ``final_tilt``, ``included``).
+        The summary (``final_depth``, ``final_tilt_folded``, ``regime``, ``included``).
     out_dir : str
         The store directory.
 
@@ -89,9 +66,11 @@ def plot_phase(study, summary, out_dir):
     """
     with style.style():
         names = data.intruders(summary)
-        if not names or data.get(summary, "final_depth") is None or data.get(summary, "final_tilt") is None:
+        absent = [n for n in NEEDS if data.get(summary, n) is None]
+        if not names or absent:
             return style.missing_figure(out_dir, NAME, TITLE,
-                                        "summary.nc lacks final_depth or final_tilt (or has no intruder)")
+                                        "summary.nc lacks %s (made by an older analysis: rerun `python run.py "
+                                        "analyze`)" % ", ".join(absent) if absent else "summary.nc has no intruder")
         rows = run_table(study, summary)
         seeds = list(summary["seed"].values)
         fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.0, 4.4), layout="constrained",
@@ -106,7 +85,7 @@ def plot_phase(study, summary, out_dir):
         for intr, gamma, seed, dh, tilt, reg in rows:
             row = names.index(intr)
             y = row + (seeds.index(seed) - (len(seeds) - 1) / 2.0) * 0.6 / max(len(seeds), 1)
-            if not reg:
+            if reg not in REGIME_MARKERS:
                 ax.plot(gamma, y, marker="x", color="0.6", ms=6, ls="none")
                 continue
             size = 5.0 + 9.0 * float(np.clip(dh, 0.0, 1.2))
@@ -122,21 +101,20 @@ def plot_phase(study, summary, out_dir):
         step = float(np.min(np.diff(g))) if g.size > 1 else 0.1
         margin = 0.6 * min(step, 0.15)  # a wide Γ step must not leave half the panel empty
         ax.set_xlim(float(g.min()) - margin, float(g.max()) + margin)
-        ax.set_title("(a) regime (marker), θ_f (fill), Δh/H (size)")
+        ax.set_title("(a) regime (marker), folded θ_f (fill), Δh/H (size)")
         bar = fig.colorbar(cm.ScalarMappable(norm=tnorm, cmap=tcmap), ax=ax, pad=0.01, shrink=0.9)
-        bar.set_label(data.axis_label("final tilt θ_f", "degree"))
+        bar.set_label(data.axis_label("final folded tilt θ_f", "degree"))
         handles = [Line2D([], [], marker=m, ls="none", mec="k", mfc="w", ms=6, label=r)
                    for r, m in REGIME_MARKERS.items()]
         handles.append(Line2D([], [], marker="x", ls="none", color="0.6", ms=6, label="failed / excluded"))
-        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.17), ncol=4, frameon=False)
+        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.17), ncol=3, frameon=False)
         bx.axhline(TILT_DEG, color="0.4", ls="--", lw=0.8)
-        bx.axvline(SINK_FRACTION, color="0.4", ls=":", lw=0.8)
         bx.axvline(1.0, color="0.6", ls="-", lw=0.6)
         bx.text(1.0, 0.5, "fully sunk ", transform=bx.get_xaxis_transform(), fontsize=6.5, va="center",
                 ha="right", rotation=90, color="0.4")
         bx.set_xlabel(data.axis_label("final depth / intruder height Δh/H", "1"))
-        bx.set_ylabel(data.axis_label("final tilt θ_f", "degree"))
-        bx.set_title("(b) tilt ≥ %g°: tilt; else Δh ≥ %g H: sink" % (TILT_DEG, SINK_FRACTION))
+        bx.set_ylabel(data.axis_label("final folded tilt θ_f", "degree"))
+        bx.set_title("(b) folded θ_f > %g°: tilts (rule: summary's regime criterion)" % TILT_DEG)
         bar = fig.colorbar(cm.ScalarMappable(norm=gnorm, cmap=gcmap), ax=bx, pad=0.01, shrink=0.9)
         bar.set_label(data.gamma_label(study))
         handles = [Line2D([], [], marker=style.INTRUDER_MARKERS.get(n, "o"), ls="none", mfc="w",

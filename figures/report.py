@@ -2,7 +2,9 @@
 
 Written from the store alone (``study.nc``, ``summary.nc`` and the figures
 already in ``DIR/figures``): this study beside the paper's values, the
-thresholds, a summary table, the figures, what failed, and the provenance.
+thresholds, a summary table, sink vs tilt by seeds (immersion, folded tilt,
+the fractions of seeds that tilt and topple, the regimes), the figures, what
+failed, and the provenance.
 The same store gives the same bytes (no generation time, fixed ordering and
 number formats).
 """
@@ -17,7 +19,7 @@ from . import FIGURES, data, figure_files
 from .aggregate import mean_and_spread
 from .compare import DASH, compare, fmt
 from .markdown_html import to_html
-from .phase import SINK_FRACTION, TILT_DEG, regime
+from .phase import REGIME_MARKERS
 
 REPORT_MD = "report.md"
 REPORT_HTML = "report.html"
@@ -30,9 +32,11 @@ _PROVENANCE_KEYS = OrderedDict([
     ("host", "host"),
 ])
 #: Summary variables whose criterion attributes are listed.
-_CRITERIA_VARS = ("final_depth", "final_tilt", "sink_time", "tilt_time", "sink_time_cyclic", "tilt_time_cyclic",
-                  "initial_sink_velocity", "best_p", "included", "gamma_onset", "gamma_onset_fit", "alpha",
-                  "gamma_plateau", "gamma_tilt_onset", "gamma_tilt_plateau")
+_CRITERIA_VARS = ("final_depth", "final_immersion", "final_tilt", "final_tilt_folded", "regime",
+                  "fraction_tilted", "fraction_toppled", "startup_end", "sink_after_startup", "sink_time", "tilt_time", "sink_time_cyclic", "tilt_time_cyclic",
+                  "initial_sink_velocity", "fit_p0_a", "fit_p0_h0", "best_p", "included", "gamma_onset",
+                  "gamma_immersion_onset", "gamma_onset_fit", "alpha", "gamma_plateau", "gamma_tilt_onset",
+                  "gamma_tilt_plateau")
 _CRITERIA_ATTRS = ("criterion", "method", "rule", "comment", "description")
 
 
@@ -221,12 +225,66 @@ def _summary_table(study, summary):
             rows.append((data.intruder_name(intr), fmt(g), amp, "%d/%d" % (n_ok, n_all),
                          _spread_text(1e3 * depth[j], 1e3 * depth_s[j]), fmt(dh, 2),
                          _spread_text(tilt[j], tilt_s[j]), _spread_text(sink[j], sink_s[j]),
-                         _spread_text(ttime[j], ttime_s[j]), regime(dh, tilt[j]) or DASH))
+                         _spread_text(ttime[j], ttime_s[j])))
     return (["## Summary per intruder and Γ", "",
-             "Mean ± spread across the seeds the analysis included. Regime: tilt if θ_f ≥ %g°, else sink if "
-             "Δh ≥ %g H, else at rest (as in the phase diagram)." % (TILT_DEG, SINK_FRACTION), ""]
-            + _table(("intruder", "Γ", "A [mm]", "runs ok", "Δh [mm]", "Δh/H", "θ_f [°]", "sink time [s]",
-                      "tilt time [s]", "regime"), rows) + [""])
+             "Mean ± spread across the seeds the analysis included; θ_f is the raw tilt of the axis (the "
+             "folded tilt and the regimes are in *Sink vs tilt by seeds* below).", ""]
+            + _table(("intruder", "Γ", "A [mm]", "runs ok", "Δh [mm]", "Δh/H", "raw θ_f [°]", "sink time [s]",
+                      "tilt time [s]"), rows) + [""])
+
+
+#: Summary variables of the sink-vs-tilt table.
+_SEED_TABLE_VARS = ("n_seeds", "final_immersion_mean", "final_immersion_ci95", "final_tilt_folded_mean",
+                    "final_tilt_folded_ci95", "fraction_tilted", "fraction_tilted_lo", "fraction_tilted_hi",
+                    "fraction_toppled", "fraction_toppled_lo", "fraction_toppled_hi", "regime")
+
+
+def _ci_text(mean, ci, scale=1.0):
+    """``mean ± ci95`` (the half-width), or the mean alone with one seed."""
+    return _spread_text(scale * mean, scale * ci)
+
+
+def _fraction_text(frac, lo, hi):
+    if not np.isfinite(frac):
+        return DASH
+    return "%s [%s, %s]" % (fmt(frac, 2), fmt(lo, 2), fmt(hi, 2))
+
+
+def _regime_counts(summary, intr, g):
+    """The regimes of the seeds of one (intruder, Γ), as counts in the rule's order."""
+    values = [str(v) for v in np.atleast_1d(summary["regime"].sel(intruder=intr, gamma=g).values)]
+    counts = ["%d %s" % (values.count(r), r) for r in REGIME_MARKERS if r in values]
+    return ", ".join(counts) or DASH
+
+
+def _seed_table(summary):
+    absent = [n for n in _SEED_TABLE_VARS if data.get(summary, n) is None]
+    lines = ["## Sink vs tilt by seeds", ""]
+    if absent:
+        return lines + ["`summary.nc` lacks %s (made by an older analysis: rerun `python run.py analyze --out DIR`)."
+                        % ", ".join("`%s`" % n for n in absent), ""]
+    rows = []
+    for intr in data.intruders(summary):
+        def at(name, g):
+            return float(summary[name].sel(intruder=intr, gamma=g).values)
+
+        for g in data.gammas(summary):
+            rows.append((data.intruder_name(intr), fmt(g), "%d" % at("n_seeds", g),
+                         _ci_text(at("final_immersion_mean", g), at("final_immersion_ci95", g), 1e3),
+                         _ci_text(at("final_tilt_folded_mean", g), at("final_tilt_folded_ci95", g)),
+                         _fraction_text(at("fraction_tilted", g), at("fraction_tilted_lo", g),
+                                        at("fraction_tilted_hi", g)),
+                         _fraction_text(at("fraction_toppled", g), at("fraction_toppled_lo", g),
+                                        at("fraction_toppled_hi", g)),
+                         _regime_counts(summary, intr, g)))
+    rule = str(summary["regime"].attrs.get("criterion", "")) or "not recorded in summary.nc"
+    return (lines + ["Immersion: depth of the intruder's lowest point below the local bed surface; folded tilt: "
+                     "from the nearest face-down orientation. ± is the 95 % confidence half-width of the mean "
+                     "over the included seeds; fractions of seeds with their 95 % Wilson interval [lo, hi]; "
+                     "'tilted' counts the seeds that tilt or topple.", "",
+                     "Regime rule: %s." % rule.rstrip("."), ""]
+            + _table(("intruder", "Γ", "n seeds", "immersion [mm]", "folded θ_f [°]", "fraction tilted [95 %]",
+                      "fraction toppled [95 %]", "regimes of the seeds"), rows) + [""])
 
 
 def _figures(out_dir):
@@ -365,6 +423,7 @@ def render(out_dir):
     lines += _comparison(study, summary)
     lines += _thresholds(summary)
     lines += _summary_table(study, summary)
+    lines += _seed_table(summary)
     lines += _figures(out_dir)
     lines += _failures(study, summary, runs)
     lines += _provenance(study, runs)

@@ -6,8 +6,11 @@ a run's values past its last record (and failed or missing runs) are NaN.
 Its dimensions are intruder, gamma, seed and any other parameter the sweep
 varies (declaration order), then time; ``freq`` is a dimension only if
 varied, else a scalar coordinate; ``amplitude`` follows from gamma (and freq
-and gravity where those vary).  Names, units and long names come from
-:mod:`results_schema.layout`; the result is checked with
+and gravity where those vary).  Every recorded series of the layout is
+copied; the folded tilt ``tilt_folded`` is derived from ``tilt`` and the
+run's intruder (:mod:`results_schema.tilt`).  Names, units and long names come
+from :mod:`results_schema.layout` and :mod:`results_schema.study_extras`; the
+result is checked with
 :func:`results_schema.validate.validate` before it is written (atomically).
 """
 
@@ -22,6 +25,8 @@ import xarray as xr
 
 from results_schema import layout
 from results_schema import parameters as P
+from results_schema import study_extras
+from results_schema.tilt import fold_intruder_tilt
 from results_schema.run_file import validate_run_file
 from results_schema.validate import validate
 
@@ -32,7 +37,10 @@ from .sweep import Sweep
 from .sweeping import stored_sweep
 
 #: bump when collection changes what it writes from the same inputs
-COLLECTOR_VERSION = 1
+COLLECTOR_VERSION = 2
+
+#: Every per-run variable of a study: the layout's, then those read from run attributes.
+RUN_VARS = OrderedDict(list(layout.STUDY_RUN_VARS.items()) + list(study_extras.STUDY_RUN_ATTR_VARS.items()))
 
 
 class CollectError(RuntimeError):
@@ -189,11 +197,12 @@ def build_study(sweep, states, store=None):
                              "run; linear interpolation; NaN past a run's end and for failed or missing runs")
     coords["time"] = ("time", grid, time_attrs)
 
+    series_decl = OrderedDict(list(layout.STUDY_SERIES.items()) + list(study_extras.STUDY_DERIVED_SERIES.items()))
     data_vars = OrderedDict()
-    for name, var in layout.STUDY_SERIES.items():
+    for name in series_decl:
         data_vars[name] = np.full(shape + (grid.size,), np.nan)
     run_vars = OrderedDict()
-    for name, var in layout.STUDY_RUN_VARS.items():
+    for name, var in RUN_VARS.items():
         if var.dtype == "str":
             run_vars[name] = np.full(shape, "", dtype=object)
         else:
@@ -216,7 +225,9 @@ def build_study(sweep, states, store=None):
         time = data.series["time"]
         for name in layout.STUDY_SERIES:
             data_vars[name][cell] = interpolate(grid, time, data.series[name])
-        for name, var in layout.STUDY_RUN_VARS.items():
+        # folded on the common grid, so that tilt_folded is exactly the fold of the study's tilt
+        data_vars["tilt_folded"][cell] = fold_intruder_tilt(data_vars["tilt"][cell], record.params["intruder"])
+        for name, var in RUN_VARS.items():
             if name in ("run_id", "status", "provenance"):
                 continue
             if name == "recorded_duration":
@@ -229,9 +240,9 @@ def build_study(sweep, states, store=None):
                 run_vars[name][cell] = _float(value)
 
     variables = OrderedDict()
-    for name, var in layout.STUDY_SERIES.items():
+    for name, var in series_decl.items():
         variables[name] = (dims + ["time"], data_vars[name], var.attrs())
-    for name, var in layout.STUDY_RUN_VARS.items():
+    for name, var in RUN_VARS.items():
         variables[name] = (dims, run_vars[name], var.attrs())
 
     if "freq" not in extra:

@@ -9,7 +9,8 @@ Three levels:
 * per run, dims ``RUN`` (intruder, gamma, seed, and any other run dimension
   of the study): the values of one run (NaN for a run left out);
 * per (intruder, gamma), across seeds: mean, spread (standard deviation) and
-  95 % confidence half-width;
+  95 % confidence half-width; the fractions of seeds that tilt or topple,
+  with their 95 % Wilson score intervals;
 * per intruder, across Gamma: the thresholds, each with a ``*_reason`` text
   ("" when found) and a ``*_spread`` across per-seed estimates.
 
@@ -52,8 +53,17 @@ SUMMARY_VARS = OrderedDict([
     ("exclusion_reason", _run("", "why the run was left out ('' if analysed)", "str")),
     ("final_depth", _run("m", "final penetration depth (mean over the last whole cycles)")),
     ("final_depth_std", _run("m", "spread of the final depth (std of the averaged cycle means)")),
-    ("final_tilt", _run("degree", "final tilt from vertical (mean over the last whole cycles)")),
-    ("final_tilt_std", _run("degree", "spread of the final tilt (std of the averaged cycle means)")),
+    ("final_immersion", _run("m", "final immersion of the intruder's lowest point below the local bed surface "
+                                  "(mean over the last whole cycles; NaN if the study has no immersion)")),
+    ("final_immersion_std", _run("m", "spread of the final immersion (std of the averaged cycle means)")),
+    ("final_tilt", _run("degree", "final raw tilt of the axis from vertical (mean over the last whole cycles)")),
+    ("final_tilt_std", _run("degree", "spread of the final raw tilt (std of the averaged cycle means)")),
+    ("final_tilt_folded", _run("degree", "final folded tilt: from the nearest face-down orientation (mean over "
+                                         "the last whole cycles)")),
+    ("final_tilt_folded_std", _run("degree", "spread of the final folded tilt (std of the averaged cycle means)")),
+    ("max_tilt_raw", _run("degree", "largest raw tilt over the record")),
+    ("regime", _run("", "regime of the run: 'at rest', 'topples', 'tilts' or 'sinks upright' ('' if left out)",
+                    "str")),
     ("final_cycles", _run("1", "number of whole cycles averaged for the final values", "int64")),
     ("sink_time", _run("s", "sink time: cycle-mean depth stays within a band of the final depth")),
     ("tilt_time", _run("s", "tilt time: cycle-mean tilt stays within a band of the final tilt")),
@@ -66,7 +76,9 @@ SUMMARY_VARS = OrderedDict([
     ("fast_sink_depth", _run("m", "depth at the end of the fast-sink stage")),
     ("creep_depth", _run("m", "depth gained in the slow creep (final minus fast-sink depth)")),
     ("creep_rate", _run("m/s", "mean sink rate during the slow creep")),
-    ("sink_after_first_cycle", _run("m", "final depth minus the depth after the first shaking cycle")),
+    ("startup_end", _run("s", "end of the start-up: the later of the wall ramp's end and the first cycle")),
+    ("sink_after_startup", _run("m", "final depth minus the depth at the end of the start-up")),
+    ("immersion_after_startup", _run("m", "final immersion minus the immersion at the end of the start-up")),
     ("tilt_oscillation", _run("degree", "rocking: half the peak-to-peak tilt over the last cycles")),
     ("final_sink_rate", _run("m/s", "sink rate at the end of the record (slope of the last cycle means)")),
     ("fit_p0_a", _run("1/s", "Eq. 10 (p = 0) fit: a")),
@@ -74,11 +86,13 @@ SUMMARY_VARS = OrderedDict([
     ("fit_p0_a_err", _run("1/s", "Eq. 10 fit: 1-sigma error of a")),
     ("fit_p0_b_err", _run("m/s", "Eq. 10 fit: 1-sigma error of b")),
     ("fit_p0_rms", _run("m", "Eq. 10 fit: rms residual")),
+    ("fit_p0_h0", _run("m", "Eq. 10 fit: offset h0, the fitted depth at the end of the start-up")),
     ("fit_p1_a", _run("1/(m s)", "Eq. 11 (p = 1) fit: a")),
     ("fit_p1_b", _run("m/s", "Eq. 11 (p = 1) fit: b")),
     ("fit_p1_a_err", _run("1/(m s)", "Eq. 11 fit: 1-sigma error of a")),
     ("fit_p1_b_err", _run("m/s", "Eq. 11 fit: 1-sigma error of b")),
     ("fit_p1_rms", _run("m", "Eq. 11 fit: rms residual")),
+    ("fit_p1_h0", _run("m", "Eq. 11 fit: offset h0, the fitted depth at the end of the start-up")),
     ("best_p", _run("1", "density exponent p minimising Eq. 12 (paper's recipe)")),
     ("surface_slip_amplitude", _run("m", "amplitude of the bed surface's slip against the box, last cycles")),
     ("surface_slip_ratio", _run("1", "surface_slip_amplitude over the wall amplitude A = Gamma g / (2 pi f)^2")),
@@ -88,9 +102,21 @@ SUMMARY_VARS = OrderedDict([
     ("final_depth_mean", _gam("m", "final depth, mean over seeds")),
     ("final_depth_spread", _gam("m", "final depth, standard deviation over seeds")),
     ("final_depth_ci95", _gam("m", "final depth, 95 % confidence half-width of the mean")),
-    ("final_tilt_mean", _gam("degree", "final tilt, mean over seeds")),
-    ("final_tilt_spread", _gam("degree", "final tilt, standard deviation over seeds")),
-    ("final_tilt_ci95", _gam("degree", "final tilt, 95 % confidence half-width of the mean")),
+    ("final_immersion_mean", _gam("m", "final immersion, mean over seeds")),
+    ("final_immersion_spread", _gam("m", "final immersion, standard deviation over seeds")),
+    ("final_immersion_ci95", _gam("m", "final immersion, 95 % confidence half-width of the mean")),
+    ("final_tilt_mean", _gam("degree", "final raw tilt, mean over seeds")),
+    ("final_tilt_spread", _gam("degree", "final raw tilt, standard deviation over seeds")),
+    ("final_tilt_ci95", _gam("degree", "final raw tilt, 95 % confidence half-width of the mean")),
+    ("final_tilt_folded_mean", _gam("degree", "final folded tilt, mean over seeds")),
+    ("final_tilt_folded_spread", _gam("degree", "final folded tilt, standard deviation over seeds")),
+    ("final_tilt_folded_ci95", _gam("degree", "final folded tilt, 95 % confidence half-width of the mean")),
+    ("fraction_tilted", _gam("1", "fraction of the analysed seeds that tilt or topple")),
+    ("fraction_tilted_lo", _gam("1", "fraction_tilted, lower end of the 95 % Wilson score interval")),
+    ("fraction_tilted_hi", _gam("1", "fraction_tilted, upper end of the 95 % Wilson score interval")),
+    ("fraction_toppled", _gam("1", "fraction of the analysed seeds that topple")),
+    ("fraction_toppled_lo", _gam("1", "fraction_toppled, lower end of the 95 % Wilson score interval")),
+    ("fraction_toppled_hi", _gam("1", "fraction_toppled, upper end of the 95 % Wilson score interval")),
     ("sink_time_mean", _gam("s", "sink time, mean over seeds")),
     ("sink_time_spread", _gam("s", "sink time, standard deviation over seeds")),
     ("tilt_time_mean", _gam("s", "tilt time, mean over seeds")),
@@ -100,9 +126,10 @@ SUMMARY_VARS = OrderedDict([
     ("tilt_time_cyclic_mean", _gam("s", "tilt time (cyclic criterion), mean over seeds")),
     ("tilt_time_cyclic_spread", _gam("s", "tilt time (cyclic criterion), standard deviation over seeds")),
     # ---------------------------------------------------------- per intruder
-    ("depth_floor", _intr("m", "noise floor of the final depth for the sinking onset")),
-    ("tilt_floor", _intr("degree", "noise floor of the final tilt for the tilt onset")),
-    ("gamma_onset", _intr("1", "sinking onset Gamma* (lowest Gamma above the depth floor)")),
+    ("depth_floor", _intr("m", "noise floor of the sinking for the sinking onset and the regimes")),
+    ("tilt_floor", _intr("degree", "noise floor of the final folded tilt for the tilt onset")),
+    ("gamma_onset", _intr("1", "sinking onset Gamma* (lowest Gamma from which the sinking after the start-up "
+                               "stays above the depth floor)")),
     ("gamma_onset_spread", _intr("1", "sinking onset, standard deviation of per-seed estimates")),
     ("gamma_onset_reason", _intr("", "why gamma_onset is NaN ('' if found)", "str")),
     ("gamma_onset_fit", _intr("1", "Gamma* of the Eq. 1 fit h_f = alpha (Gamma - Gamma*)")),
@@ -110,20 +137,25 @@ SUMMARY_VARS = OrderedDict([
     ("alpha", _intr("m", "slope alpha of the Eq. 1 fit")),
     ("alpha_err", _intr("m", "1-sigma error of alpha")),
     ("alpha_reason", _intr("", "why the Eq. 1 fit is NaN ('' if fitted)", "str")),
+    ("gamma_immersion_onset", _intr("1", "immersion onset (lowest Gamma from which the immersion gained after "
+                                         "the start-up stays above the depth floor)")),
+    ("gamma_immersion_onset_spread", _intr("1", "immersion onset, standard deviation of per-seed estimates")),
+    ("gamma_immersion_onset_reason", _intr("", "why gamma_immersion_onset is NaN ('' if found)", "str")),
     ("gamma_plateau", _intr("1", "Gamma from which the final depth saturates")),
     ("gamma_plateau_spread", _intr("1", "plateau Gamma, standard deviation of per-seed estimates")),
     ("gamma_plateau_reason", _intr("", "why gamma_plateau is NaN ('' if found)", "str")),
     ("plateau_depth", _intr("m", "mean final depth over the plateau")),
-    ("gamma_tilt_onset", _intr("1", "tilt onset Gamma (lowest Gamma above the tilt floor)")),
+    ("gamma_tilt_onset", _intr("1", "tilt onset Gamma (lowest Gamma from which the final folded tilt stays above "
+                                    "the tilt floor)")),
     ("gamma_tilt_onset_spread", _intr("1", "tilt onset, standard deviation of per-seed estimates")),
     ("gamma_tilt_onset_reason", _intr("", "why gamma_tilt_onset is NaN ('' if found)", "str")),
-    ("gamma_tilt_plateau", _intr("1", "Gamma from which the final tilt saturates")),
+    ("gamma_tilt_plateau", _intr("1", "Gamma from which the final folded tilt saturates")),
     ("gamma_tilt_plateau_spread", _intr("1", "tilt saturation Gamma, standard deviation of per-seed estimates")),
     ("gamma_tilt_plateau_reason", _intr("", "why gamma_tilt_plateau is NaN ('' if found)", "str")),
     ("gamma_slide", _intr("1", "lowest Gamma from which the bed surface slides against the box")),
     ("gamma_last_solid", _intr("1", "highest Gamma below gamma_slide at which the surface moves with the box")),
     ("gamma_slide_reason", _intr("", "why gamma_slide is NaN ('' if found)", "str")),
-    ("plateau_tilt", _intr("degree", "mean final tilt over the tilt plateau")),
+    ("plateau_tilt", _intr("degree", "mean final folded tilt over the tilt plateau")),
 ])
 
 #: Root attributes every summary carries.

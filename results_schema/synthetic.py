@@ -5,7 +5,12 @@ whose final depth ``dh(Gamma)`` is known: 0 up to ``onset``, rising linearly to
 ``height`` at ``plateau``, ``height`` beyond (the isodense intruder floating,
 fully sunk).  The Ring tilts to ``ring_tilt * clip((Gamma - onset) /
 (plateau - onset), 0, 1)`` as ``theta_f (1 - exp(-t / tilt_tau))``; the No-ring
-does not tilt.  A sinusoid at ``freq`` and Gaussian noise are added to both.
+does not tilt, except the runs listed as ``toppled``, whose raw tilt rises to
+90 degree the same way (a square rolled onto its next face: folded tilt 0).
+A sinusoid at ``freq`` and Gaussian noise are added to both.  The intruder's
+base starts on the bed surface, and the local surface beside it falls by
+``surface_drop * dh`` at the depth's rate (compaction), so the final
+immersion is ``(1 - surface_drop) dh`` (:func:`synthetic_final_immersion`).
 
 Importable without xarray (xarray is imported inside the functions), like the
 rest of ``results_schema``.
@@ -16,7 +21,8 @@ import json
 import math
 import os
 
-from . import layout
+from . import layout, study_extras
+from .tilt import fold_intruder_tilt
 
 G = 9.81
 
@@ -41,6 +47,11 @@ def synthetic_final_depth(gamma, onset=0.3, plateau=0.75, height=0.04):
     return height * min(max((gamma - onset) / (plateau - onset), 0.0), 1.0)
 
 
+def synthetic_final_immersion(gamma, onset=0.3, plateau=0.75, height=0.04, surface_drop=0.1):
+    """The known final immersion (m): the final depth less the surface's fall."""
+    return (1.0 - surface_drop) * synthetic_final_depth(gamma, onset, plateau, height)
+
+
 def synthetic_final_tilt(intruder, gamma, onset=0.3, plateau=0.75, ring_tilt=25.0):
     """The known final tilt (degree): Ring ramps like the depth, No-ring 0."""
     if intruder != "ring":
@@ -58,6 +69,7 @@ def make_synthetic_study(intruders=("noring", "ring"),
                          onset=0.3, plateau=0.75, height=0.04, noise=2e-4, rng_seed=0,
                          sink_rate=1.5, tilt_tau=0.5, ring_tilt=25.0,
                          depth_oscillation=5e-4, tilt_oscillation=0.5, tilt_noise=0.2,
+                         surface_drop=0.1, foot_height=0.005, ramp_time=0.0, toppled=(),
                          failed=(), missing=()):
     """Build a synthetic study dataset with known final depths, tilts and times.
 
@@ -93,6 +105,14 @@ def make_synthetic_study(intruders=("noring", "ring"),
         Amplitude of the sinusoid at ``freq`` on tilt (degree).
     tilt_noise : float
         Standard deviation of the noise on tilt (degree).
+    surface_drop : float
+        Fall of the local surface beside the intruder, as a fraction of dh.
+    foot_height : float
+        Height of the Ring's feet (m): its centre stands that much higher.
+    ramp_time : float
+        The runs' recorded ``ramp_time`` (s); the series do not depend on it.
+    toppled : sequence of (intruder, gamma, seed)
+        Runs whose raw tilt rises to 90 degree (rolled onto the next face).
     failed, missing : sequence of (intruder, gamma, seed)
         Runs to mark ``'failed'`` / ``'missing'``: their series are NaN.
 
@@ -100,7 +120,8 @@ def make_synthetic_study(intruders=("noring", "ring"),
     -------
     xarray.Dataset
         A study with the names of :data:`layout.STUDY_COORDS`,
-        :data:`layout.STUDY_SERIES` and :data:`layout.STUDY_RUN_VARS`.
+        :data:`layout.STUDY_SERIES`, :data:`layout.STUDY_RUN_VARS` and those of
+        :mod:`results_schema.study_extras`.
     """
     import numpy as np
     import xarray as xr
@@ -118,10 +139,13 @@ def make_synthetic_study(intruders=("noring", "ring"),
 
     failed_keys = set(_run_key(*r) for r in failed)
     missing_keys = set(_run_key(*r) for r in missing)
+    toppled_keys = set(_run_key(*r) for r in toppled)
 
-    series = dict((name, np.full(shape, np.nan)) for name in layout.STUDY_SERIES)
+    series_decl = dict(layout.STUDY_SERIES, **study_extras.STUDY_DERIVED_SERIES)
+    run_decl = dict(layout.STUDY_RUN_VARS, **study_extras.STUDY_RUN_ATTR_VARS)
+    series = dict((name, np.full(shape, np.nan)) for name in series_decl)
     run = dict((name, np.empty(run_shape, dtype=object if v.dtype == "str" else float))
-               for name, v in layout.STUDY_RUN_VARS.items())
+               for name, v in run_decl.items())
     failed_ids, missing_ids = [], []
     bed_surface_z = 0.05
     diameter = height
@@ -150,14 +174,18 @@ def make_synthetic_study(intruders=("noring", "ring"),
                     run["status"][i, j, k] = status
                     for name in ("recorded_duration", "wall_time", "n_grains", "bed_surface_z",
                                  "bed_bulk_density", "bed_packing_fraction", "intruder_mass",
-                                 "intruder_height", "intruder_diameter"):
+                                 "intruder_height", "intruder_diameter", "ramp_time"):
                         run[name][i, j, k] = np.nan
                     continue
                 dh = synthetic_final_depth(gamma, onset, plateau, height)
-                th = synthetic_final_tilt(intruder, gamma, onset, plateau, ring_tilt)
-                depth = dh * -np.expm1(-sink_rate * t) + depth_oscillation * np.sin(omega * t) + eps_h
+                th = 90.0 if key in toppled_keys else synthetic_final_tilt(intruder, gamma, onset, plateau,
+                                                                           ring_tilt)
+                sinking = -np.expm1(-sink_rate * t)
+                depth = dh * sinking + depth_oscillation * np.sin(omega * t) + eps_h
                 tilt = np.abs(th * -np.expm1(-t / tilt_tau)
                               + tilt_oscillation * np.sin(omega * t) * (th > 0) + eps_t)
+                surface = bed_surface_z - surface_drop * dh * sinking
+                base = bed_surface_z - depth
                 wall = amplitude[j] * np.sin(omega * t)
                 series["depth"][i, j, k] = depth
                 series["tilt"][i, j, k] = tilt
@@ -165,7 +193,12 @@ def make_synthetic_study(intruders=("noring", "ring"),
                 series["wall_x"][i, j, k] = wall
                 series["center_x"][i, j, k] = 0.5 * wall
                 series["center_y"][i, j, k] = 0.0
-                series["center_z"][i, j, k] = bed_surface_z + height / 2 - depth
+                series["center_z"][i, j, k] = base + height / 2 + (foot_height if intruder == "ring" else 0.0)
+                series["base_z"][i, j, k] = base
+                series["surface_z"][i, j, k] = surface
+                series["immersion"][i, j, k] = surface - base
+                series["psi6"][i, j, k] = 0.7
+                series["tilt_folded"][i, j, k] = fold_intruder_tilt(tilt, intruder)
                 series["kinetic_energy"][i, j, k] = 1e-4 * gamma ** 2 * (1 + np.sin(omega * t) ** 2)
                 series["intruder_contacts"][i, j, k] = 20.0
                 run["status"][i, j, k] = "ok"
@@ -178,12 +211,13 @@ def make_synthetic_study(intruders=("noring", "ring"),
                 run["intruder_mass"][i, j, k] = mass
                 run["intruder_height"][i, j, k] = height
                 run["intruder_diameter"][i, j, k] = diameter
+                run["ramp_time"][i, j, k] = ramp_time
 
     run_dims = layout.STUDY_RUN_DIMS
     data_vars = {}
-    for name, v in layout.STUDY_SERIES.items():
+    for name, v in series_decl.items():
         data_vars[name] = (run_dims + ("time",), series[name], v.attrs())
-    for name, v in layout.STUDY_RUN_VARS.items():
+    for name, v in run_decl.items():
         values = run[name].astype(str) if v.dtype == "str" else run[name].astype(float)
         data_vars[name] = (run_dims, values, v.attrs())
     coords = {
@@ -204,7 +238,8 @@ def make_synthetic_study(intruders=("noring", "ring"),
         "missing_runs": json.dumps(missing_ids),
         "synthetic_truth": json.dumps(dict(onset=onset, plateau=plateau, height=height,
                                            sink_rate=sink_rate, tilt_tau=tilt_tau,
-                                           ring_tilt=ring_tilt, freq=freq)),
+                                           ring_tilt=ring_tilt, freq=freq, surface_drop=surface_drop,
+                                           ramp_time=ramp_time)),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
 

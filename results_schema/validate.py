@@ -10,7 +10,8 @@ generically from the module's upper-case names:
                      (default: :data:`results_schema.layout.STUDY_RUN_DIMS`)
 ``<KIND>_*``         any other mapping name -> Var: required data variables
 
-``kind="study"`` reads :mod:`results_schema.layout` (the ``STUDY_*`` names);
+``kind="study"`` reads :mod:`results_schema.layout` and
+:mod:`results_schema.study_extras` (the ``STUDY_*`` names);
 any other kind reads ``results_schema/<kind>_layout.py`` (for ``"summary"``,
 ``summary_layout.py``, written by the analysis), imported only when asked
 for; if that module has no ``<KIND>_`` names, all its upper-case names are
@@ -26,7 +27,7 @@ import importlib
 import json
 from collections.abc import Mapping
 
-from . import layout
+from . import layout, study_extras
 
 RUN = layout.RUN
 
@@ -50,20 +51,17 @@ def declarations(kind="study"):
         If the layout module of ``kind`` cannot be imported.
     """
     if kind == "study":
-        module = layout
+        modules = [layout, study_extras]
     else:
         name = "results_schema.%s_layout" % kind
         try:
-            module = importlib.import_module(name)
+            modules = [importlib.import_module(name)]
         except ImportError as err:
             raise ValueError("no declarations for kind %r: cannot import %s (%s)" % (kind, name, err))
     prefix = kind.upper() + "_"
-    names = [n for n in dir(module) if n.startswith(prefix)]
-    if not names:
-        names = [n for n in dir(module) if n.isupper() and not n.startswith("_")]
     found = {"coords": {}, "variables": {}, "attrs": [], "run_dims": None,
-             "schema_version": getattr(module, "SCHEMA_VERSION", None)}
-    for name in names:
+             "schema_version": getattr(modules[0], "SCHEMA_VERSION", None)}
+    for module, name in _declared_names(modules, prefix):
         value = getattr(module, name)
         suffix = name[len(prefix):] if name.startswith(prefix) else name
         if isinstance(value, Mapping) and value and all(_is_var(v) for v in value.values()):
@@ -81,6 +79,17 @@ def declarations(kind="study"):
     if found["run_dims"] is None:
         found["run_dims"] = tuple(layout.STUDY_RUN_DIMS)
     return found
+
+
+def _declared_names(modules, prefix):
+    """(module, name) of the declarations: the ``prefix`` names, else all upper-case names."""
+    out = []
+    for module in modules:
+        names = [n for n in dir(module) if n.startswith(prefix)]
+        if not names:
+            names = [n for n in dir(module) if n.isupper() and not n.startswith("_")]
+        out.extend((module, n) for n in names)
+    return out
 
 
 def _dtype_ok(values, dtype):

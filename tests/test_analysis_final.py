@@ -148,3 +148,20 @@ def test_gain_after_a_time():
     assert final.gain_after(T, y, 0.2, float(y[-1])) == pytest.approx(0.002 * (8.0 - 0.2))
     assert np.isnan(final.gain_after(T, y, 9.0, float(y[-1])))
     assert np.isnan(final.gain_after(T, y, 0.2, float("nan")))
+
+
+def test_final_immersion_against_a_synthetic_surface():
+    # the base sinks as the depth; the local surface beside it falls by 4 mm (compaction):
+    # immersion = surface_z - base_z ends at H - 4 mm, by the same final-value rule as the depth
+    surface_z = 0.05 - 0.004 * -np.expm1(-RATE * T)
+    base_z = 0.05 - _depth(seed=3)
+    immersion = surface_z - base_z
+    value, spread, n = final.final_value(T, immersion, FREQ)
+    assert value == pytest.approx(H - 0.004, abs=2e-4) and n == final.FINAL_CYCLES and spread < 1e-4
+    depth_value = final.final_value(T, _depth(seed=3), FREQ)[0]
+    assert depth_value - value == pytest.approx(0.004, abs=1e-5)
+    # and the part gained after a start-up of one cycle
+    gain = final.gain_after(T, immersion, PERIOD, value)
+    assert gain == pytest.approx((H - 0.004) * np.exp(-RATE * PERIOD), abs=5e-4)
+    # without a recorded immersion (older studies): NaN, not an error
+    assert np.isnan(final.final_value(T, np.full(T.shape, np.nan), FREQ)[0])

@@ -139,3 +139,27 @@ def test_smooth_ramp():
     assert model.smooth_ramp(0.0, 1.0, 2.0) == 0.0
     assert model.smooth_ramp(1.0, 1.0, 2.0) == pytest.approx(0.5)
     assert model.smooth_ramp(5.0, 1.0, 2.0) == 1.0
+
+
+@pytest.mark.parametrize("fn,fit,par", [(model.h_p0, model.fit_p0, P0), (model.h_p1, model.fit_p1, P1)])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_fits_with_an_offset_after_a_start_up_recover_known_parameters(fn, fit, par, seed):
+    # a 1 s ramp-like start-up: a 3 mm drop the model does not describe, then
+    # h = h0 + Eq. 10/11 counted from the end of the start-up
+    t_up, h0 = 1.0, 3e-3
+    start_up = h0 * np.clip(T / t_up, 0.0, 1.0) ** 2 + 2e-3 * np.sin(7.0 * T) * (T < t_up)
+    h = _noisy(np.where(T < t_up, start_up, h0 + fn(np.clip(T - t_up, 0.0, None), **par)), seed)
+    res = fit(T, h, freq=FREQ, t_start=t_up)
+    assert res["success"]
+    assert res["a"] == pytest.approx(par["a"], rel=0.03)
+    assert res["b"] == pytest.approx(par["b"], rel=0.03)
+    assert res["h0"] == pytest.approx(h0, abs=3e-4)
+    # from t = 0 the start-up biases the same model
+    naive = fit(T, h, freq=FREQ)
+    assert abs(naive["b"] / par["b"] - 1.0) > 0.1 or abs(naive["h0"] - h0) > 1e-3
+
+
+def test_fit_without_sinking_after_the_start_up_is_nan():
+    h = _noisy(np.where(T < 1.0, 5e-3 * T, 5e-3), 4)  # a start-up drop only
+    res = model.fit_p0(T, h, freq=FREQ, t_start=1.0)
+    assert not res["success"] and np.isnan(res["a"]) and np.isnan(res["h0"])

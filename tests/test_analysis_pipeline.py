@@ -10,10 +10,13 @@ import xarray as xr
 
 from analysis.pipeline import analyze_store
 from results_schema import layout, summary_layout
-from results_schema.synthetic import synthetic_final_depth, synthetic_final_tilt, write_synthetic_store
+from analysis import thresholds as thr
+from results_schema.synthetic import (synthetic_final_depth, synthetic_final_immersion, synthetic_final_tilt,
+                                      write_synthetic_store)
 
 FAILED = ("ring", 0.6, 2)
 MISSING = ("noring", 1.2, 1)
+TOPPLED = ("noring", 1.05, 1)  # rolls onto its next face: raw tilt 90, folded 0
 STEP = 0.15  # the synthetic Gamma grid's step above 0.3
 
 
@@ -55,7 +58,7 @@ def _schema_problems(ds):
 @pytest.fixture(scope="module")
 def synthetic(tmp_path_factory):
     out = str(tmp_path_factory.mktemp("synthetic_store"))
-    write_synthetic_store(out, failed=[FAILED], missing=[MISSING])
+    write_synthetic_store(out, failed=[FAILED], missing=[MISSING], toppled=[TOPPLED])
     path = analyze_store(out)
     with xr.open_dataset(path) as ds:
         summary = ds.load()
@@ -130,7 +133,11 @@ def test_known_thresholds(synthetic):
         assert abs(float(i["gamma_onset"]) - truth["onset"]) <= STEP + 1e-9
         assert abs(float(i["gamma_plateau"]) - truth["plateau"]) <= STEP + 1e-9
         assert abs(float(i["gamma_onset_fit"]) - truth["onset"]) <= 0.02
-        assert float(i["alpha"]) == pytest.approx(truth["height"] / (truth["plateau"] - truth["onset"]), rel=0.05)
+        # Eq. 1 is fitted to the sinking after the start-up (one cycle here): exp(-k / f) of the depth
+        after = np.exp(-truth["sink_rate"] / truth["freq"])
+        assert float(i["alpha"]) == pytest.approx(after * truth["height"] / (truth["plateau"] - truth["onset"]),
+                                                  rel=0.05)
+        assert abs(float(i["gamma_immersion_onset"]) - truth["onset"]) <= STEP + 1e-9
         assert str(i["gamma_onset_reason"].values) == "" and str(i["gamma_plateau_reason"].values) == ""
     ring = s.sel(intruder="ring")
     assert abs(float(ring["gamma_tilt_onset"]) - truth["onset"]) <= STEP + 1e-9
@@ -188,3 +195,63 @@ def test_smoke_store_end_to_end(request, tmp_path):
         inc = s["included"] == 1
         assert bool(np.isfinite(s["final_depth"].where(inc)).sum() == inc.sum())
     assert os.path.exists(str(tmp_path / "summary.csv"))
+
+
+def test_known_immersion_folded_tilt_and_fit_offsets(synthetic):
+    out, _, s = synthetic
+    with xr.open_dataset(os.path.join(out, "study.nc")) as study:
+        truth = json.loads(study.attrs["synthetic_truth"])
+    inc = s["included"] == 1
+    k, t_up = truth["sink_rate"], 1.0 / truth["freq"]
+    assert np.allclose(s["startup_end"].where(inc).values[inc.values], t_up)
+    for g in s.gamma.values:
+        expected = synthetic_final_immersion(g, truth["onset"], truth["plateau"], truth["height"],
+                                             truth["surface_drop"])
+        fi = s["final_immersion"].sel(gamma=g).where(inc.sel(gamma=g)).values
+        np.testing.assert_allclose(fi[np.isfinite(fi)], expected, atol=3e-4)
+        mean = float(s["final_immersion_mean"].sel(intruder="noring", gamma=g))
+        assert mean == pytest.approx(expected, abs=3e-4)
+    # the Ring has no symmetry: folded = raw; the toppled No-ring is back on a face
+    ring = s.sel(intruder="ring")
+    np.testing.assert_array_equal(ring["final_tilt_folded"].values, ring["final_tilt"].values)
+    top = s.sel(intruder=TOPPLED[0], gamma=TOPPLED[1], seed=TOPPLED[2])
+    assert float(top["final_tilt"]) > 85.0 and float(top["final_tilt_folded"]) < 5.0
+    assert float(top["max_tilt_raw"]) > 85.0 and str(top["regime"].values) == "topples"
+    # h = h0 + Eq. 10 from the end of the start-up: a = k, h0 the depth there, b the rate there
+    sinking = s["sink_after_startup"] > 0.01
+    for g in s.gamma.values[s.gamma.values >= 0.6]:
+        dh = synthetic_final_depth(g, truth["onset"], truth["plateau"], truth["height"])
+        sel = s.sel(gamma=g).where(sinking.sel(gamma=g))
+        h0 = sel["fit_p0_h0"].values[np.isfinite(sel["fit_p0_h0"].values)]
+        b = sel["fit_p0_b"].values[np.isfinite(sel["fit_p0_b"].values)]
+        np.testing.assert_allclose(h0, dh * -np.expm1(-k * t_up), atol=5e-4)
+        np.testing.assert_allclose(b, k * dh * np.exp(-k * t_up), rtol=0.05)
+
+
+def test_regimes_and_seed_fractions(synthetic):
+    _, _, s = synthetic
+    reg = s["regime"]
+    inc = s["included"] == 1
+    low = reg.sel(gamma=[0.1, 0.2, 0.3])
+    assert set(low.values.ravel()) == {"at rest"}
+    noring = reg.sel(intruder="noring", gamma=[0.45, 0.6, 0.75, 0.9]).values.ravel()
+    assert set(noring) == {"sinks upright"}
+    assert reg.sel(intruder="ring", gamma=0.45).values.tolist() == ["sinks upright"] * 2  # 8 degree < 10
+    ring_high = reg.sel(intruder="ring", gamma=s.gamma[s.gamma >= 0.6]).where(
+        inc.sel(intruder="ring", gamma=s.gamma[s.gamma >= 0.6]), "").values.ravel()
+    assert set(ring_high) - {""} == {"tilts"}
+    assert str(reg.sel(intruder=FAILED[0], gamma=FAILED[1], seed=FAILED[2]).values) == ""
+    assert "'topples' if max_tilt_raw > 45" in reg.attrs["criterion"]
+    frac = s["fraction_tilted"]
+    assert float(frac.sel(intruder="ring", gamma=0.9)) == 1.0
+    assert float(s["fraction_tilted_lo"].sel(intruder="ring", gamma=0.9)) == pytest.approx(
+        thr.wilson_interval(2, 2)[1])
+    assert float(frac.sel(intruder="ring", gamma=0.6)) == 1.0  # the one included seed
+    assert float(s["fraction_tilted_lo"].sel(intruder="ring", gamma=0.6)) == pytest.approx(
+        thr.wilson_interval(1, 1)[1])
+    assert float(frac.sel(intruder="noring", gamma=0.9)) == 0.0
+    assert float(s["fraction_tilted_hi"].sel(intruder="noring", gamma=0.9)) == pytest.approx(
+        thr.wilson_interval(0, 2)[2])
+    at = dict(intruder=TOPPLED[0], gamma=TOPPLED[1])
+    assert float(frac.sel(**at)) == 0.5 and float(s["fraction_toppled"].sel(**at)) == 0.5
+    assert float(s["fraction_toppled"].sel(intruder="ring", gamma=0.9)) == 0.0

@@ -64,11 +64,10 @@ def test_range_without_plateau_is_nan_with_reason():
     g_pl, level, reason = thr.gamma_plateau(gamma, dh, onset=g_on)
     assert np.isnan(g_pl) and np.isnan(level)
     assert "does not reach a plateau" in reason
-    # a single flat step at the top is not a plateau either
-    dh2 = dh.copy()
-    dh2[-1] = dh2[-2]
-    g_pl2, _, reason2 = thr.gamma_plateau(gamma, dh2, onset=g_on)
-    assert np.isnan(g_pl2) and "only 2" in reason2
+    # two equal values at the top after a rise beyond the tolerance span too few Gammas
+    top = np.array([0.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 10.0]) * 1e-3
+    g_pl2, _, reason2 = thr.gamma_plateau(gamma, top, onset=0.3)
+    assert np.isnan(g_pl2) and "does not reach a plateau" in reason2
     # the fit then uses every point above the onset
     fit = thr.fit_eq1(gamma, dh, g_on)
     assert fit["gamma_star"] == pytest.approx(0.3, abs=1e-9)
@@ -82,7 +81,11 @@ def test_flat_stretch_after_a_peak_is_not_a_plateau():
     g_on, _ = thr.gamma_onset(gamma, dh, 0.002)
     assert g_on == 0.45
     g_pl, level, reason = thr.gamma_plateau(gamma, dh, onset=g_on)
-    assert np.isnan(g_pl) and "no saturation" in reason and "0.45" in reason
+    assert np.isnan(g_pl) and "does not reach a plateau" in reason
+    # flat after the peak: a dip, not a saturation
+    dip = np.array([0.3, 0.6, 1.5, 6.4, 3.0, 3.0, 3.0]) * 1e-3
+    g_dip, _, reason_dip = thr.gamma_plateau(gamma, dip, onset=g_on)
+    assert np.isnan(g_dip) and "no saturation" in reason_dip and "0.45" in reason_dip
     # nor does Eq. 1 describe it: the line through 0.45 .. 1.2 meets zero far away
     fit = thr.fit_eq1(gamma, dh, g_on, g_pl)
     assert np.isnan(fit["alpha"]) and "does not describe" in fit["reason"]
@@ -134,3 +137,49 @@ def test_seed_statistics():
     # t(0.975, 1) = 12.706
     assert ci[0] == pytest.approx(12.706 * np.sqrt(2.0) / np.sqrt(2.0), rel=1e-3)
     np.testing.assert_array_equal(n, [2, 1, 0])
+
+
+def test_growth_of_56_percent_after_the_candidate_is_not_a_plateau():
+    # each step beyond 0.4 is small beside the steep rise into it (the step-by-step rule of
+    # schema 1 found a plateau at 0.4 here), but the depth still grows by 56 % after it
+    gamma = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.75, 1.0, 1.3])
+    dh = np.array([0.0, 0.5, 2.0, 10.0, 11.2, 12.4, 13.6, 14.8, 15.6]) * 1e-3
+    assert dh[-1] / dh[3] == pytest.approx(1.56)
+    g_pl, level, reason = thr.gamma_plateau(gamma, dh, noise=1e-4, onset=0.3)
+    # not at 0.4: the plateau starts only at 0.75, beyond which the depth grows by < 15 %
+    assert reason == "" and g_pl == 0.75 and (dh[-1] - dh[6]) / dh[6] < 0.15
+    # without the Gammas past 1.0 there are too few left to call it one
+    g_pl, level, reason = thr.gamma_plateau(gamma[:-1], dh[:-1], noise=1e-4, onset=0.3)
+    assert np.isnan(g_pl) and np.isnan(level) and "does not reach a plateau" in reason
+    # the same curve saturating after 0.4 (within 15 % of the value there) does
+    flat = dh.copy()
+    flat[4:] = dh[3] * np.array([1.05, 1.1, 1.12, 1.14, 1.15])
+    g_pl, level, reason = thr.gamma_plateau(gamma, flat, noise=1e-4, onset=0.3)
+    assert reason == "" and g_pl == 0.4 and level == pytest.approx(np.mean(flat[3:]))
+
+
+def test_plateau_tolerance_is_cumulative_and_relative_to_the_value_there():
+    gamma = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6])
+    dh = np.array([0.0, 4.0, 10.0, 11.0, 11.9, 11.9]) * 1e-3
+    # from 0.3: |11.9 - 10| = 1.9 > 15 % of 10; from 0.4: 0.9 <= 1.65, over 3 Gammas
+    g_pl, _, reason = thr.gamma_plateau(gamma, dh, onset=0.2)
+    assert reason == "" and g_pl == 0.4
+    g_pl, _, _ = thr.gamma_plateau(gamma, dh, onset=0.2, rel_tol=0.2)
+    assert g_pl == 0.3
+    # a noise allowance above the relative tolerance widens it
+    g_pl, _, _ = thr.gamma_plateau(gamma, dh, onset=0.2, noise=0.5e-3)
+    assert g_pl == 0.3
+
+
+@pytest.mark.parametrize("k,n,lo,hi", [(0, 3, 0.0, 0.5615), (3, 3, 0.4385, 1.0), (2, 3, 0.2077, 0.9385),
+                                       (5, 10, 0.2366, 0.7634)])
+def test_wilson_interval_known_values(k, n, lo, hi):
+    p, a, b = thr.wilson_interval(k, n)
+    assert p == pytest.approx(k / n)
+    assert a == pytest.approx(lo, abs=1e-4) and b == pytest.approx(hi, abs=1e-4)
+
+
+def test_wilson_interval_of_no_seeds_is_nan_and_arrays_work():
+    assert all(np.isnan(v) for v in thr.wilson_interval(0, 0))
+    p, lo, hi = thr.wilson_interval(np.array([0, 1, 2]), np.array([2, 2, 2]))
+    assert np.allclose(p, [0, 0.5, 1]) and lo[0] == 0.0 and hi[2] == 1.0 and np.all(lo <= p) and np.all(p <= hi)

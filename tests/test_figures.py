@@ -117,11 +117,10 @@ def test_a_failing_figure_does_not_stop_the_stage(figure_store, tmp_path, monkey
         figures.make_figures(out_dir, strict=True)
 
 
-def test_regime_thresholds():
-    assert phase.regime(0.05, 1.0) == "at rest"
-    assert phase.regime(0.5, 1.0) == "sink"
-    assert phase.regime(0.5, phase.TILT_DEG) == "tilt"
-    assert phase.regime(float("nan"), 1.0) == ""
+def test_phase_diagram_marks_every_regime_of_the_analysis():
+    # the rule itself is analysis.regime's (tests/test_analysis_regime.py); the figure reads it from the summary
+    from analysis.regime import REGIMES
+    assert set(phase.REGIME_MARKERS) == set(REGIMES)
 
 
 def test_axis_labels_carry_units():

@@ -15,7 +15,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from results_schema import layout
+from analysis import regime as reg
+from analysis import thresholds as thr
+from results_schema import layout, study_extras
+from results_schema.tilt import fold_intruder_tilt
 
 FREQ = 5.0
 GAMMAS = (0.2, 0.4, 0.6, 0.8, 1.0, 1.2)
@@ -58,6 +61,8 @@ def build_study(intruders=("noring", "ring")):
     run_id = np.empty(shape, dtype=object)
     status = np.empty(shape, dtype=object)
     prov = np.empty(shape, dtype=object)
+    folded = np.full(shape + (time.size,), np.nan)
+    ramp = np.full(shape, np.nan)
     for i, intr in enumerate(intruders):
         for j, g in enumerate(GAMMAS):
             for k, s in enumerate(SEEDS):
@@ -78,6 +83,7 @@ def build_study(intruders=("noring", "ring")):
                 depth, tilt = _curves(intr, g, s, time)
                 series["depth"][i, j, k] = depth
                 series["tilt"][i, j, k] = tilt
+                tilt_folded = fold_intruder_tilt(tilt, intr)
                 series["tilt_azimuth"][i, j, k] = 0.0
                 series["center_x"][i, j, k] = 0.03
                 series["center_y"][i, j, k] = 0.015
@@ -94,10 +100,14 @@ def build_study(intruders=("noring", "ring")):
                 run_vars["intruder_mass"][i, j, k] = 0.002
                 run_vars["intruder_height"][i, j, k] = HEIGHT
                 run_vars["intruder_diameter"][i, j, k] = HEIGHT
+                folded[i, j, k] = tilt_folded
+                ramp[i, j, k] = 1.0 / FREQ
     dims = ("intruder", "gamma", "seed")
     data_vars = {}
     for n, v in layout.STUDY_SERIES.items():
         data_vars[n] = (dims + ("time",), series[n], v.attrs())
+    data_vars["tilt_folded"] = (dims + ("time",), folded, study_extras.STUDY_DERIVED_SERIES["tilt_folded"].attrs())
+    data_vars["ramp_time"] = (dims, ramp, study_extras.STUDY_RUN_ATTR_VARS["ramp_time"].attrs())
     for n, v in layout.STUDY_RUN_VARS.items():
         if n == "run_id":
             values = run_id.astype(str)
@@ -150,18 +160,31 @@ def build_summary(study):
         "fit_p1_a": (a / np.where(fd > 0, fd, np.nan), "1/(m s)"), "fit_p1_b": (b, "m/s"),
         "fit_p1_a_err": (a * 0.01, "1/(m s)"), "fit_p1_b_err": (b * 0.01, "m/s"),
         "best_p": (np.where(ok, 0.0, np.nan), "1"),
+        "fit_p0_h0": (np.where(ok, 0.0, np.nan), "m"), "fit_p1_h0": (np.where(ok, 0.0, np.nan), "m"),
+        "startup_end": (np.where(ok, 0.2, np.nan), "s"),
+        # the local surface falls by a tenth of the depth
+        "final_immersion": (0.9 * fd, "m"),
+        "final_tilt_folded": (np.stack([fold_intruder_tilt(ft[i], n) for i, n in enumerate(intr)]), "degree"),
     }
     data_vars = {}
     for name, (values, units) in per_run.items():
         data_vars[name] = (dims, values, {"units": units, "long_name": name.replace("_", " ")})
     data_vars["included"] = (dims, ok, {"units": "1", "long_name": "run used in the per-Gamma values"})
-    for name in ("final_depth", "final_tilt", "sink_time", "tilt_time"):
+    regimes = np.full(shape, "", dtype=object)
+    for idx in zip(*np.nonzero(ok)):
+        regimes[idx] = reg.regime(fd[idx], 0.1 * HEIGHT, ft[idx], data_vars["final_tilt_folded"][1][idx])
+    data_vars["regime"] = (dims, regimes.astype(str), {"units": "", "long_name": "regime", "criterion": reg.CRITERION})
+    for name in ("final_depth", "final_immersion", "final_tilt", "final_tilt_folded", "sink_time", "tilt_time"):
         values = np.where(ok, data_vars[name][1], np.nan)
         units = data_vars[name][2]["units"]
-        data_vars[name + "_mean"] = (("intruder", "gamma"), np.nanmean(values, axis=2),
-                                     {"units": units, "long_name": "mean " + name})
-        data_vars[name + "_spread"] = (("intruder", "gamma"), np.nanstd(values, axis=2),
-                                       {"units": units, "long_name": "spread of " + name})
+        mean, spread, ci, n = thr.seed_statistics(values, axis=2)
+        for suffix, v in (("_mean", mean), ("_spread", spread), ("_ci95", ci)):
+            data_vars[name + suffix] = (("intruder", "gamma"), v, {"units": units, "long_name": name + suffix})
+    judged = ok & (regimes != "")
+    data_vars["n_seeds"] = (("intruder", "gamma"), judged.sum(axis=2), {"units": "1", "long_name": "seeds"})
+    for name, hit in (("fraction_tilted", np.isin(regimes, reg.TILTED)), ("fraction_toppled", regimes == "topples")):
+        for suffix, v in zip(("", "_lo", "_hi"), thr.wilson_interval((judged & hit).sum(axis=2), judged.sum(axis=2))):
+            data_vars[name + suffix] = (("intruder", "gamma"), v, {"units": "1", "long_name": name + suffix})
     onset = [ONSET[i] for i in intr]
     data_vars["gamma_onset"] = ("intruder", onset, {"units": "1", "long_name": "sinking onset"})
     data_vars["gamma_onset_fit"] = ("intruder", onset, {"units": "1", "long_name": "Eq. 1 onset"})

@@ -15,6 +15,7 @@ from orchestrator.records import make_record
 from orchestrator.sweep import SweepError, load_sweep_file
 from orchestrator.sweeping import bed_interleaved
 from orchestrator.table import read_table, sweep_from_table, write_table
+from results_schema import parameters as P
 from results_schema.parameters import run_id
 
 from .conftest import REPO, run_py
@@ -35,13 +36,13 @@ intruder_height = 0.02
 def test_run_ids_are_pinned():
     # golden values: they change only when results_schema.parameters bumps PARAMETERS_VERSION
     # or a preset changes
-    assert run_id({}) == "b7658a1a25714ace"
+    assert run_id({}) == "ea47979b9b90e237"
     smoke = load_preset("smoke")
     assert [(r.run_id, smoke.label(r)) for r in smoke.records] == [
-        ("e995f7fcaed6f31f", "intruder=noring gamma=0.2 seed=1"),
-        ("94dd45aaa310a839", "intruder=noring gamma=1 seed=1"),
-        ("f7f7f028267771e8", "intruder=ring gamma=0.2 seed=1"),
-        ("19716e57f5403c34", "intruder=ring gamma=1 seed=1"),
+        ("1f47b3ecfc7c200c", "intruder=noring gamma=0.2 seed=1"),
+        ("9760865d4b03663a", "intruder=noring gamma=1 seed=1"),
+        ("34ce789409a4929c", "intruder=ring gamma=0.2 seed=1"),
+        ("b32df2e2f51436f0", "intruder=ring gamma=1 seed=1"),
     ]
 
 
@@ -154,8 +155,13 @@ def test_presets_load_and_are_sized():
     assert len({r.params["gamma"] for r in smoke.records}) == 2
     assert costs.wall_estimate(costs.sweep_cost(smoke.records), 2) < 180
     quick_gammas = sorted({r.params["gamma"] for r in quick.records})
-    assert quick_gammas[0] < 0.3 < quick_gammas[-1] and quick_gammas[-1] > 0.75
-    assert costs.wall_estimate(costs.sweep_cost(quick.records), 2) <= 15 * 60
+    # the default study: both intruders, 3 seeds, Gamma values above the sinking onset, the
+    # paper's 10 x 10 intruder (D/d = 10) in the plane; it does not fit 15 min (docs/validation.md)
+    assert quick_gammas[0] >= 0.3 and len(quick_gammas) >= 2
+    assert {r.params["seed"] for r in quick.records} == {1, 2, 3}
+    q = quick.records[0].params
+    assert q["geometry"] == "plane" and q["intruder_diameter"] / q["grain_diameter"] == 10
+    assert costs.wall_estimate(costs.sweep_cost(quick.records), 2) <= 45 * 60
     gammas = sorted({r.params["gamma"] for r in paper2d.records})
     assert gammas[0] == 0.1 and gammas[-1] == 1.3 and len(gammas) >= 7
     assert sum(1 for g in gammas if 0.2 <= g <= 0.4) >= 4  # denser near the onset
@@ -171,7 +177,7 @@ def test_presets_load_and_are_sized():
 
 def test_cost_model():
     record = make_record({"geometry": "quasi2d", "n_grains": 1000, "box_x": 0.2, "duration": 2.0})
-    dt = 1e-3 * 0.08
+    dt = P.DEFAULTS["contact_time"] * P.DEFAULTS["timestep_fraction"]
     members = costs.intruder_members(record.params)
     throughput = costs.throughput(record.params)
     expected = (1000 + members) * (costs.SETTLE_TIME + 2.0) / dt / throughput + costs.STARTUP
@@ -188,7 +194,8 @@ def test_cost_follows_the_measured_speedups():
     between = costs.throughput(dict(base, verlet_distance=0.15)) / costs.THROUGHPUT["3d"]
     assert 1.2 < between < 1.37
     assert costs.throughput(dict(base, verlet_distance=0.001)) == pytest.approx(0.84 * costs.THROUGHPUT["3d"])
-    slab = make_record({"geometry": "quasi2d", "n_grains": 1000, "box_x": 0.2, "verlet_distance": 0.1}).params
+    slab = make_record({"geometry": "quasi2d", "n_grains": 1000, "box_x": 0.2, "verlet_distance": 0.1,
+                        "contact_time": 0.001}).params
     assert costs.throughput(slab) == costs.THROUGHPUT["quasi2d"]
     # stiffer contacts: faster per step in the slab (measured), unchanged in 3D (not measured)
     assert costs.throughput(dict(slab, contact_time=0.25e-3)) == pytest.approx(1.47 * costs.THROUGHPUT["quasi2d"])
@@ -228,7 +235,7 @@ def test_table_round_trip(tmp_path):
     table = str(tmp_path / "jobs.table")
     write_table(table, rows, REPO, title="hello\nworld")
     text = open(table).read()
-    assert text.startswith("# hello\n# world\n") and "'quasi2d'" in text
+    assert text.startswith("# hello\n# world\n") and "'plane'" in text
     back, problems = read_table(table)
     assert problems == [] and len(back) == 4
     assert sweep_from_table(table).run_ids == sweep.run_ids

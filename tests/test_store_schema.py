@@ -21,9 +21,10 @@ from orchestrator.store import Store
 from orchestrator.sweep import load_sweep_file
 from results_schema import layout
 from results_schema.parameters import shaking_amplitude
+from results_schema.tilt import fold_intruder_tilt
 from results_schema.validate import declarations, validate
 
-from .tiny_beds import base_toml
+from .tiny_beds import base_toml, smoke_base
 
 BASE = base_toml(seed=None)
 
@@ -140,7 +141,7 @@ def test_snapshots_are_collected_per_run(tmp_path, fake_run):
         assert snap["position"].attrs["units"] == "m" and snap["velocity"].attrs["units"] == "m/s"
         assert int(snap["is_intruder"].sel(snapshot="final").sum()) == 2
         assert snap.attrs["run_id"] == ids[1] and snap.attrs["intruder"] == "ring"
-        assert snap.attrs["geometry"] == "quasi2d" and np.isclose(snap.attrs["time_final"], 0.4)
+        assert snap.attrs["geometry"] == smoke_base()["geometry"] and np.isclose(snap.attrs["time_final"], 0.4)
         assert np.isclose(snap.attrs["amplitude"], shaking_amplitude(0.5, 5.0))
 
 
@@ -157,6 +158,29 @@ def test_collect_is_idempotent_and_notices_changes(tmp_path, fake_run):
     assert "wrote" in said[-1]
     with xr.open_dataset(store.study_path) as ds:
         assert list(ds["status"].values.ravel()) == ["ok", "ok"]
+
+
+def test_collect_adds_the_folded_tilt_and_the_ramp_time(tmp_path, fake_run):
+    sweep = make_sweep(tmp_path, 'intruder = ["noring", "ring"]\n')
+    store = Store(str(tmp_path / "store"))
+    store.ensure_dirs()
+    for record in sweep.records:
+        # tilt = 300 t degree: 0 .. 120 over the 0.4 s record, past the square's next face
+        fake_run(store.runs_dir, dict(record.params), depth_rate=3.0)
+    with xr.open_dataset(collect(store, sweep, say=lambda s: None)) as ds:
+        assert validate(ds) == []
+        assert ds["tilt_folded"].attrs["units"] == "degree" and "raw" in ds["tilt_folded"].attrs["long_name"]
+        assert ds["tilt_folded"].dims == ds["tilt"].dims
+        for intruder in ("noring", "ring"):
+            raw = ds["tilt"].sel(intruder=intruder).values
+            np.testing.assert_array_equal(ds["tilt_folded"].sel(intruder=intruder).values,
+                                          fold_intruder_tilt(raw, intruder))
+        assert float(ds["tilt_folded"].sel(intruder="noring").max()) <= 45.0
+        assert float(ds["tilt_folded"].sel(intruder="ring").max()) > 100.0
+        # the fake run files carry 0.5 for every float attribute
+        assert ds["ramp_time"].attrs["units"] == "s" and np.all(ds["ramp_time"].values == 0.5)
+    decl = declarations("study")["variables"]
+    assert "tilt_folded" in decl and "ramp_time" in decl and "immersion" in decl
 
 
 def test_collect_without_a_recorded_sweep_uses_the_run_files(tmp_path, fake_run):
