@@ -596,6 +596,8 @@ def analyze_study(study, options=None):
         schema_version=layout.SCHEMA_VERSION,
         title="sinktilt analysis summary",
         study_schema_version=str(study.attrs.get("schema_version", "")),
+        # studies collected before the attribute existed were all made by model 1
+        model_version=int(study.attrs.get("model_version", 1)),
         excluded_runs=json.dumps(excluded, sort_keys=True),
         analysis_options=json.dumps(o, sort_keys=True),
     )

@@ -114,9 +114,10 @@ def _header(study, summary, out_dir, runs):
     title = str(study.attrs.get("title", "")) or "sinktilt study"
     lines = ["# sinktilt report: %s" % title, "",
              # no path: a copy of the store elsewhere gives the same report
-             "Preset `%s`, schema version %s; %d runs (%s)."
-             % (study.attrs.get("preset", "?"), study.attrs.get("schema_version", "?"), len(runs),
-                status or "none"), "",
+             "Preset `%s`, schema version %s, made by model version %s; %d runs (%s)."
+             % (study.attrs.get("preset", "?"), study.attrs.get("schema_version", "?"),
+                # studies collected before the attribute existed were all made by model 1
+                study.attrs.get("model_version", 1), len(runs), status or "none"), "",
              "Everything below is regenerated from `study.nc`, `summary.nc` and `snapshots/` by "
              "`python run.py figures --out DIR` and `python run.py report --out DIR`.", ""]
     note = study.attrs.get(data.EXTRA_DIMS_NOTE)
@@ -372,7 +373,7 @@ def _provenance(study, runs):
     if wall is not None:
         total = float(np.nansum(np.asarray(wall.values, dtype=float)))
         rows.append(("total wall time of the runs [s]", fmt(total, 4)))
-    for attr in ("preset", "schema_version"):
+    for attr in ("preset", "schema_version", "model_version"):
         if attr in study.attrs:
             rows.append(("study %s" % attr, "`%s`" % study.attrs[attr]))
     lines += _table(("item", "value"), rows) + [""]

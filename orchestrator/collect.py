@@ -259,6 +259,7 @@ def build_study(sweep, states, store=None):
 
     attrs = OrderedDict([
         ("schema_version", layout.SCHEMA_VERSION),
+        ("model_version", single_model_version(run_vars["model_version"])),
         ("title", sweep.title or "sinktilt study %s" % sweep.name),
         ("preset", sweep.name if sweep.kind == "preset" else ""),
         ("sweep", json.dumps(sweep.describe(), default=str)),
@@ -270,6 +271,26 @@ def build_study(sweep, states, store=None):
         ("Conventions", "CF-1.8"),
     ])
     return xr.Dataset(variables, coords=coords, attrs=attrs)
+
+
+def single_model_version(versions):
+    """The one model version of a study's runs (the current one if none ran yet).
+
+    Run ids hash the model version, so a sweep's run files all come from one
+    model; this is the check that it stays so: runs of several models in one
+    study raise, instead of being compared silently.
+
+    Raises
+    ------
+    CollectError
+        If the runs were made by more than one model version.
+    """
+    found = sorted(set(int(v) for v in np.asarray(versions, dtype=float).ravel() if np.isfinite(v)))
+    if len(found) > 1:
+        raise CollectError("runs from model versions %s in one study: rerun them with one version of "
+                           "yade_scripts/ (results_schema.parameters.PARAMETERS_VERSION)"
+                           % ", ".join(map(str, found)))
+    return found[0] if found else P.PARAMETERS_VERSION
 
 
 def _key(value):
@@ -413,7 +434,8 @@ def build_snapshot(data, record):
     }
     params = record.params
     attrs = OrderedDict([
-        ("schema_version", layout.SCHEMA_VERSION), ("run_id", record.run_id), ("intruder", params["intruder"]),
+        ("schema_version", layout.SCHEMA_VERSION),
+        ("model_version", single_model_version(run_vars["model_version"])), ("run_id", record.run_id), ("intruder", params["intruder"]),
         ("gamma", params["gamma"]), ("seed", params["seed"]),
         ("amplitude", P.shaking_amplitude(params["gamma"], params["freq"], params["gravity"])),
         ("geometry", params["geometry"]),

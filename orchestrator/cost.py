@@ -18,7 +18,7 @@ import math
 #: +- 20 %).  ../shared/physics.md measured 1.4e6 on a 4300-sphere 3D bed
 #: with another contact law and stiffness.
 #: The plane: 0.95e6 at 0.25 ms contacts (1000 grains +- 20 %, one run of
-#: bench/yade_profile_step.py: 1.05 ms a step), no contact-time correction.
+#: bench/yade/profile_step.py: 1.05 ms a step), no contact-time correction.
 THROUGHPUT = {"3d": 0.5e6, "quasi2d": 0.7e6, "plane": 0.95e6}
 #: Speed-up against the Verlet distance in 3D (bench/verlet_distance.py, the
 #: same bed and Ring at Gamma 0.8, ratios from one invocation): fewer

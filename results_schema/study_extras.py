@@ -20,6 +20,8 @@ STUDY_DERIVED_SERIES = OrderedDict([
 
 #: One value per run, from the run file's root attributes: dims RUN.
 STUDY_RUN_ATTR_VARS = OrderedDict([
+    ("model_version", Var("1", "model version that made the run (results_schema.parameters.PARAMETERS_VERSION; "
+                               "NaN for a run not done)", "float64", (RUN,))),
     ("ramp_time", Var("s", "time over which the wall amplitude grew from 0 to A at the start of shaking "
                            "(0: full amplitude from the first step)", "float64", (RUN,))),
 ])

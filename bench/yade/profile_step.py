@@ -1,6 +1,6 @@
 """Inside YADE: where a shaking step's time goes (``O.timingEnabled``, ``yade.timing.stats()``).
 
-    yade -j1 -n -x bench/yade_profile_step.py PARAMS.json [STEPS]
+    yade -j1 -n -x bench/yade/profile_step.py PARAMS.json [STEPS]
 
 Deposits (or loads from the cache) the bed of PARAMS.json, sets the run's
 engines, starts the walls and runs STEPS steps (default 5000) in one
@@ -14,8 +14,7 @@ import os
 import sys
 import time
 
-HERE = os.path.dirname(os.path.abspath(sys.argv[0]))
-REPO = os.path.dirname(HERE)
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[0]))))
 sys.path.insert(0, os.path.join(REPO, "yade_scripts"))
 sys.path.insert(0, REPO)
 
@@ -30,7 +29,7 @@ with open(args[0]) as f:
     record = parameters.normalize(dict(json.load(f), intruder="none"))
 steps = int(args[1]) if len(args) > 1 else 5000
 result = simulation.Result()
-_, walls = simulation.prepare_bed(record, os.path.join(REPO, "bench", "profile.h5"), result)
+_, walls = simulation.prepare_bed(record, os.path.join(REPO, "bench", "profile.h5")  # only names the bed cache folder, result)
 scene.engine("newton").damping = 0.0
 scene.start_shaking(record, walls)
 O.run(200, True)
