@@ -435,7 +435,7 @@ def build_snapshot(data, record):
     params = record.params
     attrs = OrderedDict([
         ("schema_version", layout.SCHEMA_VERSION),
-        ("model_version", single_model_version(run_vars["model_version"])), ("run_id", record.run_id), ("intruder", params["intruder"]),
+        ("run_id", record.run_id), ("intruder", params["intruder"]),
         ("gamma", params["gamma"]), ("seed", params["seed"]),
         ("amplitude", P.shaking_amplitude(params["gamma"], params["freq"], params["gravity"])),
         ("geometry", params["geometry"]),

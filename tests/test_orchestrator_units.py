@@ -364,3 +364,11 @@ def test_table_stage_needs_paths_a_table_can_hold(tmp_path):
     assert done.returncode == 2 and "parameter 'vtk_dir': value 'a b' cannot go into a yade-batch table" \
         in done.output, done
     assert not (tmp_path / "o").exists()
+
+
+def test_a_study_never_mixes_model_versions():
+    from orchestrator.collect import CollectError, single_model_version
+    assert single_model_version([2.0, 2.0, float("nan")]) == 2
+    assert single_model_version([float("nan")]) == P.PARAMETERS_VERSION  # nothing ran yet
+    with pytest.raises(CollectError, match="model versions 1, 2"):
+        single_model_version([1.0, 2.0])
