@@ -1,12 +1,16 @@
 """Copy a finished study's small files into validation/NAME (not the raw runs).
 
-    .venv/bin/python validation/archive.py results/paper2d-lite [more stores...]
+    .venv/bin/python validation/archive.py [--runs] results/paper2d-lite [more stores...]
 
 Keeps what regenerates the figures and the report (study.nc, summary.nc,
 snapshots/) and what they produced (summary.csv, figures/, report.md,
 report.html), plus the sweep and its journal (run wall times, for the
 core-hours).  ``python run.py figures --out validation/NAME`` and
 ``python run.py report --out validation/NAME`` then work on the copy.
+With ``--runs`` the run files (``runs/*.h5``, 0.1-0.5 MB each) are kept
+too, not the deposited beds (they rebuild deterministically): the study can
+then be collected and analysed again, and a sweep into the copy resumes
+without running anything twice.
 """
 
 import os
@@ -18,8 +22,8 @@ KEEP = ("study.nc", "summary.nc", "summary.csv", "report.md", "report.html", "sw
         "failures.json", "snapshots", "figures")
 
 
-def archive(store):
-    """Copy the files of ``store`` listed in KEEP into validation/<name of store>."""
+def archive(store, runs=False):
+    """Copy the files of ``store`` listed in KEEP (and its run files if ``runs``) into validation/<name>."""
     name = os.path.basename(os.path.normpath(store))
     target = os.path.join(HERE, name)
     os.makedirs(target, exist_ok=True)
@@ -31,11 +35,17 @@ def archive(store):
             shutil.copytree(src, dst)
         elif os.path.exists(src):
             shutil.copy2(src, dst)
+    if runs:
+        os.makedirs(os.path.join(target, "runs"), exist_ok=True)
+        for name in sorted(os.listdir(os.path.join(store, "runs"))):
+            if name.endswith(".h5"):
+                shutil.copy2(os.path.join(store, "runs", name), os.path.join(target, "runs", name))
     return target
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 2:
+    args = [a for a in sys.argv[1:] if a != "--runs"]
+    if not args:
         sys.exit(__doc__)
-    for path in sys.argv[1:]:
-        print("archived", archive(path))
+    for path in args:
+        print("archived", archive(path, runs="--runs" in sys.argv[1:]))
