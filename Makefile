@@ -32,7 +32,7 @@ run: setup
 	$(PYTHON) run.py all --preset $(PRESET) --out $(OUT)
 
 test: setup
-	$(PYTHON) -m pytest -q tests
+	$(PYTHON) -m pytest -q --durations=12 tests
 
 bench: setup
 	$(PYTHON) bench/run_all.py

@@ -8,8 +8,8 @@ variable's ``criterion`` attribute with the values used.
 
 A study collected before the immersion and the folded tilt were recorded
 (schema 1) is analysed too: its folded tilt is computed from ``tilt`` and the
-intruder (:mod:`results_schema.tilt`), its immersion is NaN, and its start-up
-is one cycle (no ``ramp_time``).
+intruder (:mod:`results_schema.tilt`), its immersion is NaN, and its fits
+start after one cycle (no ``ramp_time``).
 
 Runs whose status is not ``'ok'``, whose depth is all NaN, or that hold no
 whole shaking cycle are left out: their per-run values are NaN, ``included``
@@ -76,7 +76,9 @@ def _criteria(o):
                "plateau's mean by more than tol; noise = max(median run spread, median standard error of the "
                "mean)")
     final = "mean of the last min(%d, quarter of the record) whole-cycle means of %s"
-    startup = "max(ramp_time of the run (0 if the study has none), one cycle 1/freq)"
+    startup = ("one cycle 1/freq: the settling transient (the sinking during a smooth ramp is real, so it counts; "
+               "model 1's impulsive start-up drop fell within the first cycle)")
+    fit_from = "max(ramp_time of the run (0 if the study has none), one cycle 1/freq): the fits assume a constant Gamma"
     after = ("%s minus the %s at startup_end (linear interpolation): the %s that is not the start-up's "
              "(settling, the walls' first stroke or ramp)")
     seeds = "standard deviation (ddof=1) of the same rule applied to each seed's curve alone"
@@ -98,6 +100,7 @@ def _criteria(o):
         fraction_toppled="k / n: n the included seeds with a regime, k those whose regime is 'topples' "
                          "(max_tilt_raw > %g degree)" % reg.TOPPLE_DEG,
         startup_end=startup,
+        fit_start=fit_from,
         sink_after_startup=after % ("final_depth", "depth", "sinking"),
         immersion_after_startup=after % ("final_immersion", "immersion", "immersion"),
         sink_time=band % (o["rel_band"], "%g m" % o["depth_abs_band"], o["noise_factor"]),
@@ -123,14 +126,14 @@ def _criteria(o):
         fast_sink_time="first cycle boundary where the cycle-averaged sink rate falls below %g "
                        "initial_sink_velocity (log-linear interpolation); NaN as fit_p0_a"
                        % o["fast_fraction"],
-        fit_p0_a="least squares of h = h0 + Eq. 10 at t - startup_end, plus a sinusoid at freq, over "
-                 "t >= startup_end (h0 free); NaN when sink_after_startup does not exceed "
+        fit_p0_a="least squares of h = h0 + Eq. 10 at t - fit_start, plus a sinusoid at freq, over "
+                 "t >= fit_start (h0 free); NaN when sink_after_startup does not exceed "
                  "max(%g m, %g final_depth_std, %g noise)"
                  % (o["depth_abs_band"], o["noise_factor"], o["noise_factor"]),
-        fit_p1_a="least squares of h = h0 + Eq. 11 at t - startup_end, plus a sinusoid at freq, over "
-                 "t >= startup_end (h0 free); NaN as fit_p0_a",
-        fit_p0_h0="the offset h0 of the fit_p0_a fit: its depth at startup_end",
-        fit_p1_h0="the offset h0 of the fit_p1_a fit: its depth at startup_end",
+        fit_p1_a="least squares of h = h0 + Eq. 11 at t - fit_start, plus a sinusoid at freq, over "
+                 "t >= fit_start (h0 free); NaN as fit_p0_a",
+        fit_p0_h0="the offset h0 of the fit_p0_a fit: its depth at fit_start",
+        fit_p1_h0="the offset h0 of the fit_p1_a fit: its depth at fit_start",
         best_p="Eq. 12 over p = 0, 0.1, ..., 1, Eq. 7 solved with variant '%s' (b = initial_sink_velocity, "
                "a = b / final_depth**(p+1))" % o["recipe_variant"] if o["recipe_variant"] == "slope" else
                "Eq. 12 over p = 0, 0.1, ..., 1, a and b interpolated linearly in p between the Eq. 10 "
@@ -167,8 +170,18 @@ def _trim(t, *series):
     return (t[:end],) + tuple(s[:end] for s in series)
 
 
-def startup_end(ramp_time, freq):
-    """End of the start-up (s): the later of the ramp's end and the first cycle.
+def startup_end(freq):
+    """End of the start-up (s): the first cycle, the settling transient.
+
+    Model 1's impulsive start dropped the intruder within the first cycle;
+    model 2 ramps the walls smoothly, and what sinks during the ramp sinks
+    under the shaking, so it counts.
+    """
+    return 1.0 / freq
+
+
+def fit_start(ramp_time, freq):
+    """Where the Eq. 10/11 fits start (s): the later of the ramp's end and the first cycle.
 
     Parameters
     ----------
@@ -210,7 +223,7 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
     immersion : array_like, optional
         Immersion of the lowest point below the local surface (m); default NaN.
     ramp_time : float
-        The run's wall ramp (s), for :func:`startup_end`.
+        The run's wall ramp (s), for :func:`fit_start`.
 
     Returns
     -------
@@ -247,8 +260,9 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
     r["tilt_time_cyclic"] = fin.tilt_time_cyclic(t, tilt, freq, abs_tol=o["tilt_abs_tol"], final=ft,
                                                  noise=t_noise, **cyc)
     r["final_sink_rate"] = fin.final_rate(t, depth, freq, n_cycles=o["rate_cycles"])
-    t_up = startup_end(ramp_time, freq)
+    t_up = startup_end(freq)
     r["startup_end"] = t_up
+    r["fit_start"] = t_fit = fit_start(ramp_time, freq)
     r["sink_after_startup"] = fin.gain_after(t, depth, t_up, fd)
     r["immersion_after_startup"] = fin.gain_after(t, immersion, t_up, fi)
     r["tilt_oscillation"] = cycles.oscillation_amplitude(t, tilt, freq, o["slip_cycles"])
@@ -266,7 +280,7 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
     else:
         r.update(fast_sink_time=nan, fast_sink_depth=nan, creep_depth=nan, creep_rate=nan)
     for name, fit in (("p0", model.fit_p0), ("p1", model.fit_p1)):
-        res = fit(t, depth, freq=freq, t_start=t_up) if sinks else model._nan_fit("does not sink")
+        res = fit(t, depth, freq=freq, t_start=t_fit) if sinks else model._nan_fit("does not sink")
         for key in ("a", "b", "a_err", "b_err", "rms", "h0"):
             r["fit_%s_%s" % (name, key)] = res[key]
     r["best_p"] = r["best_p_sq_residual"] = nan

@@ -95,7 +95,7 @@ def _section(snap, which):
     """Masks and arrays of the grains and members shown in one snapshot."""
     pos, rad, present, member = particles(snap, which)
     grains = present & ~member
-    if str(snap.attrs.get("geometry", "3d")) == "quasi2d" or not member.any():
+    if str(snap.attrs.get("geometry", "3d")) in ("quasi2d", "plane") or not member.any():
         shown = grains
     else:
         d = 2.0 * float(np.median(rad[grains])) if grains.any() else 0.0
@@ -190,8 +190,8 @@ def plot_snapshot(study, summary, out_dir, intruder):
         bar = fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=np.ravel(axes).tolist(),
                            shrink=0.8, pad=0.02)
         bar.set_label(data.axis_label("grain depth below the surface at the start", "mm"))
-        section = ("quasi-2D slab, all grains" if geometry == "quasi2d"
-                   else "3D bed, grains with |y − y_intruder| < 1 grain diameter")
+        section = {"quasi2d": "quasi-2D slab, all grains", "plane": "2D bed in the plane, all grains"}.get(
+            geometry, "3D bed, grains with |y − y_intruder| < 1 grain diameter")
         gamma = float(snap.attrs.get("gamma", np.nan))
         amplitude = float(snap.attrs.get("amplitude", np.nan))
         # f from Gamma = A (2 pi f)^2 / g: the snapshot carries no frequency

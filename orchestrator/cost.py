@@ -17,9 +17,11 @@ import math
 #: 0.45e6 for 325 particles), 3d 0.49e6 (validation 3d-small, 2000 grains
 #: +- 20 %).  ../shared/physics.md measured 1.4e6 on a 4300-sphere 3D bed
 #: with another contact law and stiffness.
-#: The plane: 0.95e6 at 0.25 ms contacts (1000 grains +- 20 %, one run of
-#: bench/yade/profile_step.py: 1.05 ms a step), no contact-time correction.
-THROUGHPUT = {"3d": 0.5e6, "quasi2d": 0.7e6, "plane": 0.95e6}
+#: The plane: 0.67e6 at 0.25 ms contacts, the median of the default study's
+#: runs that had the 2 cores to themselves (validation/quick, 0.54-0.79e6;
+#: alone, bench/yade/profile_step.py measures 0.95e6 without an intruder),
+#: no contact-time correction.
+THROUGHPUT = {"3d": 0.5e6, "quasi2d": 0.7e6, "plane": 0.67e6}
 #: Speed-up against the Verlet distance in 3D (bench/verlet_distance.py, the
 #: same bed and Ring at Gamma 0.8, ratios from one invocation): fewer
 #: candidate pairs down to 0.1, more collider runs below it.  The quasi-2D
@@ -49,8 +51,9 @@ STARTUP = 2.0
 #: simulated seconds to deposit a bed (measured 0.34-0.64 s in quasi2d beds)
 DEPOSIT_TIME = 0.6
 #: simulated seconds for the intruder to come to rest: 0.3-0.55 s with the
-#: damped settling of model 1; 0.76 s with the undamped last stage (plane, 1000 grains)
-SETTLE_TIME = 0.8
+#: damped settling of model 1; 0.32-0.76 s (mean 0.5) with model 2's undamped
+#: last stage (validation/quick)
+SETTLE_TIME = 0.55
 
 
 def time_step(params):

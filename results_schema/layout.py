@@ -56,7 +56,7 @@ RUN = "RUN"
 RUN_SERIES = OrderedDict([
     ("time", Var("s", "time since shaking started")),
     ("depth", Var("m", "penetration depth h of the intruder's geometric centre (positive down)")),
-    ("tilt", Var("degree", "tilt of the intruder axis from vertical")),
+    ("tilt", Var("degree", "raw tilt of the intruder axis from vertical (0-180, unfolded; see tilt_folded)")),
     ("tilt_azimuth", Var("degree", "azimuth of the tilted intruder axis, from +x towards +y")),
     ("center_x", Var("m", "x of the intruder's geometric centre")),
     ("center_y", Var("m", "y of the intruder's geometric centre")),

@@ -22,6 +22,7 @@ import math
 import os
 
 from . import layout, study_extras
+from .parameters import PARAMETERS_VERSION
 from .tilt import fold_intruder_tilt
 
 G = 9.81
@@ -174,7 +175,7 @@ def make_synthetic_study(intruders=("noring", "ring"),
                     run["status"][i, j, k] = status
                     for name in ("recorded_duration", "wall_time", "n_grains", "bed_surface_z",
                                  "bed_bulk_density", "bed_packing_fraction", "intruder_mass",
-                                 "intruder_height", "intruder_diameter", "ramp_time"):
+                                 "intruder_height", "intruder_diameter", "ramp_time", "model_version"):
                         run[name][i, j, k] = np.nan
                     continue
                 dh = synthetic_final_depth(gamma, onset, plateau, height)
@@ -212,6 +213,7 @@ def make_synthetic_study(intruders=("noring", "ring"),
                 run["intruder_height"][i, j, k] = height
                 run["intruder_diameter"][i, j, k] = diameter
                 run["ramp_time"][i, j, k] = ramp_time
+                run["model_version"][i, j, k] = PARAMETERS_VERSION
 
     run_dims = layout.STUDY_RUN_DIMS
     data_vars = {}

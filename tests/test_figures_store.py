@@ -18,6 +18,7 @@ import xarray as xr
 from analysis import regime as reg
 from analysis import thresholds as thr
 from results_schema import layout, study_extras
+from results_schema import parameters as P
 from results_schema.tilt import fold_intruder_tilt
 
 FREQ = 5.0
@@ -108,6 +109,8 @@ def build_study(intruders=("noring", "ring")):
         data_vars[n] = (dims + ("time",), series[n], v.attrs())
     data_vars["tilt_folded"] = (dims + ("time",), folded, study_extras.STUDY_DERIVED_SERIES["tilt_folded"].attrs())
     data_vars["ramp_time"] = (dims, ramp, study_extras.STUDY_RUN_ATTR_VARS["ramp_time"].attrs())
+    data_vars["model_version"] = (dims, np.full(ramp.shape, float(P.PARAMETERS_VERSION)),
+                                  study_extras.STUDY_RUN_ATTR_VARS["model_version"].attrs())
     for n, v in layout.STUDY_RUN_VARS.items():
         if n == "run_id":
             values = run_id.astype(str)

@@ -265,7 +265,8 @@ def test_unwritable_output_path(tmp_path, out):
 
 def test_table_line_reads_parameters_and_rejects_unknown_names(tmp_path):
     good = tmp_path / "good.h5"
-    keys = ["geometry", "n_grains", "grain_spread", "box_x", "intruder_diameter", "intruder_height", "duration"]
+    keys = ["geometry", "n_grains", "grain_spread", "box_x", "intruder_diameter", "intruder_height", "duration",
+            "ramp_cycles", "contact_time"]
     header = " ".join(keys + ["gamma", "intruder", "out", "bed_cache"])
     line = " ".join(repr(TINY_2D[k]) for k in keys) + " 0.0 'noring' '%s' '%s'" % (good, tmp_path / "beds")
     table = tmp_path / "jobs.table"

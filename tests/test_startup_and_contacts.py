@@ -65,10 +65,10 @@ def startup_runs(tmp_path_factory):
     """Tiny runs at the defaults: ramped, not ramped, and at Gamma = 0 (settled undamped or not)."""
     tmp = tmp_path_factory.mktemp("startup")
     specs = {
-        "ramped": dict(TINY_PLANE, intruder="noring", gamma=0.5, duration=0.5, ramp_cycles=2.0, record_every=10),
+        "ramped": dict(TINY_PLANE, intruder="noring", gamma=0.5, duration=0.3, ramp_cycles=1.0, record_every=10),
         "jolted": dict(TINY_PLANE, intruder="noring", gamma=0.5, duration=0.1, ramp_cycles=0.0, record_every=10),
         "still": dict(TINY_PLANE, intruder="ring", gamma=0.0, duration=0.3, ramp_cycles=0.0),
-        "still_damped": dict(TINY_PLANE, intruder="ring", gamma=0.0, duration=0.3, ramp_cycles=0.0,
+        "still_damped": dict(TINY_PLANE, intruder="ring", gamma=0.0, duration=0.05, ramp_cycles=0.0,
                              settle_undamped=0),
     }
     out = {}

@@ -224,3 +224,45 @@ def test_frictionless_faces_leave_the_no_ring_tilt_near_the_seed_spread():
     dev = (smooth["final_tilt"] - seeds["final_tilt_mean"]) / seeds["final_tilt_spread"]
     assert float(np.abs(dev).max()) < 1.5
     assert float(smooth["tilt_oscillation"].sel(gamma=0.3)) < 2.0  # a steady lean at 0.3
+
+
+# ------------------------------------------------ model 2: the default study (docs/validation.md section 0.4)
+@pytest.fixture(scope="module")
+def quick():
+    return _open("quick")
+
+
+def test_the_default_study_is_model_2(quick):
+    assert int(quick.attrs["model_version"]) == 2
+    assert int(_open("quick", "study").attrs["model_version"]) == 2
+    assert int(_open("paper2d-seeds").attrs["model_version"]) == 1  # the old archives say so
+
+
+def test_the_default_study_shows_the_contrast(quick):
+    """At Gamma = 0.3 the Ring tilts (folded >= 30 deg) in 2 of 3 seeds, the No-ring stays below 10 deg in all."""
+    folded = quick["final_tilt_folded"].sel(gamma=0.3)
+    assert (folded.sel(intruder="ring") >= 30.0).sum() >= 2, folded.values
+    assert bool((folded.sel(intruder="noring") < 10.0).all()), folded.values
+    assert list(quick["regime"].sel(intruder="noring", gamma=0.3).values) == ["sinks upright"] * 3
+    assert float(quick["fraction_tilted"].sel(intruder="ring", gamma=0.3)) == pytest.approx(2 / 3)
+    # the No-ring's immersion grows with Gamma (every Gamma is above its sinking onset)
+    imm = quick["final_immersion_mean"].sel(intruder="noring").values
+    assert np.all(np.diff(imm) > 0) and imm[0] > 0.25 * 0.04, imm
+    # above Gamma = 0.3 the No-ring tilts too: the contrast is a window, not a regime
+    assert float(quick["fraction_tilted"].sel(intruder="noring", gamma=0.55)) == 1.0
+    assert float(quick["fraction_toppled"].sel(intruder="ring", gamma=0.55)) == 1.0
+
+
+def test_the_default_bed_stays_amorphous():
+    study = _open("quick", "study")
+    psi6 = study["psi6"]
+    assert float(psi6.isel(time=0).max()) < 0.65
+    assert float(psi6.isel(time=slice(-20, None)).max()) < 0.66  # a 1 % bed reaches 0.9 (model2-checks)
+
+
+def test_reanalysing_the_archived_default_study_gives_its_summary(quick):
+    from analysis.pipeline import analyze_study
+    again = analyze_study(_open("quick", "study"))
+    for name in ("final_immersion", "final_tilt_folded", "final_depth", "max_tilt_raw", "fraction_tilted"):
+        np.testing.assert_allclose(again[name].values, quick[name].values, rtol=1e-9, equal_nan=True, err_msg=name)
+    assert (again["regime"].values == quick["regime"].values).all()

@@ -174,7 +174,7 @@ def advance(steps):
     ``O.run(n, True)`` runs them in YADE's worker thread while this one
     waits, and the wait costs CPU: in chunks of a record interval (250
     steps) it made a step 35-45 % dearer than one long ``O.run``
-    (bench/yade_profile_step.py).  ``O.step()`` in a loop costs nothing
+    (bench/yade/profile_step.py).  ``O.step()`` in a loop costs nothing
     measurable beyond the steps.
     """
     step = O.step

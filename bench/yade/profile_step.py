@@ -29,7 +29,8 @@ with open(args[0]) as f:
     record = parameters.normalize(dict(json.load(f), intruder="none"))
 steps = int(args[1]) if len(args) > 1 else 5000
 result = simulation.Result()
-_, walls = simulation.prepare_bed(record, os.path.join(REPO, "bench", "profile.h5")  # only names the bed cache folder, result)
+# the output path only names the bed cache folder (the record sets bed_cache)
+_, walls = simulation.prepare_bed(record, os.path.join(REPO, "bench", "profile.h5"), result)
 scene.engine("newton").damping = 0.0
 scene.start_shaking(record, walls)
 O.run(200, True)

@@ -1,6 +1,6 @@
 """YADE check: one binary collision of each pair type, its restitution and duration.
 
-Run as ``yade -n -x tests/yade_checks/check_collisions.py OUT.json [PARAMS.json] [--unfixed]``.
+Run as ``yade -n -x tests/yade_checks/check_collisions.py OUT.json [PARAMS.json] [--unfixed] [--model1]``.
 
 Without gravity, a grain hits (a) a grain coming the other way, (b) the
 floor wall, (c) the top face of an intruder clump at rest.  Each is stepped
@@ -13,6 +13,8 @@ measured is what the runs use.
 ``--unfixed`` undoes :func:`scene.set_contact_masses` (walls of mass 0,
 clump members with their own sphere mass): YADE's reduced mass is then
 wrong for walls and clumps, which is the fault this check guards against.
+``--model1`` also gives YADE the stated (tc, en) directly, as model 1 did, so
+that its clipped dashpot restitutes more than stated: the contacts of model 1.
 Writes, per pair type, ``restitution``, ``contact_time``, and the record's
 ``restitution`` and ``contact_time`` for comparison.
 """
@@ -33,7 +35,8 @@ import scene  # noqa: E402
 import intruder as intruder_module  # noqa: E402
 
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
-UNFIXED = "--unfixed" in sys.argv[1:]
+MODEL1 = "--model1" in sys.argv[1:]
+UNFIXED = "--unfixed" in sys.argv[1:] or MODEL1
 out = args[0]
 overrides = {}
 if len(args) > 1:
@@ -49,6 +52,9 @@ def fresh_scene(record):
     """An empty scene with the project's material and engines, without gravity."""
     O.reset()
     material = scene.make_material(record)
+    if MODEL1:
+        O.materials[material].tc = record["contact_time"]
+        O.materials[material].en = record["restitution"]
     scene.make_engines(record, 0.0)
     scene.engine("newton").gravity = Vector3(0, 0, 0)
     return material
@@ -166,7 +172,7 @@ def grain_intruder(record):
 
 record = parameters.normalize(dict({"geometry": "quasi2d", "n_grains": 2000, "box_x": 0.3,
                                     "intruder_diameter": 0.04, "intruder_height": 0.04}, **overrides))
-result = {"unfixed": UNFIXED, "restitution_parameter": record["restitution"],
+result = {"unfixed": UNFIXED, "model1": MODEL1, "restitution_parameter": record["restitution"],
           "contact_time_parameter": record["contact_time"], "dt": None}
 for name, case in (("grain_grain", grain_grain), ("grain_wall", grain_wall), ("grain_intruder", grain_intruder)):
     rows = []
