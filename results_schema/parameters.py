@@ -67,8 +67,9 @@ class Param(object):
 
 
 _P = Param
-#: Every parameter, in a stable order.  The defaults describe the bare demo
-#: scene (``yade -n -x yade_scripts/shake.py``): a small 3D bed, about a minute.
+#: Every parameter, in a stable order.  The physics defaults are the best
+#: model known (PARAMETERS_VERSION); the sizes describe a small 3D bed.  The
+#: bare demo (``yade -n -x yade_scripts/shake.py``) is :data:`DEMO`.
 PARAMETER_LIST = [
     # --- bed ---
     _P("geometry", "3d", "", "bed geometry: '3d' box, 'quasi2d' one-grain slab between two walls, or 'plane' "
@@ -145,6 +146,13 @@ PARAMETER_LIST = [
     _P("vtk_dir", "", "", "if set, write VTK files of the start and end of shaking there", in_id=False),
 ]
 del _P
+
+#: The bare demo's parameters on top of the defaults: the tests' tiny 2D bed
+#: (300 grains in the plane, a 5 x 5 No-ring) shaken at Gamma = 0.5 for 1.2 s,
+#: the first second of it the ramp: under a minute at the default contacts.
+#: (A 3D bed of 1000 grains took 5 min at 0.25 ms contacts.)
+DEMO = OrderedDict([("geometry", "plane"), ("n_grains", 300), ("box_x", 0.10), ("intruder_diameter", 0.02),
+                    ("intruder_height", 0.02), ("duration", 1.2)])
 
 #: name -> Param
 PARAMETERS = OrderedDict((p.name, p) for p in PARAMETER_LIST)

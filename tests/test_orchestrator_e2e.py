@@ -87,7 +87,7 @@ def test_smoke_sweep_collected_validated_and_selected_by_label(smoke_run):
     for run_id in IDS:
         with xr.open_dataset(os.path.join(out, "snapshots", run_id + ".nc")) as snap:
             assert snap["position"].dims == ("snapshot", "particle", "xyz")
-            assert snap.attrs["run_id"] == run_id and snap.attrs["geometry"] == "quasi2d"
+            assert snap.attrs["run_id"] == run_id and snap.attrs["geometry"] == "plane"
             assert int(snap["is_intruder"].sel(snapshot="initial").sum()) > 0
 
 

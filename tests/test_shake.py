@@ -289,4 +289,4 @@ def test_bare_demo_runs(tmp_path):
     demo = tmp_path / "sinktilt_demo.h5"
     assert validate_run_file(str(demo)) == []
     with h5py.File(demo, "r") as h5:
-        assert h5.attrs["run_id"] == parameters.run_id({})
+        assert h5.attrs["run_id"] == parameters.run_id(parameters.DEMO)

@@ -17,7 +17,7 @@ in ``results_schema/parameters.py`` and passed whole to
 
     yade -n -x yade_scripts/shake.py --params RUN.json --out RUN.h5
     yade-batch jobs.table yade_scripts/shake.py     # columns = parameters, 'out' = file
-    yade -n -x yade_scripts/shake.py                # small demo, ~1 min -> sinktilt_demo.h5
+    yade -n -x yade_scripts/shake.py                # demo (parameters.DEMO), ~1 min -> sinktilt_demo.h5
 
 Output: one HDF5 file (layout in ``results_schema/layout.py``), written to a
 temporary name and renamed at the end, so a run that dies leaves no file.
@@ -112,6 +112,9 @@ def read_inputs(argv):
             _fail("--params %s: expected a JSON object of parameters" % json_path, EXIT_BAD_INPUT)
         values.update(from_json)
         where = json_path
+    if not values and not json_path:
+        # nothing asked for: the demo, a tiny 2D bed at the default physics
+        values, where = dict(parameters.DEMO), "the demo (results_schema.parameters.DEMO)"
     if out_path is not None:
         values["out"] = out_path
     try:
