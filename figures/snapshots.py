@@ -19,6 +19,8 @@ from matplotlib import cm, colors
 from matplotlib.collections import EllipseCollection
 import matplotlib.pyplot as plt
 
+from results_schema.parameters import TWO_D_GEOMETRIES
+
 from . import data, style
 
 #: Figure file names per intruder (the paper's Fig. 4 is No-ring, Fig. 5 Ring).
@@ -95,7 +97,7 @@ def _section(snap, which):
     """Masks and arrays of the grains and members shown in one snapshot."""
     pos, rad, present, member = particles(snap, which)
     grains = present & ~member
-    if str(snap.attrs.get("geometry", "3d")) in ("quasi2d", "plane") or not member.any():
+    if str(snap.attrs.get("geometry", "3d")) in TWO_D_GEOMETRIES or not member.any():
         shown = grains
     else:
         d = 2.0 * float(np.median(rad[grains])) if grains.any() else 0.0

@@ -9,6 +9,8 @@ are the intruder's settling (SETTLE_TIME simulated) and the shaking
 
 import math
 
+from results_schema.parameters import TWO_D_GEOMETRIES
+
 #: particle-steps per core-second, by geometry, at 1 ms contacts and YADE's
 #: default Verlet distance (0.5): the median of shake_steps x particles /
 #: shake_wall_time over the runs of a campaign, two runs at once on the 2
@@ -68,7 +70,7 @@ def intruder_members(params):
     member = params["grain_diameter"] * params["member_diameter_ratio"]
     across = max(params["intruder_diameter"] / member, 1.0)
     up = max(params["intruder_height"] / member, 1.0)
-    if params["geometry"] in ("quasi2d", "plane"):
+    if params["geometry"] in TWO_D_GEOMETRIES:
         return int(round(across * up))
     return int(round(math.pi / 4.0 * across * across * up))
 

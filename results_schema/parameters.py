@@ -147,6 +147,9 @@ PARAMETER_LIST = [
 ]
 del _P
 
+#: The geometries one grain thick (the slab and the plane): square intruders, areas, psi6.
+TWO_D_GEOMETRIES = ("quasi2d", "plane")
+
 #: The bare demo's parameters on top of the defaults: the tests' tiny 2D bed
 #: (300 grains in the plane, a 5 x 5 No-ring) shaken at Gamma = 0.5 for 1.2 s,
 #: the first second of it the ramp: under a minute at the default contacts.
@@ -279,7 +282,7 @@ def estimated_bed_height(record):
     # mean of d^3 for d uniform in [d(1-s), d(1+s)]
     mean_d3 = d ** 3 * (1.0 + s * s)
     grain_volume = math.pi / 6.0 * mean_d3
-    if record["geometry"] in ("quasi2d", "plane"):
+    if record["geometry"] in TWO_D_GEOMETRIES:
         mean_d2 = d ** 2 * (1.0 + s * s / 3.0)
         return record["n_grains"] * math.pi / 4.0 * mean_d2 / (0.80 * record["box_x"])
     return record["n_grains"] * grain_volume / (0.60 * record["box_x"] * record["box_y"])

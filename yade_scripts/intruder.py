@@ -26,8 +26,8 @@ def shape_for(record):
     """The :class:`intruder_geometry.IntruderShape` of a parameter record."""
     member_r = record["grain_diameter"] * record["member_diameter_ratio"] / 2.0
     ring = record["intruder"] == "ring"
-    if record["geometry"] in ("quasi2d", "plane"):
-        from scene import box_width_y
+    from scene import box_width_y, is_two_dimensional
+    if is_two_dimensional(record):
         return intruder_geometry.square(
             record["intruder_diameter"], record["intruder_height"], box_width_y(record), member_r, ring=ring,
             ring_height_ratio=record["ring_height_ratio"], ring_thickness_ratio=record["ring_thickness_ratio"])

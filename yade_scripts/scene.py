@@ -64,7 +64,8 @@ class SettleError(RuntimeError):
 
 def is_two_dimensional(record):
     """True for the one-grain-thick beds (the slab and the plane)."""
-    return record["geometry"] in ("quasi2d", "plane")
+    from results_schema.parameters import TWO_D_GEOMETRIES
+    return record["geometry"] in TWO_D_GEOMETRIES
 
 
 def box_width_y(record):
