@@ -174,9 +174,10 @@ def advance(steps):
 
     ``O.run(n, True)`` runs them in YADE's worker thread while this one
     waits, and the wait costs CPU: in chunks of a record interval (250
-    steps) it made a step 35-45 % dearer than one long ``O.run``
-    (bench/yade/profile_step.py).  ``O.step()`` in a loop costs nothing
-    measurable beyond the steps.
+    steps) a step took 1.35-1.45x the CPU of one long ``O.run`` with two
+    runs on the two cores, 1.04-1.19x on an idle machine
+    (bench/plane_vs_slab.py).  ``O.step()`` in a loop was never dearer than
+    one long ``O.run`` beyond the noise.
     """
     step = O.step
     for _ in range(steps):
