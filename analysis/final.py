@@ -155,6 +155,35 @@ def gain_after(t, y, t_from, final):
     return float(final - np.interp(t_from, t[ok], y[ok]))
 
 
+def first_passage(t, y, level):
+    """The first time (s) the series reaches ``level``, NaN if it never does (censored at the record's end).
+
+    Parameters
+    ----------
+    t, y : array_like
+        Times (s) and the series (NaN samples skipped).
+    level : float
+        The level to reach from below.
+
+    Returns
+    -------
+    float
+        Linearly interpolated between the last sample below and the first at
+        or above; the first sample's time if it starts there.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    ok = np.isfinite(t) & np.isfinite(y)
+    t, y = t[ok], y[ok]
+    above = np.flatnonzero(y >= level)
+    if not above.size:
+        return float("nan")
+    i = above[0]
+    if i == 0:
+        return float(t[0])
+    return float(t[i - 1] + (level - y[i - 1]) / (y[i] - y[i - 1]) * (t[i] - t[i - 1]))
+
+
 def cycle_noise(t, y, freq, fraction=0.5):
     """Scatter of one cycle mean about the smooth trend (units of y).
 

@@ -36,7 +36,7 @@ import numpy as np
 
 from results_schema import cf, layout, summary_layout
 from results_schema.study_extras import is_design_run
-from results_schema.tilt import fold_intruder_tilt
+from results_schema.tilt import fold_intruder_tilt, rotation_since_start
 
 from . import cycles
 from . import final as fin
@@ -105,12 +105,21 @@ def _criteria(o):
                                                       "results_schema.tilt.FOLD_PERIOD of the intruder)"),
         final_tilt_folded_std="std of the whole-cycle means averaged for final_tilt_folded",
         max_tilt_raw="maximum of the raw tilt over the record",
+        initial_tilt="the raw tilt at the first recorded sample (the start of the shaking)",
+        max_rotation="maximum over the record of the angle between the axis and the axis at the start of the "
+                     "shaking (from tilt and tilt_azimuth; the raw tilt for a study without tilt_azimuth)",
+        final_rotation_folded=final % (o["final_cycles"], "the rotation since the start, folded as tilt_folded"),
+        tilt_passage_time="first time the rotation since the start reaches %g degree (linear interpolation); "
+                          "NaN if it never does: censored at record_end" % reg.TILT_DEG,
+        topple_passage_time="first time the rotation since the start reaches %g degree (linear interpolation); "
+                            "NaN if it never does: censored at record_end" % reg.TOPPLE_DEG,
+        record_end="time of the run's last sample with a finite depth",
         regime=reg.CRITERION,
         fraction_tilted="k / n: n the included seeds with a regime, k those whose regime is 'tilts' or "
-                        "'topples' (final folded tilt > %g degree or toppled)" % reg.TILT_DEG,
+                        "'topples' (final folded rotation > %g degree or toppled)" % reg.TILT_DEG,
         fraction_tilted_lo="95 % Wilson score interval of k / n",
         fraction_toppled="k / n: n the included seeds with a regime, k those whose regime is 'topples' "
-                         "(max_tilt_raw > %g degree)" % reg.TOPPLE_DEG,
+                         "(max_rotation > %g degree)" % reg.TOPPLE_DEG,
         startup_end=startup,
         fit_start=fit_from,
         sink_after_startup=after % ("final_depth", "depth", "sinking"),
@@ -215,7 +224,8 @@ def _max_or_nan(y):
     return float(np.nanmax(y)) if np.isfinite(y).any() else float("nan")
 
 
-def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=None, ramp_time=0.0):
+def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=None, ramp_time=0.0,
+                rotation=None, rotation_folded=None):
     """All per-run values of one run (the regime apart: it needs the intruder's depth floor).
 
     Parameters
@@ -236,6 +246,11 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
         Immersion of the lowest point below the local surface (m); default NaN.
     ramp_time : float
         The run's wall ramp (s), for :func:`fit_start`.
+    rotation, rotation_folded : array_like, optional
+        The angle the axis turned since the start (degree,
+        :func:`results_schema.tilt.rotation_since_start`) and its fold;
+        default the raw and the folded tilt (a body that starts upright).
+        Without ``rotation_folded`` a given rotation is not folded.
 
     Returns
     -------
@@ -247,9 +262,12 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
     t = np.asarray(t, float)
     nan_series = np.full(t.shape, np.nan)
     tilt_folded = tilt if tilt_folded is None else tilt_folded
+    if rotation is None:  # a body that starts upright: its tilt is its rotation
+        rotation, rotation_folded = tilt, tilt_folded if rotation_folded is None else rotation_folded
+    rotation_folded = rotation if rotation_folded is None else rotation_folded
     immersion = nan_series if immersion is None else immersion
-    t, depth, tilt, tilt_folded, immersion = _trim(t, *(np.asarray(y, float) for y in
-                                                       (depth, tilt, tilt_folded, immersion)))
+    t, depth, tilt, tilt_folded, immersion, rotation, rotation_folded = _trim(
+        t, *(np.asarray(y, float) for y in (depth, tilt, tilt_folded, immersion, rotation, rotation_folded)))
     nan = float("nan")
     r = {}
     fd, fd_std, n = fin.final_value(t, depth, freq, n_cycles=o["final_cycles"])
@@ -259,6 +277,12 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
     r.update(final_depth=fd, final_depth_std=fd_std, final_tilt=ft, final_tilt_std=ft_std, final_cycles=n,
              final_tilt_folded=ff, final_tilt_folded_std=ff_std, final_immersion=fi, final_immersion_std=fi_std,
              max_tilt_raw=_max_or_nan(tilt))
+    fr, _, _ = fin.final_value(t, rotation_folded, freq, n_cycles=o["final_cycles"])
+    finite_tilt = tilt[np.isfinite(tilt)]
+    r.update(initial_tilt=float(finite_tilt[0]) if finite_tilt.size else nan, max_rotation=_max_or_nan(rotation),
+             final_rotation_folded=fr, record_end=float(t[-1]) if t.size else nan,
+             tilt_passage_time=fin.first_passage(t, rotation, reg.TILT_DEG),
+             topple_passage_time=fin.first_passage(t, rotation, reg.TOPPLE_DEG))
     common = dict(rel_band=o["rel_band"], noise_factor=o["noise_factor"])
     d_noise = fin.cycle_noise(t, depth, freq)
     t_noise = fin.cycle_noise(t, tilt, freq)
@@ -376,6 +400,23 @@ def _folded_tilt(study, tilt, run_dims):
     return folded
 
 
+def _rotations(study, a):
+    """The rotation since the start of every run, and its fold by the run's intruder and aspect ratio."""
+    azimuth = _series(study, "tilt_azimuth", a.run_dims, a.depth.shape) if "tilt_azimuth" in study.variables \
+        else None
+    width = a.per_run("intruder_diameter", np.nan, float)
+    rotation = np.full(a.depth.shape, np.nan)
+    folded = np.full(a.depth.shape, np.nan)
+    intruders = a.template["intruder"].values
+    for idx in np.ndindex(*a.shape):
+        rotation[idx] = rotation_since_start(a.tilt[idx], None if azimuth is None else azimuth[idx])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            aspect = a.height[idx] / width[idx]
+        aspect = aspect if np.isfinite(aspect) else 1.0  # an older study without the sizes: the square
+        folded[idx] = fold_intruder_tilt(rotation[idx], str(intruders[idx[0]]), aspect)
+    return rotation, folded
+
+
 def _seed_fractions(regimes, included, seed_axis):
     """Fractions of the included seeds that tilt and that topple, with their Wilson intervals."""
     judged = (included == 1) & (regimes != "")
@@ -469,12 +510,13 @@ def _inputs(study):
     a.tilt = _series(study, "tilt", a.run_dims, a.depth.shape)
     a.folded = _folded_tilt(study, a.tilt, a.run_dims)
     a.immersion = _series(study, "immersion", a.run_dims, a.depth.shape)
+    a.height = per_run("intruder_height", np.nan, float)
+    a.rotation, a.rotation_folded = _rotations(study, a)
     a.t = study["time"].values.astype(float)
     a.freq = per_run("freq", np.nan, float)
     a.status = per_run("status", "ok", object)
     a.has_ids = "run_id" in study.variables
     a.run_id = per_run("run_id", "", object)
-    a.height = per_run("intruder_height", np.nan, float)
     a.ramp = per_run("ramp_time", 0.0, float)
     # the per-intruder dims (no gamma, no seed) and the order that puts gamma, then seed, last
     a.seed_axis = a.run_dims.index("seed")
@@ -514,7 +556,8 @@ def _analyze_runs(study, a, o):
             continue
         r.included[idx] = 1
         values = analyze_run(a.t, a.depth[idx], a.tilt[idx], float(a.freq[idx]), o, tilt_folded=a.folded[idx],
-                             immersion=a.immersion[idx], ramp_time=float(a.ramp[idx]))
+                             immersion=a.immersion[idx], ramp_time=float(a.ramp[idx]), rotation=a.rotation[idx],
+                             rotation_folded=a.rotation_folded[idx])
         for n, v in values.items():
             (r.ints if n in r.ints else r.res)[n][idx] = v
     # the bed's own sliding is measured whether or not there is an intruder to analyse
@@ -584,8 +627,8 @@ def _regimes(a, r, floors):
     for idx in np.ndindex(*a.shape):
         if r.included[idx]:
             intr_idx = tuple(idx[a.run_dims.index(d)] for d in a.intr_dims)
-            regimes[idx] = reg.regime(gain[idx], floors["depth"][intr_idx], r.res["max_tilt_raw"][idx],
-                                      r.res["final_tilt_folded"][idx])
+            regimes[idx] = reg.regime(gain[idx], floors["depth"][intr_idx], r.res["max_rotation"][idx],
+                                      r.res["final_rotation_folded"][idx])
     return regimes
 
 
@@ -657,8 +700,9 @@ def _across_gamma(out, a, r, floors, noise, last, o):
         iv[n] = np.full(a.intr_shape, np.nan)
     iv["gamma_slide_reason"] = np.full(a.intr_shape, "", dtype=object)
     for idx in np.ndindex(*a.intr_shape):
-        with np.errstate(invalid="ignore"):
-            amp = np.nanmean(slip_l[idx], axis=-1) if np.isfinite(slip_l[idx]).any() else slip_l[idx][..., 0]
+        # the seed mean at each Gamma; NaN where no seed measured it (a Gamma the design does not hold)
+        counted = np.isfinite(slip_l[idx]).sum(axis=-1)
+        amp = np.where(counted > 0, np.nansum(slip_l[idx], axis=-1) / np.maximum(counted, 1), np.nan)
         found = fluidization.sliding_threshold(gamma, amp, o["slip_ratio"])
         iv["gamma_slide"][idx] = found["gamma_slide"]
         iv["gamma_last_solid"][idx] = found["gamma_last_solid"]

@@ -1,24 +1,36 @@
 """The regime of one run: at rest, sinks upright, tilts, or topples.
 
-One rule, applied in this order (thresholds below):
+One rule, applied in this order (thresholds below), on the rotation the
+shaking gave the body (the angle its axis turned since the start of the
+shaking, :func:`results_schema.tilt.rotation_since_start`), not on its tilt
+from the vertical: a body that rests leaning (a single foot leans about
+14 degree) and keeps that lean sinks upright.
 
 1. **at rest** if the immersion gained after the start-up stays below the
-   depth floor and the raw tilt never reaches :data:`TILT_DEG`;
-2. **topples** if the largest raw tilt exceeds :data:`TOPPLE_DEG`: the body
-   left its face (a square that rolled onto its next face has a folded tilt
-   near 0, but it toppled);
-3. **tilts** if the final folded tilt exceeds :data:`TILT_DEG`;
+   depth floor and the rotation never reaches :data:`TILT_DEG`;
+2. **topples** if the largest rotation exceeds :data:`TOPPLE_DEG`: the body
+   left its face (a square that rolled onto its next face has a folded
+   rotation near 0, but it toppled);
+3. **tilts** if the final folded rotation exceeds :data:`TILT_DEG`;
 4. **sinks upright** otherwise.
 
-The folded tilt is that of :mod:`results_schema.tilt`.  A run "tilted" (for
-the fraction of seeds that tilt) is one that tilts or topples.
+For a body that starts upright (the paper's two intruders) the rotation is
+its raw tilt and the folded rotation its folded tilt, to within the start's
+tilt (at most about 1 degree).  The folding is that of
+:mod:`results_schema.tilt`.  A run "tilted" (for the fraction of seeds that
+tilt) is one that tilts or topples.
+
+:data:`TOPPLE_DEG` is the brief's 45 degree for every shape.  A body's own
+overturn angle, atan(W / 2 z_c) (63 degree for a flat H/W = 0.5 block, 45
+for the square, 27 for H/W = 2), is the other measure;
+:mod:`analysis.regime_map` reports the runs past it too.
 """
 
 import numpy as np
 
-#: Folded tilt (degree) above which a run tilts; the raw tilt a run at rest never reaches.
+#: Folded rotation (degree) above which a run tilts; the rotation a run at rest never reaches.
 TILT_DEG = 10.0
-#: Raw tilt (degree) beyond which the body has left its face: it toppled.
+#: Rotation since the start (degree) beyond which the body has left its face: it toppled.
 TOPPLE_DEG = 45.0
 #: The regimes, in the order of the rule.
 REGIMES = ("at rest", "topples", "tilts", "sinks upright")
@@ -27,13 +39,14 @@ TILTED = ("topples", "tilts")
 
 #: The rule as text, for the ``criterion`` attribute and the report.
 CRITERION = ("'at rest' if the immersion gained after the start-up (the centre's sinking after the start-up "
-             "when the study records no immersion) < depth_floor and max_tilt_raw < %g degree; else 'topples' "
-             "if max_tilt_raw > %g degree (the body left its face); else 'tilts' if final_tilt_folded > %g "
-             "degree; else 'sinks upright'; '' for a run left out or without a tilt"
+             "when the study records no immersion) < depth_floor and max_rotation < %g degree; else 'topples' "
+             "if max_rotation > %g degree (the body left its face); else 'tilts' if final_rotation_folded > %g "
+             "degree; else 'sinks upright'; the rotation is the angle the axis turned since the start of the "
+             "shaking (the raw tilt for a study without tilt_azimuth); '' for a run left out or without a tilt"
              % (TILT_DEG, TOPPLE_DEG, TILT_DEG))
 
 
-def regime(gain, depth_floor, max_tilt_raw, final_tilt_folded):
+def regime(gain, depth_floor, max_rotation, final_rotation_folded):
     """The regime of one run by the rule of the module docstring.
 
     Parameters
@@ -42,25 +55,25 @@ def regime(gain, depth_floor, max_tilt_raw, final_tilt_folded):
         Immersion gained after the start-up (m); NaN if unknown.
     depth_floor : float
         The depth floor (m) the gain must reach to count as sinking.
-    max_tilt_raw : float
-        Largest raw tilt over the record (degree).
-    final_tilt_folded : float
-        Final folded tilt (degree).
+    max_rotation : float
+        Largest rotation since the start over the record (degree).
+    final_rotation_folded : float
+        Final rotation since the start, folded (degree).
 
     Returns
     -------
     str
-        One of :data:`REGIMES`, or ``""`` if the tilts are NaN, or if the run
+        One of :data:`REGIMES`, or ``""`` if the rotations are NaN, or if the run
         neither tilts nor topples and the gain is NaN (at rest and sinking
         upright cannot be told apart).
     """
-    if not (np.isfinite(max_tilt_raw) and np.isfinite(final_tilt_folded)):
+    if not (np.isfinite(max_rotation) and np.isfinite(final_rotation_folded)):
         return ""
-    if np.isfinite(gain) and gain < depth_floor and max_tilt_raw < TILT_DEG:
+    if np.isfinite(gain) and gain < depth_floor and max_rotation < TILT_DEG:
         return "at rest"
-    if max_tilt_raw > TOPPLE_DEG:
+    if max_rotation > TOPPLE_DEG:
         return "topples"
-    if final_tilt_folded > TILT_DEG:
+    if final_rotation_folded > TILT_DEG:
         return "tilts"
     if not np.isfinite(gain):
         return ""

@@ -7,8 +7,11 @@ parameters (the study's ``provenance``), so that it works whichever
 parameters the sweep varied and however the study lays them out, and
 gathers per shape and Gamma what the summary says: the fraction of seeds
 that tilted (tilts or topples) with its Wilson interval, the most common
-regime, and the mean final immersion.  :func:`compare_with_model` fits the
-tilt-onset model (:mod:`analysis.tilt_onset`) on part of the map and
+regime, the mean final immersion, the runs that turned past the shape's
+own overturn angle (the regime's topple threshold is the brief's 45 degree
+for every shape), and the median times to sink and to tilt, the seeds that
+never settled or never tilted counted as censored (:func:`censored_median`).
+:func:`compare_with_model` fits the tilt-onset model (:mod:`analysis.tilt_onset`) on part of the map and
 scores it on the rest.
 """
 
@@ -21,7 +24,27 @@ from . import tilt_onset
 
 #: columns of a :func:`regime_table` row
 COLUMNS = ("aspect", "feet", "gamma", "seeds", "tilted", "toppled", "fraction_tilted", "fraction_tilted_lo",
-           "fraction_tilted_hi", "regime", "final_immersion")
+           "fraction_tilted_hi", "regime", "final_immersion", "overturn_angle", "past_overturn",
+           "sink_time_median", "tilt_passage_median")
+
+
+def censored_median(times):
+    """The median of first-passage times, NaN standing for a run that never crossed (censored later than all).
+
+    The median is known once more than half the runs crossed: with the
+    censored ones last, it is the middle value (the mean of the two middle
+    ones for an even count), NaN if that is censored or there are no runs.
+    """
+    t = np.sort(np.where(np.isfinite(times), times, np.inf))
+    if not t.size:
+        return float("nan")
+    middle = t[(t.size - 1) // 2:t.size // 2 + 1]
+    return float(np.mean(middle)) if np.isfinite(middle).all() else float("nan")
+
+
+def _member(params):
+    """The diameter of the intruder's member spheres (m)."""
+    return float(params["grain_diameter"]) * float(params.get("member_diameter_ratio", 1.0))
 
 
 def shape_of(params):
@@ -32,7 +55,7 @@ def shape_of(params):
     aspect = round(height / width, 6)
     if params["intruder"] != "ring":
         return aspect, (0, 0)
-    member = float(params["grain_diameter"]) * float(params.get("member_diameter_ratio", 1.0))
+    member = _member(params)
     left = max(1, int(round(float(params["ring_height_ratio"]) * height / member)))
     return aspect, (left, int(round(float(params.get("right_foot_ratio", 1.0)) * left)))
 
@@ -70,15 +93,24 @@ def regime_table(study, summary):
         if shape is None:
             continue
         per_gamma = dict((d, i) for d, i in where.items() if d != "seed")
-        groups.setdefault((shape, float(params["gamma"])), []).append((where, per_gamma))
+        groups.setdefault((shape, float(params["gamma"])), []).append((where, per_gamma, params))
     rows = []
     for (shape, gamma), cells in sorted(groups.items()):
-        where, per_gamma = cells[0]
+        where, per_gamma, params = cells[0]
         pick = dict((d, i) for d, i in per_gamma.items() if d in summary["fraction_tilted"].dims)
         frac = summary["fraction_tilted"].isel(pick)
-        regimes = [str(summary["regime"].isel(w).values) for w, _ in cells]
-        immersion = [float(summary["final_immersion"].isel(w).values) for w, _ in cells]
+        regimes = [str(summary["regime"].isel(w).values) for w, _, _ in cells]
+        immersion = [float(summary["final_immersion"].isel(w).values) for w, _, _ in cells]
         judged = [r for r in regimes if r]
+        judged_cells = [w for (w, _, _), r in zip(cells, regimes) if r]
+
+        def of_judged(name):
+            """The summary's per-run ``name`` of the judged seeds (NaN for a summary made before it existed)."""
+            if name not in summary:
+                return np.full(len(judged_cells), np.nan)
+            return np.array([float(summary[name].isel(w).values) for w in judged_cells])
+        width = float(params["intruder_diameter"])
+        overturn = blocks([dict(aspect=shape[0], feet=shape[1])], width, _member(params))[0].overturn_angle
         rows.append(OrderedDict([
             ("aspect", shape[0]), ("feet", shape[1]), ("gamma", gamma), ("seeds", len(judged)),
             ("tilted", sum(r in ("tilts", "topples") for r in judged)),
@@ -88,6 +120,13 @@ def regime_table(study, summary):
             ("fraction_tilted_hi", float(summary["fraction_tilted_hi"].isel(pick))),
             ("regime", Counter(judged).most_common(1)[0][0] if judged else ""),
             ("final_immersion", float(np.nanmean(immersion)) if np.isfinite(immersion).any() else float("nan")),
+            ("overturn_angle", overturn),
+            ("past_overturn", int((of_judged("max_rotation") > overturn).sum())),
+            # a run whose depth never settled is censored too
+            ("sink_time_median", censored_median(of_judged("sink_time")) if "sink_time" in summary
+             else float("nan")),
+            ("tilt_passage_median", censored_median(of_judged("tilt_passage_time"))
+             if "tilt_passage_time" in summary else float("nan")),
         ]))
     return rows
 

@@ -87,6 +87,16 @@ class Block(object):
         self.total_height = self.base + self.height
 
     @property
+    def overturn_angle(self):
+        """The rotation (degree) that brings its centre of mass over the edge of its base: atan(W / 2 z_c).
+
+        63 degree for a flat H/W = 0.5 block, 45 for the square, 27 for H/W =
+        2; the single foot is taken about the same edges (its centre of mass
+        sits off the middle by less than a member).
+        """
+        return math.degrees(math.atan2(self.width / 2.0, self.z_com))
+
+    @property
     def footed(self):
         """Whether it stands on feet."""
         return self.feet[0] > 0

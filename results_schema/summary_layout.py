@@ -63,6 +63,15 @@ SUMMARY_VARS = OrderedDict([
                                          "the last whole cycles)")),
     ("final_tilt_folded_std", _run("degree", "spread of the final folded tilt (std of the averaged cycle means)")),
     ("max_tilt_raw", _run("degree", "largest raw tilt over the record")),
+    ("initial_tilt", _run("degree", "raw tilt at the start of the shaking (a body that rests leaning)")),
+    ("max_rotation", _run("degree", "largest rotation of the axis since the start of the shaking")),
+    ("final_rotation_folded", _run("degree", "final rotation since the start of the shaking, folded (mean over "
+                                             "the last whole cycles)")),
+    ("tilt_passage_time", _run("s", "first time the rotation since the start reaches the tilt threshold "
+                                    "(NaN: not by record_end)")),
+    ("topple_passage_time", _run("s", "first time the rotation since the start reaches the topple threshold "
+                                      "(NaN: not by record_end)")),
+    ("record_end", _run("s", "time of the run's last recorded sample (where unreached passages are censored)")),
     ("regime", _run("", "regime of the run: 'at rest', 'topples', 'tilts' or 'sinks upright' ('' if left out)",
                     "str")),
     ("final_cycles", _run("1", "number of whole cycles averaged for the final values", "int64")),

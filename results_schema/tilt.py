@@ -97,3 +97,46 @@ def fold_tilt(tilt_deg, period):
 def fold_intruder_tilt(tilt_deg, intruder, aspect=1.0):
     """:func:`fold_tilt` with the fold period of ``intruder`` of height/width ``aspect`` (:func:`fold_period`)."""
     return fold_tilt(tilt_deg, fold_period(intruder, aspect))
+
+
+def axis_vector(tilt_deg, azimuth_deg):
+    """Unit vectors (..., 3) of the intruder axis from its tilt and azimuth (degree)."""
+    tilt = np.radians(np.asarray(tilt_deg, dtype=float))
+    azimuth = np.radians(np.asarray(azimuth_deg, dtype=float))
+    return np.stack([np.sin(tilt) * np.cos(azimuth), np.sin(tilt) * np.sin(azimuth), np.cos(tilt)], axis=-1)
+
+
+def rotation_since_start(tilt_deg, azimuth_deg=None):
+    """The angle (degree, 0..180) the intruder's axis has turned since the first recorded sample.
+
+    The tilt from the vertical says how a body stands; the rotation since
+    the start says how far the shaking turned it.  They differ for a body
+    that rests leaning (a single foot leans about 14 degree before the
+    shaking starts): its regime must come from what it gained.
+
+    Parameters
+    ----------
+    tilt_deg : array_like
+        Raw tilt series (degree, 0..180); the start is its first finite sample.
+    azimuth_deg : array_like, optional
+        Azimuth series (degree).  Without it (a study recorded before it was
+        kept) the raw tilt itself is returned: the rotation from the vertical.
+
+    Returns
+    -------
+    numpy.ndarray
+        The angle between the axis at each sample and at the start; NaN where
+        the tilt is NaN, all NaN if no sample is finite.
+    """
+    tilt = np.asarray(tilt_deg, dtype=float)
+    if azimuth_deg is None:
+        return tilt.copy()
+    azimuth = np.asarray(azimuth_deg, dtype=float)
+    finite = np.flatnonzero(np.isfinite(tilt) & np.isfinite(azimuth))
+    if not finite.size:
+        return np.full(tilt.shape, np.nan)
+    axes = axis_vector(tilt, np.where(np.isfinite(azimuth), azimuth, 0.0))
+    cosine = np.clip(axes @ axes[finite[0]], -1.0, 1.0)
+    out = np.degrees(np.arccos(cosine))
+    out[~np.isfinite(tilt)] = np.nan
+    return out

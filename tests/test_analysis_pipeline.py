@@ -234,7 +234,7 @@ def test_regimes_and_seed_fractions(synthetic):
         inc.sel(intruder="ring", gamma=s.gamma[s.gamma >= 0.6]), "").values.ravel()
     assert set(ring_high) - {""} == {"tilts"}
     assert str(reg.sel(intruder=FAILED[0], gamma=FAILED[1], seed=FAILED[2]).values) == ""
-    assert "'topples' if max_tilt_raw > 45" in reg.attrs["criterion"]
+    assert "'topples' if max_rotation > 45" in reg.attrs["criterion"]
     frac = s["fraction_tilted"]
     assert float(frac.sel(intruder="ring", gamma=0.9)) == 1.0
     assert float(s["fraction_tilted_lo"].sel(intruder="ring", gamma=0.9)) == pytest.approx(

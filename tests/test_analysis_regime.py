@@ -83,3 +83,47 @@ def test_a_body_taller_or_flatter_than_square_folds_over_half_a_turn():
     assert fold_intruder_tilt(90.0, "noring", aspect=2.0) == 90.0
     assert fold_intruder_tilt(90.0, "noring") == 0.0
     assert fold_intruder_tilt(178.0, "noring", aspect=2.0) == pytest.approx(2.0)
+
+
+def test_the_rotation_since_the_start_is_the_angle_the_axis_turned():
+    from results_schema.tilt import rotation_since_start
+    # a body leaning 14 degree that keeps its lean has not turned
+    np.testing.assert_allclose(rotation_since_start([14.0, 14.0, 14.0], [0.0, 0.0, 0.0]), 0.0, atol=1e-6)
+    # in the plane: leaning 10 degree one way, then 10 degree the other way, is a 20 degree turn
+    np.testing.assert_allclose(rotation_since_start([10.0, 0.0, 10.0], [0.0, 0.0, 180.0]), [0.0, 10.0, 20.0],
+                               atol=1e-6)
+    # an upright start: the rotation is the raw tilt, whatever the (undefined) azimuth of the start
+    np.testing.assert_allclose(rotation_since_start([0.0, 30.0, 91.0], [123.0, 0.0, 180.0]), [0.0, 30.0, 91.0],
+                               atol=1e-6)
+    # 3D: tilted 30 degree at azimuth 0, then 30 degree at azimuth 90: the axes are 41.4 degree apart
+    assert rotation_since_start([30.0, 30.0], [0.0, 90.0])[1] == pytest.approx(41.41, abs=0.01)
+    # NaN where the tilt is; without an azimuth (an older study) the raw tilt
+    assert np.isnan(rotation_since_start([np.nan, 5.0, np.nan], [np.nan, 0.0, 0.0])).tolist() == [True, False, True]
+    np.testing.assert_array_equal(rotation_since_start([3.0, 7.0]), [3.0, 7.0])
+
+
+def test_a_leaning_body_that_keeps_its_lean_sinks_upright_and_one_that_turns_tilts():
+    from analysis.pipeline import analyze_run
+    lean = np.full(T.shape, 14.0)
+    depth = 0.01 * -np.expm1(-2.0 * T)
+    immersion = 1e-3 + depth
+    still = analyze_run(T, depth, lean, FREQ, immersion=immersion, rotation=np.zeros(T.shape))
+    assert still["initial_tilt"] == pytest.approx(14.0) and still["final_tilt_folded"] == pytest.approx(14.0)
+    assert still["max_rotation"] == 0.0 and np.isnan(still["tilt_passage_time"])
+    assert reg.regime(still["immersion_after_startup"], FLOOR, still["max_rotation"],
+                      still["final_rotation_folded"]) == "sinks upright"
+    # the same body turning 20 degree more, linearly over 2 s: it passes 10 degree at 1 s
+    turn = np.clip(10.0 * T, 0.0, 20.0)
+    moved = analyze_run(T, depth, lean + turn, FREQ, immersion=immersion, rotation=turn)
+    assert moved["tilt_passage_time"] == pytest.approx(1.0, abs=1e-6) and np.isnan(moved["topple_passage_time"])
+    assert moved["record_end"] == pytest.approx(T[-1])
+    assert reg.regime(moved["immersion_after_startup"], FLOOR, moved["max_rotation"],
+                      moved["final_rotation_folded"]) == "tilts"
+
+
+def test_first_passage_interpolates_and_censors():
+    from analysis.final import first_passage
+    t = np.array([0.0, 1.0, 2.0, 3.0])
+    assert first_passage(t, [0.0, 4.0, 12.0, 8.0], 10.0) == pytest.approx(1.75)
+    assert first_passage(t, [11.0, 4.0, 12.0, 8.0], 10.0) == 0.0
+    assert np.isnan(first_passage(t, [0.0, 4.0, 9.9, np.nan], 10.0))

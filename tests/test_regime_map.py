@@ -59,3 +59,20 @@ def test_the_table_gathers_each_shape_and_gamma():
     assert result["predicted"][(1.0, (0, 0), 0.3)] == "sinks upright"
     assert result["predicted"][(1.0, (2, 2), 0.3)] == "tilts"
     assert result["train"][1] == 1.0 and result["phi_interval"][0] <= result["phi"] <= result["phi_interval"][1]
+
+
+def test_the_censored_median_needs_more_than_half_the_runs_to_cross():
+    nan = float("nan")
+    assert M.censored_median([1.0, 2.0, nan]) == 2.0
+    assert np.isnan(M.censored_median([1.0, nan, nan]))
+    assert M.censored_median([3.0, 1.0, 2.0, 4.0]) == 2.5
+    assert np.isnan(M.censored_median([1.0, 2.0, nan, nan]))
+    assert np.isnan(M.censored_median([]))
+
+
+@pytest.mark.parametrize("aspect,angle", [(0.5, 63.43), (1.0, 45.0), (2.0, 26.57)])
+def test_a_flat_blocks_overturn_angle_is_atan_of_half_its_width_over_its_centres_height(aspect, angle):
+    from analysis.tilt_onset import Block
+    assert Block(0.04, aspect * 0.04).overturn_angle == pytest.approx(angle, abs=0.01)
+    # feet raise the centre of mass: a footed square overturns sooner
+    assert Block(0.04, 0.04, feet=(2, 2)).overturn_angle < 45.0
