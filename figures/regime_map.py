@@ -57,6 +57,34 @@ def _gamma_slide(summary, rows):
     return float("nan"), ""
 
 
+def map_and_model(study, summary):
+    """The map's rows and the model fitted on them, as the figure and the report show them.
+
+    Parameters
+    ----------
+    study, summary : xarray.Dataset
+        The whole store (every variant).
+
+    Returns
+    -------
+    rows : list of dict
+        :func:`analysis.regime_map.regime_table`.
+    model : dict or None
+        :func:`analysis.regime_map.compare_with_model` (φ fitted on H/W = 1),
+        None without a sliding threshold ``gamma_slide``.
+    width, member : float
+        The intruder's width and its members' diameter (m).
+    """
+    rows = regime_map.regime_table(study, summary)
+    width = _param(study, "intruder_diameter")
+    member = _param(study, "grain_diameter")
+    gamma_slide, _ = _gamma_slide(summary, rows)
+    model = None
+    if rows and math.isfinite(gamma_slide):
+        model = regime_map.compare_with_model(rows, gamma_slide, width=width, member=member)
+    return rows, model, width, member
+
+
 def draw_regime_map(study, summary, store_dir):
     """Draw the regime map of the store (every variant; ``study`` and ``summary`` are not used).
 
@@ -69,15 +97,9 @@ def draw_regime_map(study, summary, store_dir):
         needs = [n for n in ("regime", "fraction_tilted", "final_immersion") if data.get(full_summary, n) is None]
         if needs:
             return style.notice_figure(TITLE, "summary.nc lacks %s (rerun `python run.py analyze`)" % ", ".join(needs))
-        rows = regime_map.regime_table(full_study, full_summary)
+        rows, model, width, member = map_and_model(full_study, full_summary)
         if not rows:
             return style.notice_figure(TITLE, "the study has no intruder runs")
-        width = float(np.nanmax([_param(full_study, "intruder_diameter")]))
-        member = float(np.nanmax([_param(full_study, "grain_diameter")]))
-        gamma_slide, _ = _gamma_slide(full_summary, rows)
-        model = None
-        if math.isfinite(gamma_slide):
-            model = regime_map.compare_with_model(rows, gamma_slide, width=width, member=member)
         feet = sorted(set(r["feet"] for r in rows))
         aspects = sorted(set(r["aspect"] for r in rows))
         gammas = sorted(set(r["gamma"] for r in rows))

@@ -319,6 +319,48 @@ def _seed_table(summary):
                       "fraction toppled [95 %]", "regimes of the seeds"), rows) + [""])
 
 
+def _regime_map(whole, whole_summary):
+    """The regime map over every shape and Γ of the store (docs/regime.md), with the model's fit."""
+    from .regime_map import foundation_label, map_and_model
+    if any(n not in whole_summary for n in ("regime", "fraction_tilted", "final_immersion")) or \
+            "provenance" not in whole:
+        return []
+    rows, model, width, member = map_and_model(whole, whole_summary)
+    if not rows:
+        return []
+    lines = ["## The regime map", "",
+             "Every shape (aspect ratio H/W and foundation) and Γ of the study, over all its variants. "
+             "The regime of a run: %s." % str(whole_summary["regime"].attrs.get("criterion", "")), "",
+             "A shape's own overturn angle is atan(W / 2 z_c); *past it* counts the seeds whose rotation "
+             "went beyond it (the rule's topple threshold is 45° for every shape). The times are medians over "
+             "the seeds, a seed that never settled (sink) or never turned 10° (tilt) counted as censored, "
+             "and no median where fewer than half crossed. A seed may turn past 10° and come back, so the "
+             "time to 10° can exist where most seeds end upright.", ""]
+    body = []
+    for r in rows:
+        judged = r["seeds"]
+        body.append((
+            "%g" % r["aspect"], foundation_label(r["feet"], int(round(width / member))), "%g" % r["gamma"],
+            "%d" % judged, _fraction_text(r["fraction_tilted"], r["fraction_tilted_lo"], r["fraction_tilted_hi"])
+            if judged else DASH,
+            "%d/%d" % (r["toppled"], judged), "%d/%d (%.0f°)" % (r["past_overturn"], judged, r["overturn_angle"]),
+            r["regime"] or DASH, fmt(1e3 * r["final_immersion"], 3),
+            fmt(r["sink_time_median"], 3), fmt(r["tilt_passage_median"], 3)))
+    lines += _table(("H/W", "foundation", "Γ", "seeds", "fraction tilted [95 %]", "toppled (45°)",
+                     "past its overturn angle", "most common regime", "immersion [mm]", "sink time [s]",
+                     "time to 10° [s]"), body) + [""]
+    if model is None:
+        lines += ["No model boundary: the summary has no sliding threshold `gamma_slide`.", ""]
+    else:
+        test = model["test"][1]
+        lines += ["The model (`analysis/tilt_onset.py`): φ = %.2g [%.2g, %.2g], fitted on the H/W = 1 shapes, "
+                  "right on %.0f %% of them; on the other shapes right on %s." % (
+                      model["phi"], model["phi_interval"][0], model["phi_interval"][1], 100 * model["train"][1],
+                      "%.0f %%" % (100 * test) if np.isfinite(test) else "none (the study has no other aspect ratio)"),
+                  ""]
+    return lines
+
+
 def _figures(out_dir):
     lines = ["## Figures", ""]
     for name, (title, _) in FIGURES.items():
@@ -462,6 +504,7 @@ def render(out_dir):
     lines += _thresholds(summary)
     lines += _summary_table(study, summary)
     lines += _seed_table(summary)
+    lines += _regime_map(whole, whole_summary)
     lines += _figures(out_dir)
     lines += _failures(whole, whole_summary, runs)
     lines += _provenance(whole, runs)

@@ -139,3 +139,19 @@ def test_markdown_conversion():
     assert page.count("<li>") == 2
     assert '<img src="figures/a.png" alt="cap">' in page
     assert "<script" not in to_html("<script>alert(1)</script>")
+
+
+def test_report_maps_every_shape_and_gamma_with_its_seeds_regimes(written):
+    """The regime map section: one row per intruder shape and Γ, its tilted count from the summary's regimes."""
+    out_dir, md, text = written
+    section = text.split("## The regime map", 1)[1].split("\n## ", 1)[0]
+    rows = [line.split(" | ") for line in section.splitlines() if re.match(r"\| [0-9.]+ \| ", line)]
+    with xr.open_dataset(os.path.join(out_dir, "summary.nc")) as s:
+        regimes = s["regime"].load()
+    intruders = [i for i in regimes.intruder.values if str(i) != "none"]
+    assert len(rows) == len(intruders) * regimes.sizes["gamma"]
+    flat = [r for r in rows if r[1] == "flat base (no feet)"]
+    for row, gamma in zip(flat, regimes.gamma.values):
+        seeds = [str(v) for v in regimes.sel(intruder="noring", gamma=gamma).values if str(v)]
+        toppled = sum(v == "topples" for v in seeds)
+        assert row[2] == "%g" % gamma and row[5] == "%d/%d" % (toppled, len(seeds)), row
