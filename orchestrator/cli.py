@@ -10,6 +10,7 @@ import sys
 import textwrap
 
 from . import cost as costs
+from .machine import speed_factor
 from .executors.base import EXECUTORS, default_jobs, make_executor
 from .lock import LockedError, StoreLock
 from results_schema.errors import BadInput, SinktiltError
@@ -235,8 +236,10 @@ def stage_presets(args):
     from .presets import PRESETS_DIR, load_preset, preset_names
     jobs = args.jobs or default_jobs()
     names = preset_names()
-    say("presets in %s (cost from %s particle-steps per core-second; wall time on %d cores):"
-        % (PRESETS_DIR, ", ".join("%.2g in %s" % (v, k) for k, v in costs.THROUGHPUT.items()), jobs))
+    say("presets in %s (cost from %s particle-steps per core-second on the model's machine, scaled to this one: "
+        "%s; wall time on %d cores):"
+        % (PRESETS_DIR, ", ".join("%.2g in %s" % (v, k) for k, v in costs.THROUGHPUT.items()), speed_factor()[1],
+           jobs))
     say("  %-9s %5s %5s %14s %12s  %s" % ("name", "runs", "beds", "core-seconds", "wall", "title"))
     bad = []
     for name in names:
@@ -292,6 +295,7 @@ def dry_run(sweep, store, only, args):
             % (estimate["core_seconds"] / 3600.0, estimate["beds"], estimate["settles"], estimate["cached"],
                os.path.relpath(store.beds_dir, store.root), costs.format_seconds(costs.wall_estimate(estimate, jobs)),
                jobs))
+        say("  the cost model scaled to this machine: %s" % speed_factor()[1])
         say("  " + describe_timeouts(run_timeouts(records, args.timeout), args.timeout))
         for record in records:
             say("  %s  %s  ~%s" % (record.run_id, sweep.label(record),

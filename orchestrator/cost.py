@@ -5,6 +5,11 @@ are the intruder's settling (SETTLE_TIME simulated) and the shaking
 (``duration``), at dt = contact_time * timestep_fraction; each distinct bed
 (one per bed key, i.e. per seed and geometry) adds the deposition
 (DEPOSIT_TIME simulated) once, since later runs reuse the saved bed.
+
+The throughputs are those of the machine they were measured on; every one
+is scaled by this machine's speed against it (:mod:`orchestrator.machine`,
+a probe run once per boot), so that the estimates and the timeouts that
+come from them hold on a faster laptop or a slower cluster node.
 """
 
 import math
@@ -24,13 +29,14 @@ from results_schema.parameters import PREPARATION_TIMESTEP_FRACTION, TWO_D_GEOME
 #: alone, bench/yade/profile_step.py measures 0.95e6 without an intruder),
 #: no contact-time correction.
 THROUGHPUT = {"3d": 0.5e6, "quasi2d": 0.7e6, "plane": 0.52e6}
-#: In the plane the rate falls with the bed's size: 0.52 M at the default
-#: study's 1100 particles (0.55 M per CPU second), 0.39 M at paper2d's 2100 (its
-#: first two runs, 5.4 ms a step against 1.8 ms, with tests on the cores):
-#: rate = THROUGHPUT["plane"] x (particles / PLANE_REFERENCE_PARTICLES) ** PLANE_SIZE_EXPONENT,
-#: provisional until the campaign's own runs recalibrate it (docs/performance.md).
+#: In the plane the rate falls with the bed's size:
+#: rate = THROUGHPUT["plane"] x (particles / PLANE_REFERENCE_PARTICLES) ** PLANE_SIZE_EXPONENT.
+#: The exponent is the least-squares slope of log CPU throughput against log
+#: particles over the 27 shaking phases of validation/small-bed (session 6,
+#: 650-2108 particles, one machine, one campaign): -0.34.  (The earlier
+#: -0.53 came from paper2d's first two runs, with tests on the cores.)
 PLANE_REFERENCE_PARTICLES = 1100
-PLANE_SIZE_EXPONENT = -0.53  # ln(0.39 / 0.55) / ln(2100 / 1100), per CPU second
+PLANE_SIZE_EXPONENT = -0.34
 #: Speed-up against the Verlet distance in 3D (bench/verlet_distance.py, the
 #: same bed and Ring at Gamma 0.8, ratios from one invocation): fewer
 #: candidate pairs down to 0.1, more collider runs below it.  The quasi-2D
@@ -87,9 +93,15 @@ def intruder_members(params):
     return int(round(math.pi / 4.0 * across * across * up))
 
 
+def machine_factor():
+    """This machine's speed against the model's (:func:`orchestrator.machine.speed_factor`)."""
+    from .machine import speed_factor
+    return speed_factor()[0]
+
+
 def throughput(params):
-    """Particle-steps per core-second for the geometry, Verlet distance and contact time of ``params``."""
-    base = THROUGHPUT[params["geometry"]]
+    """Particle-steps per core-second for the geometry, Verlet distance and contact time of ``params``, here."""
+    base = THROUGHPUT[params["geometry"]] * machine_factor()
     if params["geometry"] == "3d":
         return base * _interpolate_log(VERLET_SPEEDUP_3D, params.get("verlet_distance", 0.5))
     if params["geometry"] == "plane":
@@ -115,7 +127,8 @@ def settle_cost(params):
 def deposit_cost(params):
     """Core-seconds to deposit the bed of ``params`` once."""
     # deposition runs at YADE's default Verlet distance, whatever the run's
-    return params["n_grains"] * DEPOSIT_TIME / preparation_time_step(params) / THROUGHPUT[params["geometry"]]
+    return params["n_grains"] * DEPOSIT_TIME / preparation_time_step(params) / (
+        THROUGHPUT[params["geometry"]] * machine_factor())
 
 
 def sweep_cost(records, cached=None):

@@ -21,6 +21,7 @@ from results_schema.run_file import validate_run_file
 
 from . import atomic
 from . import cost
+from . import machine
 from .journal import Journal, last_ends, read_journal
 from .progress import Progress
 from .runner import RunTask
@@ -353,9 +354,10 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
                                              describe_timeouts([t.timeout for t in tasks], timeout)))
         estimate = cost.sweep_cost(records, cached=store)
         say("estimated %.2g core-hours (%d beds to deposit and %d intruders to settle; %d found cached), about %s "
-            "of wall time at %d at a time (orchestrator/cost.py)"
+            "of wall time at %d at a time (orchestrator/cost.py; %s)"
             % (estimate["core_seconds"] / 3600.0, estimate["beds"], estimate["settles"], estimate["cached"],
-               cost.format_seconds(cost.wall_estimate(estimate, executor.jobs)), executor.jobs))
+               cost.format_seconds(cost.wall_estimate(estimate, executor.jobs)), executor.jobs,
+               machine.speed_factor()[1]))
         progress = Progress(len(tasks), progress_stream, bar)
         events = _Events(journal, progress, executor.name, result, store)
         try:

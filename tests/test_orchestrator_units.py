@@ -20,6 +20,13 @@ from results_schema.parameters import run_id
 
 from .conftest import REPO, run_py
 
+
+@pytest.fixture(autouse=True)
+def reference_machine(monkeypatch):
+    """The cost model's own numbers: this module checks the model, not this machine's speed (test_machine.py)."""
+    from orchestrator.machine import FACTOR_ENV
+    monkeypatch.setenv(FACTOR_ENV, "1")
+
 SMOKE_BASE = """
 [base]
 geometry = "quasi2d"
@@ -485,7 +492,7 @@ def test_the_plane_gets_slower_per_particle_with_the_bed_size():
     reference = dict(quick, n_grains=costs.PLANE_REFERENCE_PARTICLES - costs.intruder_members(quick))
     assert costs.throughput(reference) == pytest.approx(costs.THROUGHPUT["plane"])
     ratio = costs.throughput(paper) / costs.throughput(quick)
-    assert ratio == pytest.approx((2100 / 1100) ** costs.PLANE_SIZE_EXPONENT, rel=0.01) and ratio < 0.75
+    assert ratio == pytest.approx((2100 / 1100) ** costs.PLANE_SIZE_EXPONENT, rel=0.01) and ratio < 0.85
 
 
 def test_a_run_killed_while_writing_leaves_no_half_written_file(tmp_path):

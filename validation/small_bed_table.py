@@ -13,11 +13,12 @@ both intruders at Gamma 0.3 and 0.5, seeds 1-3, and the bare beds at Gamma
   (degree), mean +- the 95 % half-width over seeds, with the difference of
   the means from the paper-size bed's and whether it stays within the
   paper-size bed's seed spread (its standard deviation), the issue's test;
-- the regimes of the seeds, the fraction that tilted, and Fisher's exact
-  two-sided p against the paper-size bed's;
+- the fraction of seeds that tilted, the most common regime, and Fisher's
+  exact two-sided p against the paper-size bed's (weak with a few seeds:
+  0/3 against 3/3 gives p = 0.1);
 - the verdict: a bed is calibrated when its Gamma_s is the paper-size
-  bed's to one step of the bare beds' grid and every cell stays within the
-  spread and has the same most common regime.
+  bed's to one step of the bare beds' grid, every cell's immersion and
+  folded tilt stay within the spread, and no fraction tilted differs.
 
     .venv/bin/python validation/small_bed_table.py [DIR]
 """
@@ -37,15 +38,21 @@ from convergence_table import difference, interval  # noqa: E402  (the validatio
 #: the measures compared, their label and their display factor
 MEASURES = (("final_immersion", "immersion [mm]", 1e3), ("final_tilt_folded", "folded tilt [deg]", 1.0))
 TILTED = ("tilts", "topples")
+#: the fractions tilted differ when Fisher's exact two-sided p is below this
+ALPHA = 0.05
 
 
-def beds(summary):
-    """(label, variant) of every bed, the largest (the paper-size reference) first."""
+def beds(summary, study):
+    """(label, variant) of every bed, the paper-size reference (the most grains) first.
+
+    The label gives the bed's depth: the mean ``bed_surface_z`` of its runs.
+    """
     out = []
     for v in summary.variant.values:
-        n = int(summary["n_grains"].sel(variant=v))
+        n = int(summary["n_grains_parameter"].sel(variant=v))  # the study's n_grains is each run's recorded count
         box = float(summary["box_x"].sel(variant=v))
-        out.append((n, "%d grains, box %.0f cm" % (n, box * 100), str(v)))
+        depth = float(study["bed_surface_z"].sel(variant=v).mean())
+        out.append((n, "%d grains, %.0f cm long, %.1f cm deep" % (n, box * 100, depth * 100), str(v)))
     return [(label, v) for _, label, v in sorted(out, reverse=True)]
 
 
@@ -58,7 +65,8 @@ def ok_values(summary, name, variant, **cell):
 def sliding(summary, variant):
     """(gamma_slide, [(Gamma, slip ratio)]) of a bed's bare runs."""
     bare = summary.sel(intruder="none", variant=variant)
-    ratio = bare["surface_slip_ratio"].where(bare["included"] == 1).mean("seed")
+    # a bare run has no depth, so it is not 'included'; its slip is measured all the same
+    ratio = bare["surface_slip_ratio"].where(bare["status"] == "ok").mean("seed")
     points = [(float(g), float(r)) for g, r in zip(bare.gamma.values, ratio.values) if np.isfinite(r)]
     return float(bare["gamma_slide"]), points
 
@@ -70,7 +78,8 @@ def regimes(summary, variant, **cell):
 
 def main(folder):
     summary = xr.load_dataset(os.path.join(folder, "summary.nc"))
-    every = beds(summary)
+    study = xr.load_dataset(os.path.join(folder, "study.nc"))
+    every = beds(summary, study)
     (ref_label, ref), others = every[0], every[1:]
     print("beds: %s; the reference is the paper-size bed (%s)" % ("; ".join(l for l, _ in every), ref_label))
     ref_slide, _ = sliding(summary, ref)
@@ -79,7 +88,7 @@ def main(folder):
     print("\n== bare beds: surface slip amplitude / wall amplitude at each Gamma, and Gamma_s")
     for label, v in every:
         slide, points = sliding(summary, v)
-        print("  %-24s %s   Gamma_s = %s" % (label, "  ".join("%g: %.2f" % p for p in points),
+        print("  %-38s %s   Gamma_s = %s" % (label, "  ".join("%g: %.2f" % p for p in points),
                                              "%g" % slide if np.isfinite(slide) else "not reached"))
     verdict = dict((v, [abs(sliding(summary, v)[0] - ref_slide) <= step + 1e-9]) for _, v in others)
     cells = [(str(i), float(g)) for i in summary.intruder.values if str(i) != "none"
@@ -96,7 +105,7 @@ def main(folder):
             for label, v in every:
                 values = k * ok_values(summary, name, v, **cell)
                 mean, half, n = interval(values)
-                line = "    %-24s %7.2f +- %5.2f (n=%d)" % (label, mean, half, n)
+                line = "    %-38s %7.2f +- %5.2f (n=%d)" % (label, mean, half, n)
                 if v != ref and n >= 2:
                     gap, gap_half = difference(ref_values, values)
                     within = abs(gap) <= spread
@@ -113,16 +122,17 @@ def main(folder):
             reg = regimes(summary, v, **cell)
             kt = sum(r in TILTED for r in reg)
             common = Counter(reg).most_common(1)[0][0] if reg else ""
-            line = "    %-24s tilted %d/%d  most common: %-13s (%s)" % (label, kt, len(reg), common, ", ".join(reg))
+            line = "    %-38s tilted %d/%d  most common: %-13s" % (label, kt, len(reg), common)
             if v != ref and reg and ref_reg:
                 p = stats.fisher_exact([[kt, len(reg) - kt], [ref_k, len(ref_reg) - ref_k]])[1]
-                same = common == Counter(ref_reg).most_common(1)[0][0]
-                verdict[v].append(same)
-                line += "  p = %.2f, %s" % (p, "same regime" if same else "OTHER REGIME")
+                # with a few seeds only a large difference is detectable: the test is weak, and says so
+                verdict[v].append(p >= ALPHA)
+                line += "  p = %.2f, %s" % (p, "no difference found" if p >= ALPHA else "DIFFERS")
             print(line)
-    print("\n== verdict (Gamma_s to one step of %g, every cell within the spread and of the same regime)" % step)
+    print("\n== verdict (Gamma_s to one step of %g; every cell's immersion and folded tilt within the spread; no "
+          "fraction tilted that differs at p < %g)" % (step, ALPHA))
     for label, v in others:
-        print("  %-24s %s (%d of %d tests pass)" % (label, "calibrated" if all(verdict[v]) else "not calibrated",
+        print("  %-38s %s (%d of %d tests pass)" % (label, "calibrated" if all(verdict[v]) else "not calibrated",
                                                    sum(verdict[v]), len(verdict[v])))
 
 
