@@ -114,6 +114,8 @@ def _criteria(o):
         topple_passage_time="first time the rotation since the start reaches %g degree (linear interpolation); "
                             "NaN if it never does: censored at record_end" % reg.TOPPLE_DEG,
         record_end="time of the run's last sample with a finite depth",
+        floor_clearance="minimum over the record of base_z, the height of the intruder's lowest point above the "
+                        "container's floor (NaN for a study without base_z)",
         regime=reg.CRITERION,
         fraction_tilted="k / n: n the included seeds with a regime, k those whose regime is 'tilts' or "
                         "'topples' (final folded rotation > %g degree or toppled)" % reg.TILT_DEG,
@@ -217,6 +219,11 @@ def fit_start(ramp_time, freq):
     """
     ramp = float(ramp_time) if np.isfinite(ramp_time) else 0.0
     return max(ramp, 1.0 / freq)
+
+
+def _min_or_nan(y):
+    y = np.asarray(y, dtype=float)
+    return float(np.nanmin(y)) if np.isfinite(y).any() else float("nan")
 
 
 def _max_or_nan(y):
@@ -510,6 +517,7 @@ def _inputs(study):
     a.tilt = _series(study, "tilt", a.run_dims, a.depth.shape)
     a.folded = _folded_tilt(study, a.tilt, a.run_dims)
     a.immersion = _series(study, "immersion", a.run_dims, a.depth.shape)
+    a.base_z = _series(study, "base_z", a.run_dims, a.depth.shape)
     a.height = per_run("intruder_height", np.nan, float)
     a.rotation, a.rotation_folded = _rotations(study, a)
     a.t = study["time"].values.astype(float)
@@ -560,6 +568,7 @@ def _analyze_runs(study, a, o):
                              rotation_folded=a.rotation_folded[idx])
         for n, v in values.items():
             (r.ints if n in r.ints else r.res)[n][idx] = v
+        r.res["floor_clearance"][idx] = _min_or_nan(a.base_z[idx])
     # the bed's own sliding is measured whether or not there is an intruder to analyse
     if "surface_slip" in study.variables:
         slip = study["surface_slip"].transpose(*(a.run_dims + ("time",))).values

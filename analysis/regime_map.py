@@ -9,10 +9,11 @@ gathers per shape and Gamma what the summary says: the fraction of seeds
 that tilted (tilts or topples) with its Wilson interval, the most common
 regime, the mean final immersion, the runs that turned past the shape's
 own overturn angle (the regime's topple threshold is the brief's 45 degree
-for every shape), and the median times to sink and to tilt, the seeds that
-never settled or never tilted counted as censored (:func:`censored_median`).
-:func:`compare_with_model` fits the tilt-onset model (:mod:`analysis.tilt_onset`) on part of the map and
-scores it on the rest.
+for every shape), the median times to sink and to tilt, the seeds that
+never settled or never tilted counted as censored (:func:`censored_median`),
+and how close to the container's floor the body came.
+:func:`compare_with_model` fits the tilt-onset model
+(:mod:`analysis.tilt_onset`) on part of the map and scores it on the rest.
 """
 
 import json
@@ -25,7 +26,7 @@ from . import tilt_onset
 #: columns of a :func:`regime_table` row
 COLUMNS = ("aspect", "feet", "gamma", "seeds", "tilted", "toppled", "fraction_tilted", "fraction_tilted_lo",
            "fraction_tilted_hi", "regime", "final_immersion", "overturn_angle", "past_overturn",
-           "sink_time_median", "tilt_passage_median")
+           "sink_time_median", "tilt_passage_median", "floor_clearance")
 
 
 def censored_median(times):
@@ -127,6 +128,9 @@ def regime_table(study, summary):
              else float("nan")),
             ("tilt_passage_median", censored_median(of_judged("tilt_passage_time"))
              if "tilt_passage_time" in summary else float("nan")),
+            # a body that reaches the floor no longer sinks into a fluid layer (docs/regime.md)
+            ("floor_clearance", float(np.nanmin(of_judged("floor_clearance")))
+             if np.isfinite(of_judged("floor_clearance")).any() else float("nan")),
         ]))
     return rows
 

@@ -345,10 +345,11 @@ def _regime_map(whole, whole_summary):
             if judged else DASH,
             "%d/%d" % (r["toppled"], judged), "%d/%d (%.0f°)" % (r["past_overturn"], judged, r["overturn_angle"]),
             r["regime"] or DASH, fmt(1e3 * r["final_immersion"], 3),
-            fmt(r["sink_time_median"], 3), fmt(r["tilt_passage_median"], 3)))
+            fmt(r["sink_time_median"], 3), fmt(r["tilt_passage_median"], 3),
+            fmt(r["floor_clearance"] / member, 2)))
     lines += _table(("H/W", "foundation", "Γ", "seeds", "fraction tilted [95 %]", "toppled (45°)",
                      "past its overturn angle", "most common regime", "immersion [mm]", "sink time [s]",
-                     "time to 10° [s]"), body) + [""]
+                     "time to 10° [s]", "closest to the floor [grains]"), body) + [""]
     if model is None:
         lines += ["No model boundary: the summary has no sliding threshold `gamma_slide`.", ""]
     else:

@@ -72,6 +72,7 @@ SUMMARY_VARS = OrderedDict([
     ("topple_passage_time", _run("s", "first time the rotation since the start reaches the topple threshold "
                                       "(NaN: not by record_end)")),
     ("record_end", _run("s", "time of the run's last recorded sample (where unreached passages are censored)")),
+    ("floor_clearance", _run("m", "lowest height of the intruder's lowest point above the container's floor")),
     ("regime", _run("", "regime of the run: 'at rest', 'topples', 'tilts' or 'sinks upright' ('' if left out)",
                     "str")),
     ("final_cycles", _run("1", "number of whole cycles averaged for the final values", "int64")),

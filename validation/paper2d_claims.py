@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""The numbers behind the paper's claims, re-scored from ``validation/paper2d`` (issue 13).
+
+Reads ``summary.nc`` and ``study.nc`` of the paper2d campaign (the plane,
+2000 grains, both intruders, 8 Gamma values, 5 seeds) and prints, per
+Gamma, every measure the claims table of docs/validation.md rests on: the
+mean over seeds with its 95 % Student-t half-width (n counts the seeds done
+so far, so that a campaign in progress reads too), the fractions of seeds
+that tilted and toppled with their Wilson intervals, and the thresholds
+with their spread across per-seed estimates.
+
+- immersion [mm] and its gain after the start-up, in both intruders;
+- the Ring minus the No-ring immersion, with Welch's 95 % half-width;
+- folded tilt [deg], fractions tilted and toppled, Fisher's exact p of the
+  Ring against the No-ring (the contrast the project exists for);
+- the Ring's raw tilt 1 s after the start;
+- sink times (No-ring), tilt times (Ring), the Ring's sink / tilt time;
+- the final sink rate (has the depth settled?) and the Eq. 10 fit's rms.
+
+    .venv/bin/python validation/paper2d_claims.py [DIR]
+"""
+
+import os
+import sys
+
+import numpy as np
+import xarray as xr
+from scipy import stats
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.dirname(HERE))
+from convergence_table import difference, interval  # noqa: E402
+
+from analysis.thresholds import wilson_interval  # noqa: E402
+
+TILTED = ("tilts", "topples")
+
+
+def ok(summary, name, intruder, gamma):
+    """The analysed seeds' values of ``name``."""
+    sel = summary.sel(intruder=intruder, gamma=gamma)
+    v = sel[name].where(sel["included"] == 1).values.astype(float)
+    return v[np.isfinite(v)]
+
+
+def text(values, k=1.0, digits=1):
+    mean, half, n = interval(k * np.asarray(values, dtype=float))
+    if n == 0:
+        return "–"
+    if n == 1:
+        return "%.*f (n=1)" % (digits, mean)
+    return "%.*f ± %.*f (n=%d)" % (digits, mean, digits, half, n)
+
+
+def fraction(summary, intruder, gamma, which):
+    sel = summary.sel(intruder=intruder, gamma=gamma)
+    regimes = [str(r) for r, i in zip(sel["regime"].values, sel["included"].values) if i == 1 and str(r)]
+    k = sum(r in which for r in regimes)
+    lo, hi = wilson_interval(k, len(regimes))[1:] if regimes else (np.nan, np.nan)
+    return k, len(regimes), lo, hi
+
+
+def main(folder):
+    summary = xr.load_dataset(os.path.join(folder, "summary.nc"))
+    study = xr.load_dataset(os.path.join(folder, "study.nc"))
+    height = float(study["intruder_height"].max())
+    print("paper2d: %d of %d runs analysed; H = %.0f mm; mean ± 95 %% half-width over the seeds done"
+          % (int(summary["included"].sum()), summary["included"].size, height * 1e3))
+    for name, label, k in (("final_immersion", "immersion [mm]", 1e3),
+                           ("immersion_after_startup", "immersion gained after the start-up [mm]", 1e3),
+                           ("final_tilt_folded", "folded tilt [deg]", 1.0),
+                           ("final_sink_rate", "sink rate over the last cycles [mm/s]", 1e3),
+                           ("sink_time", "sink time [s]", 1.0), ("tilt_time", "tilt time [s]", 1.0),
+                           ("fit_p0_rms", "Eq. 10 fit rms [mm]", 1e3)):
+        if name not in summary:
+            continue
+        print("\n== %s" % label)
+        for g in summary.gamma.values:
+            print("  Gamma %-5g No-ring %-24s Ring %s" % (g, text(ok(summary, name, "noring", g), k),
+                                                        text(ok(summary, name, "ring", g), k)))
+    print("\n== Ring minus No-ring immersion [mm] (95 % Welch)")
+    for g in summary.gamma.values:
+        a, b = ok(summary, "final_immersion", "noring", g), ok(summary, "final_immersion", "ring", g)
+        if a.size >= 2 and b.size >= 2:
+            gap, half = difference(1e3 * a, 1e3 * b)
+            print("  Gamma %-5g %+6.1f ± %4.1f %s" % (g, gap, half, "(holds 0)" if abs(gap) <= half else ""))
+    print("\n== the contrast: seeds tilted (tilts or topples) and toppled, 95 % Wilson; Fisher p Ring vs No-ring")
+    for g in summary.gamma.values:
+        nk, nn, nlo, nhi = fraction(summary, "noring", g, TILTED)
+        rk, rn, rlo, rhi = fraction(summary, "ring", g, TILTED)
+        nt = fraction(summary, "noring", g, ("topples",))
+        rt = fraction(summary, "ring", g, ("topples",))
+        p = stats.fisher_exact([[rk, rn - rk], [nk, nn - nk]])[1] if nn and rn else np.nan
+        print("  Gamma %-5g No-ring tilted %d/%d [%.2f, %.2f] toppled %d/%d   Ring tilted %d/%d [%.2f, %.2f] "
+              "toppled %d/%d   p = %.2f" % (g, nk, nn, nlo, nhi, nt[0], nt[1], rk, rn, rlo, rhi, rt[0], rt[1], p))
+    print("\n== the Ring's raw tilt at t = 1 s [deg]")
+    t = study["time"].values
+    at = int(np.argmin(np.abs(t - 1.0)))
+    for g in study.gamma.values:
+        sel = study.sel(intruder="ring", gamma=g)
+        values = sel["tilt"].isel(time=at).where(sel["status"] == "ok").values
+        print("  Gamma %-5g %s" % (g, text(values[np.isfinite(values)])))
+    print("\n== the Ring's sink time / tilt time (median over its runs, and the range)")
+    for g in summary.gamma.values:
+        s, th = (summary[n].sel(intruder="ring", gamma=g).values for n in ("sink_time", "tilt_time"))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ratio = s / th
+        ratio = ratio[np.isfinite(ratio)]
+        if ratio.size:
+            print("  Gamma %-5g %.2f (%.2f-%.2f, n=%d)" % (g, np.median(ratio), ratio.min(), ratio.max(), ratio.size))
+    print("\n== thresholds (the seed means' rule; spread over per-seed estimates)")
+    for name in ("gamma_onset", "gamma_immersion_onset", "gamma_plateau", "gamma_tilt_onset", "gamma_tilt_plateau",
+                 "gamma_slide"):
+        if name in summary:
+            cells = []
+            for i in ("noring", "ring"):
+                v = float(summary[name].sel(intruder=i))
+                spread = float(summary[name + "_spread"].sel(intruder=i)) if name + "_spread" in summary else np.nan
+                cells.append("%s %s%s" % (i, "%g" % v if np.isfinite(v) else "not found",
+                                          " ± %.2g" % spread if np.isfinite(spread) else ""))
+            print("  %-22s %s" % (name, "   ".join(cells)))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "paper2d"))
