@@ -33,6 +33,7 @@ def _registry():
     from .bed_slip import NAME as FB, TITLE as TB, draw_bed_slip
     from .final_values import NAME as F7, TITLE as T7, draw_final_values
     from .model_fits import NAME as F9, TITLE as T9, draw_model_fits
+    from .passage_times import NAME as FT, TITLE as TT, draw_passage_times
     from .phase import NAME as FP, TITLE as TP, draw_phase
     from .regime_map import NAME as FR, TITLE as TR, draw_regime_map
     from .snapshots import draw_snapshot, figure_name
@@ -56,6 +57,7 @@ def _registry():
         (FP, (TP, draw_phase)),
         (FB, (TB, draw_bed_slip)),
         (FR, (TR, draw_regime_map)),
+        (FT, (TT, draw_passage_times)),
         (FV, (TV, draw_variants)),
     ])
 

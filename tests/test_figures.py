@@ -266,3 +266,24 @@ def test_draw_figure_names_the_known_figures(figure_store):
     with pytest.raises(KeyError) as err:
         figures.draw_figure("fig99_nonsense", figure_store[0])
     assert "fig99_nonsense" in str(err.value) and "fig07_final_values" in str(err.value)
+
+
+def test_the_passage_time_figure_draws_every_analysed_run_and_opens_the_censored(tmp_path):
+    """fig_passage_times: one marker per analysed intruder run, open where a time was never reached."""
+    import xarray as xr
+    from analysis import pipeline
+    from figures.passage_times import draw_passage_times
+    from tests import synthetic
+    out_dir = str(tmp_path / "syn")
+    synthetic.write_synthetic_store(out_dir, gammas=(0.1, 0.5, 1.0), seeds=(1, 2), duration=3.0,
+                                    record_interval=0.01, height=0.016)
+    pipeline.analyze_store(out_dir)
+    with xr.open_dataset(os.path.join(out_dir, "summary.nc")) as s:
+        s = s.load()
+    included = s["included"] == 1
+    censored = included & (~np.isfinite(s["sink_time"]) | ~np.isfinite(s["tilt_passage_time"]))
+    fig = draw_passage_times(None, None, out_dir)
+    markers = [line for ax in fig.axes for line in ax.lines if line.get_marker() not in (None, "None", "")]
+    assert len(markers) == int(included.sum())
+    assert sum(line.get_markerfacecolor() == "none" for line in markers) == int(censored.sum())
+    assert 0 < int(censored.sum()) < int(included.sum())  # both kinds are drawn
