@@ -25,7 +25,7 @@ from results_schema.parameters import PREPARATION_TIMESTEP_FRACTION, TWO_D_GEOME
 #: +- 20 %).  ../shared/physics.md measured 1.4e6 on a 4300-sphere 3D bed
 #: with another contact law and stiffness.
 #: The plane: 0.67e6 at 0.25 ms contacts, the median of the default study's
-#: runs that had the 2 cores to themselves (validation/quick, 0.54-0.79e6;
+#: runs that had the 2 cores to themselves (validation/quick-1000, 0.54-0.79e6;
 #: alone, bench/yade/profile_step.py measures 0.95e6 without an intruder),
 #: no contact-time correction.
 THROUGHPUT = {"3d": 0.5e6, "quasi2d": 0.7e6, "plane": 0.52e6}
@@ -67,7 +67,7 @@ STARTUP = 2.0
 DEPOSIT_TIME = 0.6
 #: simulated seconds for the intruder to come to rest: 0.3-0.55 s with the
 #: damped settling of model 1; 0.32-0.76 s (mean 0.5) with model 2's undamped
-#: last stage (validation/quick)
+#: last stage (validation/quick-1000)
 SETTLE_TIME = 0.55
 
 

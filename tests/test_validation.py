@@ -4,6 +4,7 @@ Reads only the stored files under validation/ (fast); the regeneration test
 runs the figures and report stages on a copy.
 """
 
+import json
 import os
 import shutil
 import subprocess
@@ -232,15 +233,46 @@ def quick():
     return _open("quick")
 
 
+@pytest.fixture(scope="module")
+def quick_1000():
+    """The default study of sessions 4-5, on the 1000-grain 20 cm bed that validation/small-bed replaced."""
+    return _open("quick-1000")
+
+
 def test_the_default_study_is_model_3_and_its_predecessor_model_2(quick):
     assert int(quick.attrs["model_version"]) == 3
     assert int(_open("quick", "study").attrs["model_version"]) == 3
+    assert int(_open("quick-1000", "study").attrs["model_version"]) == 3
     assert int(_open("quick-model2").attrs["model_version"]) == 2
     assert int(_open("paper2d-seeds").attrs["model_version"]) == 1  # the old archives say so
 
 
+def test_the_default_study_is_the_calibrated_bed(quick):
+    """presets/quick.toml runs the bed validation/small-bed calibrated: 1500 grains in the paper's 30 cm box."""
+    study = _open("quick", "study")
+    assert set(study["n_grains"].values.ravel()) == {1500}
+    assert json.loads(str(study["provenance"].values.ravel()[0]))["parameters"]["box_x"] == 0.30
+
+
 def test_the_default_study_shows_the_contrast(quick):
-    """At Gamma = 0.3 the Ring tilts in every seed, the No-ring sinks upright in 2 of 3."""
+    """The calibrated bed (docs/validation.md 0.4): the Ring tilts in 7 of its 9 runs, the No-ring in 3 of 9."""
+    regime = quick["regime"]
+    tilted = regime.isin(["tilts", "topples"])
+    assert int(tilted.sel(intruder="ring").sum()) == 7 and int(tilted.sel(intruder="noring").sum()) == 3
+    # the No-ring sinks upright in 2 of 3 seeds at every Gamma
+    for g in quick.gamma.values:
+        assert list(regime.sel(intruder="noring", gamma=g).values).count("sinks upright") == 2, g
+    # the Ring leans more than the No-ring at every Gamma, on average over the seeds
+    mean = quick["final_tilt_folded_mean"]
+    assert bool((mean.sel(intruder="ring") > mean.sel(intruder="noring")).all()), mean.values
+    # the No-ring's immersion grows with Gamma
+    imm = quick["final_immersion_mean"].sel(intruder="noring").values
+    assert np.all(np.diff(imm) > 0), imm
+
+
+def test_the_1000_grain_bed_showed_the_contrast(quick_1000):
+    """At Gamma = 0.3 the Ring tilted in every seed, the No-ring sank upright in 2 of 3 (the bed of sessions 4-5)."""
+    quick = quick_1000
     folded = quick["final_tilt_folded"].sel(gamma=0.3)
     assert float(quick["fraction_tilted"].sel(intruder="ring", gamma=0.3)) == 1.0
     assert list(quick["regime"].sel(intruder="noring", gamma=0.3).values).count("sinks upright") == 2
@@ -262,14 +294,14 @@ def test_the_larger_time_step_kept_the_physics():
     from analysis.pipeline import analyze_study
     old = _open("quick-model2", "study")
     old = analyze_study(old.sel(time=old.time[old.time <= 2.0 + 1e-9]))
-    new = _open("quick")
+    new = _open("quick-1000")
     for name in ("final_immersion", "final_depth", "final_tilt_folded"):
         a, b = old[name], new[name]
         spread = np.maximum(a.std("seed", ddof=1), b.std("seed", ddof=1))
         gap = np.abs(a.mean("seed") - b.mean("seed"))
         assert bool((gap <= spread).all()), (name, gap.values, spread.values)
     # the same start, bit for bit: the same bed and settled intruder, whatever the shaking's time step
-    old_study, new_study = _open("quick-model2", "study"), _open("quick", "study")
+    old_study, new_study = _open("quick-model2", "study"), _open("quick-1000", "study")
     for name in ("bed_surface_z", "center_z", "center_x", "tilt"):
         a, b = old_study[name], new_study[name]
         if "time" in a.dims:

@@ -31,7 +31,7 @@ def summary(name):
 
 
 def main():
-    old, new = summary("quick-model2"), summary("quick")
+    old, new = summary("quick-model2"), summary("quick-1000")
     rows = (("final_immersion", "immersion [mm]", 1e3), ("final_depth", "dh [mm]", 1e3),
             ("final_tilt_folded", "folded tilt [deg]", 1.0))
     for name, label, k in rows:
