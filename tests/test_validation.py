@@ -390,3 +390,40 @@ def test_reanalysing_the_archived_convergence_study_gives_its_summary():
         np.testing.assert_allclose(again[name].values, archived[name].values, rtol=1e-9, equal_nan=True,
                                    err_msg=name)
     assert (again["regime"].values == archived["regime"].values).all()
+
+
+# ------------------------------------------------ the calibrated small bed (docs/performance.md section 10)
+def _small_bed_variant(summary, n_grains, box_x):
+    hit = (summary["n_grains_parameter"].values == n_grains) & np.isclose(summary["box_x"].values, box_x)
+    return summary["variant"].values[np.flatnonzero(hit)[0]]
+
+
+def test_the_box_length_sets_where_the_bed_slides():
+    s = _open("small-bed")
+    slide = dict(((n, box), float(s["gamma_slide"].sel(intruder="none", variant=_small_bed_variant(s, n, box))))
+                 for n, box in ((2000, 0.30), (1500, 0.30), (1333, 0.20), (1000, 0.20)))
+    assert slide[(2000, 0.30)] == slide[(1500, 0.30)] == 0.25  # 30 cm, 10.7 and 8.1 cm deep
+    assert slide[(1333, 0.20)] == slide[(1000, 0.20)] == 0.3   # 20 cm, 10.8 and 8.1 cm deep
+    assert np.isnan(float(s["gamma_slide"].sel(intruder="none", variant=_small_bed_variant(s, 650, 0.16))))
+
+
+def test_the_calibrated_bed_keeps_the_paper_size_beds_immersion_and_the_quick_bed_does_not():
+    s = _open("small-bed")
+    ref, calibrated, quick = (_small_bed_variant(s, n, box) for n, box in ((2000, 0.30), (1500, 0.30), (1000, 0.20)))
+
+    def immersion(variant, intruder, gamma):
+        cell = s.sel(variant=variant, intruder=intruder, gamma=gamma)
+        return cell["final_immersion"].where(cell["included"] == 1).values
+
+    for intruder in ("noring", "ring"):
+        for gamma in (0.3, 0.5):
+            paper = immersion(ref, intruder, gamma)
+            paper = paper[np.isfinite(paper)]
+            assert paper.size == 6
+            spread = paper.std(ddof=1)
+            small = immersion(calibrated, intruder, gamma)
+            assert abs(np.nanmean(small) - paper.mean()) <= spread, (intruder, gamma)
+    # the 20 cm box: its No-ring 3.9 mm shallower at Gamma 0.3, beyond the paper-size bed's spread
+    paper = immersion(ref, "noring", 0.3)
+    gap = np.nanmean(immersion(quick, "noring", 0.3)) - np.nanmean(paper)
+    assert -0.0045 < gap < -0.0035 and abs(gap) > np.nanstd(paper, ddof=1)
