@@ -491,8 +491,10 @@ def test_the_plane_gets_slower_per_particle_with_the_bed_size():
     paper = load_preset("paper2d").records[0].params
     reference = dict(quick, n_grains=costs.PLANE_REFERENCE_PARTICLES - costs.intruder_members(quick))
     assert costs.throughput(reference) == pytest.approx(costs.THROUGHPUT["plane"])
-    ratio = costs.throughput(paper) / costs.throughput(quick)
-    assert ratio == pytest.approx((2100 / 1100) ** costs.PLANE_SIZE_EXPONENT, rel=0.01) and ratio < 0.85
+    ratio = costs.throughput(paper) / costs.throughput(reference)
+    particles = paper["n_grains"] + costs.intruder_members(paper)
+    assert ratio == pytest.approx((particles / 1100.0) ** costs.PLANE_SIZE_EXPONENT, rel=1e-9) and ratio < 0.85
+    assert costs.throughput(quick) > costs.throughput(paper)
 
 
 def test_a_run_killed_while_writing_leaves_no_half_written_file(tmp_path):
