@@ -230,11 +230,12 @@ def test_a_failing_run_is_recorded_and_the_others_go_on(store_copy, tmp_path):
 def test_a_run_past_its_timeout_is_killed_and_recorded(store_copy):
     out = store_copy(drop=[IDS[3]])
     before = len(journal(out))
-    done = run_py("sweep", "--preset", "smoke", "--out", out, "--timeout", "1.5")
+    # well under YADE's own start (about 1 s): a whole smoke run took 1.5 s on a fast machine's idle cores
+    done = run_py("sweep", "--preset", "smoke", "--out", out, "--timeout", "0.4")
     assert done.returncode == 1, done
     (end,) = ends(out, before)
     assert end["run_id"] == IDS[3] and end["outcome"] == "timeout" and end["wall_time"] < 15
-    assert "timeout" in done.output and "--timeout 1.5 --runs %s" % IDS[3] in done.output
+    assert "timeout" in done.output and "--timeout 0.4 --runs %s" % IDS[3] in done.output
     assert not os.path.exists(os.path.join(out, "runs", IDS[3] + ".h5"))
     log = open(os.path.join(out, "logs", IDS[3] + ".log")).read()
-    assert "timed out after 1.5 s" in log
+    assert "timed out after 0.4 s" in log
