@@ -111,7 +111,8 @@ def regime_table(study, summary):
                 return np.full(len(judged_cells), np.nan)
             return np.array([float(summary[name].isel(w).values) for w in judged_cells])
         width = float(params["intruder_diameter"])
-        overturn = blocks([dict(aspect=shape[0], feet=shape[1])], width, _member(params))[0].overturn_angle
+        overturn = tilt_onset.Block(width, shape[0] * width, feet=shape[1], member=_member(params)).overturn_angle
+        clearance = of_judged("floor_clearance")
         rows.append(OrderedDict([
             ("aspect", shape[0]), ("feet", shape[1]), ("gamma", gamma), ("seeds", len(judged)),
             ("tilted", sum(r in ("tilts", "topples") for r in judged)),
@@ -123,14 +124,11 @@ def regime_table(study, summary):
             ("final_immersion", float(np.nanmean(immersion)) if np.isfinite(immersion).any() else float("nan")),
             ("overturn_angle", overturn),
             ("past_overturn", int((of_judged("max_rotation") > overturn).sum())),
-            # a run whose depth never settled is censored too
-            ("sink_time_median", censored_median(of_judged("sink_time")) if "sink_time" in summary
-             else float("nan")),
-            ("tilt_passage_median", censored_median(of_judged("tilt_passage_time"))
-             if "tilt_passage_time" in summary else float("nan")),
+            # a run whose depth never settled is censored too; a summary without the times gives NaN
+            ("sink_time_median", censored_median(of_judged("sink_time"))),
+            ("tilt_passage_median", censored_median(of_judged("tilt_passage_time"))),
             # a body that reaches the floor no longer sinks into a fluid layer (docs/regime.md)
-            ("floor_clearance", float(np.nanmin(of_judged("floor_clearance")))
-             if np.isfinite(of_judged("floor_clearance")).any() else float("nan")),
+            ("floor_clearance", float(np.nanmin(clearance)) if np.isfinite(clearance).any() else float("nan")),
         ]))
     return rows
 

@@ -18,7 +18,7 @@ from matplotlib.lines import Line2D
 from analysis import regime_map
 
 from . import data, style
-from .regime_map import foundation_label
+from .regime_map import foundation_label, largest_parameter
 
 NAME = "fig_passage_times"
 TITLE = "Time to tilt 10° against the sink time, every run"
@@ -59,8 +59,8 @@ def draw_passage_times(study, summary, store_dir):
         runs = _runs(full_study, full_summary)
         if not runs:
             return style.notice_figure(TITLE, "the study has no analysed intruder runs")
-        width = max(float(p["intruder_diameter"]) for _, p in regime_map.run_parameters(full_study))
-        member = max(float(p["grain_diameter"]) for _, p in regime_map.run_parameters(full_study))
+        width = largest_parameter(full_study, "intruder_diameter")
+        member = largest_parameter(full_study, "grain_diameter")
         feet = sorted(set(r[0] for r in runs))
         ncols = min(3, len(feet))
         nrows = int(math.ceil(len(feet) / float(ncols)))

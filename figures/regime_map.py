@@ -76,8 +76,8 @@ def map_and_model(study, summary):
         The intruder's width and its members' diameter (m).
     """
     rows = regime_map.regime_table(study, summary)
-    width = _param(study, "intruder_diameter")
-    member = _param(study, "grain_diameter")
+    width = largest_parameter(study, "intruder_diameter")
+    member = largest_parameter(study, "grain_diameter")
     gamma_slide, _ = _gamma_slide(summary, rows)
     model = None
     if rows and math.isfinite(gamma_slide):
@@ -163,7 +163,7 @@ def _cell(i, j, colour, hatch=None):
     return Rectangle((i - 0.48, j - 0.48), 0.96, 0.96, facecolor=colour, edgecolor="0.5", lw=0.5, hatch=hatch)
 
 
-def _param(study, name):
+def largest_parameter(study, name):
     """The largest value of a run parameter over the study's runs (from their provenance)."""
     values = [float(params[name]) for _, params in regime_map.run_parameters(study) if name in params]
     return max(values) if values else float("nan")
