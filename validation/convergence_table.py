@@ -50,6 +50,12 @@ def interval(values):
     return float(v.mean()), float(stats.t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size)), v.size
 
 
+def analysed(summary, name, **cell):
+    """The per-seed values of ``name`` in one cell of a summary, NaN where the run was not analysed."""
+    sel = summary.sel(**cell)
+    return sel[name].where(sel["included"] == 1).values
+
+
 def difference(a, b):
     """(mean(b) - mean(a), its 95 % half-width by Welch's t) of two samples."""
     a, b = (np.asarray(x, dtype=float)[np.isfinite(x)] for x in (a, b))

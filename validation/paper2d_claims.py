@@ -30,7 +30,7 @@ from scipy import stats
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.dirname(HERE))
-from convergence_table import difference, interval  # noqa: E402
+from convergence_table import analysed, difference, interval  # noqa: E402
 
 from analysis.thresholds import wilson_interval  # noqa: E402
 
@@ -38,9 +38,8 @@ TILTED = ("tilts", "topples")
 
 
 def ok(summary, name, intruder, gamma):
-    """The analysed seeds' values of ``name``."""
-    sel = summary.sel(intruder=intruder, gamma=gamma)
-    v = sel[name].where(sel["included"] == 1).values.astype(float)
+    """The analysed seeds' values of ``name`` (the seeds not yet run left out)."""
+    v = analysed(summary, name, intruder=intruder, gamma=gamma).astype(float)
     return v[np.isfinite(v)]
 
 

@@ -33,7 +33,7 @@ from scipy import stats
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from convergence_table import difference, interval  # noqa: E402  (the validation scripts share their statistics)
+from convergence_table import analysed, difference, interval  # noqa: E402  (the validation scripts share their statistics)
 
 #: the measures compared, their label and their display factor
 MEASURES = (("final_immersion", "immersion [mm]", 1e3), ("final_tilt_folded", "folded tilt [deg]", 1.0))
@@ -54,12 +54,6 @@ def beds(summary, study):
         depth = float(study["bed_surface_z"].sel(variant=v).mean())
         out.append((n, "%d grains, %.0f cm long, %.1f cm deep" % (n, box * 100, depth * 100), str(v)))
     return [(label, v) for _, label, v in sorted(out, reverse=True)]
-
-
-def ok_values(summary, name, variant, **cell):
-    """The per-seed values of ``name`` in a cell, its runs that were analysed only."""
-    sel = summary.sel(variant=variant, **cell)
-    return sel[name].where(sel["included"] == 1).values
 
 
 def sliding(summary, variant):
@@ -99,11 +93,11 @@ def main(folder):
               "within its seed spread (std)?" % text)
         for intruder, gamma in cells:
             cell = dict(intruder=intruder, gamma=gamma)
-            ref_values = k * ok_values(summary, name, ref, **cell)
+            ref_values = k * analysed(summary, name, variant=ref, **cell)
             spread = float(np.nanstd(ref_values, ddof=1))
             print("  %s, Gamma = %g (paper-size seed spread %.2f)" % (intruder, gamma, spread))
             for label, v in every:
-                values = k * ok_values(summary, name, v, **cell)
+                values = k * analysed(summary, name, variant=v, **cell)
                 mean, half, n = interval(values)
                 line = "    %-38s %7.2f +- %5.2f (n=%d)" % (label, mean, half, n)
                 if v != ref and n >= 2:
