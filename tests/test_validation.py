@@ -316,12 +316,23 @@ def test_the_default_bed_stays_amorphous():
     assert float(psi6.isel(time=slice(-20, None)).max()) < 0.66  # a 1 % bed reaches 0.9 (model2-checks)
 
 
-def test_reanalysing_the_archived_default_study_gives_its_summary(quick):
+#: the model-3 archives whose summary.nc the current analysis must reproduce from their study.nc
+REANALYSED = ("quick", "convergence", "paper2d", "small-bed")
+
+
+@pytest.mark.parametrize("name", REANALYSED)
+def test_reanalysing_an_archived_study_gives_its_summary(name):
+    """An analysis regression fails here instead of leaving the archived claims green (issue 13)."""
     from analysis.pipeline import analyze_study
-    again = analyze_study(_open("quick", "study"))
-    for name in ("final_immersion", "final_tilt_folded", "final_depth", "max_tilt_raw", "fraction_tilted"):
-        np.testing.assert_allclose(again[name].values, quick[name].values, rtol=1e-9, equal_nan=True, err_msg=name)
-    assert (again["regime"].values == quick["regime"].values).all()
+    archived = _open(name)
+    again = analyze_study(_open(name, "study"))
+    compared = [n for n in ("final_immersion", "final_tilt_folded", "final_depth", "max_tilt_raw", "max_rotation",
+                            "surface_slip_ratio", "sink_time", "tilt_passage_time", "fraction_tilted")
+                if n in archived]
+    assert "final_immersion" in compared and "fraction_tilted" in compared
+    for n in compared:
+        np.testing.assert_allclose(again[n].values, archived[n].values, rtol=1e-9, equal_nan=True, err_msg=n)
+    assert (again["regime"].values == archived["regime"].values).all()
 
 
 def test_a_campaign_resumes_from_its_committed_run_files(tmp_path):
@@ -380,16 +391,6 @@ def test_the_immersion_agrees_across_time_steps_and_stiffness_at_three_seeds():
             assert stats.ttest_ind(default, fine, equal_var=False).pvalue > 0.05, (intruder, gamma)
             assert stats.ttest_ind(default, stiff, equal_var=False).pvalue > 0.05, (intruder, gamma)
             assert abs(stiff.mean() - default.mean()) < 0.0025, (intruder, gamma)
-
-
-def test_reanalysing_the_archived_convergence_study_gives_its_summary():
-    from analysis.pipeline import analyze_study
-    again = analyze_study(_open("convergence", "study"))
-    archived = _open("convergence")
-    for name in ("final_immersion", "final_tilt_folded", "surface_slip_ratio", "fraction_tilted"):
-        np.testing.assert_allclose(again[name].values, archived[name].values, rtol=1e-9, equal_nan=True,
-                                   err_msg=name)
-    assert (again["regime"].values == archived["regime"].values).all()
 
 
 # ------------------------------------------------ the calibrated small bed (docs/performance.md section 10)
