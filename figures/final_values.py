@@ -1,4 +1,4 @@
-"""Fig. 7: final depth, immersion, folded tilt and the fraction of seeds that tilt, against Γ.
+"""Fig. 7: final depth, immersion, folded tilt and the fractions of seeds that tilt and topple, against Γ.
 
 (a) Δh of the centre (filled markers) and the immersion of the lowest point
     below the local surface (open markers, dashed); (b) the final folded tilt;
@@ -18,7 +18,7 @@ from . import data, style
 from .aggregate import mean_and_ci95
 
 NAME = "fig07_final_values"
-TITLE = "Fig. 7 - final depth Δh, immersion, folded tilt and fraction of seeds tilted against Γ"
+TITLE = "Fig. 7 - final depth Δh, immersion, folded tilt and the fractions of seeds that tilt and topple against Γ"
 
 #: (summary variable, legend text, line style) of the marked thresholds
 _MARKS = {
@@ -33,9 +33,14 @@ _SERIES = {
 _EQ1_LABEL = "Eq. 1 fit α(Γ − Γ*), sinking after the start-up"
 
 
+def _step(g):
+    """The smallest spacing of the Γ values (0.1 for a single one)."""
+    return float(np.min(np.diff(np.unique(g)))) if np.unique(g).size > 1 else 0.1
+
+
 def _offsets(names, g):
     """Small Γ offsets so the two intruders' error bars do not hide each other."""
-    step = float(np.min(np.diff(np.unique(g)))) if np.unique(g).size > 1 else 0.1
+    step = _step(g)
     half = (len(names) - 1) / 2.0
     return dict((n, (i - half) * 0.08 * step) for i, n in enumerate(names))
 
@@ -123,20 +128,32 @@ def _values_panel(ax, study, summary, tag, names, g, offsets):
 
 
 def _fraction_panel(ax, summary, names, g, offsets):
-    """Panel (c): the fraction of seeds tilted with its Wilson interval."""
-    ax.set_ylabel(data.axis_label("fraction of seeds tilted", "1"))
-    ax.set_title("(c) seeds that tilt or topple")
+    """Panel (c): the fractions of seeds that tilt and that topple, with their Wilson intervals.
+
+    The toppled fraction (raw rotation past 45°) is drawn dashed: where
+    both intruders tilt in every seed, it is the one that still tells them
+    apart (validation/paper2d).
+    """
+    ax.set_ylabel(data.axis_label("fraction of seeds", "1"))
+    ax.set_title("(c) seeds that tilt (solid) and topple (dashed)")
     ax.set_ylim(-0.05, 1.05)
     frac, lo, hi = (data.get(summary, n) for n in ("fraction_tilted", "fraction_tilted_lo", "fraction_tilted_hi"))
     if frac is None or lo is None or hi is None or not names:
         style.note_missing(ax, "summary.nc has no fraction_tilted with its Wilson interval (_lo, _hi)")
         return
+    toppled = [data.get(summary, n) for n in ("fraction_toppled", "fraction_toppled_lo", "fraction_toppled_hi")]
     for intr in names:
-        f, a, b = (np.asarray(v.sel(intruder=intr).values, dtype=float) for v in (frac, lo, hi))
         color = style.INTRUDER_COLORS.get(intr, "k")
+        marker = style.INTRUDER_MARKERS.get(intr, "o")
+        f, a, b = (np.asarray(v.sel(intruder=intr).values, dtype=float) for v in (frac, lo, hi))
         ax.errorbar(g + offsets[intr], f, yerr=np.vstack([f - a, b - f]), color=color, lw=1.0, ms=4.5,
-                    marker=style.INTRUDER_MARKERS.get(intr, "o"),
-                    label="%s, fraction tilted (95 %% Wilson)" % data.intruder_name(intr))
+                    marker=marker, label="%s, fraction tilted (95 %% Wilson)" % data.intruder_name(intr))
+        if all(v is not None for v in toppled):
+            f, a, b = (np.asarray(v.sel(intruder=intr).values, dtype=float) for v in toppled)
+            # shifted a little so that the two bars of one intruder do not overlap
+            ax.errorbar(g + offsets[intr] + 0.03 * _step(g), f, yerr=np.vstack([f - a, b - f]), color=color, lw=1.0, ms=4.5,
+                        marker=marker, mfc="white", ls="--", capsize=2,
+                        label="%s, fraction toppled (past 45°)" % data.intruder_name(intr))
 
 
 def draw_final_values(study, summary, store_dir):
