@@ -349,18 +349,84 @@ def test_a_campaign_resumes_from_its_committed_run_files(tmp_path):
     assert done.returncode == 0 and "18 done, 0 to run" in done.output, done
 
 
-def test_the_first_part_of_paper2d_is_model_3_and_settled():
-    """docs/validation.md section 0.5: 4 of 80 runs, the No-ring at Gamma = 0.3, seeds 1-4."""
+@pytest.fixture(scope="module")
+def paper2d():
+    return _open("paper2d")
+
+
+def _seeds(summary, name, intruder, gamma):
+    cell = summary.sel(intruder=intruder, gamma=gamma)
+    v = cell[name].where(cell["included"] == 1).values.astype(float)
+    return v[np.isfinite(v)]
+
+
+def _regimes(summary, intruder, gammas):
+    return [str(r) for g in gammas for r in summary["regime"].sel(intruder=intruder, gamma=g).values]
+
+
+def test_paper2d_is_complete_model_3_and_settled(paper2d):
+    """docs/validation.md 0.5: 80 valid run files, model 3, the depth settled in 75 of them."""
     import glob
     from results_schema.run_file import validate_run_file
     runs = sorted(glob.glob(os.path.join(VALIDATION, "paper2d", "runs", "*.h5")))
-    assert len(runs) >= 4 and all(validate_run_file(p) == [] for p in runs)
-    s = _open("paper2d")
-    assert int(s.attrs["model_version"]) == 3
-    part = s.sel(intruder="noring", gamma=0.3).isel(seed=slice(0, 4))
-    assert bool((part["depth_settled"] == 1).all())
-    folded = part["final_tilt_folded"].values
-    assert (folded > 10).sum() == 2 and (folded < 10).sum() == 2, folded  # 2 of 4 tilt
+    assert len(runs) == 80 and all(validate_run_file(p) == [] for p in runs)
+    assert int(paper2d.attrs["model_version"]) == 3
+    assert int(paper2d["included"].sum()) == 80
+    assert int(paper2d["depth_settled"].sum()) == 75
+
+
+def test_paper2d_the_ring_topples_and_the_no_ring_does_not(paper2d):
+    """The contrast on the paper's bed: pooled over Gamma >= 0.4 the Ring topples in 20/25, the No-ring in 5/25."""
+    from scipy import stats
+    strong = [g for g in paper2d.gamma.values if g >= 0.4]
+    ring, noring = (_regimes(paper2d, i, strong) for i in ("ring", "noring"))
+    assert ring.count("topples") == 20 and noring.count("topples") == 5
+    assert stats.fisher_exact([[20, 5], [5, 20]])[1] < 1e-4
+    # both tilt in every seed from 0.4 to 0.75: the fraction tilted alone shows no contrast there
+    for g in (0.4, 0.5, 0.75):
+        assert all(r in ("tilts", "topples") for i in ("ring", "noring") for r in _regimes(paper2d, i, [g]))
+    # neither tilts below 0.3
+    assert set(_regimes(paper2d, "ring", [0.1, 0.2]) + _regimes(paper2d, "noring", [0.1, 0.2])) <= {"at rest",
+                                                                                                   "sinks upright"}
+
+
+def test_paper2d_tilts_are_the_papers_dem(paper2d):
+    """The Ring ends 73 +- 17 deg at Gamma 1.3 (paper's DEM 80-90), the No-ring 24 +- 14 (paper's DEM ~25)."""
+    sys.path.insert(0, VALIDATION)
+    from convergence_table import difference, interval
+    ring, half_ring, _ = interval(_seeds(paper2d, "final_tilt_folded", "ring", 1.3))
+    noring, half_noring, _ = interval(_seeds(paper2d, "final_tilt_folded", "noring", 1.3))
+    assert ring + half_ring > 80 and ring - half_ring < 60 < ring, (ring, half_ring)
+    assert noring - half_noring < 25 < noring + half_noring, (noring, half_noring)
+    for g in (0.1, 0.2):
+        assert interval(_seeds(paper2d, "final_tilt_folded", "noring", g))[0] < 6
+    for g in (0.5, 1.0, 1.3):  # the Ring's folded tilt exceeds the No-ring's, the interval excluding 0
+        gap, half = difference(_seeds(paper2d, "final_tilt_folded", "noring", g),
+                               _seeds(paper2d, "final_tilt_folded", "ring", g))
+        assert gap > half > 0, (g, gap, half)
+
+
+def test_paper2d_both_sink_alike_by_the_centre_and_plateau_short_of_full_sinking(paper2d):
+    sys.path.insert(0, VALIDATION)
+    from convergence_table import difference, interval
+    height = 0.04
+    gaps = [difference(_seeds(paper2d, "final_depth", "noring", g), _seeds(paper2d, "final_depth", "ring", g))
+            for g in paper2d.gamma.values]
+    assert all(gap > -half for gap, half in gaps)  # the Ring never sinks less
+    assert sum(abs(gap) <= half for gap, half in gaps) == 6 and max(gap for gap, _ in gaps) < 0.1 * height
+    assert float(paper2d["gamma_onset"].sel(intruder="noring")) == float(paper2d["gamma_onset"].sel(intruder="ring")) == 0.2
+    assert float(paper2d["gamma_plateau"].sel(intruder="noring")) == 0.5
+    deep = [interval(_seeds(paper2d, "final_depth", "noring", g))[0] for g in (0.5, 0.75, 1.0, 1.3)]
+    assert all(0.5 * height < d < 0.7 * height for d in deep), deep  # a plateau at 0.6 H, not H
+
+
+def test_paper2d_the_rings_sink_time_is_its_tilt_time(paper2d):
+    for g in paper2d.gamma.values:
+        if g < 0.3:
+            continue
+        cell = paper2d.sel(intruder="ring", gamma=g)
+        ratio = (cell["sink_time"] / cell["tilt_time"]).values
+        assert 0.8 < np.median(ratio[np.isfinite(ratio)]) < 1.2, g
 
 
 def _convergence_cell(summary, name, intruder, gamma, contact_time, timestep_fraction):

@@ -35,6 +35,8 @@ from convergence_table import analysed, difference, interval  # noqa: E402
 from analysis.thresholds import wilson_interval  # noqa: E402
 
 TILTED = ("tilts", "topples")
+#: the toppled counts are pooled from this Gamma on, where both intruders tilt in every seed
+POOLED_FROM = 0.4
 
 
 def ok(summary, name, intruder, gamma):
@@ -84,6 +86,27 @@ def main(folder):
         if a.size >= 2 and b.size >= 2:
             gap, half = difference(1e3 * a, 1e3 * b)
             print("  Gamma %-5g %+6.1f ± %4.1f %s" % (g, gap, half, "(holds 0)" if abs(gap) <= half else ""))
+    for name, label, k in (("immersion_after_startup", "immersion gained after the start-up", 1e3),
+                           ("final_tilt_folded", "folded tilt [deg]", 1.0)):
+        print("\n== Ring minus No-ring %s (95 %% Welch)" % label)
+        for g in summary.gamma.values:
+            a, b = ok(summary, name, "noring", g), ok(summary, name, "ring", g)
+            if a.size >= 2 and b.size >= 2:
+                gap, half = difference(k * a, k * b)
+                print("  Gamma %-5g %+6.1f ± %4.1f %s" % (g, gap, half, "(holds 0)" if abs(gap) <= half else ""))
+    print("\n== runs whose depth settled (final_sink_rate below the rule), of the analysed")
+    for g in summary.gamma.values:
+        print("  Gamma %-5g No-ring %d/%d   Ring %d/%d" % ((g,) + sum(((int(np.nansum(ok(summary, "depth_settled", i, g))),
+                                                                  ok(summary, "depth_settled", i, g).size)
+                                                                 for i in ("noring", "ring")), ())))
+    print("\n== the Newtonian model: best p by Eq. 12 per seed, and Eq. 11 (p = 1) rms / Eq. 10 (p = 0) rms")
+    for g in summary.gamma.values:
+        cells = []
+        for i in ("noring", "ring"):
+            best = ok(summary, "best_p", i, g)
+            ratio = ok(summary, "fit_p1_rms", i, g) / ok(summary, "fit_p0_rms", i, g)
+            cells.append("%s p %s, rms ratio %.2f-%.2f" % (i, " ".join("%.1f" % v for v in best), ratio.min(), ratio.max()))
+        print("  Gamma %-5g %s" % (g, "   ".join(cells)))
     print("\n== the contrast: seeds tilted (tilts or topples) and toppled, 95 % Wilson; Fisher p Ring vs No-ring")
     for g in summary.gamma.values:
         nk, nn, nlo, nhi = fraction(summary, "noring", g, TILTED)
@@ -93,6 +116,11 @@ def main(folder):
         p = stats.fisher_exact([[rk, rn - rk], [nk, nn - nk]])[1] if nn and rn else np.nan
         print("  Gamma %-5g No-ring tilted %d/%d [%.2f, %.2f] toppled %d/%d   Ring tilted %d/%d [%.2f, %.2f] "
               "toppled %d/%d   p = %.2f" % (g, nk, nn, nlo, nhi, nt[0], nt[1], rk, rn, rlo, rhi, rt[0], rt[1], p))
+    strong = [g for g in summary.gamma.values if g >= POOLED_FROM]
+    counts = [[sum(fraction(summary, i, g, ("topples",))[j] for g in strong) for j in (0, 1)] for i in ("ring", "noring")]
+    print("  toppled, pooled over Gamma >= %g: Ring %d/%d, No-ring %d/%d, Fisher p = %.1e"
+          % (POOLED_FROM, counts[0][0], counts[0][1], counts[1][0], counts[1][1],
+             stats.fisher_exact([[c[0], c[1] - c[0]] for c in counts])[1]))
     print("\n== the Ring's raw tilt at t = 1 s [deg]")
     t = study["time"].values
     at = int(np.argmin(np.abs(t - 1.0)))
