@@ -337,8 +337,11 @@ def _regime_map(whole, whole_summary):
              "and no median where fewer than half crossed. A seed may turn past 10° and come back, so the "
              "time to 10° can exist where most seeds end upright.", ""]
     body = []
+    waiting = sum(r["seeds"] == 0 for r in rows)
     for r in rows:
         judged = r["seeds"]
+        if not judged:  # a campaign in progress: the cell has no judged run yet
+            continue
         body.append((
             "%g" % r["aspect"], foundation_label(r["feet"], int(round(width / member))), "%g" % r["gamma"],
             "%d" % judged, _fraction_text(r["fraction_tilted"], r["fraction_tilted_lo"], r["fraction_tilted_hi"])
@@ -350,6 +353,9 @@ def _regime_map(whole, whole_summary):
     lines += _table(("H/W", "foundation", "Γ", "seeds", "fraction tilted [95 %]", "toppled (45°)",
                      "past its overturn angle", "most common regime", "immersion [mm]", "sink time [s]",
                      "time to 10° [s]", "closest to the floor [grains]"), body) + [""]
+    if waiting:
+        lines += ["%d of the %d cells (shape and Γ) have no judged run yet and are left out of the table."
+                  % (waiting, len(rows)), ""]
     if model is None:
         lines += ["No model boundary: the summary has no sliding threshold `gamma_slide`.", ""]
     else:

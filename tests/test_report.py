@@ -155,3 +155,25 @@ def test_report_maps_every_shape_and_gamma_with_its_seeds_regimes(written):
         seeds = [str(v) for v in regimes.sel(intruder="noring", gamma=gamma).values if str(v)]
         toppled = sum(v == "topples" for v in seeds)
         assert row[2] == "%g" % gamma and row[5] == "%d/%d" % (toppled, len(seeds)), row
+
+
+def test_report_leaves_cells_without_a_judged_run_out_of_the_map(written):
+    """A campaign in progress: a shape and Γ with no judged run is left out of the table, and counted."""
+    from figures import report
+    out_dir, md, text = written
+    with xr.open_dataset(os.path.join(out_dir, "study.nc")) as st, \
+            xr.open_dataset(os.path.join(out_dir, "summary.nc")) as su:
+        study, summary = st.load(), su.load()
+    full = report._regime_map(study, summary)
+    first = summary.gamma.values[0]
+    regime = summary["regime"].copy()
+    regime.loc[dict(intruder="noring", gamma=first)] = ""
+    summary["regime"] = regime
+    partial = report._regime_map(study, summary)
+
+    def rows(lines):
+        return [line for line in lines if re.match(r"\| [0-9.]+ \| ", line)]
+    assert len(rows(partial)) == len(rows(full)) - 1
+    cells = len(rows(full))
+    assert "1 of the %d cells (shape and Γ) have no judged run yet" % cells in "\n".join(partial)
+    assert not any("no judged run yet" in line for line in full)
