@@ -355,9 +355,10 @@ def paper2d():
 
 
 def _seeds(summary, name, intruder, gamma):
-    cell = summary.sel(intruder=intruder, gamma=gamma)
-    v = cell[name].where(cell["included"] == 1).values.astype(float)
-    return v[np.isfinite(v)]
+    """The analysed seeds' values of one cell, as validation/paper2d_claims.py reads them."""
+    sys.path.insert(0, VALIDATION)
+    from paper2d_claims import ok
+    return ok(summary, name, intruder, gamma)
 
 
 def _regimes(summary, intruder, gammas):
