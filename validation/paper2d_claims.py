@@ -80,13 +80,8 @@ def main(folder):
         for g in summary.gamma.values:
             print("  Gamma %-5g No-ring %-24s Ring %s" % (g, text(ok(summary, name, "noring", g), k),
                                                         text(ok(summary, name, "ring", g), k)))
-    print("\n== Ring minus No-ring immersion [mm] (95 % Welch)")
-    for g in summary.gamma.values:
-        a, b = ok(summary, "final_immersion", "noring", g), ok(summary, "final_immersion", "ring", g)
-        if a.size >= 2 and b.size >= 2:
-            gap, half = difference(1e3 * a, 1e3 * b)
-            print("  Gamma %-5g %+6.1f ± %4.1f %s" % (g, gap, half, "(holds 0)" if abs(gap) <= half else ""))
-    for name, label, k in (("immersion_after_startup", "immersion gained after the start-up", 1e3),
+    for name, label, k in (("final_immersion", "immersion [mm]", 1e3),
+                           ("immersion_after_startup", "immersion gained after the start-up", 1e3),
                            ("final_tilt_folded", "folded tilt [deg]", 1.0)):
         print("\n== Ring minus No-ring %s (95 %% Welch)" % label)
         for g in summary.gamma.values:
@@ -96,15 +91,18 @@ def main(folder):
                 print("  Gamma %-5g %+6.1f ± %4.1f %s" % (g, gap, half, "(holds 0)" if abs(gap) <= half else ""))
     print("\n== runs whose depth settled (final_sink_rate below the rule), of the analysed")
     for g in summary.gamma.values:
-        print("  Gamma %-5g No-ring %d/%d   Ring %d/%d" % ((g,) + sum(((int(np.nansum(ok(summary, "depth_settled", i, g))),
-                                                                  ok(summary, "depth_settled", i, g).size)
-                                                                 for i in ("noring", "ring")), ())))
+        settled = [ok(summary, "depth_settled", i, g) for i in ("noring", "ring")]
+        print("  Gamma %-5g No-ring %d/%d   Ring %d/%d" % (g, settled[0].sum(), settled[0].size,
+                                                       settled[1].sum(), settled[1].size))
     print("\n== the Newtonian model: best p by Eq. 12 per seed, and Eq. 11 (p = 1) rms / Eq. 10 (p = 0) rms")
     for g in summary.gamma.values:
         cells = []
         for i in ("noring", "ring"):
             best = ok(summary, "best_p", i, g)
-            ratio = ok(summary, "fit_p1_rms", i, g) / ok(summary, "fit_p0_rms", i, g)
+            # the ratio per seed before dropping the NaN, so that the two fits stay paired
+            ratio = analysed(summary, "fit_p1_rms", intruder=i, gamma=g) / analysed(summary, "fit_p0_rms",
+                                                                                 intruder=i, gamma=g)
+            ratio = ratio[np.isfinite(ratio)]
             cells.append("%s p %s, rms ratio %.2f-%.2f" % (i, " ".join("%.1f" % v for v in best), ratio.min(), ratio.max()))
         print("  Gamma %-5g %s" % (g, "   ".join(cells)))
     print("\n== the contrast: seeds tilted (tilts or topples) and toppled, 95 % Wilson; Fisher p Ring vs No-ring")
