@@ -6,7 +6,9 @@ fraction of seeds that tilted (tilts or topples) with its 95 % Wilson
 interval beneath.  The symbol in its corner is the regime the model of
 :mod:`analysis.tilt_onset` predicts from the cell's own immersion (its one
 parameter φ fitted on the H/W = 1 shapes and tested on the others; the
-legend gives φ, its interval and both scores).
+legend gives φ, its interval and both scores).  Lines along the cell
+edges draw the model's boundaries: solid black where it passes from not
+tilted to tilted, gold dashes where it passes to toppled.
 
 The map needs every variant of the study, not the first one the other
 figures show, so it reads the store itself.  A study of one shape per
@@ -128,6 +130,7 @@ def draw_regime_map(study, summary, store_dir):
                             row = by_cell.get((f, a, g))
                             ax.text(i + 0.4, j + 0.4, MODEL_SYMBOLS[said], ha="right", va="top", fontsize=7,
                                     fontweight="bold", color="white" if row and row["regime"] == "topples" else "black")
+                _draw_model_boundaries(ax, [[model["predicted"].get((a, f, g)) for g in gammas] for a in aspects])
             ax.grid(False)
             ax.set_xlim(-0.5, len(gammas) - 0.5)
             ax.set_ylim(-0.5, len(aspects) - 0.5)
@@ -145,7 +148,8 @@ def draw_regime_map(study, summary, store_dir):
         handles = [Patch(facecolor=c, edgecolor="0.5", label=r) for r, c in REGIME_COLORS.items() if r]
         text = "number: fraction of seeds tilted [95 % Wilson interval]"
         if model is not None:
-            text += ("\ncorner: the model's regime (%s), φ = %.2g [%.2g, %.2g] fitted on H/W = 1 (right %.0f %%), "
+            text += ("\ncorner: the model's regime (%s); black line: the model's tilt boundary, gold dashes: "
+                     "its topple boundary; φ = %.2g [%.2g, %.2g] fitted on H/W = 1 (right %.0f %%), "
                      "tested on the rest (right %s)"
                      % (", ".join("%s %s" % (v, k) for k, v in MODEL_SYMBOLS.items()), model["phi"],
                         model["phi_interval"][0], model["phi_interval"][1], 100 * model["train"][1],
@@ -156,6 +160,34 @@ def draw_regime_map(study, summary, store_dir):
                    title="\n".join(textwrap.wrap(text, 30 + 45 * ncols)), title_fontsize=7)
         fig.suptitle(TITLE)
         return fig
+
+
+#: the model's boundaries: between "not tilted" and "tilted", and between "not toppled" and "toppled"
+BOUNDARIES = ((lambda regime: regime in ("tilts", "topples"), dict(color="black", lw=2.4, ls="-")),
+              (lambda regime: regime == "topples", dict(color="#ffd400", lw=2.0, ls=(0, (2.5, 1.5)))))
+
+
+def _draw_model_boundaries(ax, predicted):
+    """Draw the model's tilt boundary (solid) and topple boundary (dashed) along the cell edges where they fall.
+
+    ``predicted[j][i]`` is the model's regime of the cell of aspect index j
+    and Γ index i (None where the map has no judged cell: no edge there).
+    The topple line is drawn over the tilt line, so that a cell edge where
+    both fall shows both.
+    """
+    n_aspects, n_gammas = len(predicted), len(predicted[0]) if predicted else 0
+    for side, line in BOUNDARIES:
+        for j in range(n_aspects):
+            for i in range(n_gammas):
+                here = predicted[j][i]
+                if here is None:
+                    continue
+                right = predicted[j][i + 1] if i + 1 < n_gammas else None
+                if right is not None and side(here) != side(right):
+                    ax.plot([i + 0.5, i + 0.5], [j - 0.5, j + 0.5], solid_capstyle="butt", zorder=4, **line)
+                above = predicted[j + 1][i] if j + 1 < n_aspects else None
+                if above is not None and side(here) != side(above):
+                    ax.plot([i - 0.5, i + 0.5], [j + 0.5, j + 0.5], solid_capstyle="butt", zorder=4, **line)
 
 
 def _cell(i, j, colour, hatch=None):

@@ -76,3 +76,24 @@ def test_a_flat_blocks_overturn_angle_is_atan_of_half_its_width_over_its_centres
     assert Block(0.04, aspect * 0.04).overturn_angle == pytest.approx(angle, abs=0.01)
     # feet raise the centre of mass: a footed square overturns sooner
     assert Block(0.04, 0.04, feet=(2, 2)).overturn_angle < 45.0
+
+
+def test_the_maps_model_boundaries_fall_on_the_cell_edges_where_its_regime_changes():
+    """Solid where the model passes to tilted, dashed where it passes to toppled, none where it does not change."""
+    from matplotlib.figure import Figure
+    from figures.regime_map import BOUNDARIES, _draw_model_boundaries
+    ax = Figure().subplots()
+    # aspect row 0: rest | upright | tilts | topples; row 1: upright | upright | topples | (no cell)
+    _draw_model_boundaries(ax, [["at rest", "sinks upright", "tilts", "topples"],
+                                ["sinks upright", "sinks upright", "topples", None]])
+    lines = [(tuple(line.get_xdata()), tuple(line.get_ydata()), line.get_color()) for line in ax.get_lines()]
+    tilt, topple = BOUNDARIES[0][1]["color"], BOUNDARIES[1][1]["color"]
+    assert sorted(l for l in lines if l[2] == tilt) == sorted([
+        ((1.5, 1.5), (-0.5, 0.5), tilt),     # row 0: upright | tilts (rest | upright is no tilt edge)
+        ((1.5, 1.5), (0.5, 1.5), tilt),      # row 1: upright | topples
+    ])
+    assert sorted(l for l in lines if l[2] == topple) == sorted([
+        ((2.5, 2.5), (-0.5, 0.5), topple),   # row 0: tilts | topples
+        ((1.5, 1.5), (0.5, 1.5), topple),    # row 1: upright | topples
+        ((1.5, 2.5), (0.5, 0.5), topple),    # column 2: tilts under topples
+    ])
