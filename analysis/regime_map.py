@@ -139,28 +139,39 @@ def blocks(rows, width, member):
 
 
 def compare_with_model(rows, gamma_slide, width=0.04, member=0.004, train=lambda row: row["aspect"] == 1.0,
-                       **kw):
-    """Fit φ on the rows ``train`` selects and score it on the others.
+                       model="coulomb", **kw):
+    """Fit a model's one parameter on the rows ``train`` selects and score it on the others.
 
     Each row's immersion is its seeds' mean final immersion (the model's
     input, :mod:`analysis.tilt_onset`).
 
+    Parameters
+    ----------
+    model : str
+        A key of :data:`analysis.tilt_onset.MODELS`: "coulomb" (the
+        paper's Coulomb and torque argument, parameter φ) or "floating"
+        (floating stability with a yield margin M).
+
     Returns
     -------
     dict
-        ``phi`` and its interval ``phi_interval``; ``train`` and ``test``
-        (loss per case, share of cases on the right side); ``predicted``:
-        the model's regime per (aspect, feet, gamma).
+        ``model``, its parameter's ``symbol``, the fitted ``value`` and its
+        ``interval``; ``train`` and ``test`` (:func:`analysis.tilt_onset.score`:
+        loss per case, share right on tilted, share right on toppled);
+        ``predicted``: the model's regime per (aspect, feet, gamma).
     """
+    predictor, grid, symbol = tilt_onset.MODELS[model]
     judged = [r for r in rows if r["seeds"] > 0 and np.isfinite(r["final_immersion"])]
     shapes = blocks(judged, width, member)
     cases = [(b, r["gamma"], r["final_immersion"], r["seeds"], r["tilted"], r["toppled"])
              for b, r in zip(shapes, judged)]
     fit = [c for c, r in zip(cases, judged) if train(r)]
     rest = [c for c, r in zip(cases, judged) if not train(r)]
-    phi, interval, _ = tilt_onset.fit_phi(fit, gamma_slide, **kw)
+    value, interval, _ = tilt_onset.fit(fit, gamma_slide, grid=grid, predictor=predictor, **kw)
     predicted = OrderedDict(((r["aspect"], r["feet"], r["gamma"]),
-                             tilt_onset.predict(b, r["gamma"], r["final_immersion"], phi, gamma_slide, **kw))
+                             predictor(b, r["gamma"], r["final_immersion"], value, gamma_slide, **kw))
                             for b, r in zip(shapes, judged))
-    return {"phi": phi, "phi_interval": interval, "train": tilt_onset.score(fit, phi, gamma_slide, **kw),
-            "test": tilt_onset.score(rest, phi, gamma_slide, **kw), "predicted": predicted}
+    scored = dict(predictor=predictor, **kw)
+    return {"model": model, "symbol": symbol, "value": value, "interval": interval,
+            "train": tilt_onset.score(fit, value, gamma_slide, **scored),
+            "test": tilt_onset.score(rest, value, gamma_slide, **scored), "predicted": predicted}

@@ -30,6 +30,11 @@ final immersion).
 4. **A diagnostic without parameters**: an isodense block floating with
    immersed fraction s is unstable when (W / H_tot)^2 < 6 s (1 - s).
 
+The **floating model** (:func:`predict_floating`) makes that diagnostic a
+criterion, with its own one parameter instead of φ: above Γ_s a body
+topples when 6 s (1 - s) (H_tot / W)^2 exceeds a margin M (M = 1 in a fluid
+without yield), the sliding layer's yield holding it upright up to M.
+
 The predicted regime (:func:`predict`) is then: at rest below Γ_s; topples
 above Γ_topple (a flat base only if it grips); tilts if footed; else sinks
 upright.  :func:`fit_phi` fits φ on part of a map (by the binomial
@@ -47,6 +52,8 @@ from yade_scripts import intruder_geometry
 
 #: φ values scanned by :func:`fit_phi`
 PHI_GRID = np.round(np.arange(0.02, 1.0001, 0.01), 6)
+#: margins of :func:`predict_floating` scanned by :func:`fit` (1: a fluid without yield)
+MARGIN_GRID = np.round(np.arange(1.0, 8.0001, 0.01), 6)
 #: the model's regimes (those of :mod:`analysis.regime`)
 AT_REST, UPRIGHT, TILTS, TOPPLES = "at rest", "sinks upright", "tilts", "topples"
 
@@ -147,6 +154,35 @@ def floating_unstable(block, depth):
     return (block.width / block.total_height) ** 2 < 6.0 * s * (1.0 - s)
 
 
+def floating_margin(block, depth):
+    """6 s (1 - s) (H_tot / W)^2 of the block immersed to ``depth``: above 1 it floats unstable.
+
+    The ratio of the buoyancy's overturning moment to the weight's righting
+    one for a small rotation of an isodense rectangle floating with
+    immersed fraction s (its metacentre below its centre of mass).
+    """
+    s = min(1.0, max(0.0, depth / block.total_height))
+    return 6.0 * s * (1.0 - s) * (block.total_height / block.width) ** 2
+
+
+def predict_floating(block, gamma, depth, margin, gamma_slide, **_):
+    """The regime by the floating model: the bed slid, and the block topples where it floats unstable by ``margin``.
+
+    The second model of the map (docs/regime.md), the floating-stability
+    diagnostic made a criterion with one free parameter: a body sunk into
+    the sliding layer topples when :func:`floating_margin` exceeds
+    ``margin``, the share by which the layer's yield stiffens it against a
+    fluid's neutral stability (margin = 1: a fluid without yield).  Below
+    Γ_s it is at rest; else a footed body tilts (step 2 of :func:`predict`)
+    and a flat one sinks upright.
+    """
+    if gamma < gamma_slide:
+        return AT_REST
+    if floating_margin(block, depth) > margin:
+        return TOPPLES
+    return TILTS if block.footed else UPRIGHT
+
+
 def predict(block, gamma, depth, phi, gamma_slide, mu_base=0.3):
     """The model's regime of ``block`` at ``gamma``, immersed to ``depth`` (one of the four)."""
     if gamma < gamma_slide:
@@ -165,8 +201,17 @@ def _probabilities(regime):
     return tilted, toppled
 
 
-def score(cases, phi, gamma_slide, **kw):
-    """How well φ predicts ``cases``: (negative log-likelihood per case, share of cases on the right side).
+def score(cases, phi, gamma_slide, predictor=None, **kw):
+    """How well φ predicts ``cases``: (negative log-likelihood per case, share right on tilted, share right on toppled).
+
+    ``predictor`` is the model (default :func:`predict`; or
+    :func:`predict_floating`, whose parameter is then its margin).
+
+    A case is right on tilted when the model says tilts or topples exactly
+    where most of its seeds tilted, and right on toppled when it says
+    topples exactly where most of them toppled.  φ moves only the topple
+    boundary (and a flat base's, through μ_b), so the second share is the
+    one that tests it; the first is mostly the parameter-free step 2.
 
     Parameters
     ----------
@@ -175,28 +220,52 @@ def score(cases, phi, gamma_slide, **kw):
         judged, and how many tilted (tilts or topples) and toppled.
     """
     if not cases:
-        return math.nan, math.nan
-    loss, right = 0.0, 0
+        return math.nan, math.nan, math.nan
+    predictor = predictor or predict
+    loss, right, right_topple = 0.0, 0, 0
     for block, gamma, depth, n, k_tilt, k_top in cases:
-        regime = predict(block, gamma, depth, phi, gamma_slide, **kw)
+        regime = predictor(block, gamma, depth, phi, gamma_slide, **kw)
         p_tilt, p_top = _probabilities(regime)
         loss -= k_tilt * math.log(p_tilt) + (n - k_tilt) * math.log(1 - p_tilt)
         loss -= k_top * math.log(p_top) + (n - k_top) * math.log(1 - p_top)
         right += (regime in (TILTS, TOPPLES)) == (k_tilt > n / 2.0)
-    return loss / len(cases), right / float(len(cases))
+        right_topple += (regime == TOPPLES) == (k_top > n / 2.0)
+    return loss / len(cases), right / float(len(cases)), right_topple / float(len(cases))
 
 
-def fit_phi(cases, gamma_slide, grid=PHI_GRID, **kw):
-    """φ by maximum likelihood on ``cases``, with the interval of φ values as likely.
+def fit(cases, gamma_slide, grid=PHI_GRID, predictor=None, **kw):
+    """A model's one parameter by maximum likelihood on ``cases``, with the interval of values as likely.
+
+    Parameters
+    ----------
+    cases : list
+        As :func:`score` takes them.
+    grid : array
+        The values scanned (:data:`PHI_GRID` for φ, :data:`MARGIN_GRID`
+        for the floating margin).
+    predictor : callable, optional
+        The model (default :func:`predict`).
 
     Returns
     -------
     (float, (float, float), float)
-        φ (the middle of the best interval), the interval, and the loss.
-        A step-function model only brackets φ: the interval is the answer,
-        the middle a convention.
+        The value (the middle of the best interval), the interval, and the
+        loss.  A step-function model only brackets its parameter: the
+        interval is the answer, the middle a convention.
     """
-    losses = np.array([score(cases, phi, gamma_slide, **kw)[0] for phi in grid])
+    losses = np.array([score(cases, value, gamma_slide, predictor=predictor, **kw)[0] for value in grid])
     best = np.flatnonzero(losses <= losses.min() + 1e-9)
     pick = best[len(best) // 2]
     return float(grid[pick]), (float(grid[best[0]]), float(grid[best[-1]])), float(losses[pick])
+
+
+def fit_phi(cases, gamma_slide, grid=PHI_GRID, **kw):
+    """φ of :func:`predict` by :func:`fit`: (φ, its interval, the loss)."""
+    return fit(cases, gamma_slide, grid=grid, predictor=predict, **kw)
+
+
+#: the map's models: name -> (predictor, the grid its one parameter is fitted on, the parameter's symbol)
+MODELS = {
+    "coulomb": (predict, PHI_GRID, "φ"),
+    "floating": (predict_floating, MARGIN_GRID, "M"),
+}

@@ -3,12 +3,14 @@
 Each cell of a panel is one shape and Γ: its colour the most common regime
 of its seeds (the rule of :mod:`analysis.regime`), the number in it the
 fraction of seeds that tilted (tilts or topples) with its 95 % Wilson
-interval beneath.  The symbol in its corner is the regime the model of
-:mod:`analysis.tilt_onset` predicts from the cell's own immersion (its one
-parameter φ fitted on the H/W = 1 shapes and tested on the others; the
-legend gives φ, its interval and both scores).  Lines along the cell
-edges draw the model's boundaries: solid black where it passes from not
-tilted to tilted, gold dashes where it passes to toppled.
+interval beneath.  The symbols in its corners are the regimes the two
+models of :mod:`analysis.tilt_onset` predict from the cell's own immersion,
+each with its one parameter fitted on the H/W = 1 shapes and tested on the
+others (the legend gives the values, their intervals and the scores): the
+Coulomb-torque model on the right, the floating model on the left.  Lines
+along the cell edges draw their boundaries: solid black where the Coulomb
+model passes from not tilted to tilted, gold dashes where it passes to
+toppled, green dots where the floating model passes to toppled.
 
 The map needs every variant of the study, not the first one the other
 figures show, so it reads the store itself.  A study of one shape per
@@ -22,7 +24,7 @@ import textwrap
 import numpy as np
 from matplotlib.patches import Patch
 
-from analysis import regime_map
+from analysis import regime_map, tilt_onset
 
 from . import data, style
 
@@ -60,7 +62,7 @@ def _gamma_slide(summary, rows):
 
 
 def map_and_model(study, summary):
-    """The map's rows and the model fitted on them, as the figure and the report show them.
+    """The map's rows and the models fitted on them, as the figure and the report show them.
 
     Parameters
     ----------
@@ -71,9 +73,11 @@ def map_and_model(study, summary):
     -------
     rows : list of dict
         :func:`analysis.regime_map.regime_table`.
-    model : dict or None
-        :func:`analysis.regime_map.compare_with_model` (φ fitted on H/W = 1),
-        None without a sliding threshold ``gamma_slide``.
+    models : dict
+        Per key of :data:`analysis.tilt_onset.MODELS` ("coulomb",
+        "floating"), :func:`analysis.regime_map.compare_with_model`, its
+        parameter fitted on H/W = 1; empty without a sliding threshold
+        ``gamma_slide``.
     width, member : float
         The intruder's width and its members' diameter (m).
     """
@@ -81,10 +85,20 @@ def map_and_model(study, summary):
     width = largest_parameter(study, "intruder_diameter")
     member = largest_parameter(study, "grain_diameter")
     gamma_slide, _ = _gamma_slide(summary, rows)
-    model = None
+    models = {}
     if rows and math.isfinite(gamma_slide):
-        model = regime_map.compare_with_model(rows, gamma_slide, width=width, member=member)
-    return rows, model, width, member
+        models = dict((name, regime_map.compare_with_model(rows, gamma_slide, width=width, member=member, model=name))
+                      for name in tilt_onset.MODELS)
+    return rows, models, width, member
+
+
+def model_text(model):
+    """'M = 1.7 [1.7, 1.7], right on tilted / toppled 80 / 84 % of H/W = 1, 60 / 64 % of the rest'."""
+    text = "%s = %.2g [%.2g, %.2g], right on tilted / toppled %s of H/W = 1" % (
+        model["symbol"], model["value"], model["interval"][0], model["interval"][1], _shares(model["train"]))
+    if math.isfinite(model["test"][1]):
+        return text + ", %s of the rest" % _shares(model["test"])
+    return text + " (no other aspect ratio to test on)"
 
 
 def draw_regime_map(study, summary, store_dir):
@@ -99,7 +113,7 @@ def draw_regime_map(study, summary, store_dir):
         needs = [n for n in ("regime", "fraction_tilted", "final_immersion") if data.get(full_summary, n) is None]
         if needs:
             return style.notice_figure(TITLE, "summary.nc lacks %s (rerun `python run.py analyze`)" % ", ".join(needs))
-        rows, model, width, member = map_and_model(full_study, full_summary)
+        rows, models, width, member = map_and_model(full_study, full_summary)
         if not rows:
             return style.notice_figure(TITLE, "the study has no intruder runs")
         feet = sorted(set(r["feet"] for r in rows))
@@ -122,15 +136,20 @@ def draw_regime_map(study, summary, store_dir):
                                 color=ink)
                         ax.text(i, j - 0.25, "[%.2g, %.2g]" % (row["fraction_tilted_lo"], row["fraction_tilted_hi"]),
                                 ha="center", va="center", fontsize=5.5, color=ink)
-            if model is not None:
+            for name, corner in CORNERS.items():
+                if name not in models:
+                    continue
                 for j, a in enumerate(aspects):
                     for i, g in enumerate(gammas):
-                        said = model["predicted"].get((a, f, g))
+                        said = models[name]["predicted"].get((a, f, g))
                         if said:
                             row = by_cell.get((f, a, g))
-                            ax.text(i + 0.4, j + 0.4, MODEL_SYMBOLS[said], ha="right", va="top", fontsize=7,
+                            ax.text(i + corner, j + 0.4, MODEL_SYMBOLS[said], ha="center", va="top", fontsize=7,
                                     fontweight="bold", color="white" if row and row["regime"] == "topples" else "black")
-                _draw_model_boundaries(ax, [[model["predicted"].get((a, f, g)) for g in gammas] for a in aspects])
+            for name, side, line in BOUNDARIES:
+                if name in models:
+                    _draw_boundary(ax, [[models[name]["predicted"].get((a, f, g)) for g in gammas] for a in aspects],
+                                   side, line)
             ax.grid(False)
             ax.set_xlim(-0.5, len(gammas) - 0.5)
             ax.set_ylim(-0.5, len(aspects) - 0.5)
@@ -147,47 +166,56 @@ def draw_regime_map(study, summary, store_dir):
             ax.set_ylabel("aspect ratio H/W")
         handles = [Patch(facecolor=c, edgecolor="0.5", label=r) for r, c in REGIME_COLORS.items() if r]
         text = "number: fraction of seeds tilted [95 % Wilson interval]"
-        if model is not None:
-            text += ("\ncorner: the model's regime (%s); black line: the model's tilt boundary, gold dashes: "
-                     "its topple boundary; φ = %.2g [%.2g, %.2g] fitted on H/W = 1 (right %.0f %%), "
-                     "tested on the rest (right %s)"
-                     % (", ".join("%s %s" % (v, k) for k, v in MODEL_SYMBOLS.items()), model["phi"],
-                        model["phi_interval"][0], model["phi_interval"][1], 100 * model["train"][1],
-                        "%.0f %%" % (100 * model["test"][1]) if math.isfinite(model["test"][1]) else "no shapes"))
+        if models:
+            text += ("\ncorners: the models' regimes (%s), Coulomb-torque on the right, floating on the left; "
+                     "black line: the Coulomb model's tilt boundary, gold dashes: its topple boundary, green dots: "
+                     "the floating model's topple boundary"
+                     % ", ".join("%s %s" % (v, k) for k, v in MODEL_SYMBOLS.items()))
+            text += "".join("\n%s: %s" % (MODEL_NAMES[name], model_text(models[name])) for name in tilt_onset.MODELS)
         else:
             text += "; no model: the summary has no sliding threshold gamma_slide"
         fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), frameon=False,
-                   title="\n".join(textwrap.wrap(text, 30 + 45 * ncols)), title_fontsize=7)
+                   title="\n".join(line for paragraph in text.split("\n")
+                                     for line in textwrap.wrap(paragraph, 30 + 45 * ncols)), title_fontsize=7)
         fig.suptitle(TITLE)
         return fig
 
 
-#: the model's boundaries: between "not tilted" and "tilted", and between "not toppled" and "toppled"
-BOUNDARIES = ((lambda regime: regime in ("tilts", "topples"), dict(color="black", lw=2.4, ls="-")),
-              (lambda regime: regime == "topples", dict(color="#ffd400", lw=2.0, ls=(0, (2.5, 1.5)))))
+#: the models' names in the legend
+MODEL_NAMES = {"coulomb": "Coulomb-torque model", "floating": "floating model"}
+#: where each model's symbol sits in a cell (x offset from its centre)
+CORNERS = {"coulomb": 0.36, "floating": -0.36}
+#: the boundaries drawn: (model, which side of the boundary a regime is on, line style); later ones on top
+BOUNDARIES = (
+    ("coulomb", lambda regime: regime in ("tilts", "topples"), dict(color="black", lw=2.4, ls="-")),
+    ("coulomb", lambda regime: regime == "topples", dict(color="#ffd400", lw=2.0, ls=(0, (2.5, 1.5)))),
+    ("floating", lambda regime: regime == "topples", dict(color="#00c853", lw=2.6, ls=(0, (0.6, 1.2)))),
+)
 
 
-def _draw_model_boundaries(ax, predicted):
-    """Draw the model's tilt boundary (solid) and topple boundary (dashed) along the cell edges where they fall.
+def _draw_boundary(ax, predicted, side, line):
+    """Draw one boundary of a model along the cell edges where ``side`` of its regime changes.
 
     ``predicted[j][i]`` is the model's regime of the cell of aspect index j
     and Γ index i (None where the map has no judged cell: no edge there).
-    The topple line is drawn over the tilt line, so that a cell edge where
-    both fall shows both.
     """
     n_aspects, n_gammas = len(predicted), len(predicted[0]) if predicted else 0
-    for side, line in BOUNDARIES:
-        for j in range(n_aspects):
-            for i in range(n_gammas):
-                here = predicted[j][i]
-                if here is None:
-                    continue
-                right = predicted[j][i + 1] if i + 1 < n_gammas else None
-                if right is not None and side(here) != side(right):
-                    ax.plot([i + 0.5, i + 0.5], [j - 0.5, j + 0.5], solid_capstyle="butt", zorder=4, **line)
-                above = predicted[j + 1][i] if j + 1 < n_aspects else None
-                if above is not None and side(here) != side(above):
-                    ax.plot([i - 0.5, i + 0.5], [j + 0.5, j + 0.5], solid_capstyle="butt", zorder=4, **line)
+    for j in range(n_aspects):
+        for i in range(n_gammas):
+            here = predicted[j][i]
+            if here is None:
+                continue
+            right = predicted[j][i + 1] if i + 1 < n_gammas else None
+            if right is not None and side(here) != side(right):
+                ax.plot([i + 0.5, i + 0.5], [j - 0.5, j + 0.5], solid_capstyle="butt", zorder=4, **line)
+            above = predicted[j + 1][i] if j + 1 < n_aspects else None
+            if above is not None and side(here) != side(above):
+                ax.plot([i - 0.5, i + 0.5], [j + 0.5, j + 0.5], solid_capstyle="butt", zorder=4, **line)
+
+
+def _shares(score):
+    """'80 / 60 %': a score's shares right on tilted and on toppled (analysis.tilt_onset.score)."""
+    return "%.0f / %.0f %%" % (100 * score[1], 100 * score[2])
 
 
 def _cell(i, j, colour, hatch=None):

@@ -321,11 +321,11 @@ def _seed_table(summary):
 
 def _regime_map(whole, whole_summary):
     """The regime map over every shape and Γ of the store (docs/regime.md), with the model's fit."""
-    from .regime_map import foundation_label, map_and_model
+    from .regime_map import MODEL_NAMES, foundation_label, map_and_model, model_text
     if any(n not in whole_summary for n in ("regime", "fraction_tilted", "final_immersion")) or \
             "provenance" not in whole:
         return []
-    rows, model, width, member = map_and_model(whole, whole_summary)
+    rows, models, width, member = map_and_model(whole, whole_summary)
     if not rows:
         return []
     lines = ["## The regime map", "",
@@ -356,15 +356,13 @@ def _regime_map(whole, whole_summary):
     if waiting:
         lines += ["%d of the %d cells (shape and Γ) have no judged run yet and are left out of the table."
                   % (waiting, len(rows)), ""]
-    if model is None:
+    if not models:
         lines += ["No model boundary: the summary has no sliding threshold `gamma_slide`.", ""]
     else:
-        test = model["test"][1]
-        lines += ["The model (`analysis/tilt_onset.py`): φ = %.2g [%.2g, %.2g], fitted on the H/W = 1 shapes, "
-                  "right on %.0f %% of them; on the other shapes right on %s." % (
-                      model["phi"], model["phi_interval"][0], model["phi_interval"][1], 100 * model["train"][1],
-                      "%.0f %%" % (100 * test) if np.isfinite(test) else "none (the study has no other aspect ratio)"),
-                  ""]
+        lines += ["Two models of the boundary (`analysis/tilt_onset.py`, docs/regime.md), each with one parameter "
+                  "fitted on the H/W = 1 shapes and tested on the others; right means the model's regime agrees "
+                  "with the majority of a cell's seeds on tilted or not and on toppled or not:", ""]
+        lines += ["- %s: %s." % (MODEL_NAMES[name], model_text(models[name])) for name in sorted(models)] + [""]
     return lines
 
 

@@ -58,7 +58,10 @@ def test_the_table_gathers_each_shape_and_gamma():
     result = M.compare_with_model(rows, gamma_slide=0.2, train=lambda r: True)
     assert result["predicted"][(1.0, (0, 0), 0.3)] == "sinks upright"
     assert result["predicted"][(1.0, (2, 2), 0.3)] == "tilts"
-    assert result["train"][1] == 1.0 and result["phi_interval"][0] <= result["phi"] <= result["phi_interval"][1]
+    assert result["train"][1] == 1.0 and result["interval"][0] <= result["value"] <= result["interval"][1]
+    assert result["model"] == "coulomb" and result["symbol"] == "φ"
+    floating = M.compare_with_model(rows, gamma_slide=0.2, train=lambda r: True, model="floating")
+    assert floating["symbol"] == "M" and floating["interval"][0] <= floating["value"] <= floating["interval"][1]
 
 
 def test_the_censored_median_needs_more_than_half_the_runs_to_cross():
@@ -81,13 +84,15 @@ def test_a_flat_blocks_overturn_angle_is_atan_of_half_its_width_over_its_centres
 def test_the_maps_model_boundaries_fall_on_the_cell_edges_where_its_regime_changes():
     """Solid where the model passes to tilted, dashed where it passes to toppled, none where it does not change."""
     from matplotlib.figure import Figure
-    from figures.regime_map import BOUNDARIES, _draw_model_boundaries
+    from figures.regime_map import BOUNDARIES, _draw_boundary
     ax = Figure().subplots()
     # aspect row 0: rest | upright | tilts | topples; row 1: upright | upright | topples | (no cell)
-    _draw_model_boundaries(ax, [["at rest", "sinks upright", "tilts", "topples"],
-                                ["sinks upright", "sinks upright", "topples", None]])
+    grid = [["at rest", "sinks upright", "tilts", "topples"], ["sinks upright", "sinks upright", "topples", None]]
+    (_, tilted, tilt_line), (_, toppled, topple_line) = BOUNDARIES[:2]
+    _draw_boundary(ax, grid, tilted, tilt_line)
+    _draw_boundary(ax, grid, toppled, topple_line)
     lines = [(tuple(line.get_xdata()), tuple(line.get_ydata()), line.get_color()) for line in ax.get_lines()]
-    tilt, topple = BOUNDARIES[0][1]["color"], BOUNDARIES[1][1]["color"]
+    tilt, topple = tilt_line["color"], topple_line["color"]
     assert sorted(l for l in lines if l[2] == tilt) == sorted([
         ((1.5, 1.5), (-0.5, 0.5), tilt),     # row 0: upright | tilts (rest | upright is no tilt edge)
         ((1.5, 1.5), (0.5, 1.5), tilt),      # row 1: upright | topples

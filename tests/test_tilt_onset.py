@@ -80,3 +80,39 @@ def test_the_fit_recovers_phi_from_a_map_the_model_made_and_scores_the_rest():
     assert T.score(train, phi, slide)[1] == 1.0
     assert T.score(test, phi, slide)[1] >= 0.9
     assert math.isfinite(loss)
+
+
+def test_the_floating_margin_is_one_at_neutral_stability_and_the_floating_model_topples_past_its_margin():
+    square = T.Block(W, W)
+    # 6 s (1 - s) (H/W)^2: half immersed, 1.5; neutral (= 1) where 6 s (1 - s) = 1
+    assert T.floating_margin(square, W / 2) == pytest.approx(1.5)
+    s = (1 - math.sqrt(1 - 4 / 6.0)) / 2
+    assert T.floating_margin(square, s * W) == pytest.approx(1.0)
+    assert T.floating_margin(T.Block(W, 2 * W), W) == pytest.approx(6.0)      # H/W = 2 half immersed
+    # feet raise the envelope's height, and with it the margin at the same immersed fraction
+    feet = T.Block(W, W, feet=(4, 4))
+    assert T.floating_margin(feet, feet.total_height / 2) > T.floating_margin(square, W / 2)
+    slide = 0.25
+    assert T.predict_floating(square, 0.2, W / 2, 1.2, slide) == T.AT_REST
+    assert T.predict_floating(square, 0.6, W / 2, 1.2, slide) == T.TOPPLES          # 1.5 > 1.2
+    assert T.predict_floating(square, 0.6, W / 2, 2.0, slide) == T.UPRIGHT          # 1.5 < 2
+    assert T.predict_floating(T.Block(W, W, feet=(2, 2)), 0.6, 0.2 * W, 2.0, slide) == T.TILTS
+
+
+def test_the_fit_recovers_the_floating_margin_from_a_map_the_floating_model_made():
+    shapes = [T.Block(W, a * W, feet=f) for a in (0.5, 1.0, 2.0) for f in ((0, 0), (1, 1), (2, 2), (4, 4))]
+    truth, slide, n = 1.7, 0.25, 3
+    cases = []
+    for b in shapes:
+        for g, share in ((0.15, 0.2), (0.3, 0.4), (0.6, 0.55), (1.2, 0.7)):
+            depth = share * b.total_height
+            regime = T.predict_floating(b, g, depth, truth, slide)
+            cases.append((b, g, depth, n, n if regime in (T.TILTS, T.TOPPLES) else 0, n if regime == T.TOPPLES else 0))
+    assert 0 < sum(c[5] for c in cases) < n * len(cases)
+    predictor, grid, symbol = T.MODELS["floating"]
+    value, (lo, hi), _ = T.fit(cases, slide, grid=grid, predictor=predictor)
+    assert lo <= truth <= hi and symbol == "M"
+    assert T.score(cases, value, slide, predictor=predictor)[1:] == (1.0, 1.0)
+    # the Coulomb-torque model cannot make the same map exactly: the two models differ
+    phi = T.fit_phi(cases, slide)[0]
+    assert T.score(cases, phi, slide)[2] < 1.0

@@ -1,0 +1,247 @@
+#!/usr/bin/env python3
+"""The numbers behind docs/regime.md's findings, from ``validation/regime`` (issue 14).
+
+Reads ``study.nc`` and ``summary.nc`` of the regime campaign (3 aspect
+ratios x 5 foundations x 5 Gamma, seeds 1-3) through the map's own table
+(:func:`analysis.regime_map.regime_table`), so that it counts what the
+report and the figure count, and prints:
+
+- the map: per shape and Gamma the seeds tilted / toppled of those judged;
+- the paper's contrast at H/W = 1: the flat base against each foundation,
+  pooled over the Gamma from the bed's sliding onset up to below the
+  strongest, with Fisher's exact p;
+- per aspect ratio, toppled and tilted pooled over every foundation and
+  Gamma >= the sliding onset, and by the feet's depth;
+- the tall bodies below the sliding onset: sunk and toppled anyway, with
+  the floating-stability diagnostic at the measured immersion;
+- the two models (:mod:`analysis.tilt_onset`: the Coulomb-torque model,
+  phi, and the floating model, M): fitted on H/W = 1 and tested on the
+  rest, then fitted with each aspect ratio left out in turn, the cells where
+  each is wrong, and what rules without a parameter get right;
+- the time to tilt 10 degree against the sink time, per foundation.
+
+    .venv/bin/python validation/regime_claims.py [DIR]
+"""
+
+import math
+import os
+import sys
+
+import numpy as np
+import xarray as xr
+from scipy import stats
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(HERE))
+from analysis import regime_map, tilt_onset  # noqa: E402
+from analysis.thresholds import wilson_interval  # noqa: E402
+from figures.regime_map import MODEL_NAMES, foundation_label, map_and_model  # noqa: E402
+
+#: the contrast at H/W = 1 is pooled over these Gamma: from the sliding onset, below the strongest
+CONTRAST_GAMMA = (0.25, 0.35, 0.6)
+
+
+def load(folder):
+    """(study, summary, rows, models, width, member) of the campaign in ``folder``."""
+    study = xr.load_dataset(os.path.join(folder, "study.nc"))
+    summary = xr.load_dataset(os.path.join(folder, "summary.nc"))
+    rows, models, width, member = map_and_model(study, summary)
+    return study, summary, rows, models, width, member
+
+
+def pooled(rows, **where):
+    """(tilted, toppled, seeds) summed over the rows whose fields match ``where`` (callables are tests)."""
+    picked = [r for r in rows if all(v(r[k]) if callable(v) else r[k] == v for k, v in where.items())]
+    return (sum(r["tilted"] for r in picked), sum(r["toppled"] for r in picked), sum(r["seeds"] for r in picked))
+
+
+def wilson(k, n):
+    """'k/n [lo, hi]' with the 95 % Wilson interval."""
+    if not n:
+        return "0/0"
+    _, lo, hi = wilson_interval(k, n)
+    return "%d/%d [%.2f, %.2f]" % (k, n, lo, hi)
+
+
+def fisher(a, b):
+    """Fisher's exact two-sided p of the counts a = (k, n) against b = (k, n)."""
+    return stats.fisher_exact([[a[0], a[1] - a[0]], [b[0], b[1] - b[0]]])[1]
+
+
+def shapes(rows):
+    """The (aspect, feet) of the map, sorted."""
+    return sorted(set((r["aspect"], r["feet"]) for r in rows))
+
+
+def gamma_slide(summary):
+    values = np.asarray(summary["gamma_slide"].values, dtype=float).ravel()
+    return float(np.nanmin(values))
+
+
+def print_map(rows):
+    gammas = sorted(set(r["gamma"] for r in rows))
+    print("== the map: seeds tilted (tilts or topples) / toppled / judged, per Gamma %s" % ", ".join("%g" % g for g in gammas))
+    by = dict(((r["aspect"], r["feet"], r["gamma"]), r) for r in rows)
+    for aspect, feet in shapes(rows):
+        cells = []
+        for g in gammas:
+            r = by.get((aspect, feet, g))
+            cells.append("%d/%d/%d" % (r["tilted"], r["toppled"], r["seeds"]) if r else "-")
+        print("  H/W %-4g %-26s %s" % (aspect, foundation_label(feet), "  ".join("%-7s" % c for c in cells)))
+
+
+def print_contrast(rows):
+    print("\n== H/W = 1: the flat base against each foundation, pooled over Gamma %s"
+          % ", ".join("%g" % g for g in CONTRAST_GAMMA))
+    in_range = lambda g: any(abs(g - c) < 1e-9 for c in CONTRAST_GAMMA)  # noqa: E731
+    flat = pooled(rows, aspect=1.0, feet=(0, 0), gamma=in_range)
+    print("  flat base:   tilted %s, toppled %s" % (wilson(flat[0], flat[2]), wilson(flat[1], flat[2])))
+    for aspect, feet in shapes(rows):
+        if aspect != 1.0 or feet == (0, 0):
+            continue
+        c = pooled(rows, aspect=1.0, feet=feet, gamma=in_range)
+        print("  %-26s tilted %s (Fisher p %.1e against the flat base), toppled %s (p %.1e)"
+              % (foundation_label(feet), wilson(c[0], c[2]), fisher((c[0], c[2]), (flat[0], flat[2])),
+                 wilson(c[1], c[2]), fisher((c[1], c[2]), (flat[1], flat[2]))))
+    footed = pooled(rows, aspect=1.0, feet=lambda f: f != (0, 0), gamma=in_range)
+    print("  every foundation pooled: tilted %s (p %.1e), toppled %s (p %.1e)"
+          % (wilson(footed[0], footed[2]), fisher((footed[0], footed[2]), (flat[0], flat[2])),
+             wilson(footed[1], footed[2]), fisher((footed[1], footed[2]), (flat[1], flat[2]))))
+
+
+def print_by_aspect(rows, slide):
+    print("\n== per aspect ratio, Gamma >= %g (the sliding onset): tilted, toppled" % slide)
+    for aspect in sorted(set(r["aspect"] for r in rows)):
+        for label, feet in (("flat base", lambda f: f == (0, 0)), ("two feet", lambda f: f[0] and f[0] == f[1]),
+                            ("one foot", lambda f: f[0] and not f[1])):
+            c = pooled(rows, aspect=aspect, feet=feet, gamma=lambda g: g >= slide - 1e-9)
+            print("  H/W %-4g %-10s tilted %-22s toppled %s" % (aspect, label, wilson(c[0], c[2]), wilson(c[1], c[2])))
+    print("  two feet, by depth (every aspect ratio, Gamma >= %g):" % slide)
+    for depth in sorted(set(r["feet"][0] for r in rows if r["feet"][0] and r["feet"][0] == r["feet"][1])):
+        for aspect in sorted(set(r["aspect"] for r in rows)):
+            width_members = 10.0
+            c = pooled(rows, aspect=aspect, feet=lambda f, d=depth: f == (d, d), gamma=lambda g: g >= slide - 1e-9)
+            if c[2]:
+                print("    feet %d members (%.2g W) H/W %-4g tilted %-22s toppled %s"
+                      % (depth, depth / width_members, aspect, wilson(c[0], c[2]), wilson(c[1], c[2])))
+
+
+def print_below_onset(rows, slide, width, member):
+    print("\n== below the sliding onset (Gamma < %g): immersion, tilted, toppled; floating stability at that immersion"
+          % slide)
+    for r in rows:
+        if r["gamma"] >= slide - 1e-9 or not r["seeds"]:
+            continue
+        block = tilt_onset.Block(width, r["aspect"] * width, feet=r["feet"], member=member)
+        unstable = tilt_onset.floating_unstable(block, r["final_immersion"]) if math.isfinite(r["final_immersion"]) else None
+        print("  H/W %-4g %-26s Gamma %-5g immersion %5.1f mm (s = %.2f)  tilted %d/%d toppled %d/%d  floating %s"
+              % (r["aspect"], foundation_label(r["feet"]), r["gamma"], 1e3 * r["final_immersion"],
+                 r["final_immersion"] / block.total_height, r["tilted"], r["seeds"], r["toppled"], r["seeds"],
+                 "unstable" if unstable else "stable"))
+
+
+def shares(score):
+    """'80 / 60 %' of a score: right on tilted, right on toppled."""
+    return "%.0f / %.0f %%" % (100 * score[1], 100 * score[2])
+
+
+def print_model(rows, model, slide, width, member):
+    name = MODEL_NAMES[model["model"]]
+    print("\n== the %s, Gamma_s = %g; right on tilted / toppled, by the majority of seeds" % (name, slide))
+    print("  %s fitted on H/W = 1: %.2f [%.2f, %.2f]; right on %s of its cells, %s of the others"
+          % (model["symbol"], model["value"], model["interval"][0], model["interval"][1], shares(model["train"]),
+             shares(model["test"])))
+    for aspect in sorted(set(r["aspect"] for r in rows)):
+        held = regime_map.compare_with_model(rows, slide, width=width, member=member, model=model["model"],
+                                             train=lambda r, a=aspect: r["aspect"] != a)
+        print("  fitted without H/W = %g: %s %.2f [%.2f, %.2f]; right on %s of the fit, %s of H/W = %g"
+              % (aspect, held["symbol"], held["value"], held["interval"][0], held["interval"][1],
+                 shares(held["train"]), shares(held["test"]), aspect))
+    wrong, agree, judged = [], 0, 0
+    for r in rows:
+        said = model["predicted"].get((r["aspect"], r["feet"], r["gamma"]))
+        if said is None or not r["seeds"]:
+            continue
+        judged += 1
+        agree += said == r["regime"]
+        if ((said in ("tilts", "topples")) != (r["tilted"] > r["seeds"] / 2.0)
+                or (said == "topples") != (r["toppled"] > r["seeds"] / 2.0)):
+            wrong.append((r, said))
+    print("  its regime is the seeds' most common one in %d of %d cells; wrong on tilted or toppled in %d:"
+          % (agree, judged, len(wrong)))
+    for r, said in wrong:
+        print("    H/W %-4g %-26s Gamma %-5g DEM %-13s (%d/%d tilted, %d toppled)  model %s"
+              % (r["aspect"], foundation_label(r["feet"]), r["gamma"], r["regime"], r["tilted"], r["seeds"],
+                 r["toppled"], said))
+
+
+#: rules without a free parameter to score the model against, each (name, tilted?, toppled?) of
+#: (block, gamma, depth, gamma_s): the share of cells each gets right says what the model's one parameter buys
+BASELINES = (
+    ("nothing tilts", lambda b, g, d, s: False, lambda b, g, d, s: False),
+    ("every body tilts from Gamma_s on, none topples", lambda b, g, d, s: g >= s, lambda b, g, d, s: False),
+    ("a footed body tilts from Gamma_s on, a flat base never, none topples (the model's step 2 alone)",
+     lambda b, g, d, s: g >= s and b.footed, lambda b, g, d, s: False),
+    ("a body topples when it floats unstable at its immersion, at any Gamma (the floating diagnostic)",
+     lambda b, g, d, s: tilt_onset.floating_unstable(b, d), lambda b, g, d, s: tilt_onset.floating_unstable(b, d)),
+)
+
+
+def print_baselines(rows, models, width, member, slide):
+    """The share of cells where each rule, and each model, says tilted / toppled as the majority of seeds does."""
+    judged = [r for r in rows if r["seeds"] and math.isfinite(r["final_immersion"])]
+    tilted = np.array([r["tilted"] > r["seeds"] / 2.0 for r in judged])
+    toppled = np.array([r["toppled"] > r["seeds"] / 2.0 for r in judged])
+    shapes_ = regime_map.blocks(judged, width, member)
+    guesses = []
+    for key, model in sorted(models.items()):
+        said = [model["predicted"][(r["aspect"], r["feet"], r["gamma"])] for r in judged]
+        guesses.append(("the %s (%s fitted on H/W = 1)" % (MODEL_NAMES[key], model["symbol"]),
+                        [s in ("tilts", "topples") for s in said], [s == "topples" for s in said]))
+    for name, tilts, topples in BASELINES:
+        cells = [(b, r["gamma"], r["final_immersion"], slide) for b, r in zip(shapes_, judged)]
+        guesses.append((name, [bool(tilts(*c)) for c in cells], [bool(topples(*c)) for c in cells]))
+    square = np.array([r["aspect"] == 1.0 for r in judged])
+    print("  against rules without a parameter, right on tilted / toppled: H/W = 1 | the others | all")
+    for name, tilt_guess, topple_guess in guesses:
+        right = (np.array(tilt_guess) == tilted, np.array(topple_guess) == toppled)
+        print("    %s | %s | %s  %s" % tuple(["%3.0f / %3.0f %%" % (100 * right[0][m].mean(), 100 * right[1][m].mean())
+                                          for m in (square, ~square, np.ones_like(square))] + [name]))
+
+
+def print_passage_times(study, summary):
+    print("\n== time to tilt 10 degree against the sink time, runs that tilted (median ratio, share tilting first)")
+    groups = {}
+    for where, params in regime_map.run_parameters(study):
+        shape = regime_map.shape_of(params)
+        if shape is None or not str(summary["regime"].isel(where).values):
+            continue
+        tilt = float(summary["tilt_passage_time"].isel(where).values)
+        sink = float(summary["sink_time"].isel(where).values)
+        if math.isfinite(tilt) and math.isfinite(sink):
+            groups.setdefault(shape[1], []).append(tilt / sink)
+    for feet in sorted(groups):
+        ratio = np.array(groups[feet])
+        print("  %-26s n %3d  median %.2f  tilted first %d/%d" % (foundation_label(feet), ratio.size, np.median(ratio),
+                                                                  int((ratio < 1).sum()), ratio.size))
+
+
+def main(folder):
+    study, summary, rows, models, width, member = load(folder)
+    slide = gamma_slide(summary)
+    judged = sum(r["seeds"] for r in rows)
+    print("regime: %d runs judged over %d shapes x %d Gamma; Gamma_s = %g; W = %.0f mm"
+          % (judged, len(shapes(rows)), len(set(r["gamma"] for r in rows)), slide, 1e3 * width))
+    print_map(rows)
+    print_contrast(rows)
+    print_by_aspect(rows, slide)
+    print_below_onset(rows, slide, width, member)
+    for key in sorted(models):
+        print_model(rows, models[key], slide, width, member)
+    if models:
+        print_baselines(rows, models, width, member, slide)
+    print_passage_times(study, summary)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "regime"))
