@@ -13,7 +13,8 @@ report and the figure count, and prints:
 - per aspect ratio, toppled and tilted pooled over every foundation and
   Gamma >= the sliding onset, and by the feet's depth;
 - the tall bodies below the sliding onset: sunk and toppled anyway, with
-  the floating-stability diagnostic at the measured immersion;
+  the floating-stability diagnostic at the measured immersion, and the
+  immersion gained below the onset per aspect ratio;
 - the two models (:mod:`analysis.tilt_onset`: the Coulomb-torque model,
   phi, and the floating model, M): fitted on H/W = 1 and tested on the
   rest, then fitted with each aspect ratio left out in turn, the cells where
@@ -33,6 +34,9 @@ from scipy import stats
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+from convergence_table import interval  # noqa: E402
+
 from analysis import regime_map, tilt_onset  # noqa: E402
 from analysis.thresholds import wilson_interval  # noqa: E402
 from figures.regime_map import MODEL_NAMES, foundation_label, map_and_model  # noqa: E402
@@ -145,6 +149,24 @@ def shares(score):
     return "%.0f / %.0f %%" % (100 * score[1], 100 * score[2])
 
 
+def print_sinking_below_onset(study, summary, slide):
+    """The immersion gained after the start-up below Γ_s, per aspect ratio over every foundation and seed."""
+    print("\n== immersion gained after the start-up below Gamma_s = %g [mm], every foundation and seed "
+          "(mean ± 95 %% half-width, range)" % slide)
+    gained = {}
+    for where, params in regime_map.run_parameters(study):
+        shape = regime_map.shape_of(params)
+        if shape is None or float(params["gamma"]) >= slide - 1e-9 or not str(summary["regime"].isel(where).values):
+            continue
+        value = float(summary["immersion_after_startup"].isel(where).values)
+        if math.isfinite(value):
+            gained.setdefault(shape[0], []).append(1e3 * value)
+    for aspect in sorted(gained):
+        v = np.array(gained[aspect])
+        mean, half, n = interval(v)
+        print("  H/W %-4g %5.1f ± %4.1f (n=%d, %.1f-%.1f)" % (aspect, mean, half, n, v.min(), v.max()))
+
+
 def print_model(rows, model, slide, width, member):
     name = MODEL_NAMES[model["model"]]
     print("\n== the %s, Gamma_s = %g; right on tilted / toppled, by the majority of seeds" % (name, slide))
@@ -236,6 +258,7 @@ def main(folder):
     print_contrast(rows)
     print_by_aspect(rows, slide)
     print_below_onset(rows, slide, width, member)
+    print_sinking_below_onset(study, summary, slide)
     for key in sorted(models):
         print_model(rows, models[key], slide, width, member)
     if models:
