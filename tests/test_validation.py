@@ -317,7 +317,7 @@ def test_the_default_bed_stays_amorphous():
 
 
 #: the model-3 archives whose summary.nc the current analysis must reproduce from their study.nc
-REANALYSED = ("quick", "convergence", "paper2d", "small-bed")
+REANALYSED = ("quick", "convergence", "paper2d", "small-bed", "regime")
 
 
 @pytest.mark.parametrize("name", REANALYSED)
@@ -495,3 +495,81 @@ def test_the_calibrated_bed_keeps_the_paper_size_beds_immersion_and_the_quick_be
     paper = immersion(ref, "noring", 0.3)
     gap = np.nanmean(immersion(quick, "noring", 0.3)) - np.nanmean(paper)
     assert -0.0045 < gap < -0.0035 and abs(gap) > np.nanstd(paper, ddof=1)
+
+
+# ------------------------------------------------ the regime map (docs/regime.md, issue 14)
+#: seeds judged in every cell of validation/regime so far (the campaign runs in parts)
+REGIME_SEEDS = 2
+
+
+@pytest.fixture(scope="module")
+def regime():
+    """The regime campaign read as validation/regime_claims.py reads it: (rows, models, study, summary)."""
+    sys.path.insert(0, VALIDATION)
+    import regime_claims
+    study, summary, rows, models, _, _ = regime_claims.load(os.path.join(VALIDATION, "regime"))
+    return dict(rows=rows, models=models, study=study, summary=summary, claims=regime_claims)
+
+
+def _pooled(regime, **where):
+    return regime["claims"].pooled(regime["rows"], **where)
+
+
+def test_regime_map_has_its_seeds_on_model_3(regime):
+    """Every cell of the 3 x 5 x 5 map has its seeds judged so far (REGIME_SEEDS), on model 3."""
+    assert int(regime["summary"].attrs["model_version"]) == 3
+    rows = regime["rows"]
+    assert len(rows) == 75 and all(r["seeds"] >= REGIME_SEEDS for r in rows)
+
+
+def test_regime_tall_bodies_topple_at_every_gamma_and_wide_ones_never(regime):
+    """H/W = 2: toppled in every judged run, even below the sliding onset; H/W = 0.5: in none."""
+    tilted, toppled, seeds = _pooled(regime, aspect=2.0)
+    assert seeds >= 25 * REGIME_SEEDS and toppled == seeds
+    tilted, toppled, seeds = _pooled(regime, aspect=0.5)
+    assert seeds >= 25 * REGIME_SEEDS and toppled == 0 and tilted < seeds / 3.0
+
+
+def test_regime_a_foundation_makes_the_square_topple_and_the_flat_base_does_not(regime):
+    """H/W = 1 from the sliding onset on: the flat base never topples, the footed shapes do (Fisher p < 0.05)."""
+    from scipy import stats
+    slid = lambda g: g >= 0.25  # noqa: E731
+    _, flat_toppled, flat = _pooled(regime, aspect=1.0, feet=(0, 0), gamma=slid)
+    _, footed_toppled, footed = _pooled(regime, aspect=1.0, feet=lambda f: f != (0, 0), gamma=slid)
+    assert flat_toppled == 0 and footed_toppled >= footed / 3.0
+    assert stats.fisher_exact([[footed_toppled, footed - footed_toppled], [0, flat]])[1] < 0.05
+
+
+def test_regime_sinking_below_the_onset_grows_with_the_bodys_height(regime):
+    """Below Gamma_s the bed still yields under a tall body: the immersion gained rises with H/W."""
+    summary, study = regime["summary"], regime["study"]
+    from analysis import regime_map
+    gained = {}
+    for where, params in regime_map.run_parameters(study):
+        shape = regime_map.shape_of(params)
+        if shape and float(params["gamma"]) < 0.25 and str(summary["regime"].isel(where).values):
+            gained.setdefault(shape[0], []).append(float(summary["immersion_after_startup"].isel(where).values))
+    means = [np.nanmean(gained[a]) for a in (0.5, 1.0, 2.0)]
+    assert means[0] < means[1] < means[2] and means[2] > 0.01, means
+
+
+def test_regime_the_floating_model_predicts_toppling_on_shapes_it_was_not_fitted_on(regime):
+    """Fitted on H/W = 1, the floating model is right on toppled or not in >= 85 % of the other cells,
+    and better there than the Coulomb-torque model."""
+    floating, coulomb = regime["models"]["floating"], regime["models"]["coulomb"]
+    assert floating["test"][2] >= 0.85 and floating["test"][2] > coulomb["test"][2]
+    assert 1.0 < floating["interval"][0] <= floating["value"] <= floating["interval"][1] < 3.0
+
+
+def test_regime_bodies_tilt_before_their_depth_settles(regime):
+    """Every foundation: the rotation reaches 10 degree before the sink time in >= 90 % of the runs that do both."""
+    summary, study = regime["summary"], regime["study"]
+    from analysis import regime_map
+    first = []
+    for where, params in regime_map.run_parameters(study):
+        if regime_map.shape_of(params) is None:
+            continue
+        tilt, sink = (float(summary[n].isel(where).values) for n in ("tilt_passage_time", "sink_time"))
+        if np.isfinite(tilt) and np.isfinite(sink):
+            first.append(tilt < sink)
+    assert len(first) >= 50 and np.mean(first) >= 0.9
