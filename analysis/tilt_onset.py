@@ -157,9 +157,12 @@ def floating_unstable(block, depth):
 def floating_margin(block, depth):
     """6 s (1 - s) (H_tot / W)^2 of the block immersed to ``depth``: above 1 it floats unstable.
 
-    The ratio of the buoyancy's overturning moment to the weight's righting
-    one for a small rotation of an isodense rectangle floating with
-    immersed fraction s (its metacentre below its centre of mass).
+    For a rectangle W wide and H_tot high floating immersed to s H_tot,
+    this is (z_G - z_B) / BM: the height of its centre of mass above its
+    centre of buoyancy over its metacentric radius BM = W^2 / (12 s H_tot).
+    In a small rotation θ the first gives the weight an overturning
+    moment m g (z_G - z_B) θ, the second the buoyancy a righting one
+    m g BM θ.  Footed shapes are taken as their envelope's rectangle.
     """
     s = min(1.0, max(0.0, depth / block.total_height))
     return 6.0 * s * (1.0 - s) * (block.total_height / block.width) ** 2

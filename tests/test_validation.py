@@ -434,7 +434,8 @@ def _convergence_cell(summary, name, intruder, gamma, contact_time, timestep_fra
     hit = (np.isclose(summary.contact_time.values, contact_time) &
            np.isclose(summary.timestep_fraction.values, timestep_fraction))
     variant = summary.variant.values[np.flatnonzero(hit)[0]]
-    return summary[name].sel(intruder=intruder, gamma=gamma, variant=variant).values
+    cell = summary.sel(intruder=intruder, gamma=gamma, variant=variant)
+    return cell[name].values[cell["status"].values != "absent"]  # the seeds this level has in the design
 
 
 def test_the_immersion_agrees_across_time_steps_and_stiffness_at_three_seeds():

@@ -3,7 +3,7 @@
 
 Reads ``validation/convergence/summary.nc`` and ``study.nc`` (the campaign of
 ``validation/convergence.toml``: the quick bed, both intruders, Gamma 0.3 and
-0.75, seeds 1-3).  For each intruder and Gamma it prints, at every level
+0.75, seeds 1-3, and seeds 4-10 at Gamma 0.3 for t_c/8 and t_c/25).  For each intruder and Gamma it prints, at every level
 that has all its seeds:
 
 - the final immersion (mm) and the final folded tilt (degree): mean over
@@ -87,8 +87,51 @@ def levels(summary):
 
 
 def complete(summary, levels_, **cell):
-    """The levels whose every seed of ``cell`` (intruder, gamma) is done."""
-    return [(label, v) for label, v in levels_ if (summary.status.sel(variant=v, **cell) == "ok").all()]
+    """The levels whose every designed seed of ``cell`` (intruder, gamma) is done.
+
+    A level may have more seeds than another (the ten at Gamma 0.3): the
+    seeds the design does not have are "absent" and do not count.
+    """
+    out = []
+    for label, v in levels_:
+        status = summary.status.sel(variant=v, **cell).values
+        designed = status != "absent"
+        if designed.any() and (status[designed] == "ok").all():
+            out.append((label, v))
+    return out
+
+
+#: the ten-seed comparison (a referee's request, docs/regime.md): the default step against t_c/25 at Gamma 0.3
+TEN_SEEDS = dict(gamma=0.3, fine=0.04)
+
+
+def print_ten_seeds(summary):
+    """t_c/8 against t_c/25 at Gamma 0.3 over every seed both have: immersion, folded tilt, fraction tilted."""
+    default = variant(summary, contact_time=CONTACT, timestep_fraction=FRACTION)
+    fine = variant(summary, contact_time=CONTACT, timestep_fraction=TEN_SEEDS["fine"])
+    if default is None or fine is None or TEN_SEEDS["gamma"] not in summary.gamma.values:
+        return
+    print("\n== t_c/8 against t_c/25 at Gamma = %g, every seed both ran: mean +- 95 %% half-width; "
+          "t_c/8 minus t_c/25 (95 %% Welch); seeds tilted and Fisher's exact p" % TEN_SEEDS["gamma"])
+    for intruder in summary.intruder.values:
+        cell = dict(intruder=intruder, gamma=TEN_SEEDS["gamma"])
+        status = [summary.status.sel(variant=v, **cell).values for v in (default, fine)]
+        both = (status[0] == "ok") & (status[1] == "ok")
+        if both.sum() < 2:
+            continue
+        regimes = [[str(r) for r in summary["regime"].sel(variant=v, **cell).values[both]] for v in (default, fine)]
+        tilted = [sum(r in ("tilts", "topples") for r in rs) for rs in regimes]
+        n = int(both.sum())
+        p = stats.fisher_exact([[tilted[0], n - tilted[0]], [tilted[1], n - tilted[1]]])[1]
+        cells = []
+        for name, k, unit in (("final_immersion", 1e3, "mm"), ("final_tilt_folded", 1.0, "deg")):
+            a, b = (k * summary[name].sel(variant=v, **cell).values[both] for v in (fine, default))
+            gap, half = difference(a, b)
+            (ma, ha, _), (mb, hb, _) = interval(b), interval(a)
+            cells.append("%s t_c/8 %.1f +- %.1f, t_c/25 %.1f +- %.1f, difference %+.1f +- %.1f %s%s"
+                         % (name, ma, ha, mb, hb, gap, half, unit, " (holds 0)" if abs(gap) <= half else " DIFFERS"))
+        print("  %-6s n=%d  %s;  tilted %d/%d against %d/%d, p = %.2f" % (intruder, n, ";  ".join(cells), tilted[0], n,
+                                                                          tilted[1], n, p))
 
 
 def main(folder):
@@ -109,7 +152,7 @@ def main(folder):
                 for label, v in done:
                     values = k * summary[name].sel(variant=v, **cell).values
                     mean, half, n = interval(values)
-                    regimes = summary["regime"].sel(variant=v, **cell).values
+                    regimes = [str(r) for r in summary["regime"].sel(variant=v, **cell).values if str(r)]
                     tilted = sum(r in ("tilts", "topples") for r in regimes)
                     if label.startswith("dt"):
                         family = steps[0] if steps else None
@@ -137,6 +180,9 @@ def main(folder):
                 parts, early = [], []
                 t = study.time.values
                 for seed in study.seed.values:
+                    both = [str(summary.status.sel(variant=x, seed=seed, **cell).values) for x in (v, steps[0][1])]
+                    if both != ["ok", "ok"]:
+                        continue
                     gap = np.abs(series.sel(seed=seed).values - ref_series.sel(seed=seed).values)
                     over = np.flatnonzero(np.isfinite(gap) & (gap > PARTED))
                     parts.append(t[over[0]] if over.size else np.nan)
@@ -145,6 +191,7 @@ def main(folder):
                 print("  %-6s G=%-5g %s vs %s: parted at %s s; early max %s mm" % (
                     intruder, gamma, label, steps[0][0], ", ".join("%.2f" % p for p in parts),
                     ", ".join("%.3f" % e for e in early)))
+    print_ten_seeds(summary)
     print("\n== immersion at the start of the shaking [mm] (mean over seeds; the beds differ with the stiffness)")
     for label, v in every:
         start = 1e3 * study["immersion"].sel(variant=v).isel(time=0)
