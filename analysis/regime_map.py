@@ -138,6 +138,19 @@ def blocks(rows, width, member):
     return [tilt_onset.Block(width, row["aspect"] * width, feet=row["feet"], member=member) for row in rows]
 
 
+def model_cases(rows, width=0.04, member=0.004):
+    """(rows judged, their :class:`tilt_onset.Block`, the cases :func:`tilt_onset.score` takes) of a map.
+
+    A row is judged when it has a seed with a regime and a finite mean
+    final immersion, the models' input.
+    """
+    judged = [r for r in rows if r["seeds"] > 0 and np.isfinite(r["final_immersion"])]
+    shapes = blocks(judged, width, member)
+    cases = [(b, r["gamma"], r["final_immersion"], r["seeds"], r["tilted"], r["toppled"])
+             for b, r in zip(shapes, judged)]
+    return judged, shapes, cases
+
+
 def compare_with_model(rows, gamma_slide, width=0.04, member=0.004, train=lambda row: row["aspect"] == 1.0,
                        model="coulomb", **kw):
     """Fit a model's one parameter on the rows ``train`` selects and score it on the others.
@@ -150,7 +163,7 @@ def compare_with_model(rows, gamma_slide, width=0.04, member=0.004, train=lambda
     model : str
         A key of :data:`analysis.tilt_onset.MODELS`: "coulomb" (the
         paper's Coulomb and torque argument, parameter φ) or "floating"
-        (floating stability with a yield margin M).
+        (floating stability with an empirical margin M).
 
     Returns
     -------
@@ -161,10 +174,7 @@ def compare_with_model(rows, gamma_slide, width=0.04, member=0.004, train=lambda
         ``predicted``: the model's regime per (aspect, feet, gamma).
     """
     predictor, grid, symbol = tilt_onset.MODELS[model]
-    judged = [r for r in rows if r["seeds"] > 0 and np.isfinite(r["final_immersion"])]
-    shapes = blocks(judged, width, member)
-    cases = [(b, r["gamma"], r["final_immersion"], r["seeds"], r["tilted"], r["toppled"])
-             for b, r in zip(shapes, judged)]
+    judged, shapes, cases = model_cases(rows, width, member)
     fit = [c for c, r in zip(cases, judged) if train(r)]
     rest = [c for c, r in zip(cases, judged) if not train(r)]
     value, interval, _ = tilt_onset.fit(fit, gamma_slide, grid=grid, predictor=predictor, **kw)

@@ -33,7 +33,9 @@ final immersion).
 The **floating model** (:func:`predict_floating`) makes that diagnostic a
 criterion, with its own one parameter instead of φ: above Γ_s a body
 topples when 6 s (1 - s) (H_tot / W)^2 exceeds a margin M (M = 1 in a fluid
-without yield), the sliding layer's yield holding it upright up to M.
+without yield); M is an empirical margin for what the free-floating
+criterion leaves out (the base's support, the layer's yield, a footed
+centre of mass above the envelope's middle).
 
 The predicted regime (:func:`predict`) is then: at rest below Γ_s; topples
 above Γ_topple (a flat base only if it grips); tilts if footed; else sinks
@@ -52,7 +54,7 @@ from yade_scripts import intruder_geometry
 
 #: φ values scanned by :func:`fit_phi`
 PHI_GRID = np.round(np.arange(0.02, 1.0001, 0.01), 6)
-#: margins of :func:`predict_floating` scanned by :func:`fit` (1: a fluid without yield)
+#: margins of :func:`predict_floating` scanned by :func:`fit` (1: the free-floating criterion itself)
 MARGIN_GRID = np.round(np.arange(1.0, 8.0001, 0.01), 6)
 #: the model's regimes (those of :mod:`analysis.regime`)
 AT_REST, UPRIGHT, TILTS, TOPPLES = "at rest", "sinks upright", "tilts", "topples"
@@ -174,8 +176,9 @@ def predict_floating(block, gamma, depth, margin, gamma_slide, **_):
     The second model of the map (docs/regime.md), the floating-stability
     diagnostic made a criterion with one free parameter: a body sunk into
     the sliding layer topples when :func:`floating_margin` exceeds
-    ``margin``, the share by which the layer's yield stiffens it against a
-    fluid's neutral stability (margin = 1: a fluid without yield).  Below
+    ``margin``, an empirical margin over a fluid's neutral stability
+    (margin = 1: the free-floating criterion, with the measured immersed
+    fraction in place of the density ratio).  Below
     Γ_s it is at rest; else a footed body tilts (step 2 of :func:`predict`)
     and a flat one sinks upright.
     """

@@ -554,9 +554,9 @@ def test_regime_sinking_below_the_onset_grows_with_the_bodys_height(regime):
     assert means[0] < means[1] < means[2] and means[2] > 0.01, means
 
 
-def test_regime_the_floating_model_predicts_toppling_on_shapes_it_was_not_fitted_on(regime):
-    """Fitted on H/W = 1, the floating model is right on toppled or not in >= 85 % of the other cells,
-    and better there than the Coulomb-torque model."""
+def test_regime_the_floating_criterion_sorts_the_other_aspect_ratios_toppling(regime):
+    """Fitted on H/W = 1, the floating model is right on toppled or not in >= 85 % of the other cells, better
+    there than the Coulomb-torque model (a test of the criterion's form: those cells do not pin M)."""
     floating, coulomb = regime["models"]["floating"], regime["models"]["coulomb"]
     assert floating["test"][2] >= 0.85 and floating["test"][2] > coulomb["test"][2]
     assert 1.0 < floating["interval"][0] <= floating["value"] <= floating["interval"][1] < 3.0

@@ -111,6 +111,14 @@ def print_contrast(rows):
     print("  every foundation pooled: tilted %s (p %.1e), toppled %s (p %.1e)"
           % (wilson(footed[0], footed[2]), fisher((footed[0], footed[2]), (flat[0], flat[2])),
              wilson(footed[1], footed[2]), fisher((footed[1], footed[2]), (flat[1], flat[2]))))
+    # the pooling over every Gamma from the onset on, 1.2 included, was chosen after seed 2 (docs/regime.md)
+    slid = lambda g: g >= CONTRAST_GAMMA[0] - 1e-9  # noqa: E731
+    flat = pooled(rows, aspect=1.0, feet=(0, 0), gamma=slid)
+    footed = pooled(rows, aspect=1.0, feet=lambda f: f != (0, 0), gamma=slid)
+    print("  every Gamma >= %g pooled: flat base tilted %s, toppled %s; every foundation tilted %s (p %.1e), "
+          "toppled %s (p %.1e)" % (CONTRAST_GAMMA[0], wilson(flat[0], flat[2]), wilson(flat[1], flat[2]),
+                                   wilson(footed[0], footed[2]), fisher((footed[0], footed[2]), (flat[0], flat[2])),
+                                   wilson(footed[1], footed[2]), fisher((footed[1], footed[2]), (flat[1], flat[2]))))
 
 
 def print_by_aspect(rows, slide):
@@ -231,6 +239,34 @@ def print_baselines(rows, models, width, member, slide):
                                           for m in (square, ~square, np.ones_like(square))] + [name]))
 
 
+def seeds_only(study, summary, seeds):
+    """The map's rows of the runs of ``seeds`` alone (the per-run regimes and immersions, recounted)."""
+    pick = dict(seed=[i for i, s in enumerate(study.seed.values) if int(s) in seeds])
+    return regime_map.regime_table(study.isel(pick), summary.isel(pick))
+
+
+def print_frozen(study, summary, width, member, slide):
+    """Each model fitted on seed 1's H/W = 1 cells, frozen, and scored on seed 2's runs alone.
+
+    The floating model's form was chosen after seed 1; seed 2's runs are
+    new to both models, and the other aspect ratios' to both fits.
+    """
+    if len(study.seed) < 2:
+        return
+    first, second = seeds_only(study, summary, {1}), seeds_only(study, summary, {2})
+    print("\n== fitted on seed 1 (H/W = 1), frozen, scored on seed 2 alone: right on tilted / toppled")
+    _, _, cases = regime_map.model_cases(second, width, member)
+    square = [c for c in cases if abs(c[0].height - c[0].width) < 1e-12]
+    others = [c for c in cases if abs(c[0].height - c[0].width) >= 1e-12]
+    for key in sorted(tilt_onset.MODELS):
+        fitted = regime_map.compare_with_model(first, slide, width=width, member=member, model=key)
+        predictor = tilt_onset.MODELS[key][0]
+        scores = [tilt_onset.score(c, fitted["value"], slide, predictor=predictor) for c in (square, others)]
+        print("  %-22s %s = %.2f [%.2f, %.2f] on seed 1; on seed 2: H/W = 1 %s, the others %s"
+              % (MODEL_NAMES[key], fitted["symbol"], fitted["value"], fitted["interval"][0], fitted["interval"][1],
+                 shares(scores[0]), shares(scores[1])))
+
+
 def print_passage_times(study, summary):
     print("\n== time to tilt 10 degree against the sink time, runs that tilted (median ratio, share tilting first)")
     groups = {}
@@ -263,6 +299,7 @@ def main(folder):
         print_model(rows, models[key], slide, width, member)
     if models:
         print_baselines(rows, models, width, member, slide)
+        print_frozen(study, summary, width, member, slide)
     print_passage_times(study, summary)
 
 
