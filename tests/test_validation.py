@@ -430,35 +430,59 @@ def test_paper2d_the_rings_sink_time_is_its_tilt_time(paper2d):
         assert 0.8 < np.median(ratio[np.isfinite(ratio)]) < 1.2, g
 
 
-def _convergence_cell(summary, name, intruder, gamma, contact_time, timestep_fraction):
+#: the seeds every level of the convergence study has
+SEEDS = (1, 2, 3)
+
+
+def _convergence_cell(summary, name, intruder, gamma, contact_time, timestep_fraction, seeds=None):
+    """One level's values over ``seeds`` (default: every seed the design gives that level)."""
     hit = (np.isclose(summary.contact_time.values, contact_time) &
            np.isclose(summary.timestep_fraction.values, timestep_fraction))
     variant = summary.variant.values[np.flatnonzero(hit)[0]]
     cell = summary.sel(intruder=intruder, gamma=gamma, variant=variant)
-    return cell[name].values[cell["status"].values != "absent"]  # the seeds this level has in the design
+    if seeds is not None:
+        cell = cell.sel(seed=list(seeds))
+    return cell[name].values[cell["status"].values != "absent"]
 
 
 def test_the_immersion_agrees_across_time_steps_and_stiffness_at_three_seeds():
-    """docs/validation.md 0.6: every level within 4 mm of the finest, the default's interval always holding 0."""
+    """docs/validation.md 0.6: every level within 4 mm of the finest, the default's interval always holding 0
+    (seeds 1-3, which every level has: the ten at Gamma 0.3 are the next test's)."""
     from scipy import stats
     summary = _open("convergence")
     assert summary.attrs["model_version"] == 3 and "variant" in summary.dims
     for intruder in ("noring", "ring"):
         for gamma in (0.3, 0.75):
-            finest = 0.02 if gamma == 0.3 else 0.04
-            fine = _convergence_cell(summary, "final_immersion", intruder, gamma, 0.00025, finest)
-            default = _convergence_cell(summary, "final_immersion", intruder, gamma, 0.00025, 0.125)
-            stiff = _convergence_cell(summary, "final_immersion", intruder, gamma, 0.000125, 0.125)
+            finest = 0.02
+            fine = _convergence_cell(summary, "final_immersion", intruder, gamma, 0.00025, finest, SEEDS)
+            default = _convergence_cell(summary, "final_immersion", intruder, gamma, 0.00025, 0.125, SEEDS)
+            stiff = _convergence_cell(summary, "final_immersion", intruder, gamma, 0.000125, 0.125, SEEDS)
             for fraction in (0.04, 0.08, 0.125):
                 if fraction == finest:
                     continue
-                coarse = _convergence_cell(summary, "final_immersion", intruder, gamma, 0.00025, fraction)
+                coarse = _convergence_cell(summary, "final_immersion", intruder, gamma, 0.00025, fraction, SEEDS)
                 assert np.isfinite(coarse).all() and np.isfinite(fine).all()
                 assert abs(coarse.mean() - fine.mean()) < 0.004, (intruder, gamma, fraction)
             # the defaults: no difference a Welch test finds, from the finest step or the stiffer contacts
             assert stats.ttest_ind(default, fine, equal_var=False).pvalue > 0.05, (intruder, gamma)
             assert stats.ttest_ind(default, stiff, equal_var=False).pvalue > 0.05, (intruder, gamma)
             assert abs(stiff.mean() - default.mean()) < 0.0025, (intruder, gamma)
+
+
+def test_ten_seeds_bound_the_default_time_steps_bias_at_gamma_0_3():
+    """docs/validation.md 0.6: t_c/8 against t_c/25 over 10 seeds, immersion within 1 mm with a half-width
+    under 4 mm, the same seeds' share tilted to one seed in ten."""
+    sys.path.insert(0, VALIDATION)
+    from convergence_table import difference
+    summary = _open("convergence")
+    for intruder in ("noring", "ring"):
+        cells = [_convergence_cell(summary, "final_immersion", intruder, 0.3, 0.00025, f) for f in (0.04, 0.125)]
+        assert [np.isfinite(c).sum() for c in cells] == [10, 10]
+        gap, half = difference(*cells)
+        assert abs(gap) < 0.001 and abs(gap) <= half < 0.004, (intruder, gap, half)
+        tilted = [sum(str(r) in ("tilts", "topples") for r in _convergence_cell(summary, "regime", intruder, 0.3,
+                                                                                 0.00025, f)) for f in (0.04, 0.125)]
+        assert abs(tilted[0] - tilted[1]) <= 1, (intruder, tilted)
 
 
 # ------------------------------------------------ the calibrated small bed (docs/performance.md section 10)

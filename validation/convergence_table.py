@@ -10,8 +10,10 @@ that has all its seeds:
   seeds and the 95 % confidence half-width (Student t, n - 1 degrees of
   freedom), and the fraction of seeds that tilted (regime tilts or topples);
 - the difference of the means from the reference level (the finest time
-  step done; the default contact time for the stiffness) with the 95 %
-  half-width of that difference (Welch), and whether the interval holds 0;
+  step done; the default contact time for the stiffness), on the seeds
+  both levels have, with the 95 % half-width of that difference (Welch),
+  and whether the interval holds 0;
+- t_c/8 against t_c/25 at Gamma 0.3 over the ten seeds both have;
 - the bed's own response, the surface slip amplitude over the walls'
   (self-averaging: a referee's test of convergence that the seeds' chaos
   does not blur);
@@ -162,7 +164,9 @@ def main(folder):
                                                                               len(regimes))
                     if family is not None and family[1] != v:
                         ref = k * summary[name].sel(variant=family[1], **cell).values
-                        gap, gap_half = difference(ref, values)
+                        # on the seeds both levels have: seeds 1-3 where one level has ten
+                        common = np.isfinite(ref) & np.isfinite(values)
+                        gap, gap_half = difference(ref[common], values[common])
                         line += "   vs %s: %+6.2f +- %5.2f %s" % (family[0], gap, gap_half,
                                                                  "(holds 0)" if abs(gap) <= gap_half else "DIFFERS")
                     print(line)
@@ -192,9 +196,12 @@ def main(folder):
                     intruder, gamma, label, steps[0][0], ", ".join("%.2f" % p for p in parts),
                     ", ".join("%.3f" % e for e in early)))
     print_ten_seeds(summary)
-    print("\n== immersion at the start of the shaking [mm] (mean over seeds; the beds differ with the stiffness)")
+    print("\n== immersion at the start of the shaking [mm] (mean over the seeds every level has; the beds differ "
+          "with the stiffness)")
+    shared = [seed for seed in study.seed.values
+              if all((summary.status.sel(variant=v, seed=seed) == "ok").all() for _, v in every)]
     for label, v in every:
-        start = 1e3 * study["immersion"].sel(variant=v).isel(time=0)
+        start = 1e3 * study["immersion"].sel(variant=v, seed=shared).isel(time=0)
         print("  %-26s %s" % (label, "  ".join("%s %.2f" % (i, float(start.sel(intruder=i).mean()))
                                                for i in study.intruder.values)))
 
