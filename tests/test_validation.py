@@ -598,3 +598,13 @@ def test_regime_bodies_tilt_before_their_depth_settles(regime):
         if np.isfinite(tilt) and np.isfinite(sink):
             first.append(tilt < sink)
     assert len(first) >= 50 and np.mean(first) >= 0.9
+
+
+def test_regime_without_shaking_nothing_sinks_or_turns():
+    """validation/regime-rest: the map's tall bodies and the flat square at Gamma = 0 all stay at rest, so the
+    shaking, not the settling, topples the tall bodies at Gamma = 0.15."""
+    summary = _open("regime-rest")
+    regimes = [str(r) for r in summary["regime"].values.ravel() if str(r)]
+    assert len(regimes) == 6 and set(regimes) == {"at rest"}
+    assert float(np.nanmax(summary["max_rotation"].values)) < 1.0
+    assert float(np.nanmax(np.abs(summary["immersion_after_startup"].values))) < 0.0005
