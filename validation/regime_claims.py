@@ -131,11 +131,10 @@ def print_by_aspect(rows, slide):
     print("  two feet, by depth (every aspect ratio, Gamma >= %g):" % slide)
     for depth in sorted(set(r["feet"][0] for r in rows if r["feet"][0] and r["feet"][0] == r["feet"][1])):
         for aspect in sorted(set(r["aspect"] for r in rows)):
-            width_members = 10.0
             c = pooled(rows, aspect=aspect, feet=lambda f, d=depth: f == (d, d), gamma=lambda g: g >= slide - 1e-9)
             if c[2]:
-                print("    feet %d members (%.2g W) H/W %-4g tilted %-22s toppled %s"
-                      % (depth, depth / width_members, aspect, wilson(c[0], c[2]), wilson(c[1], c[2])))
+                print("    %s (%d members) H/W %-4g tilted %-22s toppled %s"
+                      % (foundation_label((depth, depth)), depth, aspect, wilson(c[0], c[2]), wilson(c[1], c[2])))
 
 
 def print_below_onset(rows, slide, width, member):
