@@ -151,9 +151,8 @@ def gamma_topple(block, depth, phi, gamma_slide, gamma=None):
 
 
 def floating_unstable(block, depth):
-    """Whether the block, floating immersed to ``depth``, is unstable ((W/H)^2 < 6 s (1 - s))."""
-    s = min(1.0, max(0.0, depth / block.total_height))
-    return (block.width / block.total_height) ** 2 < 6.0 * s * (1.0 - s)
+    """Whether the block, floating immersed to ``depth``, is unstable ((W/H)^2 < 6 s (1 - s)): its margin above 1."""
+    return floating_margin(block, depth) > 1.0
 
 
 def floating_margin(block, depth):

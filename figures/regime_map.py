@@ -50,15 +50,15 @@ def foundation_label(feet, width_members=10):
     return "feet %.2g W and %.2g W deep" % (left / float(width_members), right / float(width_members))
 
 
-def _gamma_slide(summary, rows):
-    """The bed's sliding threshold from the summary, else the lowest Γ at which anything sank."""
+def gamma_slide_of(summary):
+    """The bed's sliding threshold: the lowest finite ``gamma_slide`` of the summary (NaN without one)."""
     value = data.get(summary, "gamma_slide")
     if value is not None:
         finite = np.asarray(value.values, dtype=float).ravel()
         finite = finite[np.isfinite(finite)]
         if finite.size:
-            return float(finite.min()), "gamma_slide of the summary"
-    return float("nan"), ""
+            return float(finite.min())
+    return float("nan")
 
 
 def map_and_model(study, summary):
@@ -84,7 +84,7 @@ def map_and_model(study, summary):
     rows = regime_map.regime_table(study, summary)
     width = largest_parameter(study, "intruder_diameter")
     member = largest_parameter(study, "grain_diameter")
-    gamma_slide, _ = _gamma_slide(summary, rows)
+    gamma_slide = gamma_slide_of(summary)
     models = {}
     if rows and math.isfinite(gamma_slide):
         models = dict((name, regime_map.compare_with_model(rows, gamma_slide, width=width, member=member, model=name))
@@ -95,9 +95,9 @@ def map_and_model(study, summary):
 def model_text(model):
     """'M = 1.7 [1.7, 1.7], right on tilted / toppled 80 / 84 % of H/W = 1, 60 / 64 % of the rest'."""
     text = "%s = %.2g [%.2g, %.2g], right on tilted / toppled %s of H/W = 1" % (
-        model["symbol"], model["value"], model["interval"][0], model["interval"][1], _shares(model["train"]))
+        model["symbol"], model["value"], model["interval"][0], model["interval"][1], shares(model["train"]))
     if math.isfinite(model["test"][1]):
-        return text + ", %s of the rest" % _shares(model["test"])
+        return text + ", %s of the rest" % shares(model["test"])
     return text + " (no other aspect ratio to test on)"
 
 
@@ -213,7 +213,7 @@ def _draw_boundary(ax, predicted, side, line):
                 ax.plot([i - 0.5, i + 0.5], [j + 0.5, j + 0.5], solid_capstyle="butt", zorder=4, **line)
 
 
-def _shares(score):
+def shares(score):
     """'80 / 60 %': a score's shares right on tilted and on toppled (analysis.tilt_onset.score)."""
     return "%.0f / %.0f %%" % (100 * score[1], 100 * score[2])
 

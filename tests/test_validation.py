@@ -567,13 +567,7 @@ def test_regime_a_foundation_makes_the_square_topple_and_the_flat_base_does_not(
 
 def test_regime_sinking_below_the_onset_grows_with_the_bodys_height(regime):
     """Below Gamma_s the bed still yields under a tall body: the immersion gained rises with H/W."""
-    summary, study = regime["summary"], regime["study"]
-    from analysis import regime_map
-    gained = {}
-    for where, params in regime_map.run_parameters(study):
-        shape = regime_map.shape_of(params)
-        if shape and float(params["gamma"]) < 0.25 and str(summary["regime"].isel(where).values):
-            gained.setdefault(shape[0], []).append(float(summary["immersion_after_startup"].isel(where).values))
+    gained = regime["claims"].gained_below_onset(regime["study"], regime["summary"], 0.25)
     means = [np.nanmean(gained[a]) for a in (0.5, 1.0, 2.0)]
     assert means[0] < means[1] < means[2] and means[2] > 0.01, means
 
@@ -588,15 +582,8 @@ def test_regime_the_floating_criterion_sorts_the_other_aspect_ratios_toppling(re
 
 def test_regime_bodies_tilt_before_their_depth_settles(regime):
     """Every foundation: the rotation reaches 10 degree before the sink time in >= 90 % of the runs that do both."""
-    summary, study = regime["summary"], regime["study"]
-    from analysis import regime_map
-    first = []
-    for where, params in regime_map.run_parameters(study):
-        if regime_map.shape_of(params) is None:
-            continue
-        tilt, sink = (float(summary[n].isel(where).values) for n in ("tilt_passage_time", "sink_time"))
-        if np.isfinite(tilt) and np.isfinite(sink):
-            first.append(tilt < sink)
+    first = [ratio < 1 for ratios in regime["claims"].tilt_over_sink(regime["study"], regime["summary"]).values()
+             for ratio in ratios]
     assert len(first) >= 50 and np.mean(first) >= 0.9
 
 

@@ -39,7 +39,7 @@ from convergence_table import interval  # noqa: E402
 
 from analysis import regime_map, tilt_onset  # noqa: E402
 from analysis.thresholds import wilson_interval  # noqa: E402
-from figures.regime_map import MODEL_NAMES, foundation_label, map_and_model  # noqa: E402
+from figures.regime_map import MODEL_NAMES, foundation_label, gamma_slide_of, map_and_model, shares  # noqa: E402
 
 #: the contrast at H/W = 1 is pooled over these Gamma: from the sliding onset, below the strongest
 CONTRAST_GAMMA = (0.25, 0.35, 0.6)
@@ -75,11 +75,6 @@ def fisher(a, b):
 def shapes(rows):
     """The (aspect, feet) of the map, sorted."""
     return sorted(set((r["aspect"], r["feet"]) for r in rows))
-
-
-def gamma_slide(summary):
-    values = np.asarray(summary["gamma_slide"].values, dtype=float).ravel()
-    return float(np.nanmin(values))
 
 
 def print_map(rows):
@@ -151,15 +146,8 @@ def print_below_onset(rows, slide, width, member):
                  "unstable" if unstable else "stable"))
 
 
-def shares(score):
-    """'80 / 60 %' of a score: right on tilted, right on toppled."""
-    return "%.0f / %.0f %%" % (100 * score[1], 100 * score[2])
-
-
-def print_sinking_below_onset(study, summary, slide):
-    """The immersion gained after the start-up below Γ_s, per aspect ratio over every foundation and seed."""
-    print("\n== immersion gained after the start-up below Gamma_s = %g [mm], every foundation and seed "
-          "(mean ± 95 %% half-width, range)" % slide)
+def gained_below_onset(study, summary, slide):
+    """{H/W: [immersion gained after the start-up (m)]} of the judged runs below Γ_s, every foundation and seed."""
     gained = {}
     for where, params in regime_map.run_parameters(study):
         shape = regime_map.shape_of(params)
@@ -167,9 +155,17 @@ def print_sinking_below_onset(study, summary, slide):
             continue
         value = float(summary["immersion_after_startup"].isel(where).values)
         if math.isfinite(value):
-            gained.setdefault(shape[0], []).append(1e3 * value)
+            gained.setdefault(shape[0], []).append(value)
+    return gained
+
+
+def print_sinking_below_onset(study, summary, slide):
+    """The immersion gained after the start-up below Γ_s, per aspect ratio over every foundation and seed."""
+    print("\n== immersion gained after the start-up below Gamma_s = %g [mm], every foundation and seed "
+          "(mean ± 95 %% half-width, range)" % slide)
+    gained = gained_below_onset(study, summary, slide)
     for aspect in sorted(gained):
-        v = np.array(gained[aspect])
+        v = 1e3 * np.array(gained[aspect])
         mean, half, n = interval(v)
         print("  H/W %-4g %5.1f ± %4.1f (n=%d, %.1f-%.1f)" % (aspect, mean, half, n, v.min(), v.max()))
 
@@ -266,8 +262,8 @@ def print_frozen(study, summary, width, member, slide):
                  shares(scores[0]), shares(scores[1])))
 
 
-def print_passage_times(study, summary):
-    print("\n== time to tilt 10 degree against the sink time, runs that tilted (median ratio, share tilting first)")
+def tilt_over_sink(study, summary):
+    """{feet: [time to tilt 10° / sink time]} of the judged runs that did both."""
     groups = {}
     for where, params in regime_map.run_parameters(study):
         shape = regime_map.shape_of(params)
@@ -277,6 +273,12 @@ def print_passage_times(study, summary):
         sink = float(summary["sink_time"].isel(where).values)
         if math.isfinite(tilt) and math.isfinite(sink):
             groups.setdefault(shape[1], []).append(tilt / sink)
+    return groups
+
+
+def print_passage_times(study, summary):
+    print("\n== time to tilt 10 degree against the sink time, runs that tilted (median ratio, share tilting first)")
+    groups = tilt_over_sink(study, summary)
     for feet in sorted(groups):
         ratio = np.array(groups[feet])
         print("  %-26s n %3d  median %.2f  tilted first %d/%d" % (foundation_label(feet), ratio.size, np.median(ratio),
@@ -285,7 +287,7 @@ def print_passage_times(study, summary):
 
 def main(folder):
     study, summary, rows, models, width, member = load(folder)
-    slide = gamma_slide(summary)
+    slide = gamma_slide_of(summary)
     judged = sum(r["seeds"] for r in rows)
     print("regime: %d runs judged over %d shapes x %d Gamma; Gamma_s = %g; W = %.0f mm"
           % (judged, len(shapes(rows)), len(set(r["gamma"] for r in rows)), slide, 1e3 * width))
