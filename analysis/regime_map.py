@@ -7,7 +7,8 @@ parameters (the study's ``provenance``), so that it works whichever
 parameters the sweep varied and however the study lays them out, and
 gathers per shape and Gamma what the summary says: the fraction of seeds
 that tilted (tilts or topples) with its Wilson interval, the most common
-regime, the mean final immersion, the runs that turned past the shape's
+regime, the mean final immersion and the mean immersion at the tilt's
+onset (:func:`onset_immersion`), the runs that turned past the shape's
 own overturn angle (the regime's topple threshold is the brief's 45 degree
 for every shape), the median times to sink and to tilt, the seeds that
 never settled or never tilted counted as censored (:func:`censored_median`),
@@ -25,7 +26,7 @@ from . import tilt_onset
 
 #: columns of a :func:`regime_table` row
 COLUMNS = ("aspect", "feet", "gamma", "seeds", "tilted", "toppled", "fraction_tilted", "fraction_tilted_lo",
-           "fraction_tilted_hi", "regime", "final_immersion", "overturn_angle", "past_overturn",
+           "fraction_tilted_hi", "regime", "final_immersion", "onset_immersion", "overturn_angle", "past_overturn",
            "sink_time_median", "tilt_passage_median", "floor_clearance")
 
 
@@ -41,6 +42,32 @@ def censored_median(times):
         return float("nan")
     middle = t[(t.size - 1) // 2:t.size // 2 + 1]
     return float(np.mean(middle)) if np.isfinite(middle).all() else float("nan")
+
+
+def onset_immersion(time, immersion, tilt_passage_time):
+    """The immersion (m) when the rotation first reached the tilt threshold; the final one if it never did.
+
+    The models' input for a body that tilted (:mod:`analysis.tilt_onset`):
+    its final immersion is measured after the body turned, and for one
+    that toppled onto its side it is the depth of a different shape, so
+    it cannot be the depth that decided the turn.  A body that never
+    tilted is decided by its final immersion.
+
+    Parameters
+    ----------
+    time, immersion : array
+        The run's record (s, m); NaN past its end.
+    tilt_passage_time : float
+        First time the rotation reached the threshold (s); NaN if never.
+    """
+    t, z = np.asarray(time, float), np.asarray(immersion, float)
+    ok = np.isfinite(t) & np.isfinite(z)
+    if not ok.any():
+        return float("nan")
+    t, z = t[ok], z[ok]
+    if np.isfinite(tilt_passage_time):
+        return float(np.interp(tilt_passage_time, t, z))
+    return float(z[-1])
 
 
 def _member(params):
@@ -110,6 +137,11 @@ def regime_table(study, summary):
             if name not in summary:
                 return np.full(len(judged_cells), np.nan)
             return np.array([float(summary[name].isel(w).values) for w in judged_cells])
+        if "immersion" in study:
+            onset = [onset_immersion(study["time"].values, study["immersion"].isel(w).values, t)
+                     for w, t in zip(judged_cells, of_judged("tilt_passage_time"))]
+        else:   # a study without the record (a hand-made one): the final immersion, the only one known
+            onset = of_judged("final_immersion")
         width = float(params["intruder_diameter"])
         overturn = tilt_onset.Block(width, shape[0] * width, feet=shape[1], member=_member(params)).overturn_angle
         clearance = of_judged("floor_clearance")
@@ -122,6 +154,7 @@ def regime_table(study, summary):
             ("fraction_tilted_hi", float(summary["fraction_tilted_hi"].isel(pick))),
             ("regime", Counter(judged).most_common(1)[0][0] if judged else ""),
             ("final_immersion", float(np.nanmean(immersion)) if np.isfinite(immersion).any() else float("nan")),
+            ("onset_immersion", float(np.nanmean(onset)) if np.isfinite(onset).any() else float("nan")),
             ("overturn_angle", overturn),
             ("past_overturn", int((of_judged("max_rotation") > overturn).sum())),
             # a run whose depth never settled is censored too; a summary without the times gives NaN
@@ -138,25 +171,34 @@ def blocks(rows, width, member):
     return [tilt_onset.Block(width, row["aspect"] * width, feet=row["feet"], member=member) for row in rows]
 
 
-def model_cases(rows, width=0.04, member=0.004):
+#: the immersions a model can take as its input: a column of :func:`regime_table`
+DEPTHS = ("final_immersion", "onset_immersion")
+#: the models' input by default: the depth that decided the turn (:func:`onset_immersion`), not the final one
+MODEL_DEPTH = "onset_immersion"
+
+
+def model_cases(rows, width=0.04, member=0.004, depth=MODEL_DEPTH):
     """(rows judged, their :class:`tilt_onset.Block`, the cases :func:`tilt_onset.score` takes) of a map.
 
-    A row is judged when it has a seed with a regime and a finite mean
-    final immersion, the models' input.
+    A row is judged when it has a seed with a regime and a finite
+    ``depth`` (one of :data:`DEPTHS`), the models' input.
     """
-    judged = [r for r in rows if r["seeds"] > 0 and np.isfinite(r["final_immersion"])]
+    if depth not in DEPTHS:
+        raise ValueError("depth: %r is not one of %s" % (depth, ", ".join(DEPTHS)))
+    judged = [r for r in rows if r["seeds"] > 0 and np.isfinite(r[depth])]
     shapes = blocks(judged, width, member)
-    cases = [(b, r["gamma"], r["final_immersion"], r["seeds"], r["tilted"], r["toppled"])
+    cases = [(b, r["gamma"], r[depth], r["seeds"], r["tilted"], r["toppled"])
              for b, r in zip(shapes, judged)]
     return judged, shapes, cases
 
 
 def compare_with_model(rows, gamma_slide, width=0.04, member=0.004, train=lambda row: row["aspect"] == 1.0,
-                       model="coulomb", **kw):
+                       model="coulomb", depth=MODEL_DEPTH, **kw):
     """Fit a model's one parameter on the rows ``train`` selects and score it on the others.
 
-    Each row's immersion is its seeds' mean final immersion (the model's
-    input, :mod:`analysis.tilt_onset`).
+    Each row's immersion, the model's input (:mod:`analysis.tilt_onset`),
+    is its seeds' mean ``depth``: by default the immersion at the tilt's
+    onset (:func:`onset_immersion`), or the final immersion.
 
     Parameters
     ----------
@@ -168,20 +210,23 @@ def compare_with_model(rows, gamma_slide, width=0.04, member=0.004, train=lambda
     Returns
     -------
     dict
-        ``model``, its parameter's ``symbol``, the fitted ``value`` and its
-        ``interval``; ``train`` and ``test`` (:func:`analysis.tilt_onset.score`:
+        ``model``, the ``depth`` it took, its parameter's ``symbol``, the
+        fitted ``value``, its ``interval`` of values as likely and its
+        ``bootstrap`` interval over the fitted cells
+        (:func:`analysis.tilt_onset.bootstrap`); ``train`` and ``test`` (:func:`analysis.tilt_onset.score`:
         loss per case, share right on tilted, share right on toppled);
         ``predicted``: the model's regime per (aspect, feet, gamma).
     """
     predictor, grid, symbol = tilt_onset.MODELS[model]
-    judged, shapes, cases = model_cases(rows, width, member)
+    judged, shapes, cases = model_cases(rows, width, member, depth)
     fit = [c for c, r in zip(cases, judged) if train(r)]
     rest = [c for c, r in zip(cases, judged) if not train(r)]
     value, interval, _ = tilt_onset.fit(fit, gamma_slide, grid=grid, predictor=predictor, **kw)
+    resampled = tilt_onset.bootstrap(fit, gamma_slide, grid=grid, predictor=predictor, **kw)
     predicted = OrderedDict(((r["aspect"], r["feet"], r["gamma"]),
-                             predictor(b, r["gamma"], r["final_immersion"], value, gamma_slide, **kw))
+                             predictor(b, r["gamma"], r[depth], value, gamma_slide, **kw))
                             for b, r in zip(shapes, judged))
     scored = dict(predictor=predictor, **kw)
-    return {"model": model, "symbol": symbol, "value": value, "interval": interval,
-            "train": tilt_onset.score(fit, value, gamma_slide, **scored),
+    return {"model": model, "depth": depth, "symbol": symbol, "value": value, "interval": interval,
+            "bootstrap": resampled, "train": tilt_onset.score(fit, value, gamma_slide, **scored),
             "test": tilt_onset.score(rest, value, gamma_slide, **scored), "predicted": predicted}

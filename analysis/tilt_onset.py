@@ -206,6 +206,20 @@ def _probabilities(regime):
     return tilted, toppled
 
 
+def case_loss(case, value, gamma_slide, predictor=None, **kw):
+    """(negative log-likelihood, right on tilted, right on toppled) of one case under the parameter ``value``.
+
+    The case's seeds are binomial draws of the model's (P tilted, P
+    toppled) of its predicted regime (:func:`_probabilities`).
+    """
+    block, gamma, depth, n, k_tilt, k_top = case
+    regime = (predictor or predict)(block, gamma, depth, value, gamma_slide, **kw)
+    p_tilt, p_top = _probabilities(regime)
+    loss = -(k_tilt * math.log(p_tilt) + (n - k_tilt) * math.log(1 - p_tilt))
+    loss -= k_top * math.log(p_top) + (n - k_top) * math.log(1 - p_top)
+    return (loss, (regime in (TILTS, TOPPLES)) == (k_tilt > n / 2.0), (regime == TOPPLES) == (k_top > n / 2.0))
+
+
 def score(cases, phi, gamma_slide, predictor=None, **kw):
     """How well φ predicts ``cases``: (negative log-likelihood per case, share right on tilted, share right on toppled).
 
@@ -221,21 +235,27 @@ def score(cases, phi, gamma_slide, predictor=None, **kw):
     Parameters
     ----------
     cases : list of (Block, gamma, depth, seeds, tilted, toppled)
-        The DEM map: per shape and Γ the final immersion (m), the seeds
-        judged, and how many tilted (tilts or topples) and toppled.
+        The DEM map: per shape and Γ the immersion (m) the model takes,
+        the seeds judged, and how many tilted (tilts or topples) and
+        toppled.
     """
     if not cases:
         return math.nan, math.nan, math.nan
-    predictor = predictor or predict
-    loss, right, right_topple = 0.0, 0, 0
-    for block, gamma, depth, n, k_tilt, k_top in cases:
-        regime = predictor(block, gamma, depth, phi, gamma_slide, **kw)
-        p_tilt, p_top = _probabilities(regime)
-        loss -= k_tilt * math.log(p_tilt) + (n - k_tilt) * math.log(1 - p_tilt)
-        loss -= k_top * math.log(p_top) + (n - k_top) * math.log(1 - p_top)
-        right += (regime in (TILTS, TOPPLES)) == (k_tilt > n / 2.0)
-        right_topple += (regime == TOPPLES) == (k_top > n / 2.0)
-    return loss / len(cases), right / float(len(cases)), right_topple / float(len(cases))
+    each = np.array([case_loss(c, phi, gamma_slide, predictor=predictor, **kw) for c in cases], dtype=float)
+    return tuple(float(v) for v in each.mean(axis=0))
+
+
+def loss_matrix(cases, gamma_slide, grid, predictor=None, **kw):
+    """Each case's negative log-likelihood at each value of ``grid``: an array (cases, grid)."""
+    return np.array([[case_loss(c, value, gamma_slide, predictor=predictor, **kw)[0] for value in grid]
+                     for c in cases], dtype=float).reshape(len(cases), len(grid))
+
+
+def _best(losses, grid):
+    """(value, interval, loss) of the lowest of ``losses`` over ``grid``: the middle of the interval of values as likely."""
+    best = np.flatnonzero(losses <= losses.min() + 1e-9)
+    pick = best[len(best) // 2]
+    return float(grid[pick]), (float(grid[best[0]]), float(grid[best[-1]])), float(losses[pick])
 
 
 def fit(cases, gamma_slide, grid=PHI_GRID, predictor=None, **kw):
@@ -258,10 +278,33 @@ def fit(cases, gamma_slide, grid=PHI_GRID, predictor=None, **kw):
         loss.  A step-function model only brackets its parameter: the
         interval is the answer, the middle a convention.
     """
-    losses = np.array([score(cases, value, gamma_slide, predictor=predictor, **kw)[0] for value in grid])
-    best = np.flatnonzero(losses <= losses.min() + 1e-9)
-    pick = best[len(best) // 2]
-    return float(grid[pick]), (float(grid[best[0]]), float(grid[best[-1]])), float(losses[pick])
+    return _best(loss_matrix(cases, gamma_slide, grid, predictor=predictor, **kw).mean(axis=0), grid)
+
+
+def bootstrap(cases, gamma_slide, grid=PHI_GRID, predictor=None, draws=1000, level=0.95, seed=0, **kw):
+    """The parameter's bootstrap interval: refitted on the cases drawn again with replacement.
+
+    The interval of values as likely as the best (:func:`fit`) says how
+    sharply the fitted cells bracket the parameter; this one says how much
+    it would move with other cells of the same kind, the sampling error of
+    a map of few cells.  Each draw's value is the middle of its best
+    interval, as :func:`fit` takes it (a percentile bootstrap of that
+    estimator; a draw without an informative cell is flat over the grid
+    and gives its middle).
+
+    Returns
+    -------
+    (float, float)
+        The ``level`` percentile interval of the refitted values.
+    """
+    if not cases:
+        return math.nan, math.nan
+    matrix = loss_matrix(cases, gamma_slide, grid, predictor=predictor, **kw)
+    rng = np.random.default_rng(seed)
+    counts = rng.multinomial(len(cases), np.full(len(cases), 1.0 / len(cases)), size=draws)
+    values = [_best(weights @ matrix, grid)[0] for weights in counts]
+    tail = 100 * (1 - level) / 2
+    return float(np.percentile(values, tail)), float(np.percentile(values, 100 - tail))
 
 
 def fit_phi(cases, gamma_slide, grid=PHI_GRID, **kw):

@@ -93,9 +93,15 @@ def map_and_model(study, summary):
 
 
 def model_text(model):
-    """'M = 1.7 [1.7, 1.7], right on tilted / toppled 80 / 84 % of H/W = 1, 60 / 64 % of the rest'."""
-    text = "%s = %.2g [%.2g, %.2g], right on tilted / toppled %s of H/W = 1" % (
-        model["symbol"], model["value"], model["interval"][0], model["interval"][1], shares(model["train"]))
+    """'M = 2.6 [1.9, 2.7] (bootstrap 1.4-5.3), right on tilted / toppled 88 / 84 % of H/W = 1, 62 / 90 % of the rest'.
+
+    The first interval holds the values as likely as the best, the
+    bootstrap one the values refitted on the cells drawn again
+    (:func:`analysis.tilt_onset.bootstrap`).
+    """
+    text = "%s = %.2g [%.2g, %.2g] (bootstrap %.2g-%.2g), right on tilted / toppled %s of H/W = 1" % (
+        model["symbol"], model["value"], model["interval"][0], model["interval"][1], model["bootstrap"][0],
+        model["bootstrap"][1], shares(model["train"]))
     if math.isfinite(model["test"][1]):
         return text + ", %s of the rest" % shares(model["test"])
     return text + " (no other aspect ratio to test on)"

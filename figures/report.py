@@ -335,7 +335,8 @@ def _regime_map(whole, whole_summary):
              "went beyond it (the rule's topple threshold is 45° for every shape). The times are medians over "
              "the seeds, a seed that never settled (sink) or never turned 10° (tilt) counted as censored, "
              "and no median where fewer than half crossed. A seed may turn past 10° and come back, so the "
-             "time to 10° can exist where most seeds end upright.", ""]
+             "time to 10° can exist where most seeds end upright. The immersion at 10° is the seeds' mean "
+             "immersion when their rotation first reached 10° (the final one for a seed that never did).", ""]
     body = []
     waiting = sum(r["seeds"] == 0 for r in rows)
     for r in rows:
@@ -347,12 +348,12 @@ def _regime_map(whole, whole_summary):
             "%d" % judged, _fraction_text(r["fraction_tilted"], r["fraction_tilted_lo"], r["fraction_tilted_hi"])
             if judged else DASH,
             "%d/%d" % (r["toppled"], judged), "%d/%d (%.0f°)" % (r["past_overturn"], judged, r["overturn_angle"]),
-            r["regime"] or DASH, fmt(1e3 * r["final_immersion"], 3),
+            r["regime"] or DASH, fmt(1e3 * r["final_immersion"], 3), fmt(1e3 * r["onset_immersion"], 3),
             fmt(r["sink_time_median"], 3), fmt(r["tilt_passage_median"], 3),
             fmt(r["floor_clearance"] / member, 2)))
     lines += _table(("H/W", "foundation", "Γ", "seeds", "fraction tilted [95 %]", "toppled (45°)",
-                     "past its overturn angle", "most common regime", "immersion [mm]", "sink time [s]",
-                     "time to 10° [s]", "closest to the floor [grains]"), body) + [""]
+                     "past its overturn angle", "most common regime", "immersion [mm]", "immersion at 10° [mm]",
+                     "sink time [s]", "time to 10° [s]", "closest to the floor [grains]"), body) + [""]
     if waiting:
         lines += ["%d of the %d cells (shape and Γ) have no judged run yet and are left out of the table."
                   % (waiting, len(rows)), ""]
@@ -361,7 +362,9 @@ def _regime_map(whole, whole_summary):
     else:
         lines += ["Two models of the boundary (`analysis/tilt_onset.py`, docs/regime.md), each with one parameter "
                   "fitted on the H/W = 1 shapes and tested on the others; right means the model's regime agrees "
-                  "with the majority of a cell's seeds on tilted or not and on toppled or not:", ""]
+                  "with the majority of a cell's seeds on tilted or not and on toppled or not. Their input is a cell's "
+                  "mean immersion at 10° (a seed that never turned 10°: its final immersion), the depth that "
+                  "decided the turn; a toppled body's final immersion is that of a body on its side:", ""]
         lines += ["- %s: %s." % (MODEL_NAMES[name], model_text(models[name])) for name in sorted(models)] + [""]
     return lines
 

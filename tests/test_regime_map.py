@@ -64,6 +64,17 @@ def test_the_table_gathers_each_shape_and_gamma():
     assert floating["symbol"] == "M" and floating["interval"][0] <= floating["value"] <= floating["interval"][1]
 
 
+def test_the_onset_immersion_is_the_depth_when_the_rotation_first_reached_the_threshold():
+    t = np.array([0.0, 1.0, 2.0, 3.0, np.nan])
+    z = np.array([0.0, 0.01, 0.02, 0.05, np.nan])      # NaN past the run's end
+    assert M.onset_immersion(t, z, 1.5) == pytest.approx(0.015)
+    # a body that never tilted is decided by its final immersion
+    assert M.onset_immersion(t, z, float("nan")) == pytest.approx(0.05)
+    assert np.isnan(M.onset_immersion(t, np.full(5, np.nan), 1.0))
+    with pytest.raises(ValueError, match="depth"):
+        M.model_cases([], depth="immersion")
+
+
 def test_the_censored_median_needs_more_than_half_the_runs_to_cross():
     nan = float("nan")
     assert M.censored_median([1.0, 2.0, nan]) == 2.0

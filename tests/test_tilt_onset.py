@@ -116,3 +116,21 @@ def test_the_fit_recovers_the_floating_margin_from_a_map_the_floating_model_made
     # the Coulomb-torque model cannot make the same map exactly: the two models differ
     phi = T.fit_phi(cases, slide)[0]
     assert T.score(cases, phi, slide)[2] < 1.0
+
+
+def test_the_bootstrap_interval_holds_the_fit_and_narrows_with_more_cells_of_the_same_kind():
+    """A footed square that topples in more of its seeds the stronger Γ from 0.65 on brackets φ near 0.65: the
+    bootstrap holds the fitted value and is wider than the bracket, and ten copies of each cell (the same map,
+    sampled ten times as densely) shrink it to the bracket's middle."""
+    import numpy as np
+    from analysis import tilt_onset as T
+    square, footed = T.Block(0.04, 0.04), T.Block(0.04, 0.04, feet=(2, 2))
+    cases = [(footed, g, 0.015, 3, 3, k) for g, k in ((0.3, 0), (0.63, 0), (0.65, 1), (0.67, 2), (0.69, 3),
+                                                     (0.72, 3), (0.9, 3))]
+    cases += [(square, g, 0.01, 3, 0, 0) for g in (0.3, 0.6, 1.2)]
+    value, (lo_fit, hi_fit), _ = T.fit(cases, 0.25)
+    assert 0.55 < lo_fit <= value <= hi_fit < 0.75
+    lo, hi = T.bootstrap(cases, 0.25, draws=300)
+    assert lo < lo_fit and hi > hi_fit and lo <= value <= hi
+    assert T.bootstrap(cases * 10, 0.25, draws=300) == (value, value)
+    assert all(np.isnan(T.bootstrap([], 0.25)))

@@ -133,16 +133,18 @@ def print_by_aspect(rows, slide):
 
 
 def print_below_onset(rows, slide, width, member):
-    print("\n== below the sliding onset (Gamma < %g): immersion, tilted, toppled; floating stability at that immersion"
-          % slide)
+    print("\n== below the sliding onset (Gamma < %g): immersion (final, at 10°), tilted, toppled; floating stability "
+          "at the immersion at 10° (the final one where no seed turned 10°)" % slide)
     for r in rows:
         if r["gamma"] >= slide - 1e-9 or not r["seeds"]:
             continue
         block = tilt_onset.Block(width, r["aspect"] * width, feet=r["feet"], member=member)
-        unstable = tilt_onset.floating_unstable(block, r["final_immersion"]) if math.isfinite(r["final_immersion"]) else None
-        print("  H/W %-4g %-26s Gamma %-5g immersion %5.1f mm (s = %.2f)  tilted %d/%d toppled %d/%d  floating %s"
-              % (r["aspect"], foundation_label(r["feet"]), r["gamma"], 1e3 * r["final_immersion"],
-                 r["final_immersion"] / block.total_height, r["tilted"], r["seeds"], r["toppled"], r["seeds"],
+        depth = r[regime_map.MODEL_DEPTH]
+        unstable = tilt_onset.floating_unstable(block, depth) if math.isfinite(depth) else None
+        print("  H/W %-4g %-26s Gamma %-5g immersion %5.1f mm, at 10° %5.1f mm (s = %.2f)  tilted %d/%d "
+              "toppled %d/%d  floating %s"
+              % (r["aspect"], foundation_label(r["feet"]), r["gamma"], 1e3 * r["final_immersion"], 1e3 * depth,
+                 depth / block.total_height, r["tilted"], r["seeds"], r["toppled"], r["seeds"],
                  "unstable" if unstable else "stable"))
 
 
@@ -172,10 +174,18 @@ def print_sinking_below_onset(study, summary, slide):
 
 def print_model(rows, model, slide, width, member):
     name = MODEL_NAMES[model["model"]]
-    print("\n== the %s, Gamma_s = %g; right on tilted / toppled, by the majority of seeds" % (name, slide))
-    print("  %s fitted on H/W = 1: %.2f [%.2f, %.2f]; right on %s of its cells, %s of the others"
-          % (model["symbol"], model["value"], model["interval"][0], model["interval"][1], shares(model["train"]),
-             shares(model["test"])))
+    print("\n== the %s, Gamma_s = %g, immersion at 10° as input; right on tilted / toppled, by the majority of seeds"
+          % (name, slide))
+    print("  %s fitted on H/W = 1: %.2f [%.2f, %.2f], bootstrap over its cells [%.2f, %.2f]; right on %s of its "
+          "cells, %s of the others"
+          % (model["symbol"], model["value"], model["interval"][0], model["interval"][1], model["bootstrap"][0],
+             model["bootstrap"][1], shares(model["train"]), shares(model["test"])))
+    final = regime_map.compare_with_model(rows, slide, width=width, member=member, model=model["model"],
+                                          depth="final_immersion")
+    print("  with the final immersion as input instead: %s %.2f [%.2f, %.2f], bootstrap [%.2f, %.2f]; right on %s "
+          "of H/W = 1, %s of the others"
+          % (final["symbol"], final["value"], final["interval"][0], final["interval"][1], final["bootstrap"][0],
+             final["bootstrap"][1], shares(final["train"]), shares(final["test"])))
     for aspect in sorted(set(r["aspect"] for r in rows)):
         held = regime_map.compare_with_model(rows, slide, width=width, member=member, model=model["model"],
                                              train=lambda r, a=aspect: r["aspect"] != a)
@@ -214,7 +224,8 @@ BASELINES = (
 
 def print_baselines(rows, models, width, member, slide):
     """The share of cells where each rule, and each model, says tilted / toppled as the majority of seeds does."""
-    judged = [r for r in rows if r["seeds"] and math.isfinite(r["final_immersion"])]
+    depth = regime_map.MODEL_DEPTH
+    judged = [r for r in rows if r["seeds"] and math.isfinite(r[depth])]
     tilted = np.array([r["tilted"] > r["seeds"] / 2.0 for r in judged])
     toppled = np.array([r["toppled"] > r["seeds"] / 2.0 for r in judged])
     shapes_ = regime_map.blocks(judged, width, member)
@@ -224,7 +235,7 @@ def print_baselines(rows, models, width, member, slide):
         guesses.append(("the %s (%s fitted on H/W = 1)" % (MODEL_NAMES[key], model["symbol"]),
                         [s in ("tilts", "topples") for s in said], [s == "topples" for s in said]))
     for name, tilts, topples in BASELINES:
-        cells = [(b, r["gamma"], r["final_immersion"], slide) for b, r in zip(shapes_, judged)]
+        cells = [(b, r["gamma"], r[depth], slide) for b, r in zip(shapes_, judged)]
         guesses.append((name, [bool(tilts(*c)) for c in cells], [bool(topples(*c)) for c in cells]))
     square = np.array([r["aspect"] == 1.0 for r in judged])
     print("  against rules without a parameter, right on tilted / toppled: H/W = 1 | the others | all")
@@ -240,26 +251,35 @@ def seeds_only(study, summary, seeds):
     return regime_map.regime_table(study.isel(pick), summary.isel(pick))
 
 
-def print_frozen(study, summary, width, member, slide):
-    """Each model fitted on seed 1's H/W = 1 cells, frozen, and scored on seed 2's runs alone.
+#: the frozen tests: the seeds each model is fitted on (its H/W = 1 cells), and the seeds it is then scored on.
+#: The floating model's form was chosen after seed 1, the immersion at 10° as the models' input after seed 2
+#: (before seed 3 was collected), so each test scores runs new to the choices made before it.
+FROZEN = (({1}, {2}), ({1, 2}, {3}))
 
-    The floating model's form was chosen after seed 1; seed 2's runs are
-    new to both models, and the other aspect ratios' to both fits.
-    """
-    if len(study.seed) < 2:
-        return
-    first, second = seeds_only(study, summary, {1}), seeds_only(study, summary, {2})
-    print("\n== fitted on seed 1 (H/W = 1), frozen, scored on seed 2 alone: right on tilted / toppled")
-    _, _, cases = regime_map.model_cases(second, width, member)
-    square = [c for c in cases if abs(c[0].height - c[0].width) < 1e-12]
-    others = [c for c in cases if abs(c[0].height - c[0].width) >= 1e-12]
-    for key in sorted(tilt_onset.MODELS):
-        fitted = regime_map.compare_with_model(first, slide, width=width, member=member, model=key)
-        predictor = tilt_onset.MODELS[key][0]
-        scores = [tilt_onset.score(c, fitted["value"], slide, predictor=predictor) for c in (square, others)]
-        print("  %-22s %s = %.2f [%.2f, %.2f] on seed 1; on seed 2: H/W = 1 %s, the others %s"
-              % (MODEL_NAMES[key], fitted["symbol"], fitted["value"], fitted["interval"][0], fitted["interval"][1],
-                 shares(scores[0]), shares(scores[1])))
+
+def print_frozen(study, summary, width, member, slide):
+    """Each model fitted on the H/W = 1 cells of some seeds, frozen, and scored on later seeds' runs alone."""
+    have = set(int(s) for s in study.seed.values)
+    for fitted_on, scored_on in FROZEN:
+        if not (fitted_on | scored_on) <= have:
+            continue
+        first, later = seeds_only(study, summary, fitted_on), seeds_only(study, summary, scored_on)
+        print("\n== fitted on seed%s %s (H/W = 1), frozen, scored on seed%s %s alone: right on tilted / toppled"
+              % ("s" if len(fitted_on) > 1 else "", "+".join(map(str, sorted(fitted_on))),
+                 "s" if len(scored_on) > 1 else "", "+".join(map(str, sorted(scored_on)))))
+        _, _, cases = regime_map.model_cases(later, width, member)
+        if not cases:
+            print("  no judged run of the later seeds yet")
+            continue
+        square = [c for c in cases if abs(c[0].height - c[0].width) < 1e-12]
+        others = [c for c in cases if abs(c[0].height - c[0].width) >= 1e-12]
+        for key in sorted(tilt_onset.MODELS):
+            fitted = regime_map.compare_with_model(first, slide, width=width, member=member, model=key)
+            predictor = tilt_onset.MODELS[key][0]
+            scores = [tilt_onset.score(c, fitted["value"], slide, predictor=predictor) for c in (square, others)]
+            print("  %-22s %s = %.2f [%.2f, %.2f]; on the later seeds: H/W = 1 %s, the others %s"
+                  % (MODEL_NAMES[key], fitted["symbol"], fitted["value"], fitted["interval"][0],
+                     fitted["interval"][1], shares(scores[0]), shares(scores[1])))
 
 
 def tilt_over_sink(study, summary):
