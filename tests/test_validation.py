@@ -442,7 +442,10 @@ def _convergence_cell(summary, name, intruder, gamma, contact_time, timestep_fra
     cell = summary.sel(intruder=intruder, gamma=gamma, variant=variant)
     if seeds is not None:
         cell = cell.sel(seed=list(seeds))
-    return cell[name].values[cell["status"].values != "absent"]
+    if VALIDATION not in sys.path:
+        sys.path.insert(0, VALIDATION)
+    from convergence_table import designed
+    return cell[name].values[designed(cell["status"].values)]
 
 
 def test_the_immersion_agrees_across_time_steps_and_stiffness_at_three_seeds():

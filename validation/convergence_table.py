@@ -34,6 +34,9 @@ import xarray as xr
 from scipy import stats
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(HERE))
+from results_schema.layout import ABSENT  # noqa: E402
+
 #: the default contact time (s) and time step fraction of model 3
 CONTACT, FRACTION = 0.00025, 0.125
 ROWS = (("final_immersion", "immersion [mm]", 1e3), ("final_tilt_folded", "folded tilt [deg]", 1.0),
@@ -88,6 +91,11 @@ def levels(summary):
     return out
 
 
+def designed(status):
+    """Which of a cell's statuses are runs of the design (done or not): every one but the absent."""
+    return np.asarray(status) != ABSENT
+
+
 def complete(summary, levels_, **cell):
     """The levels whose every designed seed of ``cell`` (intruder, gamma) is done.
 
@@ -97,8 +105,8 @@ def complete(summary, levels_, **cell):
     out = []
     for label, v in levels_:
         status = summary.status.sel(variant=v, **cell).values
-        designed = status != "absent"
-        if designed.any() and (status[designed] == "ok").all():
+        runs = designed(status)
+        if runs.any() and (status[runs] == "ok").all():
             out.append((label, v))
     return out
 
