@@ -7,8 +7,8 @@ parameters (the study's ``provenance``), so that it works whichever
 parameters the sweep varied and however the study lays them out, and
 gathers per shape and Gamma what the summary says: the fraction of seeds
 that tilted (tilts or topples) with its Wilson interval, the most common
-regime, the mean final immersion and the mean immersion at the tilt's
-onset (:func:`onset_immersion`), the runs that turned past the shape's
+regime, the mean final immersion and the models' input, the depth of the
+base's middle when most seeds had tilted (:func:`onset_immersion`), the runs that turned past the shape's
 own overturn angle (the regime's topple threshold is the brief's 45 degree
 for every shape), the median times to sink and to tilt, the seeds that
 never settled or never tilted counted as censored (:func:`censored_median`),
@@ -44,30 +44,69 @@ def censored_median(times):
     return float(np.mean(middle)) if np.isfinite(middle).all() else float("nan")
 
 
-def onset_immersion(time, immersion, tilt_passage_time):
-    """The immersion (m) when the rotation first reached the tilt threshold; the final one if it never did.
+def base_depth(immersion, tilt_folded, width):
+    """The depth (m) of the middle of a base tilted by ``tilt_folded`` (degree) whose lowest point is ``immersion`` deep.
 
-    The models' input for a body that tilted (:mod:`analysis.tilt_onset`):
-    its final immersion is measured after the body turned, and for one
-    that toppled onto its side it is the depth of a different shape, so
-    it cannot be the depth that decided the turn.  A body that never
-    tilted is decided by its final immersion.
+    The store's immersion is that of the body's lowest point, a corner of
+    a tilted base, (W / 2) sin θ below the base's middle (3.5 mm at 10°
+    for W = 40 mm); the models' envelope is upright at the depth of the
+    base's middle.
+    """
+    return immersion - 0.5 * width * np.sin(np.radians(np.clip(tilt_folded, 0.0, 90.0)))
+
+
+def window_mean(time, values, at, period):
+    """The mean of ``values`` over one shaking ``period`` centred on ``at`` (NaN samples left out).
+
+    One value inside a cycle scatters by the cycle's own motion; the
+    cycle's mean does not.
+    """
+    t, v = np.asarray(time, float), np.asarray(values, float)
+    inside = np.isfinite(t) & np.isfinite(v) & (np.abs(t - at) <= 0.5 * period * (1 + 1e-9))
+    return float(v[inside].mean()) if inside.any() else float("nan")
+
+
+def onset_immersion(time, immersion, tilt_folded, final_immersion, final_tilt_folded, passage_times, width,
+                    period):
+    """The models' input of one cell: its seeds' mean depth of the base's middle when most of them had tilted.
+
+    A toppled body's final immersion is that of a body on its side, so it
+    cannot be the depth that decided the turn.  Every seed of the cell is
+    taken at one time, the cell's median time to tilt 10°
+    (:func:`censored_median`, which a cell has when most of its seeds
+    turned), so that a seed's depth does not depend on its own outcome;
+    a cell most of whose seeds never tilted is decided by its final
+    immersion.  The depth is averaged over one shaking period and taken
+    at the base's middle (:func:`base_depth`).
 
     Parameters
     ----------
-    time, immersion : array
-        The run's record (s, m); NaN past its end.
-    tilt_passage_time : float
-        First time the rotation reached the threshold (s); NaN if never.
+    time : array
+        The study's time (s).
+    immersion, tilt_folded : list of array
+        Each seed's record (m, degree), NaN past its end.
+    final_immersion, final_tilt_folded : array
+        Each seed's final values (the summary's).
+    passage_times : array
+        Each seed's first time its rotation reached the tilt threshold (s), NaN if never.
+    width : float
+        The body's width W (m).
+    period : float
+        The shaking period (s).
+
+    Returns
+    -------
+    float
+        The mean over the seeds (m), NaN if none is known.
     """
-    t, z = np.asarray(time, float), np.asarray(immersion, float)
-    ok = np.isfinite(t) & np.isfinite(z)
-    if not ok.any():
-        return float("nan")
-    t, z = t[ok], z[ok]
-    if np.isfinite(tilt_passage_time):
-        return float(np.interp(tilt_passage_time, t, z))
-    return float(z[-1])
+    at = censored_median(passage_times)
+    if np.isfinite(at):
+        depths = [base_depth(window_mean(time, z, at, period), window_mean(time, th, at, period), width)
+                  for z, th in zip(immersion, tilt_folded)]
+    else:
+        depths = list(base_depth(np.asarray(final_immersion, float), np.asarray(final_tilt_folded, float), width))
+    depths = np.asarray(depths, float)
+    return float(np.nanmean(depths)) if np.isfinite(depths).any() else float("nan")
 
 
 def _member(params):
@@ -137,12 +176,17 @@ def regime_table(study, summary):
             if name not in summary:
                 return np.full(len(judged_cells), np.nan)
             return np.array([float(summary[name].isel(w).values) for w in judged_cells])
-        if "immersion" in study:
-            onset = [onset_immersion(study["time"].values, study["immersion"].isel(w).values, t)
-                     for w, t in zip(judged_cells, of_judged("tilt_passage_time"))]
-        else:   # a study without the record (a hand-made one): the final immersion, the only one known
-            onset = of_judged("final_immersion")
         width = float(params["intruder_diameter"])
+        final_tilt = of_judged("final_tilt_folded")
+        final_tilt = np.where(np.isfinite(final_tilt), final_tilt, 0.0)
+        if "immersion" in study and "tilt_folded" in study:
+            onset = onset_immersion(study["time"].values, [study["immersion"].isel(w).values for w in judged_cells],
+                                    [study["tilt_folded"].isel(w).values for w in judged_cells],
+                                    of_judged("final_immersion"), final_tilt, of_judged("tilt_passage_time"),
+                                    width, 1.0 / float(params["freq"]))
+        else:   # a study without the records (a hand-made one): the final values, the only ones known
+            onset = onset_immersion(None, [], [], of_judged("final_immersion"), final_tilt,
+                                    np.full(len(judged_cells), np.nan), width, 1.0)
         overturn = tilt_onset.Block(width, shape[0] * width, feet=shape[1], member=_member(params)).overturn_angle
         clearance = of_judged("floor_clearance")
         rows.append(OrderedDict([
@@ -154,7 +198,7 @@ def regime_table(study, summary):
             ("fraction_tilted_hi", float(summary["fraction_tilted_hi"].isel(pick))),
             ("regime", Counter(judged).most_common(1)[0][0] if judged else ""),
             ("final_immersion", float(np.nanmean(immersion)) if np.isfinite(immersion).any() else float("nan")),
-            ("onset_immersion", float(np.nanmean(onset)) if np.isfinite(onset).any() else float("nan")),
+            ("onset_immersion", onset),
             ("overturn_angle", overturn),
             ("past_overturn", int((of_judged("max_rotation") > overturn).sum())),
             # a run whose depth never settled is censored too; a summary without the times gives NaN
@@ -197,8 +241,9 @@ def compare_with_model(rows, gamma_slide, width=0.04, member=0.004, train=lambda
     """Fit a model's one parameter on the rows ``train`` selects and score it on the others.
 
     Each row's immersion, the model's input (:mod:`analysis.tilt_onset`),
-    is its seeds' mean ``depth``: by default the immersion at the tilt's
-    onset (:func:`onset_immersion`), or the final immersion.
+    is its seeds' mean ``depth``: by default the depth of the base's middle
+    when most seeds had tilted (:func:`onset_immersion`), or the final
+    immersion.
 
     Parameters
     ----------

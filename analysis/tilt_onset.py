@@ -282,29 +282,46 @@ def fit(cases, gamma_slide, grid=PHI_GRID, predictor=None, **kw):
 
 
 def bootstrap(cases, gamma_slide, grid=PHI_GRID, predictor=None, draws=1000, level=0.95, seed=0, **kw):
-    """The parameter's bootstrap interval: refitted on the cases drawn again with replacement.
+    """The parameter's bootstrap interval, the seeds of each cell drawn again.
 
     The interval of values as likely as the best (:func:`fit`) says how
-    sharply the fitted cells bracket the parameter; this one says how much
-    it would move with other cells of the same kind, the sampling error of
-    a map of few cells.  Each draw's value is the middle of its best
-    interval, as :func:`fit` takes it (a percentile bootstrap of that
-    estimator; a draw without an informative cell is flat over the grid
-    and gives its middle).
+    sharply the cells' majorities bracket the parameter; this one says how
+    far the bracket would move with other seeds.  The cells are the
+    design (shape and Γ), so they stay; each cell's seeds are drawn again
+    with replacement from its own outcomes (toppled, tilted only, not
+    tilted), and the parameter refitted.  A step model brackets the
+    parameter in each draw too, so the interval spans the draws' brackets:
+    from the lower percentile of their lower ends to the upper percentile
+    of their upper ends.  A cell whose seeds all agree draws the same
+    every time: with 2-3 seeds a cell the interval is a lower bound on the
+    uncertainty.  Where a draw's bracket reaches the grid's edge, the
+    interval does too: the parameter is not bounded on that side, and the
+    edge is the grid's, not the data's.
 
     Returns
     -------
-    (float, float)
-        The ``level`` percentile interval of the refitted values.
+    (float, float, float)
+        The ``level`` interval and the share of draws whose bracket reaches
+        an edge of ``grid``.
     """
     if not cases:
-        return math.nan, math.nan
-    matrix = loss_matrix(cases, gamma_slide, grid, predictor=predictor, **kw)
+        return math.nan, math.nan, math.nan
+    predictor = predictor or predict
+    # log P(tilted), log P(not), log P(toppled), log P(not) of each case at each value: (4, cases, grid)
+    logs = np.array([[[math.log(p) for p in (pt, 1 - pt, px, 1 - px)]
+                      for pt, px in (_probabilities(predictor(b, g, d, value, gamma_slide, **kw)) for value in grid)]
+                     for b, g, d, _, _, _ in cases]).transpose(2, 0, 1)
     rng = np.random.default_rng(seed)
-    counts = rng.multinomial(len(cases), np.full(len(cases), 1.0 / len(cases)), size=draws)
-    values = [_best(weights @ matrix, grid)[0] for weights in counts]
+    n = np.array([c[3] for c in cases])
+    outcomes = np.array([(c[5], c[4] - c[5], c[3] - c[4]) for c in cases], float) / np.maximum(n, 1)[:, None]
+    drawn = np.array([rng.multinomial(k, p, size=draws) for k, p in zip(n, outcomes)])   # (cases, draws, 3)
+    toppled, tilted = drawn[:, :, 0].T, drawn[:, :, 0].T + drawn[:, :, 1].T              # (draws, cases)
+    losses = -(tilted @ logs[0] + (n - tilted) @ logs[1] + toppled @ logs[2] + (n - toppled) @ logs[3])
+    ends = np.array([_best(loss, grid)[1] for loss in losses])
     tail = 100 * (1 - level) / 2
-    return float(np.percentile(values, tail)), float(np.percentile(values, 100 - tail))
+    edge = np.mean((ends[:, 0] <= grid[0]) | (ends[:, 1] >= grid[-1]))
+    return (float(np.percentile(ends[:, 0], tail, method="inverted_cdf")),
+            float(np.percentile(ends[:, 1], 100 - tail, method="inverted_cdf")), float(edge))
 
 
 def fit_phi(cases, gamma_slide, grid=PHI_GRID, **kw):

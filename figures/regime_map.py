@@ -93,15 +93,18 @@ def map_and_model(study, summary):
 
 
 def model_text(model):
-    """'M = 2.6 [1.9, 2.7] (bootstrap 1.4-5.3), right on tilted / toppled 88 / 84 % of H/W = 1, 62 / 90 % of the rest'.
+    """'M = 2.4 [1.8, 2.5] (bootstrap over seeds 1.5-2.5), right on tilted / toppled 88 / 84 % of H/W = 1, ...'.
 
     The first interval holds the values as likely as the best, the
-    bootstrap one the values refitted on the cells drawn again
-    (:func:`analysis.tilt_onset.bootstrap`).
+    bootstrap one the brackets refitted with each cell's seeds drawn again
+    (:func:`analysis.tilt_onset.bootstrap`), and how often a draw left the
+    parameter unbounded (its bracket reached the grid's edge).
     """
-    text = "%s = %.2g [%.2g, %.2g] (bootstrap %.2g-%.2g), right on tilted / toppled %s of H/W = 1" % (
-        model["symbol"], model["value"], model["interval"][0], model["interval"][1], model["bootstrap"][0],
-        model["bootstrap"][1], shares(model["train"]))
+    lo, hi, edge = model["bootstrap"]
+    unbounded = ", unbounded in %.0f %% of draws" % (100 * edge) if edge > 0.025 else ""
+    text = "%s = %.2g [%.2g, %.2g] (bootstrap over seeds %.2g-%.2g%s), right on tilted / toppled %s of H/W = 1" % (
+        model["symbol"], model["value"], model["interval"][0], model["interval"][1], lo, hi, unbounded,
+        shares(model["train"]))
     if math.isfinite(model["test"][1]):
         return text + ", %s of the rest" % shares(model["test"])
     return text + " (no other aspect ratio to test on)"

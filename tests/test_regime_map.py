@@ -64,13 +64,23 @@ def test_the_table_gathers_each_shape_and_gamma():
     assert floating["symbol"] == "M" and floating["interval"][0] <= floating["value"] <= floating["interval"][1]
 
 
-def test_the_onset_immersion_is_the_depth_when_the_rotation_first_reached_the_threshold():
-    t = np.array([0.0, 1.0, 2.0, 3.0, np.nan])
-    z = np.array([0.0, 0.01, 0.02, 0.05, np.nan])      # NaN past the run's end
-    assert M.onset_immersion(t, z, 1.5) == pytest.approx(0.015)
-    # a body that never tilted is decided by its final immersion
-    assert M.onset_immersion(t, z, float("nan")) == pytest.approx(0.05)
-    assert np.isnan(M.onset_immersion(t, np.full(5, np.nan), 1.0))
+def test_the_onset_immersion_takes_every_seed_at_the_cells_median_time_to_tilt_at_its_bases_middle():
+    t = np.arange(0.0, 3.0001, 0.01)
+    width, period = 0.04, 0.2
+    sink = [0.01 * t, 0.02 * t, 0.03 * t]                # three seeds sinking at 1, 2 and 3 cm/s
+    upright = [np.zeros_like(t)] * 3
+    # two of the three seeds tilted, at 1.0 and 2.0 s: every seed is taken at the median, 2.0 s, over one period
+    onset = M.onset_immersion(t, sink, upright, [0.03, 0.06, 0.09], [0.0] * 3, [1.0, 2.0, np.nan], width, period)
+    assert onset == pytest.approx(np.mean([0.02, 0.04, 0.06]))
+    # a base tilted by 30 degree at that time: its middle is W/2 sin 30 = 10 mm above its lowest corner
+    leaning = [np.full_like(t, 30.0)] * 3
+    onset = M.onset_immersion(t, sink, leaning, [0.03, 0.06, 0.09], [0.0] * 3, [1.0, 2.0, np.nan], width, period)
+    assert onset == pytest.approx(np.mean([0.02, 0.04, 0.06]) - 0.01)
+    # most seeds never tilted: the final values decide, at the base's middle
+    onset = M.onset_immersion(t, sink, upright, [0.03, 0.06, 0.09], [0.0, 30.0, 0.0], [1.0, np.nan, np.nan],
+                              width, period)
+    assert onset == pytest.approx(np.mean([0.03, 0.05, 0.09]))
+    assert np.isnan(M.onset_immersion(t, [], [], [], [], [], width, period))
     with pytest.raises(ValueError, match="depth"):
         M.model_cases([], depth="immersion")
 

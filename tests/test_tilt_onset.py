@@ -118,19 +118,24 @@ def test_the_fit_recovers_the_floating_margin_from_a_map_the_floating_model_made
     assert T.score(cases, phi, slide)[2] < 1.0
 
 
-def test_the_bootstrap_interval_holds_the_fit_and_narrows_with_more_cells_of_the_same_kind():
-    """A footed square that topples in more of its seeds the stronger Γ from 0.65 on brackets φ near 0.65: the
-    bootstrap holds the fitted value and is wider than the bracket, and ten copies of each cell (the same map,
-    sampled ten times as densely) shrink it to the bracket's middle."""
+def test_the_bootstrap_spans_the_brackets_of_the_seeds_drawn_again():
+    """A footed square that topples in more of its seeds the stronger Γ from 0.65 on brackets φ near 0.65.
+    Drawing each cell's seeds again widens the bracket, thirty times as many seeds a cell shrink it back, and a
+    map whose every cell is unanimous draws the same seeds every time: its interval is the fit's bracket."""
     import numpy as np
     from analysis import tilt_onset as T
     square, footed = T.Block(0.04, 0.04), T.Block(0.04, 0.04, feet=(2, 2))
-    cases = [(footed, g, 0.015, 3, 3, k) for g, k in ((0.3, 0), (0.63, 0), (0.65, 1), (0.67, 2), (0.69, 3),
+    split = [(footed, g, 0.015, 3, 3, k) for g, k in ((0.3, 0), (0.63, 0), (0.65, 1), (0.67, 2), (0.69, 3),
                                                      (0.72, 3), (0.9, 3))]
-    cases += [(square, g, 0.01, 3, 0, 0) for g in (0.3, 0.6, 1.2)]
-    value, (lo_fit, hi_fit), _ = T.fit(cases, 0.25)
+    flat = [(square, g, 0.01, 3, 0, 0) for g in (0.3, 0.6, 1.2)]
+    value, (lo_fit, hi_fit), _ = T.fit(split + flat, 0.25)
     assert 0.55 < lo_fit <= value <= hi_fit < 0.75
-    lo, hi = T.bootstrap(cases, 0.25, draws=300)
-    assert lo < lo_fit and hi > hi_fit and lo <= value <= hi
-    assert T.bootstrap(cases * 10, 0.25, draws=300) == (value, value)
+    lo, hi, edge = T.bootstrap(split + flat, 0.25, draws=300)
+    assert lo < lo_fit and hi > hi_fit and edge < 0.05
+    dense = [(b, g, d, 30 * n, 30 * k, 30 * x) for b, g, d, n, k, x in split] + flat
+    assert T.fit(dense, 0.25)[1] == (lo_fit, hi_fit)
+    assert T.bootstrap(dense, 0.25, draws=300)[:2] == (lo_fit, hi_fit)
+    unanimous = [(footed, g, 0.015, 3, 3, 3 * (g >= 0.66)) for g in (0.3, 0.63, 0.65, 0.67, 0.69)] + flat
+    _, bracket, _ = T.fit(unanimous, 0.25)
+    assert T.bootstrap(unanimous, 0.25, draws=50)[:2] == bracket
     assert all(np.isnan(T.bootstrap([], 0.25)))

@@ -174,18 +174,18 @@ def print_sinking_below_onset(study, summary, slide):
 
 def print_model(rows, model, slide, width, member):
     name = MODEL_NAMES[model["model"]]
-    print("\n== the %s, Gamma_s = %g, immersion at 10° as input; right on tilted / toppled, by the majority of seeds"
-          % (name, slide))
-    print("  %s fitted on H/W = 1: %.2f [%.2f, %.2f], bootstrap over its cells [%.2f, %.2f]; right on %s of its "
-          "cells, %s of the others"
-          % (model["symbol"], model["value"], model["interval"][0], model["interval"][1], model["bootstrap"][0],
-             model["bootstrap"][1], shares(model["train"]), shares(model["test"])))
+    print("\n== the %s, Gamma_s = %g; input: the base's depth when most of a cell's seeds had tilted 10° (else the "
+          "final one); right on tilted / toppled, by the majority of seeds" % (name, slide))
+    print("  %s fitted on H/W = 1: %.2f [%.2f, %.2f], bootstrap over the seeds [%.2f, %.2f] (unbounded in %.0f %% of "
+          "draws); right on %s of its cells, %s of the others"
+          % ((model["symbol"], model["value"]) + tuple(model["interval"]) + tuple(model["bootstrap"][:2])
+             + (100 * model["bootstrap"][2], shares(model["train"]), shares(model["test"]))))
     final = regime_map.compare_with_model(rows, slide, width=width, member=member, model=model["model"],
                                           depth="final_immersion")
-    print("  with the final immersion as input instead: %s %.2f [%.2f, %.2f], bootstrap [%.2f, %.2f]; right on %s "
-          "of H/W = 1, %s of the others"
-          % (final["symbol"], final["value"], final["interval"][0], final["interval"][1], final["bootstrap"][0],
-             final["bootstrap"][1], shares(final["train"]), shares(final["test"])))
+    print("  with the final immersion as input instead: %s %.2f [%.2f, %.2f], bootstrap [%.2f, %.2f] (unbounded in "
+          "%.0f %%); right on %s of H/W = 1, %s of the others"
+          % ((final["symbol"], final["value"]) + tuple(final["interval"]) + tuple(final["bootstrap"][:2])
+             + (100 * final["bootstrap"][2], shares(final["train"]), shares(final["test"]))))
     for aspect in sorted(set(r["aspect"] for r in rows)):
         held = regime_map.compare_with_model(rows, slide, width=width, member=member, model=model["model"],
                                              train=lambda r, a=aspect: r["aspect"] != a)
@@ -251,35 +251,39 @@ def seeds_only(study, summary, seeds):
     return regime_map.regime_table(study.isel(pick), summary.isel(pick))
 
 
-#: the frozen tests: the seeds each model is fitted on (its H/W = 1 cells), and the seeds it is then scored on.
-#: The floating model's form was chosen after seed 1, the immersion at 10° as the models' input after seed 2
-#: (before seed 3 was collected), so each test scores runs new to the choices made before it.
-FROZEN = (({1}, {2}), ({1, 2}, {3}))
+#: The frozen tests: each model fitted on the H/W = 1 cells of some seeds with one input, and then scored on
+#: later seeds' runs alone, with the values the fit gave when it was committed, before the later seeds were
+#: collected: (seeds fitted on, seeds scored on, the models' input, {model: its parameter on record}).
+#: The floating model's form was chosen after seed 1 (the input then was the final immersion); the base's
+#: depth when most seeds had tilted became the input after seed 2, before seed 3 was collected.
+FROZEN = (({1}, {2}, "final_immersion", {"coulomb": 0.79, "floating": 1.55}),
+          ({1, 2}, {3}, regime_map.MODEL_DEPTH, {"coulomb": 0.64, "floating": 2.39}))
 
 
 def print_frozen(study, summary, width, member, slide):
     """Each model fitted on the H/W = 1 cells of some seeds, frozen, and scored on later seeds' runs alone."""
-    have = set(int(s) for s in study.seed.values)
-    for fitted_on, scored_on in FROZEN:
-        if not (fitted_on | scored_on) <= have:
-            continue
+    for fitted_on, scored_on, depth, on_record in FROZEN:
         first, later = seeds_only(study, summary, fitted_on), seeds_only(study, summary, scored_on)
-        print("\n== fitted on seed%s %s (H/W = 1), frozen, scored on seed%s %s alone: right on tilted / toppled"
-              % ("s" if len(fitted_on) > 1 else "", "+".join(map(str, sorted(fitted_on))),
-                 "s" if len(scored_on) > 1 else "", "+".join(map(str, sorted(scored_on)))))
-        _, _, cases = regime_map.model_cases(later, width, member)
+        runs = sum(r["seeds"] for r in later)
+        print("\n== fitted on seed%s %s (H/W = 1, input %s), frozen, scored on seed%s %s alone (%d runs judged of "
+              "%d): right on tilted / toppled"
+              % ("s" if len(fitted_on) > 1 else "", "+".join(map(str, sorted(fitted_on))), depth,
+                 "s" if len(scored_on) > 1 else "", "+".join(map(str, sorted(scored_on))), runs,
+                 len(later) * len(scored_on)))
+        _, _, cases = regime_map.model_cases(later, width, member, depth)
         if not cases:
             print("  no judged run of the later seeds yet")
             continue
         square = [c for c in cases if abs(c[0].height - c[0].width) < 1e-12]
         others = [c for c in cases if abs(c[0].height - c[0].width) >= 1e-12]
         for key in sorted(tilt_onset.MODELS):
-            fitted = regime_map.compare_with_model(first, slide, width=width, member=member, model=key)
+            fitted = regime_map.compare_with_model(first, slide, width=width, member=member, model=key, depth=depth)
             predictor = tilt_onset.MODELS[key][0]
-            scores = [tilt_onset.score(c, fitted["value"], slide, predictor=predictor) for c in (square, others)]
-            print("  %-22s %s = %.2f [%.2f, %.2f]; on the later seeds: H/W = 1 %s, the others %s"
-                  % (MODEL_NAMES[key], fitted["symbol"], fitted["value"], fitted["interval"][0],
-                     fitted["interval"][1], shares(scores[0]), shares(scores[1])))
+            scores = [tilt_onset.score(c, on_record[key], slide, predictor=predictor) for c in (square, others)]
+            print("  %-22s %s = %.2f on record (refitted now: %.2f [%.2f, %.2f]); on the later seeds: H/W = 1 %s "
+                  "(%d cells), the others %s (%d cells)"
+                  % (MODEL_NAMES[key], fitted["symbol"], on_record[key], fitted["value"], fitted["interval"][0],
+                     fitted["interval"][1], shares(scores[0]), len(square), shares(scores[1]), len(others)))
 
 
 def tilt_over_sink(study, summary):
@@ -305,6 +309,39 @@ def print_passage_times(study, summary):
                                                                   int((ratio < 1).sum()), ratio.size))
 
 
+#: shapes off the map the models are asked about before they run (validation/regime-aspect.toml):
+#: (H/W, feet in members), at the immersed fractions s of the envelope and the Gamma listed
+UNSEEN_SHAPES = ((1.25, (0, 0)), (1.5, (0, 0)), (1.75, (0, 0)), (1.25, (2, 2)), (1.5, (2, 2)), (1.75, (2, 2)))
+UNSEEN_FRACTIONS = (0.15, 0.2, 0.25, 0.3, 0.35)
+UNSEEN_GAMMA = (0.35, 0.6)
+
+
+def print_unseen(models, width, member, slide):
+    """Each model's regime, as fitted on the map's squares, for the shapes between H/W = 1 and 2 the map lacks.
+
+    The models take the measured immersion, so each says its regime at
+    every immersed fraction s of the envelope, s the models' input over
+    the envelope's height: the depth of the base's middle when most of a
+    cell's seeds had tilted 10° (the final one if most never did,
+    :func:`analysis.regime_map.onset_immersion`).  The range of s at which
+    the body stays on its face is the prediction to check against the
+    campaign's measured s.
+    """
+    print("\n== predictions for shapes off the map (validation/regime-aspect.toml), at immersed fraction s of the "
+          "envelope and Gamma %s" % ", ".join("%g" % g for g in UNSEEN_GAMMA))
+    print("  %-34s %-34s %s" % ("shape", "model", "  ".join("s=%-4g" % f for f in UNSEEN_FRACTIONS)))
+    letter = {tilt_onset.UPRIGHT: "U", tilt_onset.TILTS: "T", tilt_onset.TOPPLES: "X", tilt_onset.AT_REST: "R"}
+    for aspect, feet in UNSEEN_SHAPES:
+        block = tilt_onset.Block(width, aspect * width, feet=feet, member=member)
+        for key in sorted(models):
+            predictor = tilt_onset.MODELS[key][0]
+            said = ["/".join(letter[predictor(block, g, f * block.total_height, models[key]["value"], slide)]
+                             for g in UNSEEN_GAMMA) for f in UNSEEN_FRACTIONS]
+            print("  H/W %-5g %-24s %-34s %s" % (aspect, foundation_label(feet), "%s (%s = %.2f)" % (
+                MODEL_NAMES[key], models[key]["symbol"], models[key]["value"]), "  ".join("%-6s" % x for x in said)))
+    print("  U sinks upright, T tilts, X topples (at each Gamma, /-separated)")
+
+
 def main(folder):
     study, summary, rows, models, width, member = load(folder)
     slide = gamma_slide_of(summary)
@@ -321,6 +358,7 @@ def main(folder):
     if models:
         print_baselines(rows, models, width, member, slide)
         print_frozen(study, summary, width, member, slide)
+        print_unseen(models, width, member, slide)
     print_passage_times(study, summary)
 
 
