@@ -527,7 +527,7 @@ def test_the_calibrated_bed_keeps_the_paper_size_beds_immersion_and_the_quick_be
 
 # ------------------------------------------------ the regime map (docs/regime.md, issue 14)
 #: seeds judged in every cell of validation/regime so far (the campaign runs in parts)
-REGIME_SEEDS = 2
+REGIME_SEEDS = 3
 
 
 @pytest.fixture(scope="module")
@@ -558,14 +558,21 @@ def test_regime_tall_bodies_topple_at_every_gamma_and_wide_ones_never(regime):
     assert seeds >= 25 * REGIME_SEEDS and toppled == 0 and tilted < seeds / 3.0
 
 
-def test_regime_a_foundation_makes_the_square_topple_and_the_flat_base_does_not(regime):
-    """H/W = 1 from the sliding onset on: the flat base never topples, the footed shapes do (Fisher p < 0.05)."""
+def test_regime_a_foundation_makes_the_square_tilt_and_topple_more_than_a_flat_base(regime):
+    """H/W = 1 from the sliding onset on (every Gamma >= 0.25, the pooling chosen after seed 2): the flat base
+    toppled in at most 1 of its runs, the footed shapes in a third or more; Fisher p < 0.05 on toppled and on
+    tilted.  The pooling fixed before seed 2 (Gamma 0.25-0.6) does not reach 5 % on toppled (docs/regime.md)."""
     from scipy import stats
     slid = lambda g: g >= 0.25  # noqa: E731
-    _, flat_toppled, flat = _pooled(regime, aspect=1.0, feet=(0, 0), gamma=slid)
-    _, footed_toppled, footed = _pooled(regime, aspect=1.0, feet=lambda f: f != (0, 0), gamma=slid)
-    assert flat_toppled == 0 and footed_toppled >= footed / 3.0
-    assert stats.fisher_exact([[footed_toppled, footed - footed_toppled], [0, flat]])[1] < 0.05
+    flat_tilted, flat_toppled, flat = _pooled(regime, aspect=1.0, feet=(0, 0), gamma=slid)
+    tilted, toppled, footed = _pooled(regime, aspect=1.0, feet=lambda f: f != (0, 0), gamma=slid)
+    assert flat == 4 * REGIME_SEEDS and flat_toppled <= 1 and toppled >= footed / 3.0
+    assert stats.fisher_exact([[toppled, footed - toppled], [flat_toppled, flat - flat_toppled]])[1] < 0.05
+    assert stats.fisher_exact([[tilted, footed - tilted], [flat_tilted, flat - flat_tilted]])[1] < 0.05
+    prefixed = lambda g: 0.25 <= g <= 0.6  # noqa: E731
+    _, flat_toppled, flat = _pooled(regime, aspect=1.0, feet=(0, 0), gamma=prefixed)
+    _, toppled, footed = _pooled(regime, aspect=1.0, feet=lambda f: f != (0, 0), gamma=prefixed)
+    assert stats.fisher_exact([[toppled, footed - toppled], [flat_toppled, flat - flat_toppled]])[1] > 0.05
 
 
 def test_regime_sinking_below_the_onset_grows_with_the_bodys_height(regime):
@@ -577,10 +584,35 @@ def test_regime_sinking_below_the_onset_grows_with_the_bodys_height(regime):
 
 def test_regime_the_floating_criterion_sorts_the_other_aspect_ratios_toppling(regime):
     """Fitted on H/W = 1, the floating model is right on toppled or not in >= 85 % of the other cells, better
-    there than the Coulomb-torque model (a test of the criterion's form: those cells do not pin M)."""
+    there than the Coulomb-torque model (a test of the criterion's form: those cells do not pin M).  Its
+    margin is bounded by the seeds' bootstrap, the Coulomb-torque model's φ is not (every draw reaches 1)."""
     floating, coulomb = regime["models"]["floating"], regime["models"]["coulomb"]
     assert floating["test"][2] >= 0.85 and floating["test"][2] > coulomb["test"][2]
     assert 1.0 < floating["interval"][0] <= floating["value"] <= floating["interval"][1] < 3.0
+    assert floating["bootstrap"][0] <= floating["value"] <= floating["bootstrap"][1] < 3.0
+    assert floating["bootstrap"][2] < 0.05 and coulomb["bootstrap"][2] > 0.5
+
+
+def test_regime_models_frozen_on_seeds_1_2_score_seed_3_as_they_scored_before(regime):
+    """The values committed before seed 3 was collected (regime_claims.FROZEN) are what seeds 1+2 still give;
+    scored on seed 3 alone, the floating model is right on toppled in >= 85 % of the other aspect ratios'
+    cells, and M refitted on all three seeds lies in the seeds 1+2 bootstrap interval."""
+    from analysis import regime_map, tilt_onset
+    claims = regime["claims"]
+    fitted_on, scored_on, depth, on_record = claims.FROZEN[1]
+    assert (fitted_on, scored_on, depth) == ({1, 2}, {3}, regime_map.MODEL_DEPTH)
+    first = claims.seeds_only(regime["study"], regime["summary"], fitted_on)
+    later = claims.seeds_only(regime["study"], regime["summary"], scored_on)
+    assert sum(r["seeds"] for r in later) == 75
+    earlier = {}
+    for key in tilt_onset.MODELS:
+        earlier[key] = regime_map.compare_with_model(first, 0.25, model=key, depth=depth)
+        assert earlier[key]["value"] == pytest.approx(on_record[key])
+    _, _, cases = regime_map.model_cases(later, depth=depth)
+    others = [c for c in cases if abs(c[0].height - c[0].width) >= 1e-12]
+    assert tilt_onset.score(others, on_record["floating"], 0.25, predictor=tilt_onset.predict_floating)[2] >= 0.85
+    lo, hi, _ = earlier["floating"]["bootstrap"]
+    assert lo <= regime["models"]["floating"]["value"] <= hi
 
 
 def test_regime_bodies_tilt_before_their_depth_settles(regime):
