@@ -6,9 +6,10 @@ flat base has (0, 0).  :func:`regime_table` reads it from each run's own
 parameters (the study's ``provenance``), so that it works whichever
 parameters the sweep varied and however the study lays them out, and
 gathers per shape and Gamma what the summary says: the fraction of seeds
-that tilted (tilts or topples) with its Wilson interval, the most common
-regime, the mean final immersion and the models' input, the depth of the
-base's middle when most seeds had tilted (:func:`onset_immersion`), the runs that turned past the shape's
+that tilted (tilts or topples) with its Wilson interval, the regime of
+the majority of its seeds (:func:`cell_regime`), the mean final immersion
+and the models' input, the depth of the base's middle when most seeds had
+tilted (:func:`onset_immersion`), the runs that turned past the shape's
 own overturn angle (the regime's topple threshold is the brief's 45 degree
 for every shape), the median times to sink and to tilt, the seeds that
 never settled or never tilted counted as censored (:func:`censored_median`),
@@ -18,11 +19,12 @@ and how close to the container's floor the body came.
 """
 
 import json
-from collections import Counter, OrderedDict
+from collections import OrderedDict
 
 import numpy as np
 
 from . import tilt_onset
+from .regime import TILTED
 
 #: columns of a :func:`regime_table` row
 COLUMNS = ("aspect", "feet", "gamma", "seeds", "tilted", "toppled", "fraction_tilted", "fraction_tilted_lo",
@@ -42,6 +44,26 @@ def censored_median(times):
         return float("nan")
     middle = t[(t.size - 1) // 2:t.size // 2 + 1]
     return float(np.mean(middle)) if np.isfinite(middle).all() else float("nan")
+
+
+def cell_regime(regimes):
+    """A cell's regime by the majority of its judged seeds, in the order the models are scored.
+
+    "topples" if more than half toppled; else "tilts" if more than half
+    tilted (tilts or topples); else the more common of "sinks upright" and
+    "at rest" among the others ("sinks upright" on a tie: some seed sank).
+    A tie of tilted against not counts as not, as in the models' scores;
+    "" for a cell without a judged seed.
+    """
+    judged = [r for r in regimes if r]
+    if not judged:
+        return ""
+    n = len(judged)
+    if sum(r == "topples" for r in judged) > n / 2.0:
+        return "topples"
+    if sum(r in TILTED for r in judged) > n / 2.0:
+        return "tilts"
+    return "at rest" if judged.count("at rest") > judged.count("sinks upright") else "sinks upright"
 
 
 def base_depth(immersion, tilt_folded, width):
@@ -66,18 +88,25 @@ def window_mean(time, values, at, period):
     return float(v[inside].mean()) if inside.any() else float("nan")
 
 
-def onset_immersion(time, immersion, tilt_folded, final_immersion, final_tilt_folded, passage_times, width,
-                    period):
+def onset_immersion(time, immersion, tilt_folded, final_immersion, final_tilt_folded, passage_times, tilted, width,
+                    period, majority_only=False):
     """The models' input of one cell: its seeds' mean depth of the base's middle when most of them had tilted.
 
     A toppled body's final immersion is that of a body on its side, so it
     cannot be the depth that decided the turn.  Every seed of the cell is
     taken at one time, the cell's median time to tilt 10°
     (:func:`censored_median`, which a cell has when most of its seeds
-    turned), so that a seed's depth does not depend on its own outcome;
-    a cell most of whose seeds never tilted is decided by its final
-    immersion.  The depth is averaged over one shaking period and taken
-    at the base's middle (:func:`base_depth`).
+    passed 10°), so that a seed's depth does not depend on its own
+    outcome; a cell most of whose seeds never passed 10° is decided by its
+    final immersion.  The depth is averaged over one shaking period and
+    taken at the base's middle (:func:`base_depth`).
+
+    This is the input committed before seed 3 of the map was collected
+    (docs/regime.md).  A seed may pass 10° and come back: in 16 of the
+    map's 75 cells most seeds passed 10° but did not end tilted, and those
+    cells are taken at that time too.  ``majority_only`` takes them at
+    the end instead (a cell most of whose seeds did not end tilted stood
+    the whole record), the variant the docs compare.
 
     Parameters
     ----------
@@ -89,6 +118,10 @@ def onset_immersion(time, immersion, tilt_folded, final_immersion, final_tilt_fo
         Each seed's final values (the summary's).
     passage_times : array
         Each seed's first time its rotation reached the tilt threshold (s), NaN if never.
+    tilted : array of bool
+        Whether each seed's regime is tilted (tilts or topples).
+    majority_only : bool
+        Take the passage time only where most seeds ended tilted.
     width : float
         The body's width W (m).
     period : float
@@ -100,6 +133,8 @@ def onset_immersion(time, immersion, tilt_folded, final_immersion, final_tilt_fo
         The mean over the seeds (m), NaN if none is known.
     """
     at = censored_median(passage_times)
+    if majority_only and not np.sum(np.asarray(tilted, bool)) > 0.5 * len(tilted):
+        at = float("nan")
     if np.isfinite(at):
         depths = [base_depth(window_mean(time, z, at, period), window_mean(time, th, at, period), width)
                   for z, th in zip(immersion, tilt_folded)]
@@ -144,7 +179,7 @@ def run_parameters(study):
         yield dict(zip(prov.dims, index)), params
 
 
-def regime_table(study, summary):
+def regime_table(study, summary, majority_only=False):
     """The map: one row (dict of :data:`COLUMNS`) per shape and Gamma, sorted.
 
     Parameters
@@ -153,6 +188,8 @@ def regime_table(study, summary):
         A collected study and its analysis (``fraction_tilted`` and its
         interval on the run dims without ``seed``, ``regime`` and
         ``final_immersion`` on the run dims).
+    majority_only : bool
+        The variant of the models' input :func:`onset_immersion` describes.
     """
     groups = OrderedDict()
     for where, params in run_parameters(study):
@@ -183,20 +220,21 @@ def regime_table(study, summary):
             onset = onset_immersion(study["time"].values, [study["immersion"].isel(w).values for w in judged_cells],
                                     [study["tilt_folded"].isel(w).values for w in judged_cells],
                                     of_judged("final_immersion"), final_tilt, of_judged("tilt_passage_time"),
-                                    width, 1.0 / float(params["freq"]))
+                                    [r in TILTED for r in judged], width, 1.0 / float(params["freq"]),
+                                    majority_only=majority_only)
         else:   # a study without the records (a hand-made one): the final values, the only ones known
             onset = onset_immersion(None, [], [], of_judged("final_immersion"), final_tilt,
-                                    np.full(len(judged_cells), np.nan), width, 1.0)
+                                    np.full(len(judged_cells), np.nan), [False] * len(judged_cells), width, 1.0)
         overturn = tilt_onset.Block(width, shape[0] * width, feet=shape[1], member=_member(params)).overturn_angle
         clearance = of_judged("floor_clearance")
         rows.append(OrderedDict([
             ("aspect", shape[0]), ("feet", shape[1]), ("gamma", gamma), ("seeds", len(judged)),
-            ("tilted", sum(r in ("tilts", "topples") for r in judged)),
+            ("tilted", sum(r in TILTED for r in judged)),
             ("toppled", sum(r == "topples" for r in judged)),
             ("fraction_tilted", float(frac)),
             ("fraction_tilted_lo", float(summary["fraction_tilted_lo"].isel(pick))),
             ("fraction_tilted_hi", float(summary["fraction_tilted_hi"].isel(pick))),
-            ("regime", Counter(judged).most_common(1)[0][0] if judged else ""),
+            ("regime", cell_regime(judged)),
             ("final_immersion", float(np.nanmean(immersion)) if np.isfinite(immersion).any() else float("nan")),
             ("onset_immersion", onset),
             ("overturn_angle", overturn),

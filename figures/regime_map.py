@@ -1,7 +1,8 @@
 """The regime map: Γ against the aspect ratio H/W, one panel per foundation (docs/regime.md).
 
-Each cell of a panel is one shape and Γ: its colour the most common regime
-of its seeds (the rule of :mod:`analysis.regime`), the number in it the
+Each cell of a panel is one shape and Γ: its colour the regime of the
+majority of its seeds (:func:`analysis.regime_map.cell_regime`, on the
+rule of :mod:`analysis.regime`), the number in it the
 fraction of seeds that tilted (tilts or topples) with its 95 % Wilson
 interval beneath.  The symbols in its corners are the regimes the two
 models of :mod:`analysis.tilt_onset` predict from the cell's own immersion,

@@ -330,13 +330,16 @@ def _regime_map(whole, whole_summary):
         return []
     lines = ["## The regime map", "",
              "Every shape (aspect ratio H/W and foundation) and Γ of the study, over all its variants. "
-             "The regime of a run: %s." % str(whole_summary["regime"].attrs.get("criterion", "")), "",
+             "The regime of a run: %s. A cell's regime is its seeds' majority: topples if more than half "
+             "toppled, else tilts if more than half tilted (tilts or topples), else sinks upright or at rest, "
+             "whichever more seeds did." % str(whole_summary["regime"].attrs.get("criterion", "")), "",
              "A shape's own overturn angle is atan(W / 2 z_c); *past it* counts the seeds whose rotation "
              "went beyond it (the rule's topple threshold is 45° for every shape). The times are medians over "
              "the seeds, a seed that never settled (sink) or never turned 10° (tilt) counted as censored, "
              "and no median where fewer than half crossed. A seed may turn past 10° and come back, so the "
-             "time to 10° can exist where most seeds end upright. The immersion at 10° is the seeds' mean "
-             "immersion when their rotation first reached 10° (the final one for a seed that never did).", ""]
+             "time to 10° can exist where most seeds end upright. The models' input is the seeds' mean depth "
+             "of the base's middle at the cell's median time to 10° (the final one where most seeds never "
+             "turned 10°), averaged over one period.", ""]
     body = []
     waiting = sum(r["seeds"] == 0 for r in rows)
     for r in rows:
@@ -352,7 +355,7 @@ def _regime_map(whole, whole_summary):
             fmt(r["sink_time_median"], 3), fmt(r["tilt_passage_median"], 3),
             fmt(r["floor_clearance"] / member, 2)))
     lines += _table(("H/W", "foundation", "Γ", "seeds", "fraction tilted [95 %]", "toppled (45°)",
-                     "past its overturn angle", "most common regime", "immersion [mm]", "immersion at 10° [mm]",
+                     "past its overturn angle", "regime (majority)", "immersion [mm]", "models' input [mm]",
                      "sink time [s]", "time to 10° [s]", "closest to the floor [grains]"), body) + [""]
     if waiting:
         lines += ["%d of the %d cells (shape and Γ) have no judged run yet and are left out of the table."
@@ -362,9 +365,9 @@ def _regime_map(whole, whole_summary):
     else:
         lines += ["Two models of the boundary (`analysis/tilt_onset.py`, docs/regime.md), each with one parameter "
                   "fitted on the H/W = 1 shapes and tested on the others; right means the model's regime agrees "
-                  "with the majority of a cell's seeds on tilted or not and on toppled or not. Their input is a cell's "
-                  "mean immersion at 10° (a seed that never turned 10°: its final immersion), the depth that "
-                  "decided the turn; a toppled body's final immersion is that of a body on its side:", ""]
+                  "with the majority of a cell's seeds on tilted or not and on toppled or not. Their input is the depth "
+                  "that decided the turn (the table's models' input); a toppled body's final immersion is that of "
+                  "a body on its side:", ""]
         lines += ["- %s: %s." % (MODEL_NAMES[name], model_text(models[name])) for name in sorted(models)] + [""]
     return lines
 

@@ -70,19 +70,39 @@ def test_the_onset_immersion_takes_every_seed_at_the_cells_median_time_to_tilt_a
     sink = [0.01 * t, 0.02 * t, 0.03 * t]                # three seeds sinking at 1, 2 and 3 cm/s
     upright = [np.zeros_like(t)] * 3
     # two of the three seeds tilted, at 1.0 and 2.0 s: every seed is taken at the median, 2.0 s, over one period
-    onset = M.onset_immersion(t, sink, upright, [0.03, 0.06, 0.09], [0.0] * 3, [1.0, 2.0, np.nan], width, period)
+    tilted = [True, True, False]
+    onset = M.onset_immersion(t, sink, upright, [0.03, 0.06, 0.09], [0.0] * 3, [1.0, 2.0, np.nan], tilted, width,
+                              period)
     assert onset == pytest.approx(np.mean([0.02, 0.04, 0.06]))
     # a base tilted by 30 degree at that time: its middle is W/2 sin 30 = 10 mm above its lowest corner
     leaning = [np.full_like(t, 30.0)] * 3
-    onset = M.onset_immersion(t, sink, leaning, [0.03, 0.06, 0.09], [0.0] * 3, [1.0, 2.0, np.nan], width, period)
+    onset = M.onset_immersion(t, sink, leaning, [0.03, 0.06, 0.09], [0.0] * 3, [1.0, 2.0, np.nan], tilted, width,
+                              period)
     assert onset == pytest.approx(np.mean([0.02, 0.04, 0.06]) - 0.01)
-    # most seeds never tilted: the final values decide, at the base's middle
+    # most seeds never passed 10°: the final values decide, at the base's middle
+    final = np.mean([0.03, 0.05, 0.09])
     onset = M.onset_immersion(t, sink, upright, [0.03, 0.06, 0.09], [0.0, 30.0, 0.0], [1.0, np.nan, np.nan],
-                              width, period)
-    assert onset == pytest.approx(np.mean([0.03, 0.05, 0.09]))
-    assert np.isnan(M.onset_immersion(t, [], [], [], [], [], width, period))
+                              [True, False, False], width, period)
+    assert onset == pytest.approx(final)
+    # two passed 10° and one of them came back: taken at the median passage, or at the end if majority_only
+    came_back = ([1.0, 2.0, np.nan], [True, False, False])
+    assert M.onset_immersion(t, sink, upright, [0.03, 0.06, 0.09], [0.0, 30.0, 0.0], *came_back, width,
+                             period) == pytest.approx(np.mean([0.02, 0.04, 0.06]))
+    assert M.onset_immersion(t, sink, upright, [0.03, 0.06, 0.09], [0.0, 30.0, 0.0], *came_back, width, period,
+                             majority_only=True) == pytest.approx(final)
+    assert np.isnan(M.onset_immersion(t, [], [], [], [], [], [], width, period))
     with pytest.raises(ValueError, match="depth"):
         M.model_cases([], depth="immersion")
+
+
+def test_a_cells_regime_is_its_seeds_majority_toppled_then_tilted():
+    up, rest, tilt, top = "sinks upright", "at rest", "tilts", "topples"
+    assert M.cell_regime([top, tilt, up]) == tilt          # 2 of 3 tilted, 1 toppled: a three-way tie no more
+    assert M.cell_regime([top, top, up]) == top
+    assert M.cell_regime([top, up]) == up                  # a tie of tilted against not counts as not
+    assert M.cell_regime([rest, rest, tilt]) == rest
+    assert M.cell_regime([rest, up, tilt]) == up
+    assert M.cell_regime(["", ""]) == ""
 
 
 def test_the_censored_median_needs_more_than_half_the_runs_to_cross():

@@ -172,7 +172,7 @@ def print_sinking_below_onset(study, summary, slide):
         print("  H/W %-4g %5.1f ± %4.1f (n=%d, %.1f-%.1f)" % (aspect, mean, half, n, v.min(), v.max()))
 
 
-def print_model(rows, model, slide, width, member):
+def print_model(rows, model, slide, width, member, variant_rows=None):
     name = MODEL_NAMES[model["model"]]
     print("\n== the %s, Gamma_s = %g; input: the base's depth when most of a cell's seeds had tilted 10° (else the "
           "final one); right on tilted / toppled, by the majority of seeds" % (name, slide))
@@ -186,6 +186,12 @@ def print_model(rows, model, slide, width, member):
           "%.0f %%); right on %s of H/W = 1, %s of the others"
           % ((final["symbol"], final["value"]) + tuple(final["interval"]) + tuple(final["bootstrap"][:2])
              + (100 * final["bootstrap"][2], shares(final["train"]), shares(final["test"]))))
+    if variant_rows is not None:
+        other = regime_map.compare_with_model(variant_rows, slide, width=width, member=member, model=model["model"])
+        print("  with a cell most of whose seeds did not end tilted taken at the end (majority_only): %s %.2f "
+              "[%.2f, %.2f], bootstrap [%.2f, %.2f]; right on %s of H/W = 1, %s of the others"
+              % ((other["symbol"], other["value"]) + tuple(other["interval"]) + tuple(other["bootstrap"][:2])
+                 + (shares(other["train"]), shares(other["test"]))))
     for aspect in sorted(set(r["aspect"] for r in rows)):
         held = regime_map.compare_with_model(rows, slide, width=width, member=member, model=model["model"],
                                              train=lambda r, a=aspect: r["aspect"] != a)
@@ -202,7 +208,7 @@ def print_model(rows, model, slide, width, member):
         if ((said in ("tilts", "topples")) != (r["tilted"] > r["seeds"] / 2.0)
                 or (said == "topples") != (r["toppled"] > r["seeds"] / 2.0)):
             wrong.append((r, said))
-    print("  its regime is the seeds' most common one in %d of %d cells; wrong on tilted or toppled in %d:"
+    print("  its regime is the cell's (the majority of its seeds') in %d of %d cells; wrong on tilted or toppled in %d:"
           % (agree, judged, len(wrong)))
     for r, said in wrong:
         print("    H/W %-4g %-26s Gamma %-5g DEM %-13s (%d/%d tilted, %d toppled)  model %s"
@@ -353,8 +359,9 @@ def main(folder):
     print_by_aspect(rows, slide)
     print_below_onset(rows, slide, width, member)
     print_sinking_below_onset(study, summary, slide)
+    variant_rows = regime_map.regime_table(study, summary, majority_only=True)
     for key in sorted(models):
-        print_model(rows, models[key], slide, width, member)
+        print_model(rows, models[key], slide, width, member, variant_rows)
     if models:
         print_baselines(rows, models, width, member, slide)
         print_frozen(study, summary, width, member, slide)
