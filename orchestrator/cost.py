@@ -42,6 +42,15 @@ PLANE_SIZE_EXPONENT = -0.34
 #: candidate pairs down to 0.1, more collider runs below it.  The quasi-2D
 #: slab showed no change beyond the noise, so it gets none.
 VERLET_SPEEDUP_3D = ((0.02, 0.84), (0.05, 1.18), (0.1, 1.37), (0.2, 1.2), (0.5, 1.0))
+#: The rate against the bed's size in 3D, interpolated in log particles and
+#: clamped: 3d-small and 3d-large (2128 and 4260 particles, 1 ms contacts)
+#: ran at the same 0.5e6; the 16800 particles of validation/3d-wide.toml
+#: deposited at 0.48e6 particle-steps per CPU second on session 9's
+#: machine (two runs at once, read from YADE's O.iter over 100 s), which is
+#: 0.36 of THROUGHPUT["3d"] scaled by that machine's factor (2.7).  The
+#: larger point is a deposition at 0.25 ms contacts, not a shaking phase;
+#: until a 3D shaking phase of that size is measured it stands for both.
+SIZE_FACTOR_3D = ((4260, 1.0), (16800, 0.36))
 #: Speed-up per step against the contact time in quasi2d (bench/campaign_throughput.py
 #: on validation bare-bed and bare-bed-stiffness: 0.76e6, 0.98e6 and 1.11e6
 #: particle-steps/s at 1, 0.5 and 0.25 ms): stiffer contacts overlap less and
@@ -65,6 +74,10 @@ def _interpolate_log(table, x):
 STARTUP = 2.0
 #: simulated seconds to deposit a bed (measured 0.34-0.64 s in quasi2d beds)
 DEPOSIT_TIME = 0.6
+#: ... in 3D: the 16000 grains of validation/3d-wide.toml (a cloud 0.21 m
+#: high) were not at rest after 1.05 s simulated (grains at 0.12 m/s), when
+#: the attempt was stopped: a lower bound, rounded up
+DEPOSIT_TIME_3D = 1.2
 #: simulated seconds for the intruder to come to rest: 0.3-0.55 s with the
 #: damped settling of model 1; 0.32-0.76 s (mean 0.5) with model 2's undamped
 #: last stage (validation/quick-1000)
@@ -103,7 +116,9 @@ def throughput(params):
     """Particle-steps per core-second for the geometry, Verlet distance and contact time of ``params``, here."""
     base = THROUGHPUT[params["geometry"]] * machine_factor()
     if params["geometry"] == "3d":
-        return base * _interpolate_log(VERLET_SPEEDUP_3D, params.get("verlet_distance", 0.5))
+        particles = params["n_grains"] + intruder_members(params)
+        return (base * _interpolate_log(VERLET_SPEEDUP_3D, params.get("verlet_distance", 0.5))
+                * _interpolate_log(SIZE_FACTOR_3D, particles))
     if params["geometry"] == "plane":
         particles = params["n_grains"] + intruder_members(params)
         return base * (particles / float(PLANE_REFERENCE_PARTICLES)) ** PLANE_SIZE_EXPONENT
@@ -127,8 +142,11 @@ def settle_cost(params):
 def deposit_cost(params):
     """Core-seconds to deposit the bed of ``params`` once."""
     # deposition runs at YADE's default Verlet distance, whatever the run's
-    return params["n_grains"] * DEPOSIT_TIME / preparation_time_step(params) / (
-        THROUGHPUT[params["geometry"]] * machine_factor())
+    three_d = params["geometry"] == "3d"
+    simulated = DEPOSIT_TIME_3D if three_d else DEPOSIT_TIME
+    size = _interpolate_log(SIZE_FACTOR_3D, params["n_grains"]) if three_d else 1.0
+    return params["n_grains"] * simulated / preparation_time_step(params) / (
+        THROUGHPUT[params["geometry"]] * machine_factor() * size)
 
 
 def sweep_cost(records, cached=None):

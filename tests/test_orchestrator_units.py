@@ -575,3 +575,14 @@ def test_beds_and_settled_intruders_in_the_cache_are_not_paid_for_again(tmp_path
     assert (warm["beds"], warm["settles"], warm["cached"]) == (0, 1, 2)
     assert warm["core_seconds"] == pytest.approx(fresh["core_seconds"] - costs.deposit_cost(record.params)
                                                  - costs.settle_cost(record.params))
+
+
+def test_a_large_3d_bed_costs_more_per_particle_step_as_measured():
+    """3D: the rate is flat up to 3d-large's 4260 particles and 0.36 of it at 3d-wide's 16800 (measured while
+    depositing), so 8.4 times the particles cost about 8.4 / 0.36 = 23 times as much per simulated second."""
+    small = make_record({"geometry": "3d", "n_grains": 2000, "intruder": "none"}).params
+    large = dict(small, n_grains=16800)
+    assert costs.throughput(small) == pytest.approx(costs.THROUGHPUT["3d"] * costs.machine_factor())
+    assert costs.throughput(large) == pytest.approx(0.36 * costs.THROUGHPUT["3d"] * costs.machine_factor())
+    assert costs.run_cost(large) / costs.run_cost(small) == pytest.approx(8.4 / 0.36, rel=0.05)
+    assert costs.deposit_cost(large) / costs.deposit_cost(small) == pytest.approx(16800 / 2000.0 / 0.36)
