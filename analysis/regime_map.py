@@ -299,11 +299,18 @@ def compare_with_model(rows, gamma_slide, width=0.04, member=0.004, train=lambda
         (:func:`analysis.tilt_onset.bootstrap`); ``train`` and ``test`` (:func:`analysis.tilt_onset.score`:
         loss per case, share right on tilted, share right on toppled);
         ``predicted``: the model's regime per (aspect, feet, gamma).
+
+    Raises
+    ------
+    ValueError
+        If ``train`` selects no judged row.
     """
     predictor, grid, symbol = tilt_onset.MODELS[model]
     judged, shapes, cases = model_cases(rows, width, member, depth)
     fit = [c for c, r in zip(cases, judged) if train(r)]
     rest = [c for c, r in zip(cases, judged) if not train(r)]
+    if not fit:
+        raise ValueError("compare_with_model: no judged row to fit %s on (train selects none)" % model)
     value, interval, _ = tilt_onset.fit(fit, gamma_slide, grid=grid, predictor=predictor, **kw)
     resampled = tilt_onset.bootstrap(fit, gamma_slide, grid=grid, predictor=predictor, **kw)
     predicted = OrderedDict(((r["aspect"], r["feet"], r["gamma"]),

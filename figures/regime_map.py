@@ -78,7 +78,7 @@ def map_and_model(study, summary):
         Per key of :data:`analysis.tilt_onset.MODELS` ("coulomb",
         "floating"), :func:`analysis.regime_map.compare_with_model`, its
         parameter fitted on H/W = 1; empty without a sliding threshold
-        ``gamma_slide``.
+        ``gamma_slide`` or without a judged H/W = 1 shape to fit on.
     width, member : float
         The intruder's width and its members' diameter (m).
     """
@@ -87,7 +87,8 @@ def map_and_model(study, summary):
     member = largest_parameter(study, "grain_diameter")
     gamma_slide = gamma_slide_of(summary)
     models = {}
-    if rows and math.isfinite(gamma_slide):
+    # the models are fitted on the squares: a study without one (validation/regime-aspect) gets none
+    if math.isfinite(gamma_slide) and any(r["aspect"] == 1.0 and r["seeds"] for r in rows):
         models = dict((name, regime_map.compare_with_model(rows, gamma_slide, width=width, member=member, model=name))
                       for name in tilt_onset.MODELS)
     return rows, models, width, member

@@ -361,7 +361,8 @@ def _regime_map(whole, whole_summary):
         lines += ["%d of the %d cells (shape and Γ) have no judged run yet and are left out of the table."
                   % (waiting, len(rows)), ""]
     if not models:
-        lines += ["No model boundary: the summary has no sliding threshold `gamma_slide`.", ""]
+        lines += ["No model boundary: the summary has no sliding threshold `gamma_slide`, or the study no judged "
+                  "H/W = 1 shape to fit the models on.", ""]
     else:
         lines += ["Two models of the boundary (`analysis/tilt_onset.py`, docs/regime.md), each with one parameter "
                   "fitted on the H/W = 1 shapes and tested on the others; right means the model's regime agrees "

@@ -348,6 +348,41 @@ def print_unseen(models, width, member, slide):
     print("  U sinks upright, T tilts, X topples (at each Gamma, /-separated)")
 
 
+#: the models as the complete map fitted them (claims.txt, committed before validation/regime-aspect ran),
+#: with the map's sliding onset: the predictions the aspect campaign scores
+ASPECT_ON_RECORD = {"coulomb": 0.67, "floating": 1.73}
+ASPECT_GAMMA_SLIDE = 0.25
+
+
+def print_aspect(folder, width, member):
+    """The campaign between H/W = 1 and 2 (validation/regime-aspect) against the models frozen on the map."""
+    if not os.path.exists(os.path.join(folder, "study.nc")):
+        return
+    study = xr.load_dataset(os.path.join(folder, "study.nc"))
+    summary = xr.load_dataset(os.path.join(folder, "summary.nc"))
+    rows = regime_map.regime_table(study, summary)
+    judged = sum(r["seeds"] for r in rows)
+    print("\n== %s: %d runs judged; each model as fitted on the map (%s), Gamma_s = %g"
+          % (os.path.basename(folder), judged, ", ".join("%s = %g" % (tilt_onset.MODELS[k][2], v)
+                                                          for k, v in sorted(ASPECT_ON_RECORD.items())),
+             ASPECT_GAMMA_SLIDE))
+    _, shapes_, cases = regime_map.model_cases(rows, width, member)
+    said = {}
+    for r, block in zip([r for r in rows if r["seeds"] and math.isfinite(r[regime_map.MODEL_DEPTH])], shapes_):
+        depth = r[regime_map.MODEL_DEPTH]
+        guesses = [tilt_onset.MODELS[k][0](block, r["gamma"], depth, v, ASPECT_GAMMA_SLIDE)
+                   for k, v in sorted(ASPECT_ON_RECORD.items())]
+        said[(r["aspect"], r["feet"], r["gamma"])] = guesses
+        print("  H/W %-5g %-24s Gamma %-5g s = %.2f (final %.2f)  DEM %d/%d tilted, %d toppled (%s)  models: %s"
+              % (r["aspect"], foundation_label(r["feet"]), r["gamma"], depth / block.total_height,
+                 r["final_immersion"] / block.total_height, r["tilted"], r["seeds"], r["toppled"], r["regime"],
+                 ", ".join("%s %s" % (MODEL_NAMES[k].split(" ")[0], g)
+                           for k, g in zip(sorted(ASPECT_ON_RECORD), guesses))))
+    for key, value in sorted(ASPECT_ON_RECORD.items()):
+        score = tilt_onset.score(cases, value, ASPECT_GAMMA_SLIDE, predictor=tilt_onset.MODELS[key][0])
+        print("  %-22s right on tilted / toppled in %s of %d cells" % (MODEL_NAMES[key], shares(score), len(cases)))
+
+
 def main(folder):
     study, summary, rows, models, width, member = load(folder)
     slide = gamma_slide_of(summary)
@@ -367,6 +402,7 @@ def main(folder):
         print_frozen(study, summary, width, member, slide)
         print_unseen(models, width, member, slide)
     print_passage_times(study, summary)
+    print_aspect(os.path.join(os.path.dirname(os.path.abspath(folder)), "regime-aspect"), width, member)
 
 
 if __name__ == "__main__":
