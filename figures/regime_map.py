@@ -184,7 +184,7 @@ def draw_regime_map(study, summary, store_dir):
                      % ", ".join("%s %s" % (v, k) for k, v in MODEL_SYMBOLS.items()))
             text += "".join("\n%s: %s" % (MODEL_NAMES[name], model_text(models[name])) for name in tilt_onset.MODELS)
         else:
-            text += "; no model: the summary has no sliding threshold gamma_slide"
+            text += "; no model: no sliding threshold gamma_slide, or no judged H/W = 1 shape to fit on"
         fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), frameon=False,
                    title="\n".join(line for paragraph in text.split("\n")
                                      for line in textwrap.wrap(paragraph, 30 + 45 * ncols)), title_fontsize=7)

@@ -317,7 +317,7 @@ def test_the_default_bed_stays_amorphous():
 
 
 #: the model-3 archives whose summary.nc the current analysis must reproduce from their study.nc
-REANALYSED = ("quick", "convergence", "paper2d", "small-bed", "regime")
+REANALYSED = ("quick", "convergence", "paper2d", "small-bed", "regime", "regime-aspect")
 
 
 @pytest.mark.parametrize("name", REANALYSED)
@@ -630,3 +630,23 @@ def test_regime_without_shaking_nothing_sinks_or_turns():
     assert len(regimes) == 6 and set(regimes) == {"at rest"}
     assert float(np.nanmax(summary["max_rotation"].values)) < 1.0
     assert float(np.nanmax(np.abs(summary["immersion_after_startup"].values))) < 0.0005
+
+
+def test_regime_aspect_the_floating_model_frozen_on_the_map_predicts_the_unseen_aspect_ratios(regime):
+    """validation/regime-aspect (H/W 1.25-1.75, flat and on two 0.2 W feet, Gamma 0.35 and 0.6, 3 seeds): the
+    models as the complete map fitted them, on record before it ran (regime_claims.ASPECT_ON_RECORD), scored
+    on it.  The floating model is right on toppled in >= 11 of its 12 cells, the Coulomb-torque model (which
+    never topples a flat base) in at most half; every flat block of H/W >= 1.5 toppled."""
+    from analysis import regime_map, tilt_onset
+    claims = regime["claims"]
+    folder = os.path.join(VALIDATION, "regime-aspect")
+    rows = regime_map.regime_table(_open("regime-aspect", "study"), _open("regime-aspect"))
+    assert len(rows) == 12 and all(r["seeds"] == 3 for r in rows)
+    _, _, cases = regime_map.model_cases(rows)
+    score = dict((key, tilt_onset.score(cases, value, claims.ASPECT_GAMMA_SLIDE,
+                                        predictor=tilt_onset.MODELS[key][0]))
+                 for key, value in claims.ASPECT_ON_RECORD.items())
+    assert score["floating"][2] >= 11 / 12.0 and score["coulomb"][2] <= 0.5
+    _, toppled, seeds = claims.pooled(rows, feet=(0, 0), aspect=lambda a: a >= 1.5)
+    assert seeds == 12 and toppled == seeds
+    assert os.path.exists(os.path.join(folder, "figures", "fig_regime_map.png"))
