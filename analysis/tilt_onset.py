@@ -245,10 +245,29 @@ def score(cases, phi, gamma_slide, predictor=None, **kw):
     return tuple(float(v) for v in each.mean(axis=0))
 
 
+def log_probabilities(cases, gamma_slide, grid, predictor=None, **kw):
+    """log P(tilted), log P(not), log P(toppled), log P(not) of each case at each value of ``grid``: (4, cases, grid)."""
+    predictor = predictor or predict
+    logs = [[[math.log(p) for p in (pt, 1 - pt, px, 1 - px)]
+             for pt, px in (_probabilities(predictor(b, g, d, value, gamma_slide, **kw)) for value in grid)]
+            for b, g, d, _, _, _ in cases]
+    return np.array(logs, dtype=float).reshape(len(cases), len(grid), 4).transpose(2, 0, 1)
+
+
+def _losses(logs, n, tilted, toppled):
+    """The negative log-likelihoods of the counts (``n``, ``tilted``, ``toppled``: per case, or draws x cases)
+    under :func:`log_probabilities` ``logs``: per case and value (cases, grid), or per draw and value."""
+    if np.ndim(tilted) == 1:
+        return -(tilted[:, None] * logs[0] + (n - tilted)[:, None] * logs[1]
+                 + toppled[:, None] * logs[2] + (n - toppled)[:, None] * logs[3])
+    return -(tilted @ logs[0] + (n - tilted) @ logs[1] + toppled @ logs[2] + (n - toppled) @ logs[3])
+
+
 def loss_matrix(cases, gamma_slide, grid, predictor=None, **kw):
     """Each case's negative log-likelihood at each value of ``grid``: an array (cases, grid)."""
-    return np.array([[case_loss(c, value, gamma_slide, predictor=predictor, **kw)[0] for value in grid]
-                     for c in cases], dtype=float).reshape(len(cases), len(grid))
+    counts = np.array([c[3:6] for c in cases], dtype=float).reshape(len(cases), 3)
+    return _losses(log_probabilities(cases, gamma_slide, grid, predictor, **kw), counts[:, 0], counts[:, 1],
+                   counts[:, 2])
 
 
 def _best(losses, grid):
@@ -306,17 +325,13 @@ def bootstrap(cases, gamma_slide, grid=PHI_GRID, predictor=None, draws=1000, lev
     """
     if not cases:
         return math.nan, math.nan, math.nan
-    predictor = predictor or predict
-    # log P(tilted), log P(not), log P(toppled), log P(not) of each case at each value: (4, cases, grid)
-    logs = np.array([[[math.log(p) for p in (pt, 1 - pt, px, 1 - px)]
-                      for pt, px in (_probabilities(predictor(b, g, d, value, gamma_slide, **kw)) for value in grid)]
-                     for b, g, d, _, _, _ in cases]).transpose(2, 0, 1)
+    logs = log_probabilities(cases, gamma_slide, grid, predictor, **kw)
     rng = np.random.default_rng(seed)
     n = np.array([c[3] for c in cases])
     outcomes = np.array([(c[5], c[4] - c[5], c[3] - c[4]) for c in cases], float) / np.maximum(n, 1)[:, None]
     drawn = np.array([rng.multinomial(k, p, size=draws) for k, p in zip(n, outcomes)])   # (cases, draws, 3)
     toppled, tilted = drawn[:, :, 0].T, drawn[:, :, 0].T + drawn[:, :, 1].T              # (draws, cases)
-    losses = -(tilted @ logs[0] + (n - tilted) @ logs[1] + toppled @ logs[2] + (n - toppled) @ logs[3])
+    losses = _losses(logs, n, tilted, toppled)
     ends = np.array([_best(loss, grid)[1] for loss in losses])
     tail = 100 * (1 - level) / 2
     edge = np.mean((ends[:, 0] <= grid[0]) | (ends[:, 1] >= grid[-1]))
