@@ -366,13 +366,11 @@ def print_aspect(folder, width, member):
           % (os.path.basename(folder), judged, ", ".join("%s = %g" % (tilt_onset.MODELS[k][2], v)
                                                           for k, v in sorted(ASPECT_ON_RECORD.items())),
              ASPECT_GAMMA_SLIDE))
-    _, shapes_, cases = regime_map.model_cases(rows, width, member)
-    said = {}
-    for r, block in zip([r for r in rows if r["seeds"] and math.isfinite(r[regime_map.MODEL_DEPTH])], shapes_):
+    judged_rows, shapes_, cases = regime_map.model_cases(rows, width, member)
+    for r, block in zip(judged_rows, shapes_):
         depth = r[regime_map.MODEL_DEPTH]
         guesses = [tilt_onset.MODELS[k][0](block, r["gamma"], depth, v, ASPECT_GAMMA_SLIDE)
                    for k, v in sorted(ASPECT_ON_RECORD.items())]
-        said[(r["aspect"], r["feet"], r["gamma"])] = guesses
         print("  H/W %-5g %-24s Gamma %-5g s = %.2f (final %.2f)  DEM %d/%d tilted, %d toppled (%s)  models: %s"
               % (r["aspect"], foundation_label(r["feet"]), r["gamma"], depth / block.total_height,
                  r["final_immersion"] / block.total_height, r["tilted"], r["seeds"], r["toppled"], r["regime"],
