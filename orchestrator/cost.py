@@ -44,13 +44,15 @@ PLANE_SIZE_EXPONENT = -0.34
 VERLET_SPEEDUP_3D = ((0.02, 0.84), (0.05, 1.18), (0.1, 1.37), (0.2, 1.2), (0.5, 1.0))
 #: The rate against the bed's size in 3D, interpolated in log particles and
 #: clamped: 3d-small and 3d-large (2128 and 4260 particles, 1 ms contacts)
-#: ran at the same 0.5e6; the 16800 particles of validation/3d-wide.toml
-#: deposited at 0.48e6 particle-steps per CPU second on session 9's
-#: machine (two runs at once, read from YADE's O.iter over 100 s), which is
-#: 0.36 of THROUGHPUT["3d"] scaled by that machine's factor (2.7).  The
-#: larger point is a deposition at 0.25 ms contacts, not a shaking phase;
-#: until a 3D shaking phase of that size is measured it stands for both.
-SIZE_FACTOR_3D = ((4260, 1.0), (16800, 0.36))
+#: ran at the same 0.5e6.  On session 9's machine (factor 2.7, two runs at
+#: once, YADE's O.iter read over its TCP prompt), at 0.25 ms contacts:
+#: 16800 particles (D/d = 10) deposited at 0.48e6 particle-steps per CPU
+#: second, 0.36 of THROUGHPUT["3d"] x 2.7; 8200 grains (D/d = 8) deposited
+#: at 0.60e6 (0.94 s simulated in 637-649 s) and settled their intruders
+#: (8660 particles) at 0.55e6, 0.41.  These are depositions and settlings at
+#: YADE's default Verlet distance, not shaking phases; until a 3D shaking
+#: phase of that size is measured they stand for both.
+SIZE_FACTOR_3D = ((4260, 1.0), (8660, 0.41), (16800, 0.36))
 #: Speed-up per step against the contact time in quasi2d (bench/campaign_throughput.py
 #: on validation bare-bed and bare-bed-stiffness: 0.76e6, 0.98e6 and 1.11e6
 #: particle-steps/s at 1, 0.5 and 0.25 ms): stiffer contacts overlap less and
