@@ -214,10 +214,15 @@ def case_loss(case, value, gamma_slide, predictor=None, **kw):
     """
     block, gamma, depth, n, k_tilt, k_top = case
     regime = (predictor or predict)(block, gamma, depth, value, gamma_slide, **kw)
-    p_tilt, p_top = _probabilities(regime)
-    loss = -(k_tilt * math.log(p_tilt) + (n - k_tilt) * math.log(1 - p_tilt))
-    loss -= k_top * math.log(p_top) + (n - k_top) * math.log(1 - p_top)
+    logs = np.array(_log_probabilities(regime), dtype=float).reshape(4, 1, 1)
+    loss = float(_losses(logs, np.array([n]), np.array([k_tilt]), np.array([k_top]))[0, 0])
     return (loss, (regime in (TILTS, TOPPLES)) == (k_tilt > n / 2.0), (regime == TOPPLES) == (k_top > n / 2.0))
+
+
+def _log_probabilities(regime):
+    """(log P tilted, log P not, log P toppled, log P not) of a predicted regime (:func:`_probabilities`)."""
+    p_tilt, p_top = _probabilities(regime)
+    return math.log(p_tilt), math.log(1 - p_tilt), math.log(p_top), math.log(1 - p_top)
 
 
 def score(cases, phi, gamma_slide, predictor=None, **kw):
@@ -248,8 +253,7 @@ def score(cases, phi, gamma_slide, predictor=None, **kw):
 def log_probabilities(cases, gamma_slide, grid, predictor=None, **kw):
     """log P(tilted), log P(not), log P(toppled), log P(not) of each case at each value of ``grid``: (4, cases, grid)."""
     predictor = predictor or predict
-    logs = [[[math.log(p) for p in (pt, 1 - pt, px, 1 - px)]
-             for pt, px in (_probabilities(predictor(b, g, d, value, gamma_slide, **kw)) for value in grid)]
+    logs = [[_log_probabilities(predictor(b, g, d, value, gamma_slide, **kw)) for value in grid]
             for b, g, d, _, _, _ in cases]
     return np.array(logs, dtype=float).reshape(len(cases), len(grid), 4).transpose(2, 0, 1)
 
