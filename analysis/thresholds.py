@@ -32,6 +32,8 @@ plateau (``gamma_plateau``, ``gamma_tilt_plateau``)
 seed fractions (``fraction_tilted``, ``fraction_toppled``)
     k of n seeds, with the 95 % Wilson score interval (:func:`wilson_interval`),
     which stays inside [0, 1] and is not empty at k = 0 or k = n.
+stratified contrasts (``stratified_exact_test``)
+    Two groups' event counts compared within strata (Gamma), exactly.
 """
 
 import numpy as np
@@ -269,6 +271,57 @@ def wilson_interval(k, n, z=Z95):
     if p.ndim == 0:
         return float(p), float(lo), float(hi)
     return p, lo, hi
+
+
+def stratified_exact_test(tables, alternative="two-sided"):
+    """Exact test of no association in 2 x 2 tables, conditional on each stratum's margins.
+
+    The exact form of the Cochran-Mantel-Haenszel test (Mehta, Patel and
+    Gray 1985): given every stratum's margins, the count ``a`` of each table
+    is hypergeometric, so their total is the convolution of those
+    distributions.  With one stratum it is Fisher's exact test.  Stratifying
+    (by Gamma, say) compares the groups only within a stratum, so that a
+    group tested more often where events are common does not look different
+    for that alone.
+
+    Parameters
+    ----------
+    tables : iterable of ((a, b), (c, d))
+        One 2 x 2 table of counts per stratum: rows the two groups, columns
+        (event, no event).
+    alternative : {"two-sided", "greater", "less"}
+        "greater": the first group has more events than the margins predict.
+        "two-sided" sums every total no more likely than the observed one,
+        as :func:`scipy.stats.fisher_exact` does.
+
+    Returns
+    -------
+    observed, expected, p : float
+        The total of ``a``, its mean under no association, and the p value.
+    """
+    from scipy.stats import hypergeom
+
+    if alternative not in ("two-sided", "greater", "less"):
+        raise ValueError("alternative must be 'two-sided', 'greater' or 'less', not %r" % (alternative,))
+    distribution, lowest, observed, expected = np.ones(1), 0, 0, 0.0
+    for (a, b), (c, d) in tables:
+        if min(a, b, c, d) < 0:
+            raise ValueError("a 2 x 2 table has a negative count: %r" % (((a, b), (c, d)),))
+        first, events, total = a + b, a + c, a + b + c + d
+        lo, hi = max(0, events - (c + d)), min(first, events)
+        support = np.arange(lo, hi + 1)
+        distribution = np.convolve(distribution, hypergeom.pmf(support, total, events, first))
+        lowest, observed = lowest + lo, observed + a
+        expected += first * events / total if total else 0.0
+    at = observed - lowest
+    if alternative == "greater":
+        p = distribution[at:].sum()
+    elif alternative == "less":
+        p = distribution[:at + 1].sum()
+    else:
+        # the relative tolerance scipy's fisher_exact uses for ties in probability
+        p = distribution[distribution <= distribution[at] * (1 + 1e-7)].sum()
+    return float(observed), float(expected), float(min(1.0, p))
 
 
 def seed_statistics(values, axis=-1):

@@ -183,3 +183,54 @@ def test_wilson_interval_of_no_seeds_is_nan_and_arrays_work():
     assert all(np.isnan(v) for v in thr.wilson_interval(0, 0))
     p, lo, hi = thr.wilson_interval(np.array([0, 1, 2]), np.array([2, 2, 2]))
     assert np.allclose(p, [0, 0.5, 1]) and lo[0] == 0.0 and hi[2] == 1.0 and np.all(lo <= p) and np.all(p <= hi)
+
+
+@pytest.mark.parametrize("table", [((1, 11), (22, 26)), ((3, 0), (0, 3)), ((0, 4), (6, 10)), ((2, 5), (7, 1))])
+@pytest.mark.parametrize("alternative", ["two-sided", "greater", "less"])
+def test_stratified_exact_test_of_one_stratum_is_fishers(table, alternative):
+    from scipy.stats import fisher_exact
+
+    observed, _, p = thr.stratified_exact_test([table], alternative=alternative)
+    assert observed == table[0][0]
+    assert p == pytest.approx(fisher_exact(table, alternative=alternative)[1], rel=1e-9)
+
+
+def test_stratified_exact_test_agrees_with_enumerating_every_table_of_the_margins():
+    import itertools
+    from math import comb
+
+    strata = [((2, 1), (1, 4)), ((0, 3), (2, 2)), ((3, 0), (1, 1))]
+
+    def weight(a, first, events, total):
+        return comb(first, a) * comb(total - first, events - a) / comb(total, events)
+
+    margins = [(a + b, a + c, a + b + c + d) for (a, b), (c, d) in strata]
+    ranges = [range(max(0, m - (t - f)), min(f, m) + 1) for f, m, t in margins]
+    by_total = {}
+    for counts in itertools.product(*ranges):
+        w = np.prod([weight(a, *m) for a, m in zip(counts, margins)])
+        by_total[sum(counts)] = by_total.get(sum(counts), 0.0) + w
+    observed = sum(t[0][0] for t in strata)
+    greater = sum(w for t, w in by_total.items() if t >= observed)
+    two_sided = sum(w for w in by_total.values() if w <= by_total[observed] * (1 + 1e-7))
+    expected = sum(f * m / t for f, m, t in margins)
+    assert thr.stratified_exact_test(strata, "greater") == pytest.approx((observed, expected, greater))
+    assert thr.stratified_exact_test(strata)[2] == pytest.approx(two_sided)
+
+
+def test_stratified_exact_test_sees_no_contrast_that_only_the_strata_make():
+    # group 1 is tested mostly where events are common: pooled it looks different, within a stratum it is not
+    from scipy.stats import fisher_exact
+
+    strata = [((9, 1), (1, 0)), ((0, 1), (0, 9))]
+    pooled = ((9, 2), (1, 9))
+    assert fisher_exact(pooled)[1] < 0.01
+    observed, expected, p = thr.stratified_exact_test(strata)
+    assert p == pytest.approx(1.0) and observed == pytest.approx(expected, abs=0.5)
+
+
+def test_stratified_exact_test_names_a_bad_alternative_and_a_negative_count():
+    with pytest.raises(ValueError, match="alternative"):
+        thr.stratified_exact_test([((1, 1), (1, 1))], alternative="bigger")
+    with pytest.raises(ValueError, match="negative"):
+        thr.stratified_exact_test([((1, -1), (1, 1))])

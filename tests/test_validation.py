@@ -575,6 +575,18 @@ def test_regime_a_foundation_makes_the_square_tilt_and_topple_more_than_a_flat_b
     assert stats.fisher_exact([[toppled, footed - toppled], [flat_toppled, flat - flat_toppled]])[1] > 0.05
 
 
+def test_regime_the_contrast_within_each_gamma_reads_as_pooled(regime):
+    """The exact test stratified by Gamma: every Gamma >= 0.25 toppled p < 0.01, the pre-fixed 0.25-0.6 > 0.05,
+    seed 3 alone > 0.05, and the footed shapes topple more than the margins expect (docs/regime.md)."""
+    claims, rows = regime["claims"], regime["rows"]
+    gammas = sorted(set(r["gamma"] for r in rows))
+    observed, expected, p = claims.by_gamma(rows, [g for g in gammas if g >= 0.25], "toppled")
+    assert observed > expected and p < 0.01
+    assert claims.by_gamma(rows, [g for g in gammas if 0.25 <= g <= 0.6], "toppled")[2] > 0.05
+    alone = claims.seeds_only(regime["study"], regime["summary"], {3})
+    assert claims.by_gamma(alone, [g for g in gammas if g >= 0.25], "toppled")[2] > 0.05
+
+
 def test_regime_sinking_below_the_onset_grows_with_the_bodys_height(regime):
     """Below Gamma_s the bed still yields under a tall body: the immersion gained rises with H/W."""
     gained = regime["claims"].gained_below_onset(regime["study"], regime["summary"], 0.25)

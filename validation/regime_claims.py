@@ -38,7 +38,7 @@ sys.path.insert(0, HERE)
 from convergence_table import interval  # noqa: E402
 
 from analysis import regime_map, tilt_onset  # noqa: E402
-from analysis.thresholds import wilson_interval  # noqa: E402
+from analysis.thresholds import stratified_exact_test, wilson_interval  # noqa: E402
 from figures.regime_map import MODEL_NAMES, foundation_label, gamma_slide_of, map_and_model, shares  # noqa: E402
 
 #: the contrast at H/W = 1 is pooled over these Gamma: from the sliding onset, below the strongest
@@ -70,6 +70,24 @@ def wilson(k, n):
 def fisher(a, b):
     """Fisher's exact two-sided p of the counts a = (k, n) against b = (k, n)."""
     return stats.fisher_exact([[a[0], a[1] - a[0]], [b[0], b[1] - b[0]]])[1]
+
+
+def by_gamma(rows, gammas, which):
+    """Fisher's test of the footed shapes against the flat base at H/W = 1, stratified by Gamma.
+
+    Returns (observed, expected, p) of :func:`analysis.thresholds.stratified_exact_test`
+    for ``which`` ("tilted" or "toppled"): within each Gamma the foundations
+    are compared with the flat base only, so that pooling Gammas where the
+    shapes were run in different proportions cannot make a contrast.
+    """
+    column = {"tilted": 0, "toppled": 1}[which]
+    tables = []
+    for g in gammas:
+        at = lambda v, g=g: abs(v - g) < 1e-9  # noqa: E731
+        footed = pooled(rows, aspect=1.0, feet=lambda f: f != (0, 0), gamma=at)
+        flat = pooled(rows, aspect=1.0, feet=(0, 0), gamma=at)
+        tables.append(((footed[column], footed[2] - footed[column]), (flat[column], flat[2] - flat[column])))
+    return stratified_exact_test(tables)
 
 
 def shapes(rows):
@@ -114,6 +132,22 @@ def print_contrast(rows):
           "toppled %s (p %.1e)" % (CONTRAST_GAMMA[0], wilson(flat[0], flat[2]), wilson(flat[1], flat[2]),
                                    wilson(footed[0], footed[2]), fisher((footed[0], footed[2]), (flat[0], flat[2])),
                                    wilson(footed[1], footed[2]), fisher((footed[1], footed[2]), (flat[1], flat[2]))))
+
+
+def print_stratified_contrast(study, summary, rows):
+    """The H/W = 1 contrast within each Gamma (exact, stratified): every seed, then seed 3 alone."""
+    print("\n== H/W = 1: every foundation against the flat base within each Gamma (exact test stratified by "
+          "Gamma; observed footed count against its expectation)")
+    for seeds, picked_rows in (("seeds %s" % ", ".join(str(int(s)) for s in study.seed.values), rows),
+                               ("seed 3 alone", seeds_only(study, summary, {3}))):
+        gammas = sorted(set(r["gamma"] for r in picked_rows if r["aspect"] == 1.0))
+        for label, picked in (("Gamma %s" % ", ".join("%g" % g for g in CONTRAST_GAMMA),
+                               [g for g in gammas if any(abs(g - c) < 1e-9 for c in CONTRAST_GAMMA)]),
+                              ("every Gamma >= %g" % CONTRAST_GAMMA[0],
+                               [g for g in gammas if g >= CONTRAST_GAMMA[0] - 1e-9])):
+            cells = ["%s %d against %.1f, p %.2g" % ((which,) + by_gamma(picked_rows, picked, which))
+                     for which in ("tilted", "toppled")]
+            print("  %s, %s: %s" % (seeds, label, "; ".join(cells)))
 
 
 def print_by_aspect(rows, slide):
@@ -389,6 +423,7 @@ def main(folder):
           % (judged, len(shapes(rows)), len(set(r["gamma"] for r in rows)), slide, 1e3 * width))
     print_map(rows)
     print_contrast(rows)
+    print_stratified_contrast(study, summary, rows)
     print_by_aspect(rows, slide)
     print_below_onset(rows, slide, width, member)
     print_sinking_below_onset(study, summary, slide)
