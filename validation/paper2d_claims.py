@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
 """The numbers behind the paper's claims, re-scored from ``validation/paper2d`` (issue 13).
 
+It reads any campaign of both intruders over Gamma and seeds on model 3 the
+same way (``validation/3d-wide`` too: docs/validation.md 7c).
+
 Reads ``summary.nc`` and ``study.nc`` of the paper2d campaign (the plane,
 2000 grains, both intruders, 8 Gamma values, 5 seeds) and prints, per
 Gamma, every measure the claims table of docs/validation.md rests on: the
@@ -65,9 +68,13 @@ def fraction(summary, intruder, gamma, which):
 def main(folder):
     summary = xr.load_dataset(os.path.join(folder, "summary.nc"))
     study = xr.load_dataset(os.path.join(folder, "study.nc"))
+    if "regime" not in summary:
+        sys.exit("%s: its summary has no regimes (model %s); this script reads model 3's measures"
+                 % (folder, summary.attrs.get("model_version", "1")))
     height = float(study["intruder_height"].max())
-    print("paper2d: %d of %d runs analysed; H = %.0f mm; mean ± 95 %% half-width over the seeds done"
-          % (int(summary["included"].sum()), summary["included"].size, height * 1e3))
+    print("%s: %d of %d runs analysed; H = %.0f mm; mean ± 95 %% half-width over the seeds done"
+          % (os.path.basename(os.path.normpath(folder)), int(summary["included"].sum()), summary["included"].size,
+             height * 1e3))
     for name, label, k in (("final_immersion", "immersion [mm]", 1e3),
                            ("immersion_after_startup", "immersion gained after the start-up [mm]", 1e3),
                            ("final_tilt_folded", "folded tilt [deg]", 1.0),
@@ -83,6 +90,8 @@ def main(folder):
     for name, label, k in (("final_immersion", "immersion [mm]", 1e3),
                            ("immersion_after_startup", "immersion gained after the start-up", 1e3),
                            ("final_tilt_folded", "folded tilt [deg]", 1.0)):
+        if name not in summary:
+            continue
         print("\n== Ring minus No-ring %s (95 %% Welch)" % label)
         for g in summary.gamma.values:
             a, b = ok(summary, name, "noring", g), ok(summary, name, "ring", g)
