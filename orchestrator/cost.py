@@ -14,7 +14,7 @@ come from them hold on a faster laptop or a slower cluster node.
 
 import math
 
-from results_schema.parameters import PREPARATION_TIMESTEP_FRACTION, TWO_D_GEOMETRIES
+from results_schema.parameters import PREPARATION_TIMESTEP_FRACTION, PREPARATION_VERLET_DISTANCE, TWO_D_GEOMETRIES
 
 #: particle-steps per core-second, by geometry, at 1 ms contacts and YADE's
 #: default Verlet distance (0.5): the median of shake_steps x particles /
@@ -43,16 +43,23 @@ PLANE_SIZE_EXPONENT = -0.34
 #: slab showed no change beyond the noise, so it gets none.
 VERLET_SPEEDUP_3D = ((0.02, 0.84), (0.05, 1.18), (0.1, 1.37), (0.2, 1.2), (0.5, 1.0))
 #: The rate against the bed's size in 3D, interpolated in log particles and
-#: clamped: 3d-small and 3d-large (2128 and 4260 particles, 1 ms contacts)
-#: ran at the same 0.5e6.  On session 9's machine (factor 2.7, two runs at
-#: once, YADE's O.iter read over its TCP prompt), at 0.25 ms contacts:
-#: 16800 particles (D/d = 10) deposited at 0.48e6 particle-steps per CPU
-#: second, 0.36 of THROUGHPUT["3d"] x 2.7; 8200 grains (D/d = 8) deposited
-#: at 0.60e6 (0.94 s simulated in 637-649 s) and settled their intruders
-#: (8660 particles) at 0.55e6, 0.41.  These are depositions and settlings at
-#: YADE's default Verlet distance, not shaking phases; until a 3D shaking
-#: phase of that size is measured they stand for both.
-SIZE_FACTOR_3D = ((4260, 1.0), (8660, 0.41), (16800, 0.36))
+#: clamped, one table for the deposition and the settling (at YADE's default
+#: Verlet distance) and one for the shaking (at the run's).  3d-small and
+#: 3d-large (2128 and 4260 particles, 1 ms contacts) ran at the same 0.5e6.
+#: On session 9's machine (factor 2.7, two runs at once, YADE's O.iter read
+#: over its TCP prompt), at 0.25 ms contacts: 16800 particles (D/d = 10)
+#: deposited at 0.48e6 particle-steps per CPU second, 0.36 of
+#: THROUGHPUT["3d"] x 2.7; 8200 grains (D/d = 8) deposited at 0.60e6 and
+#: settled their intruders (8632 particles) at 0.55e6, 0.41.
+PREPARATION_SIZE_FACTOR_3D = ((4260, 1.0), (8660, 0.41), (16800, 0.36))
+#: The shaking of 3d-wide's first two runs (8632 particles, Verlet distance
+#: 0.1, 0.25 ms contacts, two at once; bench/campaign_throughput.py
+#: validation/3d-wide): 4.32e5 particle-steps per second, 0.23 of
+#: THROUGHPUT["3d"] x 2.7 x VERLET_SPEEDUP_3D's 1.37 at 0.1 (a shaken bed
+#: is slower per step than a settling one: its grains move, the collider
+#: runs more often).  At 16800 not measured: scaled as the deposition fell
+#: from 8660 to 16800 (0.36 / 0.41).
+SHAKE_SIZE_FACTOR_3D = ((4260, 1.0), (8632, 0.234), (16800, 0.234 * 0.36 / 0.41))
 #: Speed-up per step against the contact time in quasi2d (bench/campaign_throughput.py
 #: on validation bare-bed and bare-bed-stiffness: 0.76e6, 0.98e6 and 1.11e6
 #: particle-steps/s at 1, 0.5 and 0.25 ms): stiffer contacts overlap less and
@@ -78,12 +85,15 @@ STARTUP = 2.0
 DEPOSIT_TIME = 0.6
 #: ... in 3D: the 16000 grains of validation/3d-wide.toml (a cloud 0.21 m
 #: high) were not at rest after 1.05 s simulated (grains at 0.12 m/s), when
-#: the attempt was stopped: a lower bound, rounded up
+#: the attempt was stopped: a lower bound, rounded up (8200 grains took
+#: 0.78 and 0.94 s)
 DEPOSIT_TIME_3D = 1.2
 #: simulated seconds for the intruder to come to rest: 0.3-0.55 s with the
 #: damped settling of model 1; 0.32-0.76 s (mean 0.5) with model 2's undamped
 #: last stage (validation/quick-1000)
 SETTLE_TIME = 0.55
+#: ... in 3D: 0.86 and 0.98 s (3d-wide's first two No-rings, 32 mm on 8200 grains)
+SETTLE_TIME_3D = 1.0
 
 
 def time_step(params):
@@ -115,16 +125,32 @@ def machine_factor():
 
 
 def throughput(params):
-    """Particle-steps per core-second for the geometry, Verlet distance and contact time of ``params``, here."""
+    """Particle-steps per core-second of the shaking of ``params`` (geometry, Verlet distance, contact time), here."""
     base = THROUGHPUT[params["geometry"]] * machine_factor()
     if params["geometry"] == "3d":
         particles = params["n_grains"] + intruder_members(params)
         return (base * _interpolate_log(VERLET_SPEEDUP_3D, params.get("verlet_distance", 0.5))
-                * _interpolate_log(SIZE_FACTOR_3D, particles))
+                * _interpolate_log(SHAKE_SIZE_FACTOR_3D, particles))
     if params["geometry"] == "plane":
         particles = params["n_grains"] + intruder_members(params)
         return base * (particles / float(PLANE_REFERENCE_PARTICLES)) ** PLANE_SIZE_EXPONENT
     return base * _interpolate_log(CONTACT_SPEEDUP_QUASI2D, params["contact_time"])
+
+
+def preparation_throughput(params, settling):
+    """Particle-steps per core-second of the deposition (``settling`` False) or the intruder's settling, here.
+
+    The preparation runs at YADE's default Verlet distance, whatever the
+    run's; in 3D its rate has its own measured size factor.  In 2D, as
+    calibrated, the deposition runs at the geometry's plain rate and the
+    settling at the shaking's.
+    """
+    base = THROUGHPUT[params["geometry"]] * machine_factor()
+    if params["geometry"] == "3d":
+        particles = params["n_grains"] + (intruder_members(params) if settling else 0)
+        return (base * _interpolate_log(VERLET_SPEEDUP_3D, PREPARATION_VERLET_DISTANCE)
+                * _interpolate_log(PREPARATION_SIZE_FACTOR_3D, particles))
+    return throughput(params) if settling else base
 
 
 def run_cost(params):
@@ -138,17 +164,14 @@ def settle_cost(params):
     if params["intruder"] == "none":
         return 0.0
     particles = params["n_grains"] + intruder_members(params)
-    return particles * SETTLE_TIME / preparation_time_step(params) / throughput(params)
+    simulated = SETTLE_TIME_3D if params["geometry"] == "3d" else SETTLE_TIME
+    return particles * simulated / preparation_time_step(params) / preparation_throughput(params, True)
 
 
 def deposit_cost(params):
     """Core-seconds to deposit the bed of ``params`` once."""
-    # deposition runs at YADE's default Verlet distance, whatever the run's
-    three_d = params["geometry"] == "3d"
-    simulated = DEPOSIT_TIME_3D if three_d else DEPOSIT_TIME
-    size = _interpolate_log(SIZE_FACTOR_3D, params["n_grains"]) if three_d else 1.0
-    return params["n_grains"] * simulated / preparation_time_step(params) / (
-        THROUGHPUT[params["geometry"]] * machine_factor() * size)
+    simulated = DEPOSIT_TIME_3D if params["geometry"] == "3d" else DEPOSIT_TIME
+    return params["n_grains"] * simulated / preparation_time_step(params) / preparation_throughput(params, False)
 
 
 def sweep_cost(records, cached=None):
