@@ -35,7 +35,7 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.dirname(HERE))
 from convergence_table import analysed, difference, interval  # noqa: E402
 
-from analysis.thresholds import wilson_interval  # noqa: E402
+from analysis.thresholds import stratified_exact_test, wilson_interval  # noqa: E402
 
 TILTED = ("tilts", "topples")
 #: the toppled counts are pooled from this Gamma on, where both intruders tilt in every seed
@@ -128,6 +128,13 @@ def main(folder):
     print("  toppled, pooled over Gamma >= %g: Ring %d/%d, No-ring %d/%d, Fisher p = %.1e"
           % (POOLED_FROM, counts[0][0], counts[0][1], counts[1][0], counts[1][1],
              stats.fisher_exact([[c[0], c[1] - c[0]] for c in counts])[1]))
+    for label, which in (("tilted", TILTED), ("toppled", ("topples",))):
+        tables = []
+        for g in strong:
+            ring, noring = fraction(summary, "ring", g, which), fraction(summary, "noring", g, which)
+            tables.append(((ring[0], ring[1] - ring[0]), (noring[0], noring[1] - noring[0])))
+        print("  %s within each Gamma >= %g (exact, stratified): Ring %d against %.1f expected, p = %.2g"
+              % ((label, POOLED_FROM) + stratified_exact_test(tables)))
     print("\n== the Ring's raw tilt at t = 1 s [deg]")
     t = study["time"].values
     at = int(np.argmin(np.abs(t - 1.0)))
