@@ -383,6 +383,12 @@ def test_paper2d_the_ring_topples_and_the_no_ring_does_not(paper2d):
     ring, noring = (_regimes(paper2d, i, strong) for i in ("ring", "noring"))
     assert ring.count("topples") == 20 and noring.count("topples") == 5
     assert stats.fisher_exact([[20, 5], [5, 20]])[1] < 1e-4
+    # and within each Gamma (exact, stratified by Gamma)
+    from analysis.thresholds import stratified_exact_test
+    tables = [tuple((r.count("topples"), len(r) - r.count("topples")) for r in (_regimes(paper2d, i, [g])
+                                                                                for i in ("ring", "noring")))
+              for g in strong]
+    assert stratified_exact_test(tables)[2] < 1e-4
     # both tilt in every seed from 0.4 to 0.75: the fraction tilted alone shows no contrast there
     for g in (0.4, 0.5, 0.75):
         assert all(r in ("tilts", "topples") for i in ("ring", "noring") for r in _regimes(paper2d, i, [g]))
