@@ -288,7 +288,7 @@ def stratified_exact_test(tables, alternative="two-sided"):
     ----------
     tables : iterable of ((a, b), (c, d))
         One 2 x 2 table of counts per stratum: rows the two groups, columns
-        (event, no event).
+        (event, no event).  Empty tables are left out; with none, p = 1.
     alternative : {"two-sided", "greater", "less"}
         "greater": the first group has more events than the margins predict.
         "two-sided" sums every total no more likely than the observed one,
@@ -308,11 +308,13 @@ def stratified_exact_test(tables, alternative="two-sided"):
         if min(a, b, c, d) < 0:
             raise ValueError("a 2 x 2 table has a negative count: %r" % (((a, b), (c, d)),))
         first, events, total = a + b, a + c, a + b + c + d
+        if not total:
+            continue  # an empty stratum says nothing (and its hypergeometric is undefined)
         lo, hi = max(0, events - (c + d)), min(first, events)
         support = np.arange(lo, hi + 1)
         distribution = np.convolve(distribution, hypergeom.pmf(support, total, events, first))
         lowest, observed = lowest + lo, observed + a
-        expected += first * events / total if total else 0.0
+        expected += first * events / total
     at = observed - lowest
     if alternative == "greater":
         p = distribution[at:].sum()

@@ -229,6 +229,12 @@ def test_stratified_exact_test_sees_no_contrast_that_only_the_strata_make():
     assert p == pytest.approx(1.0) and observed == pytest.approx(expected, abs=0.5)
 
 
+def test_stratified_exact_test_leaves_empty_strata_out():
+    table = ((2, 5), (7, 1))
+    assert thr.stratified_exact_test([table, ((0, 0), (0, 0))]) == pytest.approx(thr.stratified_exact_test([table]))
+    assert thr.stratified_exact_test([((0, 0), (0, 0))]) == (0.0, 0.0, 1.0)
+
+
 def test_stratified_exact_test_names_a_bad_alternative_and_a_negative_count():
     with pytest.raises(ValueError, match="alternative"):
         thr.stratified_exact_test([((1, 1), (1, 1))], alternative="bigger")

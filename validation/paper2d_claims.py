@@ -112,6 +112,9 @@ def main(folder):
             ratio = analysed(summary, "fit_p1_rms", intruder=i, gamma=g) / analysed(summary, "fit_p0_rms",
                                                                                  intruder=i, gamma=g)
             ratio = ratio[np.isfinite(ratio)]
+            if not ratio.size:
+                cells.append("%s –" % i)
+                continue
             cells.append("%s p %s, rms ratio %.2f-%.2f" % (i, " ".join("%.1f" % v for v in best), ratio.min(), ratio.max()))
         print("  Gamma %-5g %s" % (g, "   ".join(cells)))
     print("\n== the contrast: seeds tilted (tilts or topples) and toppled, 95 % Wilson; Fisher p Ring vs No-ring")
