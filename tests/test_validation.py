@@ -317,7 +317,7 @@ def test_the_default_bed_stays_amorphous():
 
 
 #: the model-3 archives whose summary.nc the current analysis must reproduce from their study.nc
-REANALYSED = ("quick", "convergence", "paper2d", "small-bed", "regime", "regime-aspect")
+REANALYSED = ("quick", "convergence", "paper2d", "small-bed", "regime", "regime-aspect", "3d-wide")
 
 
 @pytest.mark.parametrize("name", REANALYSED)
@@ -668,3 +668,39 @@ def test_regime_aspect_the_floating_model_frozen_on_the_map_predicts_the_unseen_
     _, toppled, seeds = claims.pooled(rows, feet=(0, 0), aspect=lambda a: a >= 1.5)
     assert seeds == 12 and toppled == seeds
     assert os.path.exists(os.path.join(folder, "figures", "fig_regime_map.png"))
+
+
+# ------------------------------------------------ 3d-wide: D/d = 8 in 3D (docs/validation.md 7c, issue 13)
+#: the runs of 3d-wide done so far (the campaign runs in parts: 6 of 18 after session 10)
+THREE_D_WIDE_RUNS = 6
+
+
+def test_3d_wide_runs_are_valid_model_3_and_resume_from_the_archive():
+    """The committed run files validate and are the sweep's; a dry run into the archive has them done."""
+    import glob
+    from results_schema.run_file import validate_run_file
+    runs = sorted(glob.glob(os.path.join(VALIDATION, "3d-wide", "runs", "*.h5")))
+    assert len(runs) >= THREE_D_WIDE_RUNS and all(validate_run_file(p) == [] for p in runs)
+    summary = _open("3d-wide")
+    assert int(summary.attrs["model_version"]) == 3 and int(summary["included"].sum()) >= THREE_D_WIDE_RUNS
+    proc = subprocess.run([sys.executable, os.path.join(REPO, "run.py"), "sweep", "--sweep",
+                           os.path.join(VALIDATION, "3d-wide.toml"), "--out", os.path.join(VALIDATION, "3d-wide"),
+                           "--dry-run"], capture_output=True, text=True, cwd=REPO, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "%d done" % len(runs) in proc.stdout
+
+
+def test_3d_wide_below_the_sliding_onset_both_sink_upright_to_a_third_of_their_height():
+    """Gamma = 0.3, seeds 1-2: both intruders sink upright (largest rotation < 10 deg) to 0.2-0.4 H, the bed's
+    surface barely sliding (slip < 0.2 A); at 0.6 the No-ring sinks deeper and its surface slides about A/2."""
+    summary = _open("3d-wide")
+    height = 0.032
+    for intruder in ("noring", "ring"):
+        sel = summary.sel(intruder=intruder, gamma=0.3, seed=[1, 2])
+        assert all(str(r) == "sinks upright" for r in sel["regime"].values), intruder
+        assert np.all(sel["max_rotation"].values < 10.0)
+        assert np.all((0.2 * height < sel["final_immersion"].values) & (sel["final_immersion"].values < 0.4 * height))
+        assert np.all(sel["surface_slip_ratio"].values < 0.2)
+    low, high = (summary.sel(intruder="noring", gamma=g, seed=[1, 2]) for g in (0.3, 0.6))
+    assert float(high["final_immersion"].min()) > float(low["final_immersion"].max())
+    assert np.all(np.abs(high["surface_slip_ratio"].values - 0.5) < 0.1)
