@@ -45,6 +45,16 @@ from figures.regime_map import MODEL_NAMES, foundation_label, gamma_slide_of, ma
 CONTRAST_GAMMA = (0.25, 0.35, 0.6)
 
 
+def in_contrast(g):
+    """Whether Gamma ``g`` is one of the pre-fixed pooling's (CONTRAST_GAMMA)."""
+    return any(abs(g - c) < 1e-9 for c in CONTRAST_GAMMA)
+
+
+def from_onset(g):
+    """Whether Gamma ``g`` is at or above the sliding onset (the pooling chosen after seed 2)."""
+    return g >= CONTRAST_GAMMA[0] - 1e-9
+
+
 def load(folder):
     """(study, summary, rows, models, width, member) of the campaign in ``folder``."""
     study = xr.load_dataset(os.path.join(folder, "study.nc"))
@@ -110,24 +120,22 @@ def print_map(rows):
 def print_contrast(rows):
     print("\n== H/W = 1: the flat base against each foundation, pooled over Gamma %s"
           % ", ".join("%g" % g for g in CONTRAST_GAMMA))
-    in_range = lambda g: any(abs(g - c) < 1e-9 for c in CONTRAST_GAMMA)  # noqa: E731
-    flat = pooled(rows, aspect=1.0, feet=(0, 0), gamma=in_range)
+    flat = pooled(rows, aspect=1.0, feet=(0, 0), gamma=in_contrast)
     print("  flat base:   tilted %s, toppled %s" % (wilson(flat[0], flat[2]), wilson(flat[1], flat[2])))
     for aspect, feet in shapes(rows):
         if aspect != 1.0 or feet == (0, 0):
             continue
-        c = pooled(rows, aspect=1.0, feet=feet, gamma=in_range)
+        c = pooled(rows, aspect=1.0, feet=feet, gamma=in_contrast)
         print("  %-26s tilted %s (Fisher p %.1e against the flat base), toppled %s (p %.1e)"
               % (foundation_label(feet), wilson(c[0], c[2]), fisher((c[0], c[2]), (flat[0], flat[2])),
                  wilson(c[1], c[2]), fisher((c[1], c[2]), (flat[1], flat[2]))))
-    footed = pooled(rows, aspect=1.0, feet=lambda f: f != (0, 0), gamma=in_range)
+    footed = pooled(rows, aspect=1.0, feet=lambda f: f != (0, 0), gamma=in_contrast)
     print("  every foundation pooled: tilted %s (p %.1e), toppled %s (p %.1e)"
           % (wilson(footed[0], footed[2]), fisher((footed[0], footed[2]), (flat[0], flat[2])),
              wilson(footed[1], footed[2]), fisher((footed[1], footed[2]), (flat[1], flat[2]))))
     # the pooling over every Gamma from the onset on, 1.2 included, was chosen after seed 2 (docs/regime.md)
-    slid = lambda g: g >= CONTRAST_GAMMA[0] - 1e-9  # noqa: E731
-    flat = pooled(rows, aspect=1.0, feet=(0, 0), gamma=slid)
-    footed = pooled(rows, aspect=1.0, feet=lambda f: f != (0, 0), gamma=slid)
+    flat = pooled(rows, aspect=1.0, feet=(0, 0), gamma=from_onset)
+    footed = pooled(rows, aspect=1.0, feet=lambda f: f != (0, 0), gamma=from_onset)
     print("  every Gamma >= %g pooled: flat base tilted %s, toppled %s; every foundation tilted %s (p %.1e), "
           "toppled %s (p %.1e)" % (CONTRAST_GAMMA[0], wilson(flat[0], flat[2]), wilson(flat[1], flat[2]),
                                    wilson(footed[0], footed[2]), fisher((footed[0], footed[2]), (flat[0], flat[2])),
@@ -142,9 +150,9 @@ def print_stratified_contrast(study, summary, rows):
                                ("seed 3 alone", seeds_only(study, summary, {3}))):
         gammas = sorted(set(r["gamma"] for r in picked_rows if r["aspect"] == 1.0))
         for label, picked in (("Gamma %s" % ", ".join("%g" % g for g in CONTRAST_GAMMA),
-                               [g for g in gammas if any(abs(g - c) < 1e-9 for c in CONTRAST_GAMMA)]),
+                               [g for g in gammas if in_contrast(g)]),
                               ("every Gamma >= %g" % CONTRAST_GAMMA[0],
-                               [g for g in gammas if g >= CONTRAST_GAMMA[0] - 1e-9])):
+                               [g for g in gammas if from_onset(g)])):
             cells = ["%s %d against %.1f, p %.2g" % ((which,) + by_gamma(picked_rows, picked, which))
                      for which in ("tilted", "toppled")]
             print("  %s, %s: %s" % (seeds, label, "; ".join(cells)))
