@@ -273,6 +273,11 @@ def wilson_interval(k, n, z=Z95):
     return p, lo, hi
 
 
+def count_table(first, second):
+    """The 2 x 2 table ((k1, n1 - k1), (k2, n2 - k2)) of two groups' (events, trials) counts."""
+    return ((first[0], first[1] - first[0]), (second[0], second[1] - second[0]))
+
+
 def stratified_exact_test(tables, alternative="two-sided"):
     """Exact test of no association in 2 x 2 tables, conditional on each stratum's margins.
 
@@ -288,7 +293,8 @@ def stratified_exact_test(tables, alternative="two-sided"):
     ----------
     tables : iterable of ((a, b), (c, d))
         One 2 x 2 table of counts per stratum: rows the two groups, columns
-        (event, no event).  Empty tables are left out; with none, p = 1.
+        (event, no event) (:func:`count_table`).  Empty tables are left
+        out; with none, p = 1.
     alternative : {"two-sided", "greater", "less"}
         "greater": the first group has more events than the margins predict.
         "two-sided" sums every total no more likely than the observed one,

@@ -118,6 +118,11 @@ def intruder_members(params):
     return int(round(math.pi / 4.0 * across * across * up))
 
 
+def particles(params):
+    """Grains and intruder members of a run: the particles every step moves."""
+    return params["n_grains"] + intruder_members(params)
+
+
 def machine_factor():
     """This machine's speed against the model's (:func:`orchestrator.machine.speed_factor`)."""
     from .machine import speed_factor
@@ -128,12 +133,10 @@ def throughput(params):
     """Particle-steps per core-second of the shaking of ``params`` (geometry, Verlet distance, contact time), here."""
     base = THROUGHPUT[params["geometry"]] * machine_factor()
     if params["geometry"] == "3d":
-        particles = params["n_grains"] + intruder_members(params)
         return (base * _interpolate_log(VERLET_SPEEDUP_3D, params.get("verlet_distance", 0.5))
-                * _interpolate_log(SHAKE_SIZE_FACTOR_3D, particles))
+                * _interpolate_log(SHAKE_SIZE_FACTOR_3D, particles(params)))
     if params["geometry"] == "plane":
-        particles = params["n_grains"] + intruder_members(params)
-        return base * (particles / float(PLANE_REFERENCE_PARTICLES)) ** PLANE_SIZE_EXPONENT
+        return base * (particles(params) / float(PLANE_REFERENCE_PARTICLES)) ** PLANE_SIZE_EXPONENT
     return base * _interpolate_log(CONTACT_SPEEDUP_QUASI2D, params["contact_time"])
 
 
@@ -147,25 +150,23 @@ def preparation_throughput(params, settling):
     """
     base = THROUGHPUT[params["geometry"]] * machine_factor()
     if params["geometry"] == "3d":
-        particles = params["n_grains"] + (intruder_members(params) if settling else 0)
+        moved = particles(params) if settling else params["n_grains"]
         return (base * _interpolate_log(VERLET_SPEEDUP_3D, PREPARATION_VERLET_DISTANCE)
-                * _interpolate_log(PREPARATION_SIZE_FACTOR_3D, particles))
+                * _interpolate_log(PREPARATION_SIZE_FACTOR_3D, moved))
     return throughput(params) if settling else base
 
 
 def run_cost(params):
     """Core-seconds of one run's shaking and start-up (deposition and settling not counted)."""
-    particles = params["n_grains"] + intruder_members(params)
-    return particles * params["duration"] / time_step(params) / throughput(params) + STARTUP
+    return particles(params) * params["duration"] / time_step(params) / throughput(params) + STARTUP
 
 
 def settle_cost(params):
     """Core-seconds to settle the intruder of ``params`` once (0 for a bare bed)."""
     if params["intruder"] == "none":
         return 0.0
-    particles = params["n_grains"] + intruder_members(params)
     simulated = SETTLE_TIME_3D if params["geometry"] == "3d" else SETTLE_TIME
-    return particles * simulated / preparation_time_step(params) / preparation_throughput(params, True)
+    return particles(params) * simulated / preparation_time_step(params) / preparation_throughput(params, True)
 
 
 def deposit_cost(params):

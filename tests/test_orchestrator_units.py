@@ -594,5 +594,3 @@ def test_a_large_3d_bed_costs_more_per_particle_step_as_measured():
     fast = dict(wide, verlet_distance=0.5)
     assert costs.throughput(wide) / costs.throughput(fast) == pytest.approx(1.37)
     assert costs.settle_cost(wide) == pytest.approx(costs.settle_cost(fast))
-
-

@@ -35,7 +35,7 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.dirname(HERE))
 from convergence_table import analysed, difference, interval  # noqa: E402
 
-from analysis.thresholds import stratified_exact_test, wilson_interval  # noqa: E402
+from analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
 
 TILTED = ("tilts", "topples")
 #: the toppled counts are pooled from this Gamma on, where both intruders tilt in every seed
@@ -123,19 +123,17 @@ def main(folder):
         rk, rn, rlo, rhi = fraction(summary, "ring", g, TILTED)
         nt = fraction(summary, "noring", g, ("topples",))
         rt = fraction(summary, "ring", g, ("topples",))
-        p = stats.fisher_exact([[rk, rn - rk], [nk, nn - nk]])[1] if nn and rn else np.nan
+        p = stats.fisher_exact(count_table((rk, rn), (nk, nn)))[1] if nn and rn else np.nan
         print("  Gamma %-5g No-ring tilted %d/%d [%.2f, %.2f] toppled %d/%d   Ring tilted %d/%d [%.2f, %.2f] "
               "toppled %d/%d   p = %.2f" % (g, nk, nn, nlo, nhi, nt[0], nt[1], rk, rn, rlo, rhi, rt[0], rt[1], p))
     strong = [g for g in summary.gamma.values if g >= POOLED_FROM]
     counts = [[sum(fraction(summary, i, g, ("topples",))[j] for g in strong) for j in (0, 1)] for i in ("ring", "noring")]
     print("  toppled, pooled over Gamma >= %g: Ring %d/%d, No-ring %d/%d, Fisher p = %.1e"
           % (POOLED_FROM, counts[0][0], counts[0][1], counts[1][0], counts[1][1],
-             stats.fisher_exact([[c[0], c[1] - c[0]] for c in counts])[1]))
+             stats.fisher_exact(count_table(*counts))[1]))
     for label, which in (("tilted", TILTED), ("toppled", ("topples",))):
-        tables = []
-        for g in strong:
-            ring, noring = fraction(summary, "ring", g, which), fraction(summary, "noring", g, which)
-            tables.append(((ring[0], ring[1] - ring[0]), (noring[0], noring[1] - noring[0])))
+        tables = [count_table(fraction(summary, "ring", g, which)[:2], fraction(summary, "noring", g, which)[:2])
+                  for g in strong]
         print("  %s within each Gamma >= %g (exact, stratified): Ring %d against %.1f expected, p = %.2g"
               % ((label, POOLED_FROM) + stratified_exact_test(tables)))
     print("\n== the Ring's raw tilt at t = 1 s [deg]")

@@ -38,7 +38,7 @@ sys.path.insert(0, HERE)
 from convergence_table import interval  # noqa: E402
 
 from analysis import regime_map, tilt_onset  # noqa: E402
-from analysis.thresholds import stratified_exact_test, wilson_interval  # noqa: E402
+from analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
 from figures.regime_map import MODEL_NAMES, foundation_label, gamma_slide_of, map_and_model, shares  # noqa: E402
 
 #: the contrast at H/W = 1 is pooled over these Gamma: from the sliding onset, below the strongest
@@ -79,7 +79,7 @@ def wilson(k, n):
 
 def fisher(a, b):
     """Fisher's exact two-sided p of the counts a = (k, n) against b = (k, n)."""
-    return stats.fisher_exact([[a[0], a[1] - a[0]], [b[0], b[1] - b[0]]])[1]
+    return stats.fisher_exact(count_table(a, b))[1]
 
 
 def by_gamma(rows, gammas, which):
@@ -96,7 +96,7 @@ def by_gamma(rows, gammas, which):
         at = lambda v, g=g: abs(v - g) < 1e-9  # noqa: E731
         footed = pooled(rows, aspect=1.0, feet=lambda f: f != (0, 0), gamma=at)
         flat = pooled(rows, aspect=1.0, feet=(0, 0), gamma=at)
-        tables.append(((footed[column], footed[2] - footed[column]), (flat[column], flat[2] - flat[column])))
+        tables.append(count_table((footed[column], footed[2]), (flat[column], flat[2])))
     return stratified_exact_test(tables)
 
 
