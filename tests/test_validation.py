@@ -694,7 +694,7 @@ def test_3d_wide_below_the_sliding_onset_both_sink_upright_to_a_third_of_their_h
     """Gamma = 0.3, seeds 1-2: both intruders sink upright (largest rotation < 10 deg) to 0.2-0.4 H, the bed's
     surface barely sliding (slip < 0.2 A); at 0.6 the No-ring sinks deeper and its surface slides about A/2."""
     summary = _open("3d-wide")
-    height = 0.032
+    height = float(summary["intruder_height_parameter"])
     for intruder in ("noring", "ring"):
         sel = summary.sel(intruder=intruder, gamma=0.3, seed=[1, 2])
         assert all(str(r) == "sinks upright" for r in sel["regime"].values), intruder
