@@ -23,6 +23,9 @@ class Progress(object):
         self.total = total
         self.stream = stream or sys.stderr
         self.ok = self.failed = self.running = 0
+        # for the ETA: the wall times of the runs ended, and the most runs seen at once
+        self._walls = []
+        self._peak = 0
         self._lock = threading.Lock()
         self._t0 = time.time()
         if bar is None:
@@ -37,6 +40,7 @@ class Progress(object):
         """A run started."""
         with self._lock:
             self.running += 1
+            self._peak = max(self._peak, self.running)
             if self._bar is not None:
                 self._refresh()
             else:
@@ -51,6 +55,8 @@ class Progress(object):
             else:
                 self.failed += 1
             done = self.ok + self.failed
+            if wall_time is not None:
+                self._walls.append(wall_time)
             if self._bar is not None:
                 self._bar.update(1)
                 self._refresh()
@@ -72,9 +78,18 @@ class Progress(object):
                                   refresh=True)
 
     def _eta(self, done):
+        """The time left: the mean run's wall time x the runs left / the runs at once.
+
+        Elapsed / done would overstate it by up to the number of runs at
+        once, since the first runs started together end together.
+        """
         if not done or done >= self.total:
             return ""
-        remaining = (time.time() - self._t0) / done * (self.total - done)
+        left = self.total - done
+        if len(self._walls) == done:
+            remaining = sum(self._walls) / done * left / max(1, min(self._peak, left))
+        else:
+            remaining = (time.time() - self._t0) / done * left
         return " (ETA %.0f s)" % remaining
 
     def _line(self, text):

@@ -326,6 +326,22 @@ def test_progress_plain_lines_and_bar():
     assert "1/2" in stream.getvalue() and "ok 1, failed 0" in stream.getvalue()
 
 
+def test_progress_eta_counts_the_runs_at_once():
+    """Two at a time, 5 runs of 100 s: after the first, 4 left take 2 rounds, 200 s (elapsed / done said 400)."""
+    stream = io.StringIO()
+    progress = Progress(5, stream=stream, bar=False)
+    progress.started("a")
+    progress.started("b")
+    progress.finished("a", "ok", 100.0)
+    assert stream.getvalue().splitlines()[-1].endswith("(ETA 200 s)")
+    progress.started("c")
+    progress.finished("b", "ok", 100.0)
+    progress.started("d")
+    progress.finished("c", "failed", 40.0)
+    progress.finished("d", "ok", 80.0)
+    assert stream.getvalue().splitlines()[-1].endswith("(ETA 80 s)")
+
+
 def test_runs_sharing_a_bed_are_spread_out():
     records = [make_record({"seed": s, "gamma": g}) for s in (1, 2) for g in (0.1, 0.2, 0.3)]
     order = bed_interleaved(records)
