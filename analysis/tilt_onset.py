@@ -169,6 +169,19 @@ def floating_margin(block, depth):
     return 6.0 * s * (1.0 - s) * (block.total_height / block.width) ** 2
 
 
+def cylinder_floating_margin(height, diameter, depth):
+    """8 s (1 - s) (H / D)^2: :func:`floating_margin` for an upright cylinder in 3D.
+
+    The metacentric radius of a disc's cross-section, BM = (π D^4 / 64) /
+    (π D^2 s H / 4) = D^2 / (16 s H), in place of the rectangle's
+    W^2 / (12 s H): at the same H / W a cylinder's margin is 4/3 a
+    rectangle's (H = D, half immersed: 2 against 1.5).  It carries the map's
+    margin M, fitted in the plane, to the 3D campaign (docs/validation.md 7c).
+    """
+    s = min(1.0, max(0.0, depth / height))
+    return 8.0 * s * (1.0 - s) * (height / diameter) ** 2
+
+
 def predict_floating(block, gamma, depth, margin, gamma_slide, **_):
     """The regime by the floating model: the bed slid, and the block topples where it floats unstable by ``margin``.
 

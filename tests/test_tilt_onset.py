@@ -99,6 +99,16 @@ def test_the_floating_margin_is_one_at_neutral_stability_and_the_floating_model_
     assert T.predict_floating(T.Block(W, W, feet=(2, 2)), 0.6, 0.2 * W, 2.0, slide) == T.TILTS
 
 
+def test_an_upright_cylinders_floating_margin_is_four_thirds_the_rectangles():
+    """8 s (1 - s) (H/D)^2: half immersed with H = D, 2 against the square's 1.5; neutral where 8 s (1 - s) = 1."""
+    assert T.cylinder_floating_margin(W, W, W / 2) == pytest.approx(2.0)
+    assert T.cylinder_floating_margin(W, W, W / 2) == pytest.approx(4 / 3.0 * T.floating_margin(T.Block(W, W), W / 2))
+    s = (1 - math.sqrt(1 - 4 / 8.0)) / 2
+    assert T.cylinder_floating_margin(W, W, s * W) == pytest.approx(1.0)
+    assert T.cylinder_floating_margin(W, 2 * W, W / 2) == pytest.approx(0.5)     # twice as wide: a quarter
+    assert T.cylinder_floating_margin(W, W, 2 * W) == 0.0                         # fully under: s clamped to 1
+
+
 def test_the_fit_recovers_the_floating_margin_from_a_map_the_floating_model_made():
     shapes = [T.Block(W, a * W, feet=f) for a in (0.5, 1.0, 2.0) for f in ((0, 0), (1, 1), (2, 2), (4, 4))]
     truth, slide, n = 1.7, 0.25, 3

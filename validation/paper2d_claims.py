@@ -36,8 +36,11 @@ sys.path.insert(0, os.path.dirname(HERE))
 from convergence_table import analysed, difference, interval  # noqa: E402
 
 from analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
+from analysis.tilt_onset import cylinder_floating_margin  # noqa: E402
 
 TILTED = ("tilts", "topples")
+#: the raw rotation [deg] at which the regime map takes a turn as decided (docs/regime.md)
+DECIDED_TILT = 10.0
 #: the toppled counts are pooled from this Gamma on, where both intruders tilt in every seed
 POOLED_FROM = 0.4
 
@@ -136,6 +139,16 @@ def main(folder):
                   for g in strong]
         print("  %s within each Gamma >= %g (exact, stratified): Ring %d against %.1f expected, p = %.2g"
               % ((label, POOLED_FROM) + stratified_exact_test(tables)))
+    print("\n== each seed's regime and largest raw rotation [deg]")
+    for g in summary.gamma.values:
+        cells = []
+        for i in ("noring", "ring"):
+            sel = summary.sel(intruder=i, gamma=g)
+            cells.append(", ".join("%s %.0f" % (r, m) for r, m, n in zip(sel["regime"].values, sel["max_rotation"].values,
+                                                                       sel["included"].values) if n == 1 and str(r)))
+        print("  Gamma %-5g No-ring %-40s Ring %s" % (g, cells[0] or "–", cells[1] or "–"))
+    if str(study["geometry"].values) == "3d":
+        floating_cylinder(study)
     print("\n== the Ring's raw tilt at t = 1 s [deg]")
     t = study["time"].values
     at = int(np.argmin(np.abs(t - 1.0)))
@@ -162,6 +175,39 @@ def main(folder):
                 cells.append("%s %s%s" % (i, "%g" % v if np.isfinite(v) else "not found",
                                           " ± %.2g" % spread if np.isfinite(spread) else ""))
             print("  %-22s %s" % (name, "   ".join(cells)))
+
+
+def floating_cylinder(study):
+    """The No-ring's floating margin 8 s (1 - s) (H/D)^2 in 3D, where its turn was decided and where it toppled.
+
+    Per seed, s is the base's middle's immersion (the store's lowest point
+    less (D/2) sin θ) over H when the raw rotation first passed
+    DECIDED_TILT, or at the end if it never did: the regime map's input
+    (docs/regime.md), per seed rather than at the cell's median time; and
+    again when it first passed 45° (toppled), for the seeds that did.
+    """
+    print("\n== the No-ring's floating margin as an upright cylinder, 8 s (1 - s) (H/D)^2 (the map's M, fitted in"
+          "\n   the plane: 1.73), at s when the raw rotation first passed %g deg (else at the end), and 45 deg"
+          % DECIDED_TILT)
+    for g in study.gamma.values:
+        cells = []
+        for seed in study.seed.values:
+            sel = study.sel(intruder="noring", gamma=g, seed=seed)
+            if str(sel["status"].values) != "ok":
+                continue
+            tilt = sel["tilt"].values
+            height, diameter = float(sel["intruder_height"]), float(sel["intruder_diameter"])
+            cell = []
+            for angle in (DECIDED_TILT, 45.0):
+                past = np.flatnonzero(tilt > angle)
+                if not past.size and angle != DECIDED_TILT:
+                    continue
+                at = past[0] if past.size else tilt.size - 1
+                depth = float(sel["immersion"].values[at]) - diameter / 2 * np.sin(np.radians(min(tilt[at], 90.0)))
+                cell.append("s %.2f at %.2f s: %.2f" % (depth / height, float(study["time"].values[at]),
+                                                        cylinder_floating_margin(height, diameter, depth)))
+            cells.append(" -> ".join(cell))
+        print("  Gamma %-5g %s" % (g, "; ".join(cells) or "–"))
 
 
 if __name__ == "__main__":
