@@ -671,8 +671,8 @@ def test_regime_aspect_the_floating_model_frozen_on_the_map_predicts_the_unseen_
 
 
 # ------------------------------------------------ 3d-wide: D/d = 8 in 3D (docs/validation.md 7c, issue 13)
-#: the runs of 3d-wide done so far (the campaign runs in parts: 6 of 18 after session 10)
-THREE_D_WIDE_RUNS = 6
+#: the runs of 3d-wide done so far (the campaign runs in parts: 6 of 18 after session 10, 12 after session 11)
+THREE_D_WIDE_RUNS = 12
 
 
 def test_3d_wide_runs_are_valid_model_3_and_resume_from_the_archive():
@@ -704,3 +704,15 @@ def test_3d_wide_below_the_sliding_onset_both_sink_upright_to_a_third_of_their_h
     low, high = (summary.sel(intruder="noring", gamma=g, seed=[1, 2]) for g in (0.3, 0.6))
     assert float(high["final_immersion"].min()) > float(low["final_immersion"].max())
     assert np.all(np.abs(high["surface_slip_ratio"].values - 0.5) < 0.1)
+
+
+def test_3d_wide_at_the_sliding_onset_the_footing_topples_the_cylinder_and_the_flat_base_stays_up():
+    """Gamma = 0.6, seeds 1-2 (the contrast, docs/validation.md 7c): the Ring topples (raw rotation past 45 deg) in
+    both seeds and the No-ring in neither (largest rotation below 30 deg); at 1.2 the No-ring topples too."""
+    summary = _open("3d-wide")
+    ring, flat = (summary.sel(intruder=i, gamma=0.6, seed=[1, 2]) for i in ("ring", "noring"))
+    assert all(str(r) == "topples" for r in ring["regime"].values)
+    assert np.all(ring["max_rotation"].values > 45.0)
+    assert np.all(flat["max_rotation"].values < 30.0) and "topples" not in [str(r) for r in flat["regime"].values]
+    strong = summary.sel(intruder="noring", gamma=1.2, seed=[1, 2])
+    assert all(str(r) == "topples" for r in strong["regime"].values)
