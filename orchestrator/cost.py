@@ -58,7 +58,9 @@ PREPARATION_SIZE_FACTOR_3D = ((4260, 1.0), (8660, 0.41), (16800, 0.36))
 #: THROUGHPUT["3d"] x 2.7 x VERLET_SPEEDUP_3D's 1.37 at 0.1 (a shaken bed
 #: is slower per step than a settling one: its grains move, the collider
 #: runs more often).  At 16800 not measured: scaled as the deposition fell
-#: from 8660 to 16800 (0.36 / 0.41).
+#: from 8660 to 16800 (0.36 / 0.41).  No factor for Γ: over the campaign's
+#: first 12 runs the rate was 4.2-4.4e5 at Γ 0.3, 3.6-4.5e5 at 0.6 and
+#: 4.0-4.1e5 at 1.2 (the spread is within a cell, not across Γ).
 SHAKE_SIZE_FACTOR_3D = ((4260, 1.0), (8632, 0.234), (16800, 0.234 * 0.36 / 0.41))
 #: Speed-up per step against the contact time in quasi2d (bench/campaign_throughput.py
 #: on validation bare-bed and bare-bed-stiffness: 0.76e6, 0.98e6 and 1.11e6
