@@ -34,13 +34,13 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.dirname(HERE))
 from convergence_table import analysed, difference, interval  # noqa: E402
+from regime_claims import ASPECT_ON_RECORD  # noqa: E402
 
 from analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
+from analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
 from analysis.tilt_onset import cylinder_floating_margin  # noqa: E402
 
 TILTED = ("tilts", "topples")
-#: the raw rotation [deg] at which the regime map takes a turn as decided (docs/regime.md)
-DECIDED_TILT = 10.0
 #: the toppled counts are pooled from this Gamma on, where both intruders tilt in every seed
 POOLED_FROM = 0.4
 
@@ -181,14 +181,15 @@ def floating_cylinder(study):
     """The No-ring's floating margin 8 s (1 - s) (H/D)^2 in 3D, where its turn was decided and where it toppled.
 
     Per seed, s is the base's middle's immersion (the store's lowest point
-    less (D/2) sin θ) over H when the raw rotation first passed
-    DECIDED_TILT, or at the end if it never did: the regime map's input
-    (docs/regime.md), per seed rather than at the cell's median time; and
-    again when it first passed 45° (toppled), for the seeds that did.
+    less (D/2) sin θ) over H when the raw rotation first passed TILT_DEG,
+    or at the end if it never did: the regime map's input (docs/regime.md),
+    per seed rather than at the cell's median time; and again when it first
+    passed TOPPLE_DEG (toppled), for the seeds that did.  Against the map's
+    margin M as fitted in the plane (regime_claims.ASPECT_ON_RECORD).
     """
     print("\n== the No-ring's floating margin as an upright cylinder, 8 s (1 - s) (H/D)^2 (the map's M, fitted in"
-          "\n   the plane: 1.73), at s when the raw rotation first passed %g deg (else at the end), and 45 deg"
-          % DECIDED_TILT)
+          "\n   the plane: %g), at s when the raw rotation first passed %g deg (else at the end), and %g deg"
+          % (ASPECT_ON_RECORD["floating"], TILT_DEG, TOPPLE_DEG))
     for g in study.gamma.values:
         cells = []
         for seed in study.seed.values:
@@ -198,9 +199,9 @@ def floating_cylinder(study):
             tilt = sel["tilt"].values
             height, diameter = float(sel["intruder_height"]), float(sel["intruder_diameter"])
             cell = []
-            for angle in (DECIDED_TILT, 45.0):
+            for angle in (TILT_DEG, TOPPLE_DEG):
                 past = np.flatnonzero(tilt > angle)
-                if not past.size and angle != DECIDED_TILT:
+                if not past.size and angle != TILT_DEG:
                     continue
                 at = past[0] if past.size else tilt.size - 1
                 depth = float(sel["immersion"].values[at]) - diameter / 2 * np.sin(np.radians(min(tilt[at], 90.0)))
