@@ -716,3 +716,17 @@ def test_3d_wide_at_the_sliding_onset_the_footing_topples_the_cylinder_and_the_f
     assert np.all(flat["max_rotation"].values < 30.0) and "topples" not in [str(r) for r in flat["regime"].values]
     strong = summary.sel(intruder="noring", gamma=1.2, seed=[1, 2])
     assert all(str(r) == "topples" for r in strong["regime"].values)
+
+
+def test_3d_wide_by_its_base_the_leaning_ring_sinks_less_than_the_flat_base():
+    """Gamma = 0.6: the Ring's lowest point is deeper (the lean's (D/2) sin theta), its base's middle shallower."""
+    sys.path.insert(0, VALIDATION)
+    from paper2d_claims import base_middle
+    from analysis.final import final_value
+    study = xr.load_dataset(os.path.join(VALIDATION, "3d-wide", "study.nc"))
+    t, freq = study["time"].values, float(study["freq"].values)
+    depth = {i: [final_value(t, base_middle(study.sel(intruder=i, gamma=0.6, seed=s)), freq)[0] for s in (1, 2)]
+             for i in ("noring", "ring")}
+    lowest = {i: study.sel(intruder=i, gamma=0.6, seed=[1, 2])["immersion"].isel(time=-1).values for i in depth}
+    assert min(lowest["ring"]) > max(lowest["noring"])
+    assert max(depth["ring"]) < min(depth["noring"])

@@ -37,6 +37,7 @@ from convergence_table import analysed, difference, interval  # noqa: E402
 from regime_claims import ASPECT_ON_RECORD  # noqa: E402
 
 from analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
+from analysis.final import final_value  # noqa: E402
 from analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
 from analysis.tilt_onset import cylinder_floating_margin  # noqa: E402
 
@@ -120,15 +121,18 @@ def main(folder):
                 continue
             cells.append("%s p %s, rms ratio %.2f-%.2f" % (i, " ".join("%.1f" % v for v in best), ratio.min(), ratio.max()))
         print("  Gamma %-5g %s" % (g, "   ".join(cells)))
-    print("\n== the contrast: seeds tilted (tilts or topples) and toppled, 95 % Wilson; Fisher p Ring vs No-ring")
+    print("\n== the contrast: seeds tilted (tilts or topples) and toppled, 95 % Wilson; Fisher p Ring vs No-ring, "
+          "of each")
     for g in summary.gamma.values:
         nk, nn, nlo, nhi = fraction(summary, "noring", g, TILTED)
         rk, rn, rlo, rhi = fraction(summary, "ring", g, TILTED)
         nt = fraction(summary, "noring", g, ("topples",))
         rt = fraction(summary, "ring", g, ("topples",))
         p = stats.fisher_exact(count_table((rk, rn), (nk, nn)))[1] if nn and rn else np.nan
+        q = stats.fisher_exact(count_table(rt[:2], nt[:2]))[1] if nn and rn else np.nan
         print("  Gamma %-5g No-ring tilted %d/%d [%.2f, %.2f] toppled %d/%d   Ring tilted %d/%d [%.2f, %.2f] "
-              "toppled %d/%d   p = %.2f" % (g, nk, nn, nlo, nhi, nt[0], nt[1], rk, rn, rlo, rhi, rt[0], rt[1], p))
+              "toppled %d/%d   p = %.2f (tilted), %.2f (toppled)"
+              % (g, nk, nn, nlo, nhi, nt[0], nt[1], rk, rn, rlo, rhi, rt[0], rt[1], p, q))
     strong = [g for g in summary.gamma.values if g >= POOLED_FROM]
     counts = [[sum(fraction(summary, i, g, ("topples",))[j] for g in strong) for j in (0, 1)] for i in ("ring", "noring")]
     print("  toppled, pooled over Gamma >= %g: Ring %d/%d, No-ring %d/%d, Fisher p = %.1e"
@@ -147,6 +151,7 @@ def main(folder):
             cells.append(", ".join("%s %.0f" % (r, m) for r, m, n in zip(sel["regime"].values, sel["max_rotation"].values,
                                                                        sel["included"].values) if n == 1 and str(r)))
         print("  Gamma %-5g No-ring %-40s Ring %s" % (g, cells[0] or "–", cells[1] or "–"))
+    base_middle_depths(study)
     if str(study["geometry"].values) == "3d":
         floating_cylinder(study)
     print("\n== the Ring's raw tilt at t = 1 s [deg]")
@@ -177,18 +182,46 @@ def main(folder):
             print("  %-22s %s" % (name, "   ".join(cells)))
 
 
-def floating_cylinder(study):
-    """The No-ring's floating margin 8 s (1 - s) (H/D)^2 in 3D, where its turn was decided and where it toppled.
+def base_middle(sel):
+    """The depth series of the base's middle: the store's immersion (lowest point) less (W/2) sin θ."""
+    tilt = np.radians(np.minimum(sel["tilt"].values, 90.0))
+    return sel["immersion"].values - float(sel["intruder_diameter"]) / 2 * np.sin(tilt)
 
-    Per seed, s is the base's middle's immersion (the store's lowest point
-    less (D/2) sin θ) over H when the raw rotation first passed TILT_DEG,
-    or at the end if it never did: the regime map's input (docs/regime.md),
-    per seed rather than at the cell's median time; and again when it first
-    passed TOPPLE_DEG (toppled), for the seeds that did.  Against the map's
+
+def base_middle_depths(study):
+    """Each seed's final depth of the base's middle, the like-for-like depth of a leaning body.
+
+    The stored immersion is the lowest point's: a body leaning θ gains
+    (W/2) sin θ of it from the lean alone (14 mm for a 32 mm cylinder at
+    60°), so the immersions of a leaning and an upright body do not compare.
+    """
+    print("\n== the base's middle's final depth [mm] (immersion less (W/2) sin(tilt), mean over the last cycles; "
+          "seed by seed)")
+    t = study["time"].values
+    for g in study.gamma.values:
+        cells = []
+        for i in ("noring", "ring"):
+            values = []
+            for seed in study.seed.values:
+                sel = study.sel(intruder=i, gamma=g, seed=seed)
+                if str(sel["status"].values) == "ok":
+                    values.append(1e3 * final_value(t, base_middle(sel), float(study["freq"].values))[0])
+            cells.append(", ".join("%.1f" % v for v in values) or "–")
+        print("  Gamma %-5g No-ring %-28s Ring %s" % (g, cells[0], cells[1]))
+
+
+def floating_cylinder(study):
+    """The No-ring's floating margin 8 s (1 - s) (H/D)^2 in 3D: where its turn was decided, where it toppled or ended.
+
+    Per seed, s is the base's middle's depth (:func:`base_middle`) over H
+    when the raw tilt first passed TILT_DEG, or at the end if it never did:
+    the regime map's input (docs/regime.md), per seed rather than at the
+    cell's median time; and again when it first passed TOPPLE_DEG
+    (toppled), or at the end for the seeds that did not.  Against the map's
     margin M as fitted in the plane (regime_claims.ASPECT_ON_RECORD).
     """
     print("\n== the No-ring's floating margin as an upright cylinder, 8 s (1 - s) (H/D)^2 (the map's M, fitted in"
-          "\n   the plane: %g), at s when the raw rotation first passed %g deg (else at the end), and %g deg"
+          "\n   the plane: %g), at s when the raw tilt from vertical first passed %g deg and %g deg (or at the end)"
           % (ASPECT_ON_RECORD["floating"], TILT_DEG, TOPPLE_DEG))
     for g in study.gamma.values:
         cells = []
@@ -199,12 +232,11 @@ def floating_cylinder(study):
             tilt = sel["tilt"].values
             height, diameter = float(sel["intruder_height"]), float(sel["intruder_diameter"])
             cell = []
-            for angle in (TILT_DEG, TOPPLE_DEG):
-                past = np.flatnonzero(tilt > angle)
-                if not past.size and angle != TILT_DEG:
-                    continue
-                at = past[0] if past.size else tilt.size - 1
-                depth = float(sel["immersion"].values[at]) - diameter / 2 * np.sin(np.radians(min(tilt[at], 90.0)))
+            depths = base_middle(sel)
+            times = [np.flatnonzero(tilt > angle) for angle in (TILT_DEG, TOPPLE_DEG)]
+            times = [past[0] if past.size else tilt.size - 1 for past in times]
+            for at in sorted(set(times)):
+                depth = float(depths[at])
                 cell.append("s %.2f at %.2f s: %.2f" % (depth / height, float(study["time"].values[at]),
                                                         cylinder_floating_margin(height, diameter, depth)))
             cells.append(" -> ".join(cell))
