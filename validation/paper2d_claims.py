@@ -39,6 +39,7 @@ from regime_claims import ASPECT_ON_RECORD  # noqa: E402
 from analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
 from analysis.final import final_value  # noqa: E402
 from analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
+from analysis.regime_map import base_depth  # noqa: E402
 from analysis.tilt_onset import cylinder_floating_margin  # noqa: E402
 
 TILTED = ("tilts", "topples")
@@ -183,9 +184,8 @@ def main(folder):
 
 
 def base_middle(sel):
-    """The depth series of the base's middle: the store's immersion (lowest point) less (W/2) sin θ."""
-    tilt = np.radians(np.minimum(sel["tilt"].values, 90.0))
-    return sel["immersion"].values - float(sel["intruder_diameter"]) / 2 * np.sin(tilt)
+    """The depth series of the base's middle (:func:`analysis.regime_map.base_depth` at the raw tilt: the cylinder's own base)."""
+    return base_depth(sel["immersion"].values, sel["tilt"].values, float(sel["intruder_diameter"]))
 
 
 def base_middle_depths(study):
