@@ -727,6 +727,7 @@ def test_3d_wide_by_its_base_the_leaning_ring_sinks_less_than_the_flat_base():
     t, freq = study["time"].values, float(study["freq"].values)
     depth = {i: [final_value(t, base_middle(study.sel(intruder=i, gamma=0.6, seed=s)), freq)[0] for s in (1, 2)]
              for i in ("noring", "ring")}
-    lowest = {i: study.sel(intruder=i, gamma=0.6, seed=[1, 2])["immersion"].isel(time=-1).values for i in depth}
+    summary = _open("3d-wide")
+    lowest = {i: summary.sel(intruder=i, gamma=0.6, seed=[1, 2])["final_immersion"].values for i in depth}
     assert min(lowest["ring"]) > max(lowest["noring"])
     assert max(depth["ring"]) < min(depth["noring"])
