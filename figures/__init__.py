@@ -36,6 +36,7 @@ def _registry():
     from .passage_times import NAME as FT, TITLE as TT, draw_passage_times
     from .phase import NAME as FP, TITLE as TP, draw_phase
     from .regime_map import NAME as FR, TITLE as TR, draw_regime_map
+    from .seed_rotations import NAME as FS, TITLE as TS, draw_seed_rotations
     from .snapshots import draw_snapshot, figure_name
     from .tilt_model import NAME as F10, TITLE as T10, draw_tilt_model
     from .timeseries import NAME as F6, TITLE as T6, draw_time_series
@@ -50,6 +51,7 @@ def _registry():
         (figure_name("noring"), ("Fig. 4 - initial and final configuration, No-ring", snapshot("noring"))),
         (figure_name("ring"), ("Fig. 5 - initial and final configuration, Ring", snapshot("ring"))),
         (F6, (T6, draw_time_series)),
+        (FS, (TS, draw_seed_rotations)),
         (F7, (T7, draw_final_values)),
         (F8, (T8, draw_times)),
         (F9, (T9, draw_model_fits)),

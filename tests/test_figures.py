@@ -287,3 +287,29 @@ def test_the_passage_time_figure_draws_every_analysed_run_and_opens_the_censored
     assert len(markers) == int(included.sum())
     assert sum(line.get_markerfacecolor() == "none" for line in markers) == int(censored.sum())
     assert 0 < int(censored.sum()) < int(included.sum())  # both kinds are drawn
+
+
+def test_the_seed_rotation_figure_draws_every_completed_run_and_counts_the_toppled(tmp_path):
+    """fig_seed_rotations: one line per completed run on its Gamma's panel, the title's counts the summary's."""
+    import xarray as xr
+    from analysis import pipeline
+    from figures.seed_rotations import draw_seed_rotations
+    from tests import synthetic
+    out_dir = str(tmp_path / "syn")
+    synthetic.write_synthetic_store(out_dir, gammas=(0.1, 0.5, 1.0), seeds=(1, 2), duration=3.0,
+                                    record_interval=0.01, height=0.016, toppled=[("noring", 1.0, 2)])
+    pipeline.analyze_store(out_dir)
+    study, summary = (xr.load_dataset(os.path.join(out_dir, n)) for n in ("study.nc", "summary.nc"))
+    fig = draw_seed_rotations(study, summary, out_dir)
+    panels = [ax for ax in fig.axes if ax.get_visible()]
+    assert len(panels) == 3
+    ok = study["status"].astype(str) == "ok"
+    for ax, gamma in zip(panels, study["gamma"].values):
+        runs = [line for line in ax.lines if len(line.get_xdata()) > 2]
+        assert len(runs) == int(ok.sel(gamma=gamma).sum())
+        for intruder, name in (("noring", "No-ring"), ("ring", "Ring")):
+            cell = summary.sel(intruder=intruder, gamma=gamma)
+            toppled = int(((cell["regime"].astype(str) == "topples") & (cell["included"] == 1)).sum())
+            judged = int(((cell["regime"].astype(str) != "") & (cell["included"] == 1)).sum())
+            assert "%s %d/%d" % (name, toppled, judged) in ax.get_title()
+    assert "No-ring 1/2" in panels[2].get_title()  # the toppled run is counted
