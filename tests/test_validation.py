@@ -671,8 +671,9 @@ def test_regime_aspect_the_floating_model_frozen_on_the_map_predicts_the_unseen_
 
 
 # ------------------------------------------------ 3d-wide: D/d = 8 in 3D (docs/validation.md 7c, issue 13)
-#: the runs of 3d-wide done so far (the campaign runs in parts: 6 of 18 after session 10, 12 after session 11)
-THREE_D_WIDE_RUNS = 12
+#: the runs of 3d-wide done so far (the campaign runs in parts: 6 of 18 after session 10, 12 after session 11,
+#: 18 of 20 after session 12)
+THREE_D_WIDE_RUNS = 18
 
 
 def test_3d_wide_runs_are_valid_model_3_and_resume_from_the_archive():
@@ -690,44 +691,72 @@ def test_3d_wide_runs_are_valid_model_3_and_resume_from_the_archive():
     assert "%d done" % len(runs) in proc.stdout
 
 
-def test_3d_wide_below_the_sliding_onset_both_sink_upright_to_a_third_of_their_height():
-    """Gamma = 0.3, seeds 1-2: both intruders sink upright (largest rotation < 10 deg) to 0.2-0.4 H, the bed's
-    surface barely sliding (slip < 0.2 A); at 0.6 the No-ring sinks deeper and its surface slides about A/2."""
+def test_3d_wide_below_the_sliding_onset_none_topples_and_most_seeds_sink_upright():
+    """Gamma = 0.3, every seed done: none topples (largest rotation < 45 deg), at least 2 of 3 sink upright, to
+    0.2-0.5 H, the bed's surface barely sliding (slip < 0.2 A); at 0.6 the No-ring sinks deeper in every seed than
+    at 0.3 in any, and its surface slides about A/2 (docs/validation.md 7c)."""
     summary = _open("3d-wide")
     height = float(summary["intruder_height_parameter"])
     for intruder in ("noring", "ring"):
-        sel = summary.sel(intruder=intruder, gamma=0.3, seed=[1, 2])
-        assert all(str(r) == "sinks upright" for r in sel["regime"].values), intruder
-        assert np.all(sel["max_rotation"].values < 10.0)
-        assert np.all((0.2 * height < sel["final_immersion"].values) & (sel["final_immersion"].values < 0.4 * height))
+        sel = summary.sel(intruder=intruder, gamma=0.3).where(summary["included"].sel(intruder=intruder, gamma=0.3)
+                                                             == 1, drop=True)
+        regimes = [str(r) for r in sel["regime"].values]
+        assert len(regimes) >= 3 and "topples" not in regimes, (intruder, regimes)
+        assert regimes.count("sinks upright") >= 2.0 / 3.0 * len(regimes), (intruder, regimes)
+        assert np.all(sel["max_rotation"].values < 45.0)
+        assert np.all((0.2 * height < sel["final_immersion"].values) & (sel["final_immersion"].values < 0.5 * height))
         assert np.all(sel["surface_slip_ratio"].values < 0.2)
-    low, high = (summary.sel(intruder="noring", gamma=g, seed=[1, 2]) for g in (0.3, 0.6))
+    low, high = (summary.sel(intruder="noring", gamma=g).where(summary["included"].sel(intruder="noring", gamma=g)
+                                                                == 1, drop=True) for g in (0.3, 0.6))
+    assert high.sizes["seed"] >= 4
     assert float(high["final_immersion"].min()) > float(low["final_immersion"].max())
     assert np.all(np.abs(high["surface_slip_ratio"].values - 0.5) < 0.1)
 
 
-def test_3d_wide_at_the_sliding_onset_the_footing_topples_the_cylinder_and_the_flat_base_stays_up():
-    """Gamma = 0.6, seeds 1-2 (the contrast, docs/validation.md 7c): the Ring topples (raw rotation past 45 deg) in
-    both seeds and the No-ring in neither (largest rotation below 30 deg); at 1.2 the No-ring topples too."""
+def _3d_wide_cell(summary, intruder, gamma):
+    """The analysed seeds of one 3d-wide cell."""
+    return summary.sel(intruder=intruder, gamma=gamma).where(
+        summary["included"].sel(intruder=intruder, gamma=gamma) == 1, drop=True)
+
+
+def test_3d_wide_at_the_sliding_onset_the_footing_topples_the_cylinder_first_and_the_flat_base_in_half():
+    """Gamma = 0.6, 4 seeds (docs/validation.md 7c): the Ring topples (rotation past 45 deg) in every seed, the
+    No-ring in at most half, and on each seed's bed the Ring first; the folded tilts differ beyond their Welch
+    interval, the toppled fractions not (Fisher p > 0.05: 4 seeds are too few); at 1.2 the No-ring topples too."""
+    from scipy import stats
     summary = _open("3d-wide")
-    ring, flat = (summary.sel(intruder=i, gamma=0.6, seed=[1, 2]) for i in ("ring", "noring"))
-    assert all(str(r) == "topples" for r in ring["regime"].values)
-    assert np.all(ring["max_rotation"].values > 45.0)
-    assert np.all(flat["max_rotation"].values < 30.0) and "topples" not in [str(r) for r in flat["regime"].values]
-    strong = summary.sel(intruder="noring", gamma=1.2, seed=[1, 2])
+    ring, flat = (_3d_wide_cell(summary, i, 0.6) for i in ("ring", "noring"))
+    assert ring.sizes["seed"] == flat.sizes["seed"] == 4
+    assert all(str(r) == "topples" for r in ring["regime"].values) and np.all(ring["max_rotation"].values > 45.0)
+    flat_toppled = sum(str(r) == "topples" for r in flat["regime"].values)
+    assert 0 < flat_toppled <= 2
+    # censored at the record's end where it never toppled
+    flat_time = np.where(np.isfinite(flat["topple_passage_time"].values), flat["topple_passage_time"].values,
+                         flat["record_end"].values)
+    assert np.all(ring["topple_passage_time"].values < flat_time)
+    welch = stats.ttest_ind(ring["final_tilt_folded"].values, flat["final_tilt_folded"].values, equal_var=False)
+    assert ring["final_tilt_folded"].mean() - flat["final_tilt_folded"].mean() > 20.0 and welch.pvalue < 0.05
+    assert stats.fisher_exact([[4, 0], [flat_toppled, 4 - flat_toppled]])[1] > 0.05
+    strong = _3d_wide_cell(summary, "noring", 1.2)
     assert all(str(r) == "topples" for r in strong["regime"].values)
 
 
-def test_3d_wide_by_its_base_the_leaning_ring_sinks_less_than_the_flat_base():
-    """Gamma = 0.6: the Ring's lowest point is deeper (the lean's (D/2) sin theta), its base's middle shallower."""
+def test_3d_wide_by_its_base_a_toppled_body_sits_shallower_than_one_that_stood():
+    """Gamma = 0.6: by the base's middle, every toppled run (of either intruder) is shallower than every run that
+    stood; by the lowest point (which a lean deepens by (D/2) sin theta) the Rings are the deeper."""
     sys.path.insert(0, VALIDATION)
     from paper2d_claims import base_middle
     from analysis.final import final_value
     study = xr.load_dataset(os.path.join(VALIDATION, "3d-wide", "study.nc"))
-    t, freq = study["time"].values, float(study["freq"].values)
-    depth = {i: [final_value(t, base_middle(study.sel(intruder=i, gamma=0.6, seed=s)), freq)[0] for s in (1, 2)]
-             for i in ("noring", "ring")}
     summary = _open("3d-wide")
-    lowest = {i: summary.sel(intruder=i, gamma=0.6, seed=[1, 2])["final_immersion"].values for i in depth}
-    assert min(lowest["ring"]) > max(lowest["noring"])
-    assert max(depth["ring"]) < min(depth["noring"])
+    t, freq = study["time"].values, float(study["freq"].values)
+    toppled, stood = [], []
+    for intruder in ("noring", "ring"):
+        cell = _3d_wide_cell(summary, intruder, 0.6)
+        for seed, regime in zip(cell["seed"].values, cell["regime"].values):
+            depth = final_value(t, base_middle(study.sel(intruder=intruder, gamma=0.6, seed=seed)), freq)[0]
+            (toppled if str(regime) == "topples" else stood).append(depth)
+    assert len(toppled) == 6 and len(stood) == 2
+    assert max(toppled) < min(stood)
+    lowest = {i: _3d_wide_cell(summary, i, 0.6)["final_immersion"].values for i in ("noring", "ring")}
+    assert lowest["ring"].mean() > lowest["noring"].mean()

@@ -40,6 +40,7 @@ from analysis.thresholds import count_table, stratified_exact_test, wilson_inter
 from analysis.final import final_value  # noqa: E402
 from analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
 from analysis.regime_map import base_depth  # noqa: E402
+from figures.data import design_runs  # noqa: E402
 from analysis.tilt_onset import cylinder_floating_margin  # noqa: E402
 
 TILTED = ("tilts", "topples")
@@ -78,8 +79,8 @@ def main(folder):
                  % (folder, summary.attrs.get("model_version", "1")))
     height = float(study["intruder_height"].max())
     print("%s: %d of %d runs analysed; H = %.0f mm; mean ± 95 %% half-width over the seeds done"
-          % (os.path.basename(os.path.normpath(folder)), int(summary["included"].sum()), summary["included"].size,
-             height * 1e3))
+          % (os.path.basename(os.path.normpath(folder)), int(summary["included"].sum()),
+             int(design_runs(study).sum()), height * 1e3))
     for name, label, k in (("final_immersion", "immersion [mm]", 1e3),
                            ("immersion_after_startup", "immersion gained after the start-up [mm]", 1e3),
                            ("final_tilt_folded", "folded tilt [deg]", 1.0),
