@@ -672,8 +672,8 @@ def test_regime_aspect_the_floating_model_frozen_on_the_map_predicts_the_unseen_
 
 # ------------------------------------------------ 3d-wide: D/d = 8 in 3D (docs/validation.md 7c, issue 13)
 #: the runs of 3d-wide done so far (the campaign runs in parts: 6 of 18 after session 10, 12 after session 11,
-#: 18 of 20 after session 12)
-THREE_D_WIDE_RUNS = 18
+#: 18 of 20 after session 12, then 20 of 20)
+THREE_D_WIDE_RUNS = 20
 
 
 def test_3d_wide_runs_are_valid_model_3_and_resume_from_the_archive():
