@@ -691,6 +691,12 @@ def test_3d_wide_runs_are_valid_model_3_and_resume_from_the_archive():
     assert "%d done" % len(runs) in proc.stdout
 
 
+def _3d_wide_cell(summary, intruder, gamma):
+    """The analysed seeds of one 3d-wide cell."""
+    return summary.sel(intruder=intruder, gamma=gamma).where(
+        summary["included"].sel(intruder=intruder, gamma=gamma) == 1, drop=True)
+
+
 def test_3d_wide_below_the_sliding_onset_none_topples_and_most_seeds_sink_upright():
     """Gamma = 0.3, every seed done: none topples (largest rotation < 45 deg), at least 2 of 3 sink upright, to
     0.2-0.5 H, the bed's surface barely sliding (slip < 0.2 A); at 0.6 the No-ring sinks deeper in every seed than
@@ -698,25 +704,17 @@ def test_3d_wide_below_the_sliding_onset_none_topples_and_most_seeds_sink_uprigh
     summary = _open("3d-wide")
     height = float(summary["intruder_height_parameter"])
     for intruder in ("noring", "ring"):
-        sel = summary.sel(intruder=intruder, gamma=0.3).where(summary["included"].sel(intruder=intruder, gamma=0.3)
-                                                             == 1, drop=True)
+        sel = _3d_wide_cell(summary, intruder, 0.3)
         regimes = [str(r) for r in sel["regime"].values]
         assert len(regimes) >= 3 and "topples" not in regimes, (intruder, regimes)
         assert regimes.count("sinks upright") >= 2.0 / 3.0 * len(regimes), (intruder, regimes)
         assert np.all(sel["max_rotation"].values < 45.0)
         assert np.all((0.2 * height < sel["final_immersion"].values) & (sel["final_immersion"].values < 0.5 * height))
         assert np.all(sel["surface_slip_ratio"].values < 0.2)
-    low, high = (summary.sel(intruder="noring", gamma=g).where(summary["included"].sel(intruder="noring", gamma=g)
-                                                                == 1, drop=True) for g in (0.3, 0.6))
+    low, high = (_3d_wide_cell(summary, "noring", g) for g in (0.3, 0.6))
     assert high.sizes["seed"] >= 4
     assert float(high["final_immersion"].min()) > float(low["final_immersion"].max())
     assert np.all(np.abs(high["surface_slip_ratio"].values - 0.5) < 0.1)
-
-
-def _3d_wide_cell(summary, intruder, gamma):
-    """The analysed seeds of one 3d-wide cell."""
-    return summary.sel(intruder=intruder, gamma=gamma).where(
-        summary["included"].sel(intruder=intruder, gamma=gamma) == 1, drop=True)
 
 
 def test_3d_wide_at_the_sliding_onset_the_footing_topples_the_cylinder_first_and_the_flat_base_in_half():
