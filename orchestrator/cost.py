@@ -109,9 +109,11 @@ def preparation_time_step(params):
 
 
 def intruder_members(params):
-    """Rough number of spheres in the intruder clump (0 for 'none')."""
+    """Rough number of members in the intruder clump (0 for 'none'; a smooth intruder's boxes)."""
     if params["intruder"] == "none":
         return 0
+    if params["intruder_surface"] == "smooth":
+        return 3 if params["intruder"] == "ring" else 1  # a box for the body and one for each foot
     member = params["grain_diameter"] * params["member_diameter_ratio"]
     across = max(params["intruder_diameter"] / member, 1.0)
     up = max(params["intruder_height"] / member, 1.0)

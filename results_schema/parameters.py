@@ -132,8 +132,11 @@ PARAMETER_LIST = [
     _P("right_foot_ratio", 1.0, "", "2D 'ring' only: height of the right foot (+x) / the left one's, in whole "
        "members; 1: the paper's symmetric feet, 0: one foot only (an asymmetric foundation)",
        minimum=0.0, maximum=1.0),
-    _P("member_diameter_ratio", 1.0, "", "intruder member spheres' diameter / grain_diameter",
-       minimum=0.1, maximum=3.0),
+    _P("member_diameter_ratio", 1.0, "", "intruder member spheres' diameter / grain_diameter (a smooth "
+       "intruder's feet keep the sizes in whole members this gives)", minimum=0.1, maximum=3.0),
+    _P("intruder_surface", "rough", "", "intruder's faces: 'rough', member spheres that grains nest between; "
+       "'smooth', the same envelope of exact flat boxes (YADE Box members; the plane geometry only)",
+       choices=("rough", "smooth")),
     _P("density_ratio", 1.0, "", "intruder mass / (bed bulk density * envelope volume); 1 = isodense",
        minimum=0.0, strict_minimum=True),
     _P("drop_height", 0.001, "m", "gap between the intruder's lowest point and the local surface at placement",
@@ -333,6 +336,13 @@ def consistency_problems(record):
             problems.append(
                 "parameter 'right_foot_ratio' = %r: only the 2D 'ring' has two feet to make uneven "
                 "(intruder %r, geometry %r)" % (record["right_foot_ratio"], record["intruder"], record["geometry"]))
+        if record["intruder_surface"] == "smooth" and record["geometry"] != "plane":
+            # a Box member has no contact with YADE's walls (no Ig2 functor):
+            # in the slab its faces would pass through the slab's, and a
+            # round cylinder is not made of boxes
+            problems.append(
+                "parameter 'intruder_surface' = 'smooth': built for geometry 'plane' only (geometry %r)"
+                % record["geometry"])
         members_across = width / (record["grain_diameter"] * record["member_diameter_ratio"])
         if members_across < 2.0:
             problems.append(
@@ -418,7 +428,8 @@ BED_PARAMETERS = ("geometry", "n_grains", "grain_diameter", "grain_spread", "box
 #: differ in the shaking, the time step, the Verlet distance) start from the
 #: same settled state
 SETTLE_PARAMETERS = BED_PARAMETERS + ("intruder", "intruder_diameter", "intruder_height", "ring_height_ratio",
-                                      "ring_thickness_ratio", "right_foot_ratio", "member_diameter_ratio", "density_ratio",
+                                      "ring_thickness_ratio", "right_foot_ratio", "member_diameter_ratio",
+                                      "intruder_surface", "density_ratio",
                                       "drop_height", "initial_tilt", "settle_undamped",
                                       # a run that would give up sooner settles for itself
                                       "settle_max_time")

@@ -106,3 +106,43 @@ def test_an_uneven_foot_is_refused_where_there_are_no_two_feet():
     for values in (dict(geometry="plane", intruder="noring"), dict(geometry="3d", intruder="ring")):
         with pytest.raises(ParameterError, match="right_foot_ratio"):
             normalize(dict(values, right_foot_ratio=0.5))
+
+
+@pytest.mark.parametrize("aspect, ring, ring_height_ratio, right_foot_ratio", SHAPES)
+def test_a_smooth_intruder_is_the_rough_ones_envelope_in_boxes(aspect, ring, ring_height_ratio, right_foot_ratio):
+    width = 10 * D
+    height = aspect * width
+    kwargs = dict(ring=ring, ring_height_ratio=ring_height_ratio, ring_thickness_ratio=0.2,
+                  right_foot_ratio=right_foot_ratio)
+    rough = G.square(width, height, THICK, D / 2, **kwargs)
+    smooth = G.square(width, height, THICK, D / 2, smooth=True, **kwargs)
+    # the same isodense body: volume, centre of mass, inertia and lowest point
+    assert smooth.volume == rough.volume
+    assert smooth.com == pytest.approx(rough.com, abs=1e-15)
+    assert smooth.inertia == pytest.approx(rough.inertia, rel=1e-12, abs=1e-18)
+    assert smooth.bottom == rough.bottom
+    # made of boxes alone, which tile the envelope without overlap (one member thick along y)
+    assert len(smooth.centers) == 0 and len(smooth.boxes) == len(envelope_boxes(width, height, **kwargs))
+    boxes = envelope_boxes(width, height, **kwargs)
+    tiled = sum(8 * h[0] * h[1] * h[2] for _, h in smooth.boxes)
+    assert tiled == pytest.approx(sum((b[1] - b[0]) * (b[3] - b[2]) for b in boxes) * D, rel=1e-12)
+    lo, hi = smooth.bounds(np.eye(3))
+    rough_lo, rough_hi = rough.bounds(np.eye(3))
+    assert lo == pytest.approx(rough_lo, abs=1e-15) and hi == pytest.approx(rough_hi, abs=1e-15)
+
+
+def test_a_turned_smooth_square_reaches_its_corners():
+    shape = G.square(10 * D, 10 * D, THICK, D / 2, smooth=True)
+    lo, hi = shape.bounds(G.rotation_y(45.0))
+    # a square of side W turned by 45 degrees reaches W / sqrt 2 from its centre along x and z
+    assert lo[0] == pytest.approx(-10 * D / np.sqrt(2)) and hi[2] == pytest.approx(10 * D / np.sqrt(2))
+    assert hi[1] == pytest.approx(D / 2)
+
+
+def test_a_smooth_surface_is_refused_outside_the_plane():
+    from results_schema.parameters import ParameterError, normalize
+    for geometry in ("quasi2d", "3d"):
+        with pytest.raises(ParameterError, match="intruder_surface"):
+            normalize(dict(geometry=geometry, intruder_surface="smooth"))
+    with pytest.raises(ParameterError, match="intruder_surface"):
+        normalize(dict(geometry="plane", intruder_surface="polished"))

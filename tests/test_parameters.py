@@ -10,7 +10,7 @@ def test_defaults_are_pinned():
     # PARAMETERS_VERSION (old runs used the old physics under the same names)
     # and update the pin.  Only added a parameter whose default keeps the old
     # behaviour: update the pin; run ids do not change.
-    assert P.defaults_fingerprint() == "72743cd0713c14eb"
+    assert P.defaults_fingerprint() == "f54f36429416dcdd"  # intruder_surface added, default "rough"
     assert P.PARAMETERS_VERSION == 3
 
 

@@ -328,3 +328,20 @@ def test_bare_demo_runs(tmp_path):
     assert validate_run_file(str(demo)) == []
     with h5py.File(demo, "r") as h5:
         assert h5.attrs["run_id"] == parameters.run_id(parameters.DEMO)
+
+
+def test_the_smallest_grain_sinks_into_a_rough_base_and_not_into_a_smooth_one(tmp_path):
+    # issue 26: a smooth base lets the smallest grain sink at most d/50 between its members
+    out = tmp_path / "sink.json"
+    proc = run_yade(os.path.join(REPO, "tests", "yade_checks", "check_base_sink.py"), [str(out)])
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    got = json.loads(out.read_text())
+    d_min = got["smooth"]["grain_diameter"]
+    assert got["smooth"]["sink"] <= d_min / 50.0
+    # on the flat face the grain is held by its contact alone: the sink is the overlap
+    assert got["smooth"]["sink"] == pytest.approx(got["smooth"]["overlap"], rel=1e-6)
+    # between two 4 mm members a 3.2 mm grain sinks (R + r) - sqrt(R^2 + 2 R r) = 0.61 mm, d_min / 5
+    big_r, r = d_min / 2.0, 0.002
+    nested = (big_r + r) - ((big_r + r) ** 2 - r * r) ** 0.5
+    assert got["rough"]["sink"] == pytest.approx(nested + got["rough"]["overlap"], rel=1e-3)
+    assert got["rough"]["sink"] > 5 * d_min / 50.0

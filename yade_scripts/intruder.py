@@ -9,15 +9,19 @@ follow the rotation since creation.
 Mass and inertia are set explicitly (isodense by default): mass =
 ``density_ratio`` x the bed's measured bulk density x the envelope volume,
 inertia that of the uniform envelope (:mod:`intruder_geometry`), expressed in
-the clump's principal frame.  The member spheres keep the grain material, so
-their contacts have the same stiffness as grain contacts.
+the clump's principal frame.  The members (spheres, or the boxes of a smooth
+intruder) keep the grain material, so their contacts have the same stiffness
+as grain contacts.
 """
 
+
+import math
 
 import numpy as np
 
 from yade import O, utils
-from yade.minieigenHP import Vector3
+from yade.minieigenHP import Quaternion, Vector3
+from yade.wrapper import Box
 
 import intruder_geometry
 
@@ -31,7 +35,7 @@ def shape_for(record):
         return intruder_geometry.square(
             record["intruder_diameter"], record["intruder_height"], box_width_y(record), member_r, ring=ring,
             ring_height_ratio=record["ring_height_ratio"], ring_thickness_ratio=record["ring_thickness_ratio"],
-            right_foot_ratio=record["right_foot_ratio"])
+            right_foot_ratio=record["right_foot_ratio"], smooth=record["intruder_surface"] == "smooth")
     return intruder_geometry.cylinder(
         record["intruder_diameter"], record["intruder_height"], member_r, ring=ring,
         ring_height_ratio=record["ring_height_ratio"], ring_thickness_ratio=record["ring_thickness_ratio"])
@@ -67,16 +71,21 @@ class Intruder(object):
         rot = intruder_geometry.rotation_y(record["initial_tilt"])
         centre = np.asarray(centre, dtype=float)
         world = centre + self.shape.centers.dot(rot.T)
-        spheres = [utils.sphere(_vec(p), self.shape.radius, material=material) for p in world]
-        self.clump_id, self.member_ids = O.bodies.appendClumped(spheres)
+        members = [utils.sphere(_vec(p), self.shape.radius, material=material) for p in world]
+        orientation = Quaternion(Vector3(0.0, 1.0, 0.0), math.radians(record["initial_tilt"]))
+        for box_centre, half in self.shape.boxes:
+            members.append(utils.box(center=_vec(centre + rot.dot(box_centre)), extents=_vec(half),
+                                     orientation=orientation, material=material))
+        self.clump_id, self.member_ids = O.bodies.appendClumped(members)
         clump = O.bodies[self.clump_id]
         self.target_mass = record["density_ratio"] * bulk_density * self.shape.volume
         self._set_mass_and_inertia(clump, rot)
         import scene
         scene.set_contact_masses(clump_id=self.clump_id, member_ids=self.member_ids)
         # how far the clump's furthest member surface reaches from its centre of mass
-        self.reach = max((O.bodies[i].state.pos - clump.state.pos).norm() for i in self.member_ids) \
-            + self.shape.radius
+        spheres = [O.bodies[i] for i in self.member_ids if not isinstance(O.bodies[i].shape, Box)]
+        self.reach = max([(b.state.pos - clump.state.pos).norm() + b.shape.radius for b in spheres]
+                         + [(p - clump.state.pos).norm() for p in self._box_corners()])
         q = clump.state.ori
         q_inv = q.conjugate()
         self.axis_local = q_inv * _vec(rot.dot([0.0, 0.0, 1.0]))
@@ -142,14 +151,40 @@ class Intruder(object):
         """(tilt from vertical, azimuth), degrees."""
         return intruder_geometry.tilt_and_azimuth(self.axis())
 
+    def _box_corners(self):
+        """The eight corners of every box member (Vector3, world)."""
+        points = []
+        for i in self.member_ids:
+            b = O.bodies[i]
+            if isinstance(b.shape, Box):
+                e, q = b.shape.extents, b.state.ori
+                points.extend(b.state.pos + q * Vector3(sx * e[0], sy * e[1], sz * e[2])
+                              for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1))
+        return points
+
+    def _span(self, axis):
+        """(lowest, highest) coordinate along ``axis`` of the members' surfaces (m).
+
+        A sphere reaches its radius beyond its centre whatever the turn; a
+        box reaches its furthest corner.
+        """
+        lo, hi = math.inf, -math.inf
+        for i in self.member_ids:
+            b = O.bodies[i]
+            if not isinstance(b.shape, Box):
+                c, r = b.state.pos[axis], b.shape.radius
+                lo, hi = min(lo, c - r), max(hi, c + r)
+        for p in self._box_corners():
+            lo, hi = min(lo, p[axis]), max(hi, p[axis])
+        return lo, hi
+
     def lowest_point(self):
         """Lowest member surface point, z (m): the base, or the feet of a Ring."""
-        return min(O.bodies[i].state.pos[2] for i in self.member_ids) - self.shape.radius
+        return self._span(2)[0]
 
     def x_extent(self):
         """(lowest, highest) x of the members' surfaces (m)."""
-        xs = [O.bodies[i].state.pos[0] for i in self.member_ids]
-        return min(xs) - self.shape.radius, max(xs) + self.shape.radius
+        return self._span(0)
 
     def rim_speed(self):
         """Upper bound of the speed of any point of the intruder (m/s)."""
@@ -189,9 +224,9 @@ def placement_centre(record, shape, surface_z_at):
     from scene import box_width_y
     x, y = record["box_x"] / 2.0, box_width_y(record) / 2.0
     rot = intruder_geometry.rotation_y(record["initial_tilt"])
-    pts = shape.centers.dot(rot.T)
-    half_w = np.abs(pts[:, 0]).max() + shape.radius
-    half_d = np.abs(pts[:, 1]).max() + shape.radius
-    lowest = (pts[:, 2] - shape.radius).min()
+    lo, hi = shape.bounds(rot)
+    half_w = max(-lo[0], hi[0])
+    half_d = max(-lo[1], hi[1])
+    lowest = lo[2]
     surface = surface_z_at(x, y, half_w, half_d)
     return np.array([x, y, surface + record["drop_height"] - lowest])

@@ -19,6 +19,15 @@ Shapes
   asymmetric foundation (``right_foot_ratio`` < 1) makes the right foot
   that fraction of the left one's height, in whole members (0: one foot
   only, on the left, at -x).
+
+Surfaces
+--------
+A ``rough`` intruder is the member spheres above: grains nest between
+members as large as themselves, so its flat base grips the bed as a row of
+small feet.  A ``smooth`` one (2D only) is the same envelope made of exact
+boxes: one for the square and one per foot, so its faces are flat at any
+scale (a grain on them sinks by its contact overlap only).  Both have the
+same envelope, hence the same isodense mass, centre of mass and inertia.
 """
 
 import math
@@ -45,15 +54,41 @@ class IntruderShape(object):
     bottom : float
         Lowest point of the upright intruder, ring included, relative to the
         geometric centre (m, negative).
+    boxes : ndarray (m, 2, 3)
+        Box members: each row's centre and half-extents, in the upright frame
+        (m); empty for an intruder made of spheres alone.
     """
 
-    def __init__(self, centers, radius, volume, com, inertia, bottom):
-        self.centers = np.asarray(centers, dtype=float)
+    def __init__(self, centers, radius, volume, com, inertia, bottom, boxes=()):
+        self.centers = np.asarray(centers, dtype=float).reshape(-1, 3)
         self.radius = float(radius)
         self.volume = float(volume)
         self.com = np.asarray(com, dtype=float)
         self.inertia = np.asarray(inertia, dtype=float)
         self.bottom = float(bottom)
+        self.boxes = np.asarray(boxes, dtype=float).reshape(-1, 2, 3)
+
+    def corners(self):
+        """The corners of every box member, upright frame (ndarray (8 m, 3), m)."""
+        signs = np.array([(sx, sy, sz) for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+        return (self.boxes[:, None, 0, :] + signs[None, :, :] * self.boxes[:, None, 1, :]).reshape(-1, 3)
+
+    def bounds(self, rot):
+        """(lowest, highest) corner of the bounding box of the shape turned by ``rot`` (two ndarrays (3,), m).
+
+        Spheres reach their radius beyond their centres whatever the turn;
+        a box reaches its furthest corner.
+        """
+        los, his = [], []
+        if len(self.centers):
+            pts = self.centers.dot(np.asarray(rot).T)
+            los.append(pts.min(axis=0) - self.radius)
+            his.append(pts.max(axis=0) + self.radius)
+        if len(self.boxes):
+            pts = self.corners().dot(np.asarray(rot).T)
+            los.append(pts.min(axis=0))
+            his.append(pts.max(axis=0))
+        return np.min(los, axis=0), np.max(his, axis=0)
 
 
 def _box_inertia(lx, ly, lz):
@@ -152,7 +187,7 @@ def cylinder(diameter, height, member_radius, ring=False, ring_height_ratio=5.0 
 
 
 def square(width, height, thickness, member_radius, ring=False, ring_height_ratio=0.2,
-           ring_thickness_ratio=0.2, right_foot_ratio=1.0):
+           ring_thickness_ratio=0.2, right_foot_ratio=1.0, smooth=False):
     """A quasi-2D square intruder in the x-z plane (the paper's 10 x 10 block).
 
     Parameters
@@ -171,6 +206,11 @@ def square(width, height, thickness, member_radius, ring=False, ring_height_rati
     right_foot_ratio : float
         Height of the right foot (+x) / the left foot's, rounded to whole
         members; 1 gives the paper's symmetric feet, 0 one foot only.
+    smooth : bool
+        Make the envelope of exact boxes (one for the square, one per foot,
+        each ``2 * member_radius`` thick along y) instead of member spheres.
+        The feet keep the rough intruder's whole-member sizes, so both
+        surfaces share one envelope.
 
     Returns
     -------
@@ -182,7 +222,10 @@ def square(width, height, thickness, member_radius, ring=False, ring_height_rati
     nz = max(1, int(round(height / step)))
     xs = (np.arange(nx) - (nx - 1) / 2.0) * step
     zs = (np.arange(nz) - (nz - 1) / 2.0) * step
-    centers = [(x, 0.0, z) for z in zs for x in xs]
+    centers = [] if smooth else [(x, 0.0, z) for z in zs for x in xs]
+    # a box as thick as a member sphere along y: it meets the grains of a 2D
+    # bed where the members would, and its volume is not the envelope's
+    boxes = [((0.0, 0.0, 0.0), (width / 2.0, r, height / 2.0))] if smooth else []
     parts = [(width * thickness * height, (0.0, 0.0, 0.0), _box_inertia(width, thickness, height))]
     bottom = -height / 2.0
     if ring:
@@ -194,17 +237,20 @@ def square(width, height, thickness, member_radius, ring=False, ring_height_rati
             if rows == 0:
                 continue
             foot_h = rows * step
-            for i in range(fx):
-                for j in range(rows):
-                    x = sign * (width / 2.0 - r - i * step)
-                    z = -height / 2.0 - r - j * step
-                    centers.append((x, 0.0, z))
             cx = sign * (width / 2.0 - foot_w / 2.0)
+            if smooth:
+                boxes.append(((cx, 0.0, -height / 2.0 - foot_h / 2.0), (foot_w / 2.0, r, foot_h / 2.0)))
+            else:
+                for i in range(fx):
+                    for j in range(rows):
+                        x = sign * (width / 2.0 - r - i * step)
+                        z = -height / 2.0 - r - j * step
+                        centers.append((x, 0.0, z))
             parts.append((foot_w * thickness * foot_h, (cx, 0.0, -height / 2.0 - foot_h / 2.0),
                           _box_inertia(foot_w, thickness, foot_h)))
         bottom = -height / 2.0 - fz * step
     volume, com, inertia = _combine(parts)
-    return IntruderShape(centers, r, volume, com, inertia, bottom)
+    return IntruderShape(centers, r, volume, com, inertia, bottom, boxes=boxes)
 
 
 def rotation_y(angle_deg):

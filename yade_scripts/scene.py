@@ -46,7 +46,8 @@ import os
 import contact_law
 from yade import O, utils, pack
 from yade.wrapper import (ViscElMat, ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Wall_Aabb,
-                          InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom,
+                          Bo1_Box_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom,
+                          Ig2_Box_Sphere_ScGeom,
                           Ip2_ViscElMat_ViscElMat_ViscElPhys, Law2_ScGeom_ViscElPhys_Basic,
                           NewtonIntegrator, HarmonicMotionEngine, Sphere, Wall)  # noqa: F401 (Wall: used by simulation)
 from yade.minieigenHP import Vector3
@@ -162,9 +163,12 @@ def make_engines(record, damping, verlet_distance=None, timestep_fraction=None):
         timestep_fraction = parameters.PREPARATION_TIMESTEP_FRACTION
     O.engines = [
         ForceResetter(),
-        InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()], verletDist=-verlet_distance,
+        # boxes are the members of a smooth intruder: they meet grains, never
+        # walls (YADE has no wall-box functor; the plane's intruder stays far
+        # from the floor and the side walls)
+        InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb(), Bo1_Box_Aabb()], verletDist=-verlet_distance,
                               label="collider"),
-        InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()],
+        InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(), Ig2_Box_Sphere_ScGeom()],
                         [Ip2_ViscElMat_ViscElMat_ViscElPhys()],
                         [Law2_ScGeom_ViscElPhys_Basic()]),
         NewtonIntegrator(gravity=(0, 0, -record["gravity"]), damping=damping, label="newton"),
