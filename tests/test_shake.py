@@ -22,9 +22,10 @@ def _params(base, tmp_path, **kw):
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    """Ten tiny real runs: the smoke bed's ring at Gamma 0.5 (Verlet distance 0.5 and 0.05, unramped;
+    """Twelve tiny real runs: the smoke bed's ring at Gamma 0.5 (Verlet distance 0.5 and 0.05, unramped;
     ramped; the first again; half the time step) and 0 (settled with and without the last undamped
-    stage; with one foot only), 3D noring at Gamma 0 and 0.3 (for the bed cache)."""
+    stage; with one foot only), the smooth ring at 0 and 0.5, 3D noring at Gamma 0 and 0.3 (for the bed
+    cache)."""
     tmp = tmp_path_factory.mktemp("shake")
     out = {}
     specs = {
@@ -38,6 +39,9 @@ def runs(tmp_path_factory):
         "ring_shaken_fine_dt": _params(TINY_2D, tmp, intruder="ring", gamma=0.5, ramp_cycles=0.0,
                                        timestep_fraction=0.0625),
         "ring_one_foot": _params(TINY_2D, tmp, intruder="ring", gamma=0.0, right_foot_ratio=0.0),
+        "ring_smooth_still": _params(TINY_2D, tmp, intruder="ring", gamma=0.0, intruder_surface="smooth"),
+        "ring_smooth_shaken": _params(TINY_2D, tmp, intruder="ring", gamma=0.5, ramp_cycles=0.0,
+                                      intruder_surface="smooth"),
         "cyl_first": _params(TINY_3D, tmp, intruder="noring", gamma=0.0),
         "cyl_second": _params(TINY_3D, tmp, intruder="noring", gamma=0.3),
     }
@@ -173,7 +177,7 @@ def test_settled_undamped_the_intruder_does_not_drop_when_the_shaking_starts(run
     assert drops["ring_still_undamped"] <= drops["ring_still"] + 1e-5, drops
 
 
-@pytest.mark.parametrize("name", ["ring_still", "cyl_first"])
+@pytest.mark.parametrize("name", ["ring_still", "ring_smooth_still", "cyl_first"])
 def test_gamma_zero_stays_put(runs, name):
     path, params, _ = runs[name]
     params = parameters.normalize(params)
@@ -209,7 +213,7 @@ def _packing_from_snapshot(h5, record):
     return solid / (record["box_x"] * width * (z_hi - z_lo)), width
 
 
-@pytest.mark.parametrize("name", ["ring_shaken", "ring_one_foot", "cyl_first"])
+@pytest.mark.parametrize("name", ["ring_shaken", "ring_one_foot", "ring_smooth_shaken", "cyl_first"])
 def test_isodense_mass(runs, name):
     path, params, _ = runs[name]
     record = parameters.normalize(params)
@@ -345,3 +349,18 @@ def test_the_smallest_grain_sinks_into_a_rough_base_and_not_into_a_smooth_one(tm
     nested = (big_r + r) - ((big_r + r) ** 2 - r * r) ** 0.5
     assert got["rough"]["sink"] == pytest.approx(nested + got["rough"]["overlap"], rel=1e-3)
     assert got["rough"]["sink"] > 5 * d_min / 50.0
+
+
+def test_a_smooth_intruder_is_three_boxes_on_the_same_bed(runs):
+    """The smooth Ring: a box and two feet, not particles of the snapshot, settled on the rough one's bed."""
+    with h5py.File(runs["ring_smooth_shaken"][0], "r") as smooth, h5py.File(runs["ring_shaken"][0], "r") as rough:
+        assert smooth.attrs["n_intruder_members"] == 3
+        assert rough.attrs["n_intruder_members"] > 3
+        assert smooth.attrs["bed_key"] == rough.attrs["bed_key"]
+        assert smooth.attrs["settle_key"] != rough.attrs["settle_key"]
+        assert smooth.attrs["intruder_mass"] == pytest.approx(rough.attrs["intruder_mass"], rel=1e-12)
+        assert smooth["snapshots/initial/is_intruder"][()].sum() == 0  # boxes have no radius to store
+        assert smooth["series/intruder_contacts"][()].max() > 0  # the grains touch it
+        # settled on the bed, not in it or above it: its lowest point within a grain of the local surface
+        d = runs["ring_smooth_shaken"][1]["grain_diameter"]
+        assert -0.5 * d < smooth["series/immersion"][0] < d

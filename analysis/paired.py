@@ -1,0 +1,168 @@
+"""Tests whose unit is the seed: paired ranks, paired counts, times to an event, and Holm.
+
+Runs that share a seed share its bed (and, per intruder, its settled
+intruder), so they are not independent.  A campaign that changes one thing
+on the same beds compares the two arms seed by seed:
+
+- :func:`wilcoxon_seeds`: a measure's paired differences over seeds
+  (scipy's exact signed-rank test, and the Hodges-Lehmann estimate);
+- :func:`mcnemar_pairs`: a yes/no outcome on paired (seed, Gamma) runs
+  (statsmodels' exact McNemar test: a binomial test on the discordant pairs);
+- :func:`kaplan_meier` and :func:`logrank`: times to tilt or topple,
+  censored at the run's end (statsmodels; the log-rank stratified by seed);
+- :func:`holm`: a family of p values adjusted together.
+
+Each is checked against a textbook example in tests/test_paired_statistics.py.
+"""
+
+import numpy as np
+from scipy import stats
+from statsmodels.duration.survfunc import SurvfuncRight, survdiff
+from statsmodels.stats.contingency_tables import mcnemar
+from statsmodels.stats.multitest import multipletests
+
+
+class WilcoxonResult(object):
+    """A paired signed-rank test over seeds.
+
+    Attributes
+    ----------
+    n : int
+        Seeds with both values finite.
+    median : float
+        Median of the paired differences.
+    hodges_lehmann : float
+        Median of the Walsh averages (d_i + d_j) / 2, i <= j: the estimate
+        the signed-rank test goes with.
+    statistic, pvalue : float
+        scipy's statistic and p value (NaN with fewer than 2 pairs or all
+        differences zero).
+    """
+
+    def __init__(self, n, median, hodges_lehmann, statistic, pvalue):
+        self.n, self.median, self.hodges_lehmann = n, median, hodges_lehmann
+        self.statistic, self.pvalue = statistic, pvalue
+
+
+def hodges_lehmann(differences):
+    """Median of the Walsh averages of ``differences`` (NaN if empty)."""
+    d = np.asarray(differences, float)
+    if not d.size:
+        return float("nan")
+    i, j = np.triu_indices(d.size)
+    return float(np.median((d[i] + d[j]) / 2.0))
+
+
+def wilcoxon_seeds(first, second, alternative="two-sided"):
+    """Signed-rank test of ``first - second`` over seeds (pairs with a NaN are left out).
+
+    Parameters
+    ----------
+    first, second : array_like
+        One value per seed, in the same seed order.
+    alternative : {'two-sided', 'greater', 'less'}
+        'greater': ``first`` tends to exceed ``second``.
+
+    Returns
+    -------
+    WilcoxonResult
+    """
+    a, b = np.asarray(first, float), np.asarray(second, float)
+    keep = np.isfinite(a) & np.isfinite(b)
+    d = a[keep] - b[keep]
+    n = int(d.size)
+    median = float(np.median(d)) if n else float("nan")
+    if n < 2 or not np.any(d != 0):
+        return WilcoxonResult(n, median, hodges_lehmann(d), float("nan"), float("nan"))
+    # exact over the 2^n sign patterns: the seeds are few; a zero or a tied |difference| has no exact
+    # null distribution in scipy, and takes the normal approximation
+    ties_or_zeros = np.any(d == 0) or np.unique(np.abs(d)).size < n
+    res = stats.wilcoxon(d, alternative=alternative, method="approx" if ties_or_zeros else "exact")
+    return WilcoxonResult(n, median, hodges_lehmann(d), float(res.statistic), float(res.pvalue))
+
+
+class McNemarResult(object):
+    """An exact McNemar test on paired yes/no outcomes.
+
+    Attributes
+    ----------
+    n : int
+        Pairs with both outcomes known.
+    first_only, second_only : int
+        Discordant pairs: yes in the first arm only, in the second only.
+    both, neither : int
+        Concordant pairs.
+    pvalue : float
+        Two-sided exact p (NaN with no discordant pair: nothing to test).
+    """
+
+    def __init__(self, n, first_only, second_only, both, neither, pvalue):
+        self.n, self.first_only, self.second_only = n, first_only, second_only
+        self.both, self.neither, self.pvalue = both, neither, pvalue
+
+
+def mcnemar_pairs(first, second):
+    """Exact McNemar test of two paired yes/no outcomes (NaN entries, unknown, are left out).
+
+    Parameters
+    ----------
+    first, second : array_like of float or bool
+        One outcome per pair (1/True yes, 0/False no, NaN unknown).
+
+    Returns
+    -------
+    McNemarResult
+    """
+    a, b = np.asarray(first, float).ravel(), np.asarray(second, float).ravel()
+    keep = np.isfinite(a) & np.isfinite(b)
+    a, b = a[keep] > 0.5, b[keep] > 0.5
+    table = np.array([[np.sum(a & b), np.sum(a & ~b)], [np.sum(~a & b), np.sum(~a & ~b)]])
+    discordant = table[0, 1] + table[1, 0]
+    p = float(mcnemar(table, exact=True).pvalue) if discordant else float("nan")
+    return McNemarResult(int(keep.sum()), int(table[0, 1]), int(table[1, 0]), int(table[0, 0]),
+                         int(table[1, 1]), p)
+
+
+def holm(pvalues):
+    """Holm-adjusted p values of a family (NaN entries stay NaN and do not count)."""
+    p = np.asarray(pvalues, float)
+    out = np.full(p.shape, np.nan)
+    ok = np.isfinite(p)
+    if ok.any():
+        out[ok] = multipletests(p[ok], method="holm")[1]
+    return out
+
+
+def event_times(passage_time, end_time):
+    """(time, observed) of an event: its passage time, else censored at the run's end.
+
+    Parameters
+    ----------
+    passage_time : array_like
+        When the event happened (s), NaN where it did not.
+    end_time : array_like or float
+        The runs' last record (s), where those without the event are censored.
+    """
+    t = np.asarray(passage_time, float).ravel()
+    end = np.broadcast_to(np.asarray(end_time, float), np.asarray(passage_time).shape).ravel()
+    observed = np.isfinite(t)
+    return np.where(observed, t, end), observed.astype(int)
+
+
+def kaplan_meier(time, observed):
+    """Kaplan-Meier estimate: (event times, survival just after each), two ndarrays."""
+    fit = SurvfuncRight(np.asarray(time, float), np.asarray(observed, int))
+    return np.asarray(fit.surv_times, float), np.asarray(fit.surv_prob, float)
+
+
+def logrank(time, observed, group, strata=None):
+    """Log-rank test of two groups' times to an event, stratified if ``strata`` is given: (chi2, p).
+
+    NaN when no event happened at all.
+    """
+    time, observed = np.asarray(time, float), np.asarray(observed, int)
+    if not observed.any():
+        return float("nan"), float("nan")
+    kwargs = {} if strata is None else {"strata": np.asarray(strata)}
+    chi2, p = survdiff(time, observed, np.asarray(group), **kwargs)
+    return float(chi2), float(p)

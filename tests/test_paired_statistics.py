@@ -1,0 +1,90 @@
+"""analysis.paired against textbook examples (issue 26: each test checked against a worked example)."""
+
+import numpy as np
+import pytest
+
+from analysis import paired
+
+#: Darwin's Zea mays, as Fisher (The Design of Experiments, 1935) gave them: the height differences
+#: (eighths of an inch) of 15 pairs of cross- and self-fertilised plants grown in the same pots
+DARWIN = [6, 8, 14, 16, 23, 24, 28, 29, 41, -48, 49, 56, 60, -67, 75]
+
+
+def test_wilcoxon_on_darwins_plants():
+    # ranked by |d|, -48 is the 10th and -67 the 14th: T- = 10 + 14 = 24; two-sided exact p = 0.0413
+    # (scipy's documentation works this example)
+    res = paired.wilcoxon_seeds(DARWIN, np.zeros(len(DARWIN)))
+    assert res.statistic == 24.0
+    assert res.pvalue == pytest.approx(0.041259765625, abs=1e-12)
+    greater = paired.wilcoxon_seeds(DARWIN, np.zeros(len(DARWIN)), alternative="greater")
+    assert greater.pvalue == pytest.approx(0.041259765625 / 2, abs=1e-12)
+    assert res.n == 15 and res.median == 24.0
+
+
+def test_wilcoxon_smallest_p_and_missing_pairs():
+    # 8 seeds all one way: p = 1 / 2^8, the floor the pre-registration quotes
+    res = paired.wilcoxon_seeds(np.arange(1.0, 9.0) + 10, np.full(8, 10.0) - 0.5, alternative="greater")
+    assert res.pvalue == pytest.approx(1.0 / 256)
+    # a seed with a missing run drops out of the pairs
+    res = paired.wilcoxon_seeds([1.0, np.nan, 3.0, 4.0], [0.0, 0.0, 0.0, 0.0])
+    assert res.n == 3
+
+
+def test_hodges_lehmann_is_the_median_of_walsh_averages():
+    # d = (1, 2, 9): Walsh averages 1, 1.5, 5, 2, 5.5, 9 -> median 3.5
+    assert paired.hodges_lehmann([1.0, 2.0, 9.0]) == 3.5
+
+
+def test_mcnemar_on_agrestis_approval_ratings():
+    # Agresti, An Introduction to Categorical Data Analysis (2007), table 8.1: approval of the
+    # president in two surveys of the same 1600 people; 150 approve then disapprove, 86 the reverse.
+    # The exact test is the binomial test of 86 in 236 at 1/2 (z^2 = (86 - 150)^2 / 236 = 17.36)
+    first = np.r_[np.ones(794 + 150), np.zeros(86 + 570)]
+    second = np.r_[np.ones(794), np.zeros(150), np.ones(86), np.zeros(570)]
+    res = paired.mcnemar_pairs(first, second)
+    assert (res.both, res.first_only, res.second_only, res.neither) == (794, 150, 86, 570)
+    from scipy.stats import binomtest
+    assert res.pvalue == pytest.approx(binomtest(86, 236, 0.5).pvalue, rel=1e-9)
+    assert res.pvalue < 1e-4
+    # a small one by hand: 6 discordant pairs all one way, p = 2 / 2^6
+    res = paired.mcnemar_pairs([1, 1, 1, 1, 1, 1, 0, 1], [0, 0, 0, 0, 0, 0, 0, 1])
+    assert res.pvalue == pytest.approx(2.0 / 64)
+    assert np.isnan(paired.mcnemar_pairs([1, 0], [1, 0]).pvalue)
+
+
+def test_holm_by_hand():
+    # sorted 0.005, 0.01, 0.03, 0.04 times 4, 3, 2, 1: 0.02, 0.03, 0.06, 0.04 -> monotone 0.02, 0.03, 0.06, 0.06
+    adjusted = paired.holm([0.01, 0.04, 0.03, 0.005, np.nan])
+    assert adjusted[:4] == pytest.approx([0.03, 0.06, 0.06, 0.02])
+    assert np.isnan(adjusted[4])
+
+
+#: Freireich et al. (1963), the remission times (weeks) of leukaemia patients on 6-MP and on placebo,
+#: as in Kleinbaum & Klein, Survival Analysis (2012), ch. 2: a time with "+" is censored
+SIX_MP = [(6, 1), (6, 1), (6, 1), (7, 1), (10, 1), (13, 1), (16, 1), (22, 1), (23, 1), (6, 0), (9, 0), (10, 0),
+          (11, 0), (17, 0), (19, 0), (20, 0), (25, 0), (32, 0), (32, 0), (34, 0), (35, 0)]
+PLACEBO = [(t, 1) for t in (1, 1, 2, 2, 3, 4, 4, 5, 5, 8, 8, 8, 8, 11, 11, 12, 12, 15, 17, 22, 23)]
+
+
+def test_kaplan_meier_of_the_6mp_group():
+    t, s = paired.kaplan_meier([x[0] for x in SIX_MP], [x[1] for x in SIX_MP])
+    # Kleinbaum & Klein, table 2.2: S = 0.857, 0.807, 0.753, 0.690, 0.627, 0.538, 0.448
+    assert t.tolist() == [6, 7, 10, 13, 16, 22, 23]
+    assert s == pytest.approx([0.857, 0.807, 0.753, 0.690, 0.627, 0.538, 0.448], abs=1e-3)
+
+
+def test_logrank_of_6mp_against_placebo():
+    both = SIX_MP + PLACEBO
+    group = [0] * len(SIX_MP) + [1] * len(PLACEBO)
+    chi2, p = paired.logrank([x[0] for x in both], [x[1] for x in both], group)
+    # Kleinbaum & Klein, ch. 2: log-rank chi-square 16.79 (1 df), p = 0.0000
+    assert chi2 == pytest.approx(16.79, abs=0.01)
+    assert p == pytest.approx(4.17e-5, rel=0.01)
+    # one stratum holding everything is the unstratified test
+    assert paired.logrank([x[0] for x in both], [x[1] for x in both], group, strata=[0] * len(both))[0] \
+        == pytest.approx(chi2)
+
+
+def test_event_times_censor_at_the_end():
+    t, seen = paired.event_times([1.5, np.nan, 0.2], 5.0)
+    assert t.tolist() == [1.5, 5.0, 0.2] and seen.tolist() == [1, 0, 1]
