@@ -38,6 +38,7 @@ def _registry():
     from .regime_map import NAME as FR, TITLE as TR, draw_regime_map
     from .seed_rotations import NAME as FS, TITLE as TS, draw_seed_rotations
     from .snapshots import draw_snapshot, figure_name
+    from .survival import NAME as FK, TITLE as TK, draw_survival
     from .tilt_model import NAME as F10, TITLE as T10, draw_tilt_model
     from .timeseries import NAME as F6, TITLE as T6, draw_time_series
     from .times import NAME as F8, TITLE as T8, draw_times
@@ -60,6 +61,7 @@ def _registry():
         (FB, (TB, draw_bed_slip)),
         (FR, (TR, draw_regime_map)),
         (FT, (TT, draw_passage_times)),
+        (FK, (TK, draw_survival)),
         (FV, (TV, draw_variants)),
     ])
 

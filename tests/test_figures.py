@@ -313,3 +313,34 @@ def test_the_seed_rotation_figure_draws_every_completed_run_and_counts_the_toppl
             judged = int(((cell["regime"].astype(str) != "") & (cell["included"] == 1)).sum())
             assert "%s %d/%d" % (name, toppled, judged) in ax.get_title()
     assert "No-ring 1/2" in panels[2].get_title()  # the toppled run is counted
+
+
+def test_the_survival_figure_steps_down_at_each_passage_and_ticks_the_censored(tmp_path):
+    """fig_survival: a Kaplan-Meier curve per intruder and Gamma, its last value the share never past the
+    threshold, a tick per censored run."""
+    import xarray as xr
+    from analysis import pipeline
+    from figures.survival import EVENTS, draw_survival
+    from tests import synthetic
+    out_dir = str(tmp_path / "syn")
+    synthetic.write_synthetic_store(out_dir, gammas=(0.1, 0.5, 1.0), seeds=(1, 2), duration=3.0,
+                                    record_interval=0.01, height=0.016, toppled=[("noring", 1.0, 2)])
+    pipeline.analyze_store(out_dir)
+    summary = xr.load_dataset(os.path.join(out_dir, "summary.nc"))
+    fig = draw_survival(None, None, out_dir)
+    panels = [ax for ax in fig.axes if ax.get_visible() and ax.lines]
+    assert len(panels) == len(EVENTS) * 3
+    for row, (event, _, _) in enumerate(EVENTS):
+        for col, gamma in enumerate(summary["gamma"].values):
+            ax = panels[row * 3 + col]
+            curves = [line for line in ax.lines if line.get_drawstyle() == "steps-post"]
+            ticks = [line for line in ax.lines if line.get_marker() == "|"]
+            assert len(curves) == 2  # No-ring and Ring
+            for curve, intruder in zip(curves, ("noring", "ring")):
+                cell = summary.sel(intruder=intruder, gamma=gamma)
+                passed = np.isfinite(cell[event].values[cell["included"].values == 1])
+                assert curve.get_ydata()[-1] == pytest.approx(1.0 - passed.mean())
+            censored = sum(len(t.get_xdata()) for t in ticks)
+            cell = summary.sel(gamma=gamma)
+            assert censored == int(((cell["included"] == 1) & ~np.isfinite(cell[event])).sum())
+            assert "log-rank" in ax.get_title()
