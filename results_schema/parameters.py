@@ -95,7 +95,10 @@ PARAMETER_LIST = [
        "as a multiple of the contact friction (a contact takes the smaller of its two frictions, so at most 1 "
        "matters); 0 makes them frictionless", minimum=0.0, maximum=1.0),
     _P("grain_density", 1050.0, "kg/m^3", "grain material density", minimum=0.0, strict_minimum=True),
-    _P("friction", 0.3, "", "contact friction coefficient mu (grains, intruder, walls)", minimum=0.0),
+    _P("friction", 0.3, "", "contact friction coefficient mu (grains, walls, and the intruder unless "
+       "intruder_friction says otherwise)", minimum=0.0),
+    _P("intruder_friction", -1.0, "", "friction coefficient of the intruder's contacts with the grains (and the "
+       "walls); -1: the contact friction 'friction'", minimum=-1.0),
     _P("restitution", 0.5, "", "normal coefficient of restitution of a binary contact (at least 0.14: YADE's "
        "clipped spring-dashpot cannot restitute less than exp(-2) = 0.135 however strong the damping; "
        "yade_scripts/contact_law.py)", minimum=0.14, maximum=1.0),
@@ -336,6 +339,9 @@ def consistency_problems(record):
             problems.append(
                 "parameter 'right_foot_ratio' = %r: only the 2D 'ring' has two feet to make uneven "
                 "(intruder %r, geometry %r)" % (record["right_foot_ratio"], record["intruder"], record["geometry"]))
+        if -1.0 < record["intruder_friction"] < 0.0:
+            problems.append("parameter 'intruder_friction' = %r: a friction coefficient is >= 0 (-1: the contact "
+                            "friction)" % record["intruder_friction"])
         if record["intruder_surface"] == "smooth" and record["geometry"] != "plane":
             # a Box member has no contact with YADE's walls (no Ig2 functor):
             # in the slab its faces would pass through the slab's, and a
@@ -429,7 +435,7 @@ BED_PARAMETERS = ("geometry", "n_grains", "grain_diameter", "grain_spread", "box
 #: same settled state
 SETTLE_PARAMETERS = BED_PARAMETERS + ("intruder", "intruder_diameter", "intruder_height", "ring_height_ratio",
                                       "ring_thickness_ratio", "right_foot_ratio", "member_diameter_ratio",
-                                      "intruder_surface", "density_ratio",
+                                      "intruder_surface", "intruder_friction", "density_ratio",
                                       "drop_height", "initial_tilt", "settle_undamped",
                                       # a run that would give up sooner settles for itself
                                       "settle_max_time")

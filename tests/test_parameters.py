@@ -10,7 +10,7 @@ def test_defaults_are_pinned():
     # PARAMETERS_VERSION (old runs used the old physics under the same names)
     # and update the pin.  Only added a parameter whose default keeps the old
     # behaviour: update the pin; run ids do not change.
-    assert P.defaults_fingerprint() == "f54f36429416dcdd"  # intruder_surface added, default "rough"
+    assert P.defaults_fingerprint() == "13d9168572826e91"  # intruder_surface ('rough') and intruder_friction (-1) added
     assert P.PARAMETERS_VERSION == 3
 
 
@@ -60,3 +60,12 @@ def test_consistency_checks_name_the_parameter():
 
 def test_amplitude():
     assert P.shaking_amplitude(1.0, 5.0) == pytest.approx(9.94e-3, rel=1e-3)
+
+
+def test_intruder_friction_is_a_friction_or_the_contacts_own():
+    assert P.normalize({"intruder_friction": 0.5})["intruder_friction"] == 0.5
+    assert P.run_id({"intruder_friction": -1}) == P.run_id({})  # the default: the contact friction
+    with pytest.raises(P.ParameterError, match="intruder_friction"):
+        P.normalize({"intruder_friction": -0.2})
+    with pytest.raises(P.ParameterError, match="intruder_friction"):
+        P.normalize({"intruder_friction": -3})

@@ -364,3 +364,16 @@ def test_a_smooth_intruder_is_three_boxes_on_the_same_bed(runs):
         # settled on the bed, not in it or above it: its lowest point within a grain of the local surface
         d = runs["ring_smooth_shaken"][1]["grain_diameter"]
         assert -0.5 * d < smooth["series/immersion"][0] < d
+
+
+def test_intruder_friction_sets_the_intruders_contacts_only(tmp_path):
+    # issue 26: the intruder-grain friction on its own, above or below the grains' 0.3
+    out = tmp_path / "friction.json"
+    proc = run_yade(os.path.join(REPO, "tests", "yade_checks", "check_intruder_friction.py"), [str(out)])
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    by_value = json.loads(out.read_text())
+    for value, mu_intruder in (("-1.0", 0.3), ("0.1", 0.1), ("0.5", 0.5)):
+        got = by_value[value]
+        assert got["intruder"] == pytest.approx([mu_intruder]), got
+        assert got["grain"] == pytest.approx([0.3]) and got["wall"] == pytest.approx([0.3]), got
+    assert by_value["-1.0"]["materials"] == 1  # the default scene is unchanged: one material

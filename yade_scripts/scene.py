@@ -49,7 +49,8 @@ from yade.wrapper import (ViscElMat, ForceResetter, InsertionSortCollider, Bo1_S
                           Bo1_Box_Aabb, InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom,
                           Ig2_Box_Sphere_ScGeom,
                           Ip2_ViscElMat_ViscElMat_ViscElPhys, Law2_ScGeom_ViscElPhys_Basic,
-                          NewtonIntegrator, HarmonicMotionEngine, Sphere, Wall)  # noqa: F401 (Wall: used by simulation)
+                          NewtonIntegrator, HarmonicMotionEngine, MatchMaker, Sphere,
+                          Wall)  # noqa: F401 (Wall: used by simulation)
 from yade.minieigenHP import Vector3
 
 
@@ -117,6 +118,46 @@ def make_material(record):
     return O.materials.append(viscel_material(record, record["friction"], "grains"))
 
 
+#: label of the intruder's own material (made only when intruder_friction differs from friction)
+INTRUDER_MATERIAL = "intruder"
+
+
+def intruder_friction(record):
+    """The friction coefficient of the intruder's contacts (``friction`` unless ``intruder_friction`` >= 0)."""
+    return record["friction"] if record["intruder_friction"] < 0 else record["intruder_friction"]
+
+
+def make_intruder_material(record):
+    """The material of the intruder's members: the grains' own, or one with ``intruder_friction``.
+
+    A ViscElMat contact takes the smaller of its two materials' friction
+    angles, which would cap the intruder's friction at the grains'; so a
+    material of its own is paired with the grains' one by the Ip2 functor's
+    ``frictAngle`` :class:`MatchMaker` (:func:`friction_matcher`), which
+    sets that pair's angle to the intruder's, larger or smaller.  The walls
+    share the grains' material, so an intruder-wall contact takes it too.
+    Returns the material id; with a new material, rebuild the engines.
+    """
+    if intruder_friction(record) == record["friction"]:
+        return 0  # the one material of the scene, as before the parameter existed
+    return O.materials.append(viscel_material(record, intruder_friction(record), INTRUDER_MATERIAL))
+
+
+def friction_matcher():
+    """The Ip2 functor's friction MatchMaker for the intruder's material, or None if the scene has none."""
+    ids = dict((m.label, m.id) for m in O.materials)
+    if INTRUDER_MATERIAL not in ids:
+        return None
+    mine = ids[INTRUDER_MATERIAL]
+    materials = list(O.materials)
+    # every pair of the intruder's material takes its angle, other pairs the smaller of theirs; all are
+    # listed, since the ViscElMat functor gives the MatchMaker no angles to fall back on
+    matches = [(a.id, b.id, a.frictionAngle if a.id == mine else b.frictionAngle if b.id == mine
+                else min(a.frictionAngle, b.frictionAngle))
+               for k, a in enumerate(materials) for b in materials[k:]]
+    return MatchMaker(matches=matches)
+
+
 def make_walls(record, material):
     """Bottom and side walls (top open).  Returns the wall body ids.
 
@@ -169,11 +210,18 @@ def make_engines(record, damping, verlet_distance=None, timestep_fraction=None):
         InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb(), Bo1_Box_Aabb()], verletDist=-verlet_distance,
                               label="collider"),
         InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(), Ig2_Box_Sphere_ScGeom()],
-                        [Ip2_ViscElMat_ViscElMat_ViscElPhys()],
+                        [physics_functor()],
                         [Law2_ScGeom_ViscElPhys_Basic()]),
         NewtonIntegrator(gravity=(0, 0, -record["gravity"]), damping=damping, label="newton"),
     ]
     O.dt = timestep_fraction * record["contact_time"]
+
+
+def physics_functor():
+    """The Ip2 functor: every pair's stiffness and damping from its materials, the intruder's friction matched."""
+    matcher = friction_matcher()
+    return Ip2_ViscElMat_ViscElMat_ViscElPhys() if matcher is None else \
+        Ip2_ViscElMat_ViscElMat_ViscElPhys(frictAngle=matcher)
 
 
 def make_shaking_engines(record):

@@ -39,7 +39,7 @@ def _log(message):
 
 
 def prepare_bed(record, out, result):
-    """Deposit the bed, or load it from the cache; return (material id, wall ids)."""
+    """Deposit the bed, or load it from the cache; return its wall ids."""
     cache = scene.bed_cache_path(record, out)
     reused = bool(cache) and os.path.exists(cache)
     if reused:
@@ -71,10 +71,10 @@ def prepare_bed(record, out, result):
     result.attrs["bed_key"] = bed_key(record)
     result.attrs["settle_key"] = settle_key(record)
     walls = [b.id for b in O.bodies if isinstance(b.shape, scene.Wall)]
-    return 0, walls  # the grains' material is the scene's first and only one
+    return walls
 
 
-def place_intruder(record, material, bed):
+def place_intruder(record, bed):
     """Create the intruder above the local surface; return the Intruder."""
     grains = scene.grain_ids()
 
@@ -84,6 +84,9 @@ def place_intruder(record, material, bed):
     from intruder import shape_for
     shape = shape_for(record)
     centre = placement_centre(record, shape, surface)
+    material = scene.make_intruder_material(record)
+    if material != 0:  # its friction is matched by the contact functor: rebuild the (preparation) engines
+        scene.make_engines(record, record["deposit_damping"])
     return Intruder(record, material, centre, bed["bulk_density"], shape=shape)
 
 
@@ -92,7 +95,7 @@ _TAG_INTRUDER = "sinktilt_intruder"
 _TAG_SETTLE_TIME = "sinktilt_settle_time"
 
 
-def prepare_intruder(record, out, material, bed, grains, result):
+def prepare_intruder(record, out, bed, grains, result):
     """Place the intruder and settle it, or load the settled state from the cache; return the Intruder.
 
     Runs that differ only in the shaking, the time step or the Verlet
@@ -111,7 +114,7 @@ def prepare_intruder(record, out, material, bed, grains, result):
     if reused:
         _log("reusing settled state %s" % cache)
     else:
-        intruder = place_intruder(record, material, bed)
+        intruder = place_intruder(record, bed)
         settle_time = settle_intruder(record, intruder, grains)
         if cache:
             O.tags[_TAG_INTRUDER] = json.dumps(intruder.state())
@@ -318,7 +321,7 @@ def run(record, out):
     """
     result = Result()
     wall_started = time.time()
-    material, walls = prepare_bed(record, out, result)  # resets or loads the scene
+    walls = prepare_bed(record, out, result)  # resets or loads the scene
     grains = scene.grain_ids()
     bed = scene.measure_bed(record, grains)
     result.attrs.update({"bed_surface_z": bed["surface_z"], "bed_bulk_density": bed["bulk_density"],
@@ -326,7 +329,7 @@ def run(record, out):
                          "bed_density_layer_lo": bed["layer"][0], "bed_density_layer_hi": bed["layer"][1]})
     intruder = None
     if record["intruder"] != "none":
-        intruder = prepare_intruder(record, out, material, bed, grains, result)
+        intruder = prepare_intruder(record, out, bed, grains, result)
         tilt, _ = intruder.tilt()
         result.attrs.update({
             "intruder_mass": intruder.mass, "intruder_target_mass": intruder.target_mass,

@@ -30,7 +30,7 @@ with open(args[0]) as f:
 steps = int(args[1]) if len(args) > 1 else 5000
 result = simulation.Result()
 # the output path only names the bed cache folder (the record sets bed_cache)
-_, walls = simulation.prepare_bed(record, os.path.join(REPO, "bench", "profile.h5"), result)
+walls = simulation.prepare_bed(record, os.path.join(REPO, "bench", "profile.h5"), result)
 scene.engine("newton").damping = 0.0
 scene.start_shaking(record, walls)
 O.run(200, True)
