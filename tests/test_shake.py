@@ -377,3 +377,24 @@ def test_intruder_friction_sets_the_intruders_contacts_only(tmp_path):
         assert got["intruder"] == pytest.approx([mu_intruder]), got
         assert got["grain"] == pytest.approx([0.3]) and got["wall"] == pytest.approx([0.3]), got
     assert by_value["-1.0"]["materials"] == 1  # the default scene is unchanged: one material
+
+
+def test_a_slow_drag_measures_the_base_friction(tmp_path):
+    # issue 26: the bed-base friction, a settled No-ring dragged over the tiny bed at rest
+    results = {}
+    for surface in ("rough", "smooth"):
+        params = tmp_path / ("%s.json" % surface)
+        params.write_text(json.dumps(dict(TINY_2D, intruder="noring", intruder_surface=surface,
+                                          bed_cache=str(tmp_path / "beds"))))
+        out = tmp_path / ("drag-%s.json" % surface)
+        proc = run_yade(os.path.join(REPO, "yade_scripts", "drag.py"),
+                        ["--params", str(params), "--out", str(out), "--distance", "0.004"])
+        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+        results[surface] = json.loads(out.read_text())
+    for got in results.values():
+        assert got["series"]["x"][-1] == pytest.approx(0.004, rel=0.02)  # driven the whole distance
+        assert got["mean_force_z_over_weight"] == pytest.approx(1.0, abs=0.1)  # the bed carries its weight
+        assert 0.0 < got["mu_b"] < 1.0
+    assert results["rough"]["bed_key"] == results["smooth"]["bed_key"]  # one bed, two bases
+    proc = run_yade(os.path.join(REPO, "yade_scripts", "drag.py"), ["--params", str(tmp_path / "rough.json")])
+    assert proc.returncode == 2 and "--out" in proc.stderr
