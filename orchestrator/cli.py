@@ -279,12 +279,40 @@ def stage_table(args, sweep, store):
     return 0
 
 
+class DryRun(object):
+    """What a sweep would do, from :func:`dry_run` (the API's ``sinktilt.sweep(..., dry_run=True)``).
+
+    Attributes
+    ----------
+    done : list of str
+        Ids of the runs whose output exists and validates.
+    todo : list of (str, str, str, float)
+        The runs to do, in the order they would start: id, label, why
+        ('missing', or 'invalid: ' and the problems), estimated core-seconds.
+    core_seconds, wall_seconds : float
+        The estimate, deposition and settling included (0 with nothing to do).
+    jobs : int
+        The runs at once the wall time assumes.
+    """
+
+    def __init__(self, done, todo, core_seconds, wall_seconds, jobs):
+        self.done, self.todo = done, todo
+        self.core_seconds, self.wall_seconds, self.jobs = core_seconds, wall_seconds, jobs
+
+    def __repr__(self):
+        return "DryRun(%d done, %d to do, %.0f core-seconds, %.0f s of wall time at %d at a time)" % (
+            len(self.done), len(self.todo), self.core_seconds, self.wall_seconds, self.jobs)
+
+
 def dry_run(sweep, store, only, args):
-    """Print what ``sweep`` would run into ``store`` and what it would cost; create nothing."""
+    """Print what ``sweep`` would run into ``store`` and what it would cost; create nothing; return a DryRun."""
     from .sweep_runner import bed_interleaved, describe_timeouts, plan, run_timeouts
     done, todo = plan(sweep, store, only)
+    why = dict((r.run_id, reason) for r, reason in todo)
     records = bed_interleaved([r for r, _ in todo])
     jobs = args.jobs or default_jobs()
+    result = DryRun([r.run_id for r in done], [(r.run_id, sweep.label(r), why[r.run_id], costs.run_cost(r.params))
+                                               for r in records], 0.0, 0.0, jobs)
     missing = sum(1 for _, why in todo if why == "missing")
     say("dry run: sweep %r into %s: %d runs; %d done, %d to run (%d missing, %d invalid)"
         % (sweep.name, store.root, len(done) + len(todo), len(done), len(todo), missing, len(todo) - missing))
@@ -295,13 +323,15 @@ def dry_run(sweep, store, only, args):
             % (estimate["core_seconds"] / 3600.0, estimate["beds"], estimate["settles"], estimate["cached"],
                os.path.relpath(store.beds_dir, store.root), costs.format_seconds(costs.wall_estimate(estimate, jobs)),
                jobs))
+        result.core_seconds = estimate["core_seconds"]
+        result.wall_seconds = costs.wall_estimate(estimate, jobs)
         say("  the cost model scaled to this machine: %s" % speed_factor()[1])
         say("  " + describe_timeouts(run_timeouts(records, args.timeout), args.timeout))
         for record in records:
             say("  %s  %s  ~%s" % (record.run_id, sweep.label(record),
                                     costs.format_seconds(costs.run_cost(record.params))))
     say("dry run: nothing was run or written")
-    return 0
+    return result
 
 
 def _only(args):
@@ -394,7 +424,7 @@ def execute(args):
         raise InputProblems(problems)
     store = Store(args.out)
     if args.dry_run:
-        return dry_run(sweep, store, only, args), {}
+        return 0, {"sweep": dry_run(sweep, store, only, args)}
     executor = None
     if args.stage in ("all", "sweep"):
         try:

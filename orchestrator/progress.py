@@ -90,11 +90,19 @@ class Progress(object):
             remaining = sum(self._walls) / done * left / max(1, min(self._peak, left))
         else:
             remaining = (time.time() - self._t0) / done * left
-        return " (ETA %.0f s)" % remaining
+        return " (ETA %s)" % clock(remaining)
 
     def _line(self, text):
         self.stream.write("sweep: " + text + "\n")
         self.stream.flush()
+
+
+def clock(seconds):
+    """A duration as h:mm:ss (m:ss under an hour): '3:20', '2:05:09'."""
+    total = int(round(max(0.0, seconds)))
+    hours, rest = divmod(total, 3600)
+    minutes, secs = divmod(rest, 60)
+    return "%d:%02d:%02d" % (hours, minutes, secs) if hours else "%d:%02d" % (minutes, secs)
 
 
 def _columns(stream):

@@ -259,6 +259,8 @@ def sweep_from_dict(data, source, name, kind="sweep", text=""):
         base = {}
     base_origin = {}
     base = _check_names(base, problems, lambda k: where("base", k), base_origin)
+    for key, value in base.items():
+        _check_type(key, value, base_origin[key], problems)
 
     products = data.get("product", [])
     if isinstance(products, dict):
@@ -273,6 +275,10 @@ def sweep_from_dict(data, source, name, kind="sweep", text=""):
     for i, product in enumerate(products):
         index = None if product_single else i
         origin = {}
+        if not product:
+            problems.append("%s: an empty [product] table (it would run one run at the [base] values); list "
+                            "at least one parameter's values, or remove it" % where(None, "product"))
+            continue
         product = _check_names(product, problems, lambda k: where("product", k, index), origin)
         axes = OrderedDict()
         for key, values in product.items():
@@ -286,6 +292,8 @@ def sweep_from_dict(data, source, name, kind="sweep", text=""):
             bad = [v for v in values if isinstance(v, (list, dict))]
             if bad:
                 problems.append("%s: values must be numbers, text or booleans, got %r" % (loc, bad[0]))
+                continue
+            if not all(_check_type(key, v, loc, problems) for v in values):
                 continue
             if key in base:
                 problems.append("%s: %r is set in [base] (%s) too; set it in one place"
@@ -306,6 +314,8 @@ def sweep_from_dict(data, source, name, kind="sweep", text=""):
             if isinstance(value, (list, dict)):
                 problems.append("%s: a run's value must be a number, text or boolean, got %r"
                                 % (origin[key], value))
+            else:
+                _check_type(key, value, origin[key], problems)
         explicit.append((run, origin, "%s [[runs]] #%d" % (source, i + 1)))
 
     # the candidate runs: values plus where each value was set
@@ -365,6 +375,20 @@ def normalize_candidates(candidates, problems, source):
         else:
             problems.append("%s: %s (in %d runs, e.g. %s)" % (loc, problem, len(labels), labels[0]))
     return records
+
+
+def _check_type(key, value, loc, problems):
+    """False (and a problem) if a numeric parameter is given as text; True otherwise.
+
+    A TOML file has types, so ``"300"`` is a mistake there (a yade-batch
+    table's cells are all text, and ``parameters.normalize`` reads them).
+    """
+    param = P.PARAMETERS.get(key)
+    if param is not None and param.kind in (int, float) and isinstance(value, str):
+        problems.append("%s: parameter %r = %r: a number is expected, not text (write %s, without quotes)"
+                        % (loc, key, value, value.strip()))
+        return False
+    return True
 
 
 def _check_names(table, problems, where, origin):

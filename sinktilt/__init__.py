@@ -37,7 +37,10 @@ _RESERVED = ("stage", "out", "quiet", "verbose", "version")
 def _arguments(stage, out, options):
     """The command line's parsed arguments for ``stage`` on ``out`` with ``options``."""
     from orchestrator.cli import build_parser
-    args = build_parser().parse_args([stage] + (["--out", str(out)] if out is not None else []))
+    parser = build_parser()
+    args = parser.parse_args([stage] + (["--out", str(out)] if out is not None else []))
+    # the options' types, as the command line would convert them
+    types = dict((a.dest, a.type) for a in parser._actions if a.type in (int, float))
     # the keywords: the options' attribute names, with --sweep spelled sweep_file
     keywords = dict((k, k) for k in vars(args) if k not in _RESERVED and k not in _RENAMED.values())
     keywords.update(_RENAMED)
@@ -46,6 +49,13 @@ def _arguments(stage, out, options):
             raise TypeError("sinktilt.%s: unknown option %r (known: %s)" % (stage, key, ", ".join(sorted(keywords))))
         if key == "runs" and value is not None and not isinstance(value, str):
             value = ",".join(value)
+        kind = types.get(keywords[key])
+        if kind is not None and value is not None:
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                    (kind is int and isinstance(value, float) and not value.is_integer()):
+                raise BadInput("sinktilt.%s: option %s = %r: expected %s" % (
+                    stage, key, value, "a whole number" if kind is int else "a number"))
+            value = kind(value)
         setattr(args, keywords[key], value)
     return args
 
@@ -70,8 +80,9 @@ def sweep(out, **options):
 
     Returns
     -------
-    orchestrator.sweep_runner.SweepResult or None
-        What ran, what was done before, the failures (None for a dry run).
+    orchestrator.sweep_runner.SweepResult or orchestrator.cli.DryRun
+        What ran, what was done before, the failures; for a dry run, the
+        plan: the runs done and to do, and the estimated cost.
     """
     return _execute("sweep", out, options).get("sweep")
 

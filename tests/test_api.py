@@ -38,7 +38,16 @@ def test_bad_options_are_refused_by_name_and_nothing_is_created(tmp_path):
         sinktilt.sweep(out, preset="smoke", jobs=0)
     with pytest.raises(sinktilt.BadInput, match="no study.nc"):
         sinktilt.analyze(out)
-    assert sinktilt.sweep(out, preset="smoke", dry_run=True) is None
+    for bad in ("two", 1.5, True):
+        with pytest.raises(sinktilt.BadInput, match="option jobs = %r: expected a whole number" % (bad,)):
+            sinktilt.sweep(out, preset="smoke", jobs=bad)
+    with pytest.raises(sinktilt.BadInput, match="option timeout = '1 h': expected a number"):
+        sinktilt.sweep(out, preset="smoke", timeout="1 h")
+    plan = sinktilt.sweep(out, preset="smoke", dry_run=True, jobs=2.0)
+    # the plan, returned: the smoke preset's 4 runs, none done, each with its cost; the estimate
+    assert plan.done == [] and len(plan.todo) == 4 and plan.jobs == 2
+    assert all(why == "missing" and cost > 0 for _, _, why, cost in plan.todo)
+    assert plan.core_seconds >= sum(cost for *_, cost in plan.todo) and 0 < plan.wall_seconds <= plan.core_seconds
     assert not out.exists()
     assert issubclass(sinktilt.BadInput, sinktilt.SinktiltError)
 

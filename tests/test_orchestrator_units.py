@@ -333,13 +333,19 @@ def test_progress_eta_counts_the_runs_at_once():
     progress.started("a")
     progress.started("b")
     progress.finished("a", "ok", 100.0)
-    assert stream.getvalue().splitlines()[-1].endswith("(ETA 200 s)")
+    assert stream.getvalue().splitlines()[-1].endswith("(ETA 3:20)")
     progress.started("c")
     progress.finished("b", "ok", 100.0)
     progress.started("d")
     progress.finished("c", "failed", 40.0)
     progress.finished("d", "ok", 80.0)
-    assert stream.getvalue().splitlines()[-1].endswith("(ETA 80 s)")
+    assert stream.getvalue().splitlines()[-1].endswith("(ETA 1:20)")
+
+
+def test_the_eta_reads_as_a_clock():
+    from orchestrator.progress import clock
+    assert [clock(s) for s in (0, 59.6, 200, 3600, 7509, 36000 + 61)] == \
+        ["0:00", "1:00", "3:20", "1:00:00", "2:05:09", "10:01:01"]
 
 
 def test_runs_sharing_a_bed_are_spread_out():
@@ -610,3 +616,19 @@ def test_a_large_3d_bed_costs_more_per_particle_step_as_measured():
     fast = dict(wide, verlet_distance=0.5)
     assert costs.throughput(wide) / costs.throughput(fast) == pytest.approx(1.37)
     assert costs.settle_cost(wide) == pytest.approx(costs.settle_cost(fast))
+
+
+def test_a_sweep_file_refuses_numbers_as_text_and_an_empty_product(tmp_path):
+    from orchestrator.sweep_spec import SweepError, load_sweep_file
+    path = tmp_path / "typed.toml"
+    path.write_text('[base]\nn_grains = "300"\n[product]\ngamma = ["0.2", 0.3]\n')
+    with pytest.raises(SweepError) as err:
+        load_sweep_file(str(path))
+    text = "\n".join(err.value.problems)
+    assert "'n_grains' = '300': a number is expected, not text" in text and "typed.toml:2" in text
+    assert "'gamma' = '0.2': a number is expected" in text
+    path.write_text("[base]\nn_grains = 1000\n[product]\n")
+    with pytest.raises(SweepError, match=r"empty \[product\]"):
+        load_sweep_file(str(path))
+    path.write_text('[base]\nn_grains = 1000\nintruder = "ring"\n[product]\ngamma = [0.2, 0.3]\n')
+    assert len(load_sweep_file(str(path)).records) == 2  # text where text is meant stays fine
