@@ -22,6 +22,10 @@ class LockedError(BadInput, RuntimeError):
     """The directory is locked by another orchestrator."""
 
 
+class NotWritableError(BadInput, OSError):
+    """The study directory cannot be written."""
+
+
 class StoreLock(object):
     """Exclusive lock on a study directory.
 
@@ -36,9 +40,25 @@ class StoreLock(object):
         self._fd = None
 
     def acquire(self):
-        """Take the lock or raise :class:`LockedError` at once (never waits)."""
-        os.makedirs(os.path.dirname(self.path), exist_ok=True)
-        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        """Take the lock or raise :class:`LockedError` at once (never waits).
+
+        Raises
+        ------
+        LockedError
+            Another orchestrator holds it.
+        NotWritableError
+            The folder cannot be written (a read-only file system, no
+            permission): every stage writes into it, so none can run there.
+        """
+        folder = os.path.dirname(self.path)
+        try:
+            os.makedirs(folder, exist_ok=True)
+            fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError as err:
+            raise NotWritableError(
+                "cannot write the study folder %s (%s): every stage writes there (the lock, runs, study.nc, "
+                "summary.nc, figures); copy the folder somewhere writable and give that as --out"
+                % (folder, err.strerror or err))
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as err:

@@ -239,3 +239,36 @@ def test_a_run_past_its_timeout_is_killed_and_recorded(store_copy):
     assert not os.path.exists(os.path.join(out, "runs", IDS[3] + ".h5"))
     log = open(os.path.join(out, "logs", IDS[3] + ".log")).read()
     assert "timed out after 0.4 s" in log
+
+
+def _read_only_folder(tmp_path):
+    """A folder holding a (bogus) study.nc that cannot be written, and a function that undoes it.
+
+    A read-only tmpfs where the machine lets us mount one (root); else a
+    path below a regular file, which no stage can create either.
+    """
+    mount = tmp_path / "ro"
+    mount.mkdir()
+    try:
+        subprocess.run(["mount", "-t", "tmpfs", "tmpfs", str(mount)], check=True, capture_output=True)
+    except (OSError, subprocess.CalledProcessError):
+        blocker = tmp_path / "a-file"
+        blocker.write_text("not a folder")
+        return blocker / "study", lambda: None
+    (mount / "study").mkdir()
+    (mount / "study" / "study.nc").write_bytes(b"not netCDF")
+    subprocess.run(["mount", "-o", "remount,ro", str(mount)], check=True)
+    return mount / "study", lambda: subprocess.run(["umount", str(mount)], check=True)
+
+
+def test_a_read_only_study_folder_gets_a_message_not_a_traceback(tmp_path):
+    out, undo = _read_only_folder(tmp_path)
+    try:
+        for stage in ("sweep", "collect", "analyze", "report"):
+            if stage in ("analyze", "report") and not (out / "study.nc").exists():
+                continue  # the fallback path: these are refused earlier, for want of a study
+            proc = run_py(stage, "--preset", "smoke", "--out", out)
+            assert proc.returncode == 2, (stage, proc.output)
+            assert "cannot write the study folder" in proc.output and "Traceback" not in proc.output, proc.output
+    finally:
+        undo()
