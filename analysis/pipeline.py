@@ -813,11 +813,8 @@ def analyze_store(out_dir, options=None):
     str
         Path of the written ``summary.nc``.
     """
-    import xarray as xr
-
     path = os.path.join(out_dir, STUDY_FILE)
     if not os.path.exists(path):
         raise FileNotFoundError("no study at %s (run `python run.py collect --out %s` first)" % (path, out_dir))
-    with xr.open_dataset(path) as ds:
-        study = ds.load()
-    return write_summary(analyze_study(study, options), out_dir)
+    from results_schema.reading import load_dataset
+    return write_summary(analyze_study(load_dataset(path), options), out_dir)

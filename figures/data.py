@@ -39,8 +39,8 @@ class MissingInputError(BadInput, FileNotFoundError):
 def _open(path):
     # load and close: the figures must not keep the store's files open
     # (another stage may rewrite them) and read every value more than once
-    with xr.open_dataset(path) as ds:
-        return ds.load()
+    from results_schema.reading import load_dataset
+    return load_dataset(path)
 
 
 def require_files(out_dir, names):

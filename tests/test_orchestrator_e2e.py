@@ -272,3 +272,14 @@ def test_a_read_only_study_folder_gets_a_message_not_a_traceback(tmp_path):
             assert "cannot write the study folder" in proc.output and "Traceback" not in proc.output, proc.output
     finally:
         undo()
+
+
+def test_a_truncated_study_gets_a_message_not_a_traceback(tmp_path):
+    out = tmp_path / "cut"
+    out.mkdir()
+    with open(os.path.join(REPO, "validation", "quick", "study.nc"), "rb") as f:
+        (out / "study.nc").write_bytes(f.read(100000))  # a copy cut short
+    proc = run_py("analyze", "--out", out)
+    assert proc.returncode == 2, proc.output
+    assert "study.nc is not a readable netCDF file" in proc.output and "collect --force" in proc.output
+    assert "Traceback" not in proc.output

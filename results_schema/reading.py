@@ -1,0 +1,43 @@
+"""Open a store's netCDF file (study.nc, summary.nc) with a message, not a traceback, when it is unreadable.
+
+A study.nc cut short (a full disk, a copy interrupted, a file still being
+written) makes netCDF4 raise ``OSError: NetCDF: HDF error`` from deep in
+xarray; :func:`load_dataset` turns that into :class:`UnreadableStoreFile`,
+which names the file and says how to rebuild it.
+"""
+
+from .errors import BadInput
+
+#: how each store file is rebuilt, by name
+REBUILD = {"study.nc": "`python run.py collect --force --out DIR` rebuilds it from the run files",
+           "summary.nc": "`python run.py analyze --out DIR` rebuilds it from study.nc"}
+
+
+class UnreadableStoreFile(BadInput, OSError):
+    """A store file exists but is not a readable netCDF file."""
+
+
+def load_dataset(path):
+    """The dataset at ``path``, loaded into memory and the file closed.
+
+    Raises
+    ------
+    UnreadableStoreFile
+        If the file is not readable netCDF (truncated, or not netCDF at all).
+    FileNotFoundError
+        If it does not exist (the caller says what makes it).
+    """
+    import os
+
+    import xarray as xr
+    if not os.path.exists(path):
+        raise FileNotFoundError(path)
+    try:
+        with xr.open_dataset(path) as ds:
+            return ds.load()
+    except (OSError, ValueError, KeyError) as err:
+        name = os.path.basename(path)
+        how = REBUILD.get(name, "rebuild it with the stage that writes it").replace(
+            "DIR", os.path.dirname(path) or ".")
+        raise UnreadableStoreFile("%s is not a readable netCDF file (%s): it may be truncated or still being "
+                                  "written; %s" % (path, err, how)) from None
