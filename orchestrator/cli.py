@@ -88,7 +88,9 @@ def build_parser():
                                                                     "+ 1 min; 0: no limit)")
     parser.add_argument("--runs", metavar="ID[,ID...]",
                         help="sweep only these run ids (as printed for failed runs)")
-    parser.add_argument("--force", action="store_true", help="collect: rebuild study.nc even if up to date")
+    parser.add_argument("--force", action="store_true",
+                        help="collect: rebuild study.nc even if up to date, or if it would hold fewer completed "
+                             "runs than the one there")
     parser.add_argument("--dry-run", action="store_true",
                         help="sweep, all: print the plan (runs done and to do, their cost and timeouts) and stop; "
                              "nothing is run or written")
@@ -144,6 +146,15 @@ def say(text):
     if not LOG.handlers:
         setup_logging(0)
     LOG.info(text)
+    for handler in LOG.handlers:
+        handler.flush()
+
+
+def warn(text):
+    """Print a warning line (standard error, also with ``-q``): data set aside, not lost silently."""
+    if not LOG.handlers:
+        setup_logging(0)
+    LOG.warning(text)
     for handler in LOG.handlers:
         handler.flush()
 
@@ -471,7 +482,7 @@ def _run_stages(args, sweep, store, executor, only):
         elif stage == "collect":
             # xarray is imported only for the stages that need it
             from .collect import collect
-            collect(store, sweep, say=say, force=args.force)
+            collect(store, sweep, say=say, force=args.force, warn=warn)
             results[stage] = store.study_path
         else:
             results[stage] = stage_external(stage, store.root)

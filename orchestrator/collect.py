@@ -166,6 +166,13 @@ def run_states(sweep, store, jobs=None, say=None):
     return states
 
 
+def collected_run_ids(study):
+    """The ids of the completed ('ok') runs of a collected study (a set)."""
+    status = study["status"].values.ravel().astype(str)
+    ids = study["run_id"].values.ravel().astype(str)
+    return set(i for i, st in zip(ids, status) if st == "ok")
+
+
 def _coord_values(sweep, name):
     """The sorted distinct values of parameter ``name`` among the sweep's runs (an array)."""
     return _parameter_array(name, sorted(set(r.params[name] for r in sweep.records)))
@@ -456,8 +463,13 @@ def write_netcdf(ds, path, compress=True):
         ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
 
 
-def collect(store, sweep=None, say=print, force=False, jobs=None):
+def collect(store, sweep=None, say=print, force=False, jobs=None, warn=None):
     """Collect ``store``'s runs into ``DIR/study.nc`` and ``DIR/snapshots/``.
+
+    A ``study.nc`` that holds more completed runs than the run files now
+    give (one was set aside as invalid, or deleted) is not overwritten by the
+    smaller study unless ``force``: :class:`CollectError` says which runs it
+    would lose.
 
     Parameters
     ----------
@@ -466,8 +478,12 @@ def collect(store, sweep=None, say=print, force=False, jobs=None):
         Default: the sweep recorded in ``DIR/sweep.json``, else the valid run
         files found in ``DIR/runs``.
     say : callable
+        Told of progress.
     force : bool
-        Rebuild even if ``study.nc`` is up to date.
+        Rebuild even if ``study.nc`` is up to date, or if it would shrink.
+    warn : callable, optional
+        Told of every run file set aside (default: ``say``); the command
+        line's goes to standard error whatever ``-q`` says.
     jobs : int, optional
         Worker processes reading run files and writing snapshots (default:
         the cores, at most 8; one below :data:`PARALLEL_MIN_RUNS` runs).
@@ -491,7 +507,7 @@ def collect(store, sweep=None, say=print, force=False, jobs=None):
             % (store.sweep_path, len(sweep.records), store.runs_dir))
     if not sweep.records:
         raise CollectError("nothing to collect in %s: no sweep and no valid run files" % store.root)
-    states = run_states(sweep, store, jobs, say)
+    states = run_states(sweep, store, jobs, warn or say)
     snapshots = write_snapshots(sweep, states, store, jobs)
     fingerprint = inputs_fingerprint(sweep, states)
     if not force and os.path.exists(store.study_path):
@@ -500,8 +516,17 @@ def collect(store, sweep=None, say=print, force=False, jobs=None):
                 if old.attrs.get("inputs_sha256") == fingerprint:
                     say("collect: %s is up to date (%d runs)" % (store.study_path, len(states)))
                     return store.study_path
-        except (OSError, ValueError):
-            pass
+                before = collected_run_ids(old)
+        except (OSError, ValueError, KeyError):
+            before = set()
+        now = set(run_id for run_id, (status, _, _) in states.items() if status == "ok")
+        lost = sorted(before - now)
+        if lost:
+            raise CollectError(
+                "collect: %s holds %d completed runs that the run files no longer give (%s%s): it is kept as it "
+                "is. Rerun them (`run.py sweep` with the same runs), or `run.py collect --force` to write the "
+                "smaller study" % (store.study_path, len(lost), ", ".join(lost[:5]), ", ..." if len(lost) > 5
+                                   else ""))
     ds = build_study(sweep, states, store)
     ds.attrs["inputs_sha256"] = fingerprint
     problems = validate(ds, kind="study")

@@ -96,3 +96,30 @@ def test_collect_sets_an_altered_file_aside_and_names_it(run_file, tmp_path):
     import xarray as xr
     with xr.open_dataset(store.study_path) as ds:
         assert set(ds["status"].values.ravel()) == {"missing"}
+
+
+def test_collect_keeps_a_complete_study_that_a_bad_file_would_shrink(run_file, tmp_path):
+    """A study.nc with a run that the run files no longer give is not overwritten (issue 29), unless forced."""
+    import xarray as xr
+    from orchestrator.collect import CollectError, collected_run_ids
+    path, record = run_file
+    store = Store(str(tmp_path / "study"))
+    os.makedirs(store.runs_dir)
+    target = store.run_file(record.run_id)
+    shutil.copyfile(path, target)
+    other = make_record(dict(record.params, gamma=0.9))  # never run: missing
+    sweep = Sweep("checks", [record, other], {"runs": []})
+    collect(store, sweep, say=lambda text: None)
+    with open(store.study_path, "rb") as f:
+        complete = f.read()
+    flip_a_byte(target, "series/immersion")
+    said, warned = [], []
+    with pytest.raises(CollectError, match="holds 1 completed runs that the run files no longer give.*%s"
+                       % record.run_id):
+        collect(store, sweep, say=said.append, warn=warned.append)
+    assert any("set aside" in w for w in warned) and not any("set aside" in s for s in said)
+    with open(store.study_path, "rb") as f:
+        assert f.read() == complete  # the complete study, untouched
+    collect(store, sweep, say=said.append, force=True)
+    with xr.open_dataset(store.study_path) as ds:
+        assert collected_run_ids(ds) == set()
