@@ -17,6 +17,7 @@ probe, the factor is 1 and the estimate says so.
 """
 
 import json
+import logging
 import os
 import subprocess
 import tempfile
@@ -109,7 +110,8 @@ def speed_factor(yade="yade", cache_file=CACHE_FILE):
         return _answer[key]
     path, boot = key[1], boot_id()
     kept = _cached(path, boot) if boot else None
-    if kept is None:
+    measured = kept is None
+    if measured:
         try:
             kept = run_probe(yade)
         except RuntimeError as err:
@@ -122,6 +124,8 @@ def speed_factor(yade="yade", cache_file=CACHE_FILE):
         except OSError:
             pass  # the factor still holds for this process
     speed = float(kept["particle_steps_per_second"])
+    logging.getLogger("sinktilt").debug("speed probe: %.4g particle-steps per CPU second (%s)", speed,
+                                        "measured now" if measured else "cached in %s for this boot" % path)
     factor = speed / REFERENCE_PROBE_SPEED
     _answer[key] = (factor, "this machine %.2gx the cost model's (yade_scripts/speed_probe.py: %.3g M "
                             "particle-steps per CPU second)" % (factor, speed / 1e6))

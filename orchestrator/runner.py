@@ -6,6 +6,7 @@ never raises for a failed run: the outcome says what happened.
 """
 
 import glob
+import logging
 import os
 import shutil
 import signal
@@ -17,6 +18,9 @@ import time
 from results_schema.run_file import validate_run_file
 
 from .journal import now_iso
+
+#: the command line's logger: -v shows its debug lines
+LOG = logging.getLogger("sinktilt")
 
 #: Lines of a failed run's log kept in its failure record.
 TAIL_LINES = 20
@@ -122,6 +126,8 @@ def run_one(task, on_spawn=None, on_exit=None):
         log.write("# sinktilt run %s (%s)\n# command: %s\n# cwd: %s\n# started %s on %s\n"
                   % (task.run_id, task.label, " ".join(task.command()), task.cwd, start, outcome["host"]))
         log.flush()
+        LOG.debug("run %s: starting %s (cwd %s, log %s)", task.run_id, " ".join(task.command()), task.cwd,
+                  task.log_path)
         try:
             # own session: a timeout kills YADE and anything it started
             proc = subprocess.Popen(guarded(task.command()), stdout=log, stderr=subprocess.STDOUT,

@@ -9,6 +9,7 @@ to ``DIR/failures.json``.
 """
 
 import json
+import logging
 import os
 import shutil
 import socket
@@ -28,6 +29,9 @@ from .runner import RunTask
 from .states import FAILURES, INTERRUPTED
 from .store import REPO_ROOT, SCRIPT, StoreUnwritable
 from .sweep_spec import Sweep
+
+#: the command line's logger: -v shows its debug lines
+LOG = logging.getLogger("sinktilt")
 
 
 class SweepResult(object):
@@ -108,12 +112,16 @@ def plan(sweep, store, only=None):
         path = store.run_file(record.run_id)
         if not os.path.exists(path):
             todo.append((record, "missing"))
+            LOG.debug("plan: run %s (%s): to do, no %s", record.run_id, sweep.label(record), path)
             continue
         problems = validate_run_file(path, expected_run_id=record.run_id)
         if problems:
             todo.append((record, "invalid: " + "; ".join(problems[:3])))
+            LOG.debug("plan: run %s (%s): to do, %s does not validate: %s", record.run_id, sweep.label(record),
+                      path, "; ".join(problems[:3]))
         else:
             done.append(record)
+            LOG.debug("plan: run %s (%s): done, %s validates", record.run_id, sweep.label(record), path)
     return done, todo
 
 

@@ -632,3 +632,12 @@ def test_a_sweep_file_refuses_numbers_as_text_and_an_empty_product(tmp_path):
         load_sweep_file(str(path))
     path.write_text('[base]\nn_grains = 1000\nintruder = "ring"\n[product]\ngamma = [0.2, 0.3]\n')
     assert len(load_sweep_file(str(path)).records) == 2  # text where text is meant stays fine
+
+
+def test_verbose_adds_the_plan_of_every_run_and_quiet_none(tmp_path):
+    from .conftest import run_py
+    loud = run_py("sweep", "--preset", "smoke", "--out", tmp_path / "v", "--dry-run", "-v")
+    plain = run_py("sweep", "--preset", "smoke", "--out", tmp_path / "v", "--dry-run")
+    assert loud.returncode == 0 and plain.returncode == 0
+    assert loud.output.count("plan: run ") == 4
+    assert "plan: run " not in plain.output

@@ -10,6 +10,7 @@ goes to ``DIR/logs/yade-batch.log``.  A per-run timeout wraps YADE in
 coreutils ``timeout`` (yade-batch's ``--executable``).
 """
 
+import logging
 import os
 import re
 import subprocess
@@ -80,6 +81,8 @@ class YadeBatchExecutor(Executor):
         batch_log = os.path.join(store.logs_dir, "yade-batch.log")
         with open(batch_log, "a", encoding="utf-8") as log:
             log.write("# %s: %s (cwd %s)\n" % (now_iso(), " ".join(command), cwd))
+            logging.getLogger("sinktilt").debug("yade-batch: %s (cwd %s, log %s)", " ".join(command), cwd,
+                                                batch_log)
             log.flush()
             proc = subprocess.Popen(command, cwd=cwd, env=run_environment(), stdout=subprocess.PIPE,
                                     stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, text=True,
