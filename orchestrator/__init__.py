@@ -19,5 +19,7 @@ One module per job:
 ``cli``        the ``run.py`` command line
 """
 
-#: the package version (pyproject.toml reads it from here)
-__version__ = "0.2.0"
+from results_schema.cf import package_version
+
+#: the package's version (its metadata; results_schema.cf.VERSION in a checkout run without an install)
+__version__ = package_version()

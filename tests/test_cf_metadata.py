@@ -1,10 +1,13 @@
 """CF metadata of the store: cf_xarray finds the time axis; both files say where they come from."""
 
+import os
+
 import cf_xarray  # noqa: F401  (registers the .cf accessor)
 import xarray as xr
 
 from analysis.pipeline import analyze_study
 from results_schema import cf
+from tests.conftest import REPO
 from tests.synthetic import make_synthetic_study
 
 
@@ -27,3 +30,26 @@ def test_a_summary_names_its_study_and_continues_its_history():
     assert summary.attrs["source_study_inputs_sha256"] == "abc"
     lines = summary.attrs["history"].splitlines()
     assert "analyze_study" in lines[0] and "run.py collect" in lines[1]
+
+
+def test_code_version_takes_no_commit_from_someone_elses_repository(tmp_path):
+    """Installed inside another project's work tree, the version is the package's, without their commit."""
+    import shutil
+    import subprocess
+    import sys
+    from results_schema import cf
+    theirs = tmp_path / "their-project"
+    shutil.copytree(os.path.join(REPO, "results_schema"), theirs / "site" / "results_schema",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    (theirs / "analysis.py").write_text("# their own analysis\n")
+    git = ["git", "-C", str(theirs), "-c", "user.name=x", "-c", "user.email=x@example.org"]
+    subprocess.run(git[:3] + ["init", "-q"], check=True)
+    subprocess.run(git + ["add", "."], check=True)
+    subprocess.run(git + ["commit", "-qm", "theirs"], check=True)
+    got = subprocess.run([sys.executable, "-c", "from results_schema import cf; print(cf.code_version())"],
+                         cwd=str(theirs / "site"), capture_output=True, text=True, check=True).stdout.strip()
+    assert got == cf.package_version() and "+" not in got
+    # in this checkout the commit is this project's own
+    mine = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+    if mine.returncode == 0:
+        assert cf.code_version() == cf.package_version() + "+" + mine.stdout.strip()

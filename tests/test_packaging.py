@@ -20,8 +20,8 @@ import pytest
 from .conftest import REPO
 
 #: what the wheel is built from
-SOURCES = ("pyproject.toml", "README.md", "sinktilt", "orchestrator", "results_schema", "analysis", "figures",
-           "presets", "yade_scripts")
+SOURCES = ("pyproject.toml", "README.md", "LICENSE", "sinktilt", "orchestrator", "results_schema", "analysis",
+           "figures", "presets", "yade_scripts")
 
 TINY = """title = "one tiny run from the wheel"
 [base]
@@ -84,6 +84,13 @@ def test_the_wheel_holds_the_packages_presets_and_yade_scripts(installed):
     listed = _run(installed, "presets")
     assert listed.returncode == 0, listed.stderr
     assert os.path.join(site, "presets") in listed.stdout and "quick" in listed.stdout
+    # the metadata says what the code is and under which licence (issue 28)
+    info = glob.glob(os.path.join(site, "sinktilt-*.dist-info", "METADATA"))
+    assert len(info) == 1
+    text = open(info[0], encoding="utf-8").read()
+    assert "License: MIT" in text and "Author: the sinktilt developers" in text
+    dask = [line for line in text.splitlines() if line.startswith("Requires-Dist: dask")]
+    assert dask and all("extra ==" in line for line in dask), dask  # Dask only in the extras (cluster, test)
 
 
 def test_the_installed_console_script_runs_a_real_sweep_and_the_api_reads_it(installed):

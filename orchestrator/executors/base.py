@@ -72,6 +72,12 @@ def make_executor(name, jobs=None, scheduler=None, timeout=None):
         from .yadebatch import YadeBatchExecutor
         return YadeBatchExecutor(jobs, timeout=timeout)
     if name == "dask":
+        try:
+            import distributed  # noqa: F401  (the cluster extra, not a dependency of the default path)
+        except ImportError:
+            from results_schema.errors import BadInput
+            raise BadInput("--executor dask needs Dask's distributed, which the default install leaves out: "
+                           "pip install 'sinktilt[cluster]' (or dask[distributed])") from None
         from .dask_cluster import DaskExecutor
         return DaskExecutor(jobs, scheduler=scheduler)
     raise ValueError("unknown executor %r (choose from %s)" % (name, ", ".join(EXECUTORS)))
