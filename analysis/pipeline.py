@@ -426,12 +426,9 @@ def _rotations(study, a):
 
 def _seed_fractions(regimes, included, seed_axis):
     """Fractions of the included seeds that tilt and that topple, with their Wilson intervals."""
-    judged = (included == 1) & (regimes != "")
-    n = judged.sum(axis=seed_axis)
-    tilted = (judged & np.isin(regimes, reg.TILTED)).sum(axis=seed_axis)
-    toppled = (judged & (regimes == "topples")).sum(axis=seed_axis)
     out = {}
-    for name, k in (("fraction_tilted", tilted), ("fraction_toppled", toppled)):
+    for name, which in (("fraction_tilted", reg.TILTED), ("fraction_toppled", "topples")):
+        k, n = reg.count(regimes, included, which, axis=seed_axis)
         out[name], out[name + "_lo"], out[name + "_hi"] = thr.wilson_interval(k, n)
     return out
 

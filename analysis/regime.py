@@ -46,6 +46,33 @@ CRITERION = ("'at rest' if the immersion gained after the start-up (the centre's
              % (TILT_DEG, TOPPLE_DEG, TILT_DEG))
 
 
+def count(regimes, included, which, axis=-1):
+    """(runs in one of the regimes ``which``, runs judged) among ``regimes`` along ``axis`` -- the seeds.
+
+    A run is judged when it is included (``included == 1``) and has a
+    regime (not ``""``); the fractions of seeds that tilt or topple, the
+    figures' counts and the claims all count through here.
+
+    Parameters
+    ----------
+    regimes : array_like of str
+    included : array_like of int or bool
+        The summary's ``included``, the shape of ``regimes``.
+    which : str or sequence of str
+        A regime, or several (:data:`TILTED`).
+    axis : int
+        The axis counted over.
+
+    Returns
+    -------
+    (k, n) : two ndarrays (ints for 1-D input)
+    """
+    regimes = np.asarray(regimes).astype(str)
+    judged = (np.asarray(included) == 1) & (regimes != "")
+    which = (which,) if isinstance(which, str) else tuple(which)
+    return (judged & np.isin(regimes, which)).sum(axis=axis), judged.sum(axis=axis)
+
+
 def regime(gain, depth_floor, max_rotation, final_rotation_folded):
     """The regime of one run by the rule of the module docstring.
 

@@ -14,7 +14,7 @@ seeds themselves.
 import numpy as np
 from matplotlib.lines import Line2D
 
-from analysis.regime import TILT_DEG, TOPPLE_DEG
+from analysis.regime import TILT_DEG, TOPPLE_DEG, count
 from results_schema.tilt import rotation_since_start
 
 from . import data, style
@@ -31,13 +31,12 @@ def _toppled(summary, intruder, gamma):
     regime = data.get(summary, "regime")
     if regime is None or intruder not in data.intruders(summary):
         return 0, 0
-    cell = regime.sel(intruder=intruder, gamma=gamma)
-    names = [str(v) for v in np.atleast_1d(cell.values)]
+    names = np.atleast_1d(regime.sel(intruder=intruder, gamma=gamma).values)
     included = data.get(summary, "included")
-    keep = np.ones(len(names), bool) if included is None else \
-        np.atleast_1d(included.sel(intruder=intruder, gamma=gamma).values).astype(bool)
-    judged = [n for n, k in zip(names, keep) if k and n]
-    return sum(n == "topples" for n in judged), len(judged)
+    keep = np.ones(names.shape, int) if included is None else \
+        np.atleast_1d(included.sel(intruder=intruder, gamma=gamma).values)
+    k, n = count(names, keep, "topples", axis=None)
+    return int(k), int(n)
 
 
 def draw_seed_rotations(study, summary, store_dir):

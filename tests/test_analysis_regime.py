@@ -127,3 +127,13 @@ def test_first_passage_interpolates_and_censors():
     assert first_passage(t, [0.0, 4.0, 12.0, 8.0], 10.0) == pytest.approx(1.75)
     assert first_passage(t, [11.0, 4.0, 12.0, 8.0], 10.0) == 0.0
     assert np.isnan(first_passage(t, [0.0, 4.0, 9.9, np.nan], 10.0))
+
+
+def test_count_judges_the_included_runs_with_a_regime_only():
+    from analysis.regime import TILTED, count
+    regimes = np.array([["topples", "tilts", "", "sinks upright"], ["tilts", "topples", "topples", "at rest"]])
+    included = np.array([[1, 1, 1, 0], [1, 0, 1, 1]])
+    k, n = count(regimes, included, TILTED)
+    assert k.tolist() == [2, 2] and n.tolist() == [2, 3]
+    k, n = count(regimes, included, "topples", axis=None)
+    assert (int(k), int(n)) == (2, 5)

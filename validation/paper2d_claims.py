@@ -38,7 +38,7 @@ from regime_claims import ASPECT_ON_RECORD  # noqa: E402
 
 from analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
 from analysis.final import final_value  # noqa: E402
-from analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
+from analysis.regime import TILT_DEG, TOPPLE_DEG, count as regime_count  # noqa: E402
 from analysis.regime_map import base_depth  # noqa: E402
 from figures.data import design_runs  # noqa: E402
 from analysis.tilt_onset import cylinder_floating_margin  # noqa: E402
@@ -65,10 +65,9 @@ def text(values, k=1.0, digits=1):
 
 def fraction(summary, intruder, gamma, which):
     sel = summary.sel(intruder=intruder, gamma=gamma)
-    regimes = [str(r) for r, i in zip(sel["regime"].values, sel["included"].values) if i == 1 and str(r)]
-    k = sum(r in which for r in regimes)
-    lo, hi = wilson_interval(k, len(regimes))[1:] if regimes else (np.nan, np.nan)
-    return k, len(regimes), lo, hi
+    k, n = (int(v) for v in regime_count(sel["regime"].values, sel["included"].values, which))
+    lo, hi = wilson_interval(k, n)[1:] if n else (np.nan, np.nan)
+    return k, n, lo, hi
 
 
 def main(folder):
