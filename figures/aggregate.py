@@ -48,6 +48,27 @@ def _nanstd(values):
     return np.where(count > 1, np.sqrt(dev.sum(axis=-1) / np.maximum(count - 1, 1)), np.nan)
 
 
+#: the measures that cannot go below a value (a tilt or a rotation, below 0 degree): their intervals stop there
+LOWER_BOUNDS = {"final_tilt_folded": 0.0, "final_tilt": 0.0, "final_rotation_folded": 0.0, "max_rotation": 0.0,
+                "max_tilt_raw": 0.0}
+
+
+def error_bars(name, mean, ci):
+    """``yerr`` (2, n) of a mean ± its 95 % half-width, the lower arm cut at ``name``'s bound.
+
+    A symmetric interval of a folded tilt near 0 would reach below 0, which
+    the measure cannot; the interval is drawn as far as the bound.  A NaN
+    half-width draws no bar.
+    """
+    mean, ci = np.asarray(mean, float), np.asarray(ci, float)
+    ci = np.where(np.isfinite(ci), ci, 0.0)
+    lower = ci
+    if name in LOWER_BOUNDS:
+        lower = np.clip(np.minimum(ci, mean - LOWER_BOUNDS[name]), 0.0, None)
+        lower = np.where(np.isfinite(lower), lower, 0.0)
+    return np.vstack([lower, ci])
+
+
 def mean_and_ci95(summary, name, intruder):
     """Per-Γ seed mean and 95 % confidence half-width of a per-run summary variable.
 

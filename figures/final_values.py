@@ -15,7 +15,7 @@ import numpy as np
 from matplotlib.lines import Line2D
 
 from . import data, style
-from .aggregate import mean_and_ci95
+from .aggregate import error_bars, mean_and_ci95
 
 NAME = "fig07_final_values"
 TITLE = "Fig. 7 - final depth Δh, immersion, folded tilt and the fractions of seeds that tilt and topple against Γ"
@@ -84,7 +84,7 @@ def _errorbar_series(ax, summary, var, text, filled, ls, intr, x):
     stored = data.units_of(data.get(summary, var))
     m, _ = data.display(mean, stored)
     c, _ = data.display(ci, stored)
-    ax.errorbar(x, m, yerr=np.where(np.isfinite(c), c, 0.0), color=color, ls=ls,
+    ax.errorbar(x, m, yerr=error_bars(var, m, c), color=color, ls=ls,
                 marker=style.INTRUDER_MARKERS.get(intr, "o"), ms=4.5, lw=1.0,
                 mfc=color if filled else "white", label="%s, %s (mean ± 95 %%)" % (data.intruder_name(intr), text))
     runs = data.run_values(summary, var, intr)

@@ -14,6 +14,7 @@ axis, labelled by the parameter values that set them apart.
 import numpy as np
 
 from . import data, style
+from .aggregate import error_bars
 
 NAME = "fig_variants"
 TITLE = "Variants - final immersion and folded tilt of each swept combination"
@@ -60,7 +61,7 @@ def draw_variants(study, summary, store_dir):
                     mean, ci = np.asarray(mean, float) * factor, np.asarray(ci, float) * factor
                     ok = np.isfinite(mean)
                     ax.errorbar(x[ok] + (k - (len(names) - 1) / 2.0) * width, mean[ok],
-                                yerr=np.where(np.isfinite(ci[ok]), ci[ok], 0.0), ls="none", capsize=2,
+                                yerr=error_bars(name, mean[ok], ci[ok]), ls="none", capsize=2,
                                 marker=style.INTRUDER_MARKERS.get(intr, "o"), ms=5,
                                 color=style.INTRUDER_COLORS.get(intr, "k"), label=data.intruder_name(intr))
                 if row == 0:

@@ -344,3 +344,11 @@ def test_the_survival_figure_steps_down_at_each_passage_and_ticks_the_censored(t
             cell = summary.sel(gamma=gamma)
             assert censored == int(((cell["included"] == 1) & ~np.isfinite(cell[event])).sum())
             assert "log-rank" in ax.get_title()
+
+
+def test_a_folded_tilts_interval_stops_at_zero():
+    from figures.aggregate import error_bars
+    yerr = error_bars("final_tilt_folded", [2.0, 30.0, 5.0], [5.0, 4.0, np.nan])
+    assert yerr[0].tolist() == [2.0, 4.0, 0.0] and yerr[1].tolist() == [5.0, 4.0, 0.0]
+    # a measure without a bound keeps its symmetric interval
+    assert error_bars("final_depth", [0.001], [0.002])[0].tolist() == [0.002]
