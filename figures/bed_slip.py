@@ -9,7 +9,6 @@ fraction grow (see :mod:`analysis.fluidization`).
 """
 
 import numpy as np
-from matplotlib import cm, colors
 
 from . import data, style
 
@@ -50,15 +49,14 @@ def draw_bed_slip(study, summary, store_dir):
             style.note_missing(ax_g, "no surface_slip series in study.nc")
             return fig
         slip = data.first_of_extra_dims(slip)
-        norm = colors.Normalize(vmin=float(np.min(gammas)), vmax=float(np.max(gammas)))
-        cmap = cm.viridis
+        norm, cmap, _ = style.gamma_colours(gammas)
         intr = data.intruders(study)[0]
         first_seed = slip["seed"].values[0]
         for g in gammas:
             y = slip.sel(intruder=intr, gamma=g, seed=first_seed).values
             if np.isfinite(y).any():
                 ax_t.plot(study["time"].values, 1e3 * y, color=cmap(norm(g)), lw=0.8)
-        fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax_t, label=data.gamma_label(study))
+        style.gamma_colorbar(fig, gammas, data.gamma_label(study), ax=ax_t)
         ratio_all = data.get(summary, "surface_slip_ratio")
         if ratio_all is None or not np.isfinite(ratio_all.values).any():
             style.note_missing(ax_g, "no surface_slip_ratio in summary.nc (rerun the analyze stage)")

@@ -12,7 +12,6 @@ before it had sunk: the tilt is the sinking's way down, not an afterthought.
 import math
 
 import numpy as np
-from matplotlib import cm, colors
 from matplotlib.lines import Line2D
 
 from analysis import regime_map
@@ -67,8 +66,7 @@ def draw_passage_times(study, summary, store_dir):
         fig, axes = style.subplots(nrows, ncols, figsize=(3.6 * ncols + 0.8, 3.2 * nrows + 0.8), squeeze=False,
                                    sharex=True, sharey=True, layout="constrained")
         gammas = sorted(set(r[2] for r in runs))
-        norm = colors.Normalize(vmin=min(gammas), vmax=max(gammas) + (0 if len(gammas) > 1 else 1e-9))
-        cmap = cm.viridis
+        norm, cmap, _ = style.gamma_colours(gammas)
         end = max(r[5] for r in runs)
         for ax, f in zip(axes.ravel(), feet):
             for _, aspect, gamma, sink, tilt, record_end in (r for r in runs if r[0] == f):
@@ -88,8 +86,7 @@ def draw_passage_times(study, summary, store_dir):
             ax.set_xlabel(data.axis_label("sink time", "s"))
         for ax in axes[:, 0]:
             ax.set_ylabel(data.axis_label("time to tilt 10°", "s"))
-        fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes.ravel().tolist(),
-                     label=data.gamma_label(study))
+        style.gamma_colorbar(fig, gammas, data.gamma_label(study), ax=axes.ravel().tolist())
         aspects = sorted(set(r[1] for r in runs))
         handles = [Line2D([], [], ls="none", marker=ASPECT_MARKERS.get(a, "D"), color="0.3", label="H/W = %g" % a)
                    for a in aspects]

@@ -81,8 +81,7 @@ def draw_phase(study, summary, store_dir):
         tnorm = colors.Normalize(0.0, 90.0)
         tcmap = matplotlib.colormaps["magma_r"]
         g = data.gammas(summary)
-        gnorm = colors.Normalize(float(g.min()), float(g.max()) if g.size > 1 else float(g.min()) + 1)
-        gcmap = matplotlib.colormaps[style.GAMMA_CMAP]
+        gnorm, gcmap, _ = style.gamma_colours(g)
         for intr, gamma, seed, dh, tilt, reg in rows:
             row = names.index(intr)
             y = row + (seeds.index(seed) - (len(seeds) - 1) / 2.0) * 0.6 / max(len(seeds), 1)
@@ -116,8 +115,7 @@ def draw_phase(study, summary, store_dir):
         bx.set_xlabel(data.axis_label("final depth / intruder height Δh/H", "1"))
         bx.set_ylabel(data.axis_label("final folded tilt θ_f", "degree"))
         bx.set_title("(b) folded θ_f > %g°: tilts (rule: summary's regime criterion)" % TILT_DEG)
-        bar = fig.colorbar(cm.ScalarMappable(norm=gnorm, cmap=gcmap), ax=bx, pad=0.01, shrink=0.9)
-        bar.set_label(data.gamma_label(study))
+        style.gamma_colorbar(fig, g, data.gamma_label(study), ax=bx, pad=0.01, shrink=0.9)
         handles = [Line2D([], [], marker=style.INTRUDER_MARKERS.get(n, "o"), ls="none", mfc="w",
                           mec=style.INTRUDER_COLORS.get(n, "k"), ms=6, label=data.intruder_name(n)) for n in names]
         bx.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.17), ncol=len(handles),

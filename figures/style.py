@@ -30,6 +30,42 @@ INTRUDER_COLORS = {"noring": "#1f77b4", "ring": "#d62728"}
 INTRUDER_MARKERS = {"noring": "o", "ring": "s"}
 #: Colour map of the shaking strength Gamma.
 GAMMA_CMAP = "viridis"
+#: up to this many Γ values get a colour each and a stepped colour bar; more, a continuous one
+GAMMA_STEPS_MAX = 9
+
+
+def gamma_colours(gammas):
+    """(norm, cmap, ticks) that colour by Γ: ``cmap(norm(g))``, and a colour bar with ``ticks``.
+
+    A study of a few Γ values gets one colour a value and a colour bar in
+    steps, ticked at the values (a continuous bar would show shades no run
+    has); many values, or one, a continuous map (``ticks`` None).
+    """
+    import numpy as np
+    from matplotlib import colors
+    values = np.unique(np.asarray(gammas, dtype=float))
+    values = values[np.isfinite(values)]
+    base = matplotlib.colormaps[GAMMA_CMAP]
+    if values.size < 2:
+        g = float(values[0]) if values.size else 0.0
+        return colors.Normalize(g - 0.5, g + 0.5), base, None
+    if values.size > GAMMA_STEPS_MAX:
+        return colors.Normalize(float(values[0]), float(values[-1])), base, None
+    middles = (values[1:] + values[:-1]) / 2.0
+    edges = np.r_[values[0] - (middles[0] - values[0]), middles, values[-1] + (values[-1] - middles[-1])]
+    cmap = colors.ListedColormap(base(np.linspace(0.0, 1.0, values.size)), name="gamma_steps")
+    return colors.BoundaryNorm(edges, values.size), cmap, [float(v) for v in values]
+
+
+def gamma_colorbar(fig, gammas, label, **kwargs):
+    """A colour bar of Γ for ``gammas`` (:func:`gamma_colours`), drawn on ``fig``; returns it."""
+    from matplotlib import cm
+    norm, cmap, ticks = gamma_colours(gammas)
+    bar = fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), **kwargs)
+    if ticks is not None:
+        bar.set_ticks(ticks, labels=["%g" % t for t in ticks])
+    bar.set_label(label)
+    return bar
 
 # Starting from matplotlib's defaults (not the user's matplotlibrc) and fixing
 # what changes the bytes: the svg hash salt, the PDF/PS font type and the

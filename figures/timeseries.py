@@ -6,9 +6,7 @@ completed (the title says how many); the curve keeps the 5 Hz oscillation,
 as the paper's figures do.
 """
 
-import matplotlib
 import numpy as np
-from matplotlib import cm, colors
 
 from . import data, style
 
@@ -48,8 +46,7 @@ def draw_time_series(study, summary, store_dir):
             return style.notice_figure(TITLE, "study.nc has no depth series or no intruder")
         ok = data.ok_runs(study)
         g = data.gammas(study)
-        norm = colors.Normalize(vmin=float(np.min(g)), vmax=float(np.max(g)) if g.size > 1 else float(g[0]) + 1)
-        cmap = matplotlib.colormaps[style.GAMMA_CMAP]
+        norm, cmap, _ = style.gamma_colours(g)
         fig, axes = style.subplots(2, len(names), figsize=(3.6 * len(names) + 1.0, 5.6), squeeze=False,
                                    sharex=True, layout="constrained")
         time = np.asarray(study["time"].values, dtype=float)
@@ -86,8 +83,6 @@ def draw_time_series(study, summary, store_dir):
                                 va="bottom", transform=ax.get_yaxis_transform())
                     ax.set_title("%s: mean of %d seed%s" % (data.intruder_name(intr), n_seeds,
                                                             "" if n_seeds == 1 else "s"))
-        mappable = cm.ScalarMappable(norm=norm, cmap=cmap)
-        bar = fig.colorbar(mappable, ax=axes.ravel().tolist(), shrink=0.9, pad=0.02)
-        bar.set_label(data.gamma_label(study))
+        style.gamma_colorbar(fig, g, data.gamma_label(study), ax=axes.ravel().tolist(), shrink=0.9, pad=0.02)
         fig.suptitle(TITLE)
         return fig

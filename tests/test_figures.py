@@ -352,3 +352,17 @@ def test_a_folded_tilts_interval_stops_at_zero():
     assert yerr[0].tolist() == [2.0, 4.0, 0.0] and yerr[1].tolist() == [5.0, 4.0, 0.0]
     # a measure without a bound keeps its symmetric interval
     assert error_bars("final_depth", [0.001], [0.002])[0].tolist() == [0.002]
+
+
+def test_a_few_gamma_values_get_a_colour_each_and_a_stepped_bar():
+    from matplotlib.figure import Figure
+    from figures import style
+    norm, cmap, ticks = style.gamma_colours([0.3, 0.4, 0.55, 0.4])
+    assert ticks == [0.3, 0.4, 0.55]
+    shades = [tuple(cmap(norm(g))) for g in (0.3, 0.32, 0.4, 0.55)]
+    assert shades[0] == shades[1] != shades[2] != shades[3]  # one colour a value, no shade between
+    fig = Figure()
+    bar = style.gamma_colorbar(fig, [0.3, 0.4, 0.55], "Γ", ax=fig.subplots())
+    assert [t.get_text() for t in bar.ax.get_yticklabels()] == ["0.3", "0.4", "0.55"]
+    assert style.gamma_colours(np.linspace(0.1, 1.3, 12))[2] is None  # many values: a continuous map
+    assert style.gamma_colours([0.5])[2] is None
