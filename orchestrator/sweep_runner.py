@@ -106,22 +106,26 @@ def plan(sweep, store, only=None):
     """
     wanted = set(only) if only else None
     done, todo = [], []
+    debug = LOG.isEnabledFor(logging.DEBUG)
     for record in sweep.records:
         if wanted is not None and record.run_id not in wanted:
             continue
         path = store.run_file(record.run_id)
         if not os.path.exists(path):
             todo.append((record, "missing"))
-            LOG.debug("plan: run %s (%s): to do, no %s", record.run_id, sweep.label(record), path)
+            if debug:
+                LOG.debug("plan: run %s (%s): to do, no %s", record.run_id, sweep.label(record), path)
             continue
         problems = validate_run_file(path, expected_run_id=record.run_id)
         if problems:
             todo.append((record, "invalid: " + "; ".join(problems[:3])))
-            LOG.debug("plan: run %s (%s): to do, %s does not validate: %s", record.run_id, sweep.label(record),
-                      path, "; ".join(problems[:3]))
+            if debug:
+                LOG.debug("plan: run %s (%s): to do, %s does not validate: %s", record.run_id,
+                          sweep.label(record), path, "; ".join(problems[:3]))
         else:
             done.append(record)
-            LOG.debug("plan: run %s (%s): done, %s validates", record.run_id, sweep.label(record), path)
+            if debug:
+                LOG.debug("plan: run %s (%s): done, %s validates", record.run_id, sweep.label(record), path)
     return done, todo
 
 

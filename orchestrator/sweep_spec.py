@@ -96,13 +96,20 @@ class Sweep(object):
 
     @property
     def varied(self):
-        """Id parameters whose value differs between runs (declaration order)."""
-        names = []
-        for name in P.ID_PARAMETERS:
-            values = set(_hashable(r.params[name]) for r in self.records)
-            if len(values) > 1:
-                names.append(name)
-        return tuple(names)
+        """Id parameters whose value differs between runs (declaration order).
+
+        Computed once (a sweep's records do not change): every run's label
+        asks for it, and a scan of every parameter over every run for each
+        of 2000 runs made a dry run quadratic.
+        """
+        if getattr(self, "_varied", None) is None:
+            names = []
+            for name in P.ID_PARAMETERS:
+                values = set(_hashable(r.params[name]) for r in self.records)
+                if len(values) > 1:
+                    names.append(name)
+            self._varied = tuple(names)
+        return self._varied
 
     @property
     def extra_dims(self):
