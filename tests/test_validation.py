@@ -758,3 +758,32 @@ def test_3d_wide_by_its_base_a_toppled_body_sits_shallower_than_one_that_stood()
     assert max(toppled) < min(stood)
     lowest = {i: _3d_wide_cell(summary, i, 0.6)["final_immersion"].values for i in ("noring", "ring")}
     assert lowest["ring"].mean() > lowest["noring"].mean()
+
+
+BASE_ROUGHNESS = os.path.join(VALIDATION, "base-roughness")
+
+
+def test_base_roughness_reuses_paper2ds_rough_runs_and_resumes():
+    """Issue 26, test 1: the rough runs of seeds 1-5 are paper2d's own files, and a resume runs none twice."""
+    import filecmp
+    import glob
+    from tests.conftest import run_py
+    ours = dict((os.path.basename(p), p) for p in glob.glob(os.path.join(BASE_ROUGHNESS, "runs", "*.h5")))
+    theirs = dict((os.path.basename(p), p) for p in glob.glob(os.path.join(VALIDATION, "paper2d", "runs", "*.h5")))
+    shared = sorted(set(ours) & set(theirs))
+    assert len(shared) == 40  # 2 intruders x 4 Gamma x 5 seeds
+    assert all(filecmp.cmp(ours[n], theirs[n], shallow=False) for n in shared)
+    plan = run_py("sweep", "--sweep", os.path.join(VALIDATION, "base-roughness.toml"), "--out", BASE_ROUGHNESS,
+                  "--dry-run")
+    assert plan.returncode == 0 and "%d done, %d to run" % (len(ours), 128 - len(ours)) in plan.output, plan
+
+
+def test_base_roughness_claims_come_from_its_summary():
+    """claims.txt is what the claims script prints from the archived summary (the pre-registered tests)."""
+    script = os.path.join(VALIDATION, "base_roughness_claims.py")
+    out = subprocess.run([sys.executable, script, BASE_ROUGHNESS], capture_output=True, text=True, check=True)
+    with open(os.path.join(BASE_ROUGHNESS, "claims.txt"), encoding="utf-8") as f:
+        assert out.stdout == f.read()
+    # fewer seeds than the design's 8: every test is labelled interim
+    seeds = int(out.stdout.split(" of the design's")[0].rsplit(" ", 1)[1])
+    assert ("INTERIM" in out.stdout) == (seeds < 8)
