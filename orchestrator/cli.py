@@ -141,31 +141,28 @@ def setup_logging(verbosity):
     LOG.setLevel({-1: logging.WARNING, 0: logging.INFO, 1: logging.DEBUG}[verbosity])
 
 
-def say(text):
-    """Print a message line (the ``sinktilt`` logger at INFO: standard output unless ``-q``)."""
+def _emit(level, text):
+    """Send one line to the ``sinktilt`` logger at ``level`` and flush it (logging set up if it is not)."""
     if not LOG.handlers:
         setup_logging(0)
-    LOG.info(text)
+    LOG.log(level, text)
     for handler in LOG.handlers:
         handler.flush()
+
+
+def say(text):
+    """Print a message line (the ``sinktilt`` logger at INFO: standard output unless ``-q``)."""
+    _emit(logging.INFO, text)
 
 
 def warn(text):
     """Print a warning line (standard error, also with ``-q``): data set aside, not lost silently."""
-    if not LOG.handlers:
-        setup_logging(0)
-    LOG.warning(text)
-    for handler in LOG.handlers:
-        handler.flush()
+    _emit(logging.WARNING, text)
 
 
 def complain(text):
     """Print an error line (standard error, also with ``-q``)."""
-    if not LOG.handlers:
-        setup_logging(0)
-    LOG.error(text)
-    for handler in LOG.handlers:
-        handler.flush()
+    _emit(logging.ERROR, text)
 
 
 def load_source(args):

@@ -80,14 +80,19 @@ def test_a_file_removed_of_its_checksums_is_invalid(run_file, tmp_path):
     assert any("series 'depth' has no checksum" in p for p in validate_run_file(copy))
 
 
-def test_collect_sets_an_altered_file_aside_and_names_it(run_file, tmp_path):
+def _one_run_study(run_file, tmp_path):
+    """(store, sweep, run file, record): a study of the fixture's run (copied in) and one never run."""
     path, record = run_file
     store = Store(str(tmp_path / "study"))
     os.makedirs(store.runs_dir)
     target = store.run_file(record.run_id)
     shutil.copyfile(path, target)
     other = make_record(dict(record.params, gamma=0.9))  # never run: missing
-    sweep = Sweep("checks", [record, other], {"runs": []})
+    return store, Sweep("checks", [record, other], {"runs": []}), target, record
+
+
+def test_collect_sets_an_altered_file_aside_and_names_it(run_file, tmp_path):
+    store, sweep, target, record = _one_run_study(run_file, tmp_path)
     flip_a_byte(target, "series/immersion")
     said = []
     collect(store, sweep, say=said.append)
@@ -102,13 +107,7 @@ def test_collect_keeps_a_complete_study_that_a_bad_file_would_shrink(run_file, t
     """A study.nc with a run that the run files no longer give is not overwritten (issue 29), unless forced."""
     import xarray as xr
     from orchestrator.collect import CollectError, collected_run_ids
-    path, record = run_file
-    store = Store(str(tmp_path / "study"))
-    os.makedirs(store.runs_dir)
-    target = store.run_file(record.run_id)
-    shutil.copyfile(path, target)
-    other = make_record(dict(record.params, gamma=0.9))  # never run: missing
-    sweep = Sweep("checks", [record, other], {"runs": []})
+    store, sweep, target, record = _one_run_study(run_file, tmp_path)
     collect(store, sweep, say=lambda text: None)
     with open(store.study_path, "rb") as f:
         complete = f.read()
