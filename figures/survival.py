@@ -69,12 +69,10 @@ def _logrank_text(summary, event, gamma, intruders, variants):
     else:
         return ""
     for label, arms in pairs:
-        times, seen, groups, strata = [], [], [], []
-        for k, (intruder, variant) in enumerate(arms):
-            t, o, s = curve_data(summary, event, intruder, gamma, variant)
-            times.append(t), seen.append(o), groups.append(np.full(t.size, k)), strata.append(s)
-        _, p = paired.logrank(np.concatenate(times), np.concatenate(seen), np.concatenate(groups),
-                              strata=np.concatenate(strata))
+        arm_data = [curve_data(summary, event, intruder, gamma, variant) for intruder, variant in arms]
+        times, seen, strata = (np.concatenate(column) for column in zip(*arm_data))
+        groups = np.concatenate([np.full(t.size, k) for k, (t, _, _) in enumerate(arm_data)])
+        _, p = paired.logrank(times, seen, groups, strata=strata)
         name = data.intruder_name(label) + " " if label else ""
         parts.append("%sp=%s" % (name, "n/a" if not np.isfinite(p) else "%.2g" % p))
     return ", ".join(parts)
