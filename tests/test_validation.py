@@ -787,3 +787,14 @@ def test_base_roughness_claims_come_from_its_summary():
     # fewer seeds than the design's 8: every test is labelled interim
     seeds = int(out.stdout.split(" of the design's")[0].rsplit(" ", 1)[1])
     assert ("INTERIM" in out.stdout) == (seeds < 8)
+
+
+def test_sink_prediction_claims_come_from_paper2d():
+    """validation/sink-prediction/claims.txt is what its script prints from paper2d's archive (issue 30)."""
+    script = os.path.join(VALIDATION, "sink_prediction_claims.py")
+    out = subprocess.run([sys.executable, script, os.path.join(VALIDATION, "paper2d")], capture_output=True,
+                         text=True, check=True)
+    with open(os.path.join(VALIDATION, "sink-prediction", "claims.txt"), encoding="utf-8") as f:
+        assert out.stdout == f.read()
+    # every run of the flat base gets a p (the old recipe left 48 of 80 runs without one)
+    assert "runs with a p: 40 of 40" in out.stdout

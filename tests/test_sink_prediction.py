@@ -1,0 +1,159 @@
+"""analysis.sink_fit and analysis.sink_predictor (issue 30): Eq. 9 from the start of the shaking, and a predictor.
+
+Each fit is checked on records made from known constants, with the walls'
+oscillation and noise on top, and must give the constants back.
+"""
+
+import numpy as np
+import pytest
+
+from analysis import sink_fit, sink_predictor
+
+FREQ = 5.0
+T = np.arange(0.0, 5.0 + 1e-9, 0.005)
+
+
+def _record(h, amplitude=0.6e-3, noise=0.1e-3, seed=0):
+    """A depth record: the model plus the walls' oscillation plus white noise (m)."""
+    rng = np.random.default_rng(seed)
+    return h + amplitude * np.sin(2 * np.pi * FREQ * T + 0.3) + noise * rng.standard_normal(T.size)
+
+
+def test_universal_curve_solves_its_equation():
+    tau = np.linspace(0.0, 6.0, 601)
+    assert sink_fit.universal_curve(tau, 0.0) == pytest.approx(1.0 - np.exp(-tau))
+    assert sink_fit.universal_curve(tau, 1.0) == pytest.approx(np.tanh(tau))
+    for p in (0.3, 0.5):
+        u = sink_fit.universal_curve(tau, p)
+        slope = np.gradient(u, tau)
+        assert slope[5:-5] == pytest.approx(1.0 - u[5:-5] ** (p + 1.0), abs=2e-4)
+        # between the closed forms: a larger p saturates sooner
+        assert np.all(u[1:] <= np.tanh(tau[1:]) + 1e-9) and np.all(u[1:] >= 1.0 - np.exp(-tau[1:]) - 1e-9)
+    with pytest.raises(ValueError, match="p must be in"):
+        sink_fit.universal_curve(tau, 1.5)
+
+
+def test_shaking_clock_is_the_integral_of_the_ramp():
+    t = np.linspace(0.0, 3.0, 3001)
+    for n in (0.0, 1.0, 2.5):
+        clock = sink_fit.shaking_clock(t, 1.0, n)
+        integrand = np.minimum(t, 1.0) ** n
+        by_trapezoid = np.concatenate([[0.0], np.cumsum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(t))])
+        assert clock == pytest.approx(by_trapezoid, abs=1e-5)
+    assert sink_fit.shaking_clock(t, 0.0, 2.0) == pytest.approx(t)
+    assert sink_fit.shaking_clock(t, float("nan"), 2.0) == pytest.approx(t)
+
+
+@pytest.mark.parametrize("p", [0.0, 1.0])
+def test_fit_from_start_gives_the_constants_back(p):
+    h = sink_fit.model_depth(T, 0.022, 1.4, p, 1.0, 1.5)
+    fit = sink_fit.fit_from_start(T, _record(h), FREQ, 1.0, p=p)
+    assert fit["success"] and fit["reason"] == ""
+    assert fit["h_eq"] == pytest.approx(0.022, rel=0.02)
+    assert fit["rate"] == pytest.approx(1.4, rel=0.05)
+    assert fit["n"] == pytest.approx(1.5, abs=0.3)
+    assert fit["b"] == pytest.approx(1.4 * 0.022, rel=0.05)
+    assert fit["a"] == pytest.approx(fit["b"] / fit["h_eq"] ** (p + 1.0))
+    assert fit["rms"] < 0.2e-3 and fit["n_cycles"] == 25
+
+
+def test_fit_from_start_without_a_ramp_is_eq10_from_zero():
+    h = 0.015 * (1.0 - np.exp(-2.0 * T))
+    fit = sink_fit.fit_from_start(T, _record(h, noise=0.0), FREQ, 0.0)
+    assert fit["h_eq"] == pytest.approx(0.015, rel=0.01) and fit["rate"] == pytest.approx(2.0, rel=0.03)
+    assert np.isnan(fit["n"])
+
+
+def test_fit_from_start_says_why_not():
+    flat = sink_fit.fit_from_start(T, _record(np.zeros_like(T)), FREQ, 1.0)
+    assert not flat["success"] and "no net sinking" in flat["reason"] and np.isnan(flat["h_eq"])
+    linear = sink_fit.fit_from_start(T, _record(0.004 * T), FREQ, 1.0)
+    assert not linear["success"] and "does not saturate" in linear["reason"]
+    short = sink_fit.fit_from_start(T, _record(0.004 * T), FREQ, 1.0, t_end=0.9)
+    assert short["reason"] == "fewer than 6 whole cycles before the end of the fit (4)"
+
+
+def test_fit_stops_where_the_body_toppled():
+    h = sink_fit.model_depth(T, 0.02, 1.5, 0.0, 1.0, 1.0)
+    h = np.where(T > 3.0, h + 0.02 * (T - 3.0), h)     # after 3 s the depth is a turning body's
+    whole = sink_fit.fit_from_start(T, _record(h), FREQ, 1.0)
+    cut = sink_fit.fit_from_start(T, _record(h), FREQ, 1.0, t_end=3.0)
+    assert cut["n_cycles"] == 15
+    assert cut["h_eq"] == pytest.approx(0.02, rel=0.03)
+    # the whole record, turn and all, is not a saturating sink
+    assert not whole["success"] and "does not saturate" in whole["reason"]
+
+
+def test_scan_p_bounds_p_where_the_data_do():
+    # p = 0 with little noise: the interval holds 0 and leaves 1 out
+    h0 = sink_fit.model_depth(T, 0.02, 1.0, 0.0, 1.0, 1.0)
+    s0 = sink_fit.scan_p(T, _record(h0, noise=0.05e-3), FREQ, 1.0)
+    assert s0["best_p"] <= 0.1 and s0["p_lo"] == 0.0 and s0["p_hi"] < 1.0 and s0["at_edge"] == "low"
+    # p = 1: the best is the grid's top end, flagged as the edge
+    h1 = sink_fit.model_depth(T, 0.02, 1.0, 1.0, 1.0, 1.0)
+    s1 = sink_fit.scan_p(T, _record(h1, noise=0.05e-3), FREQ, 1.0)
+    assert s1["best_p"] >= 0.9 and s1["p_hi"] == 1.0 and s1["at_edge"] == "high"
+    # noise as large as the difference between the curves: p is not bounded ("indifferent")
+    s_noisy = sink_fit.scan_p(T, _record(h0, noise=3e-3, seed=3), FREQ, 1.0)
+    assert s_noisy["at_edge"] == "both"
+    # a run that does not sink says so
+    none = sink_fit.scan_p(T, _record(np.zeros_like(T)), FREQ, 1.0)
+    assert np.isnan(none["best_p"]) and "no net sinking" in none["reason"]
+
+
+CONSTANTS = dict(alpha=0.06, gamma_star=0.05, h_max=0.024, c=1.6, n=0.5)
+
+
+def test_predict_depth_sums_the_ramp_exactly():
+    # against the step-by-step recurrence the closed-form sum replaces
+    for gamma in (0.2, 0.8):
+        h = sink_predictor.predict_depth(T, gamma, 1.0, CONSTANTS)
+        step, hh, t_now, brute = 1e-4, 0.0, 0.0, [0.0]
+        grid = np.arange(0.0, 5.0 + step / 2, step)
+        for t_next in grid[1:]:
+            g_t = gamma * min(1.0, (0.5 * (t_now + t_next)) / 1.0)
+            target = float(sink_predictor.equilibrium_depth(g_t, 0.06, 0.05, 0.024))
+            if target > hh:
+                hh = target + (hh - target) * np.exp(-1.6 * g_t ** 0.5 * step)
+            brute.append(hh)
+            t_now = t_next
+        assert h == pytest.approx(np.interp(T, grid, brute), abs=2e-5)
+    # the layer is shallower than the buoyancy depth at Gamma = 0.2, deeper at 0.8
+    assert sink_predictor.predict_depth([30.0], 0.2, 1.0, CONSTANTS)[0] == pytest.approx(0.06 * 0.15, rel=1e-3)
+    assert sink_predictor.predict_depth([30.0], 0.8, 1.0, CONSTANTS)[0] == pytest.approx(0.024, rel=1e-3)
+    # below the onset nothing sinks
+    assert np.all(sink_predictor.predict_depth(T, 0.04, 1.0, CONSTANTS) == 0.0)
+
+
+def _synthetic_runs(gammas=(0.1, 0.2, 0.3, 0.5, 0.75, 1.0), seeds=3, noise=0.3e-3):
+    runs = []
+    for gamma in gammas:
+        for seed in range(seeds):
+            h = _record(sink_predictor.predict_depth(T, gamma, 1.0, CONSTANTS), noise=noise, seed=seed)
+            mid, mean = sink_fit.depth_cycles(T, h, FREQ)
+            runs.append(sink_predictor.Run(gamma, seed, 1.0, FREQ, mid, mean, float("nan"), False))
+    return runs
+
+
+def test_predictor_fits_the_constants_back_and_predicts_held_out_gamma():
+    runs = _synthetic_runs()
+    fitted = sink_predictor.fit(runs)
+    assert fitted["success"]
+    for name, value in CONSTANTS.items():
+        assert fitted["constants"][name] == pytest.approx(value, rel=0.1, abs=0.02), name
+    rows = sink_predictor.leave_one_gamma_out(runs)
+    assert [r["gamma"] for r in rows] == [0.1, 0.2, 0.3, 0.5, 0.75, 1.0]
+    for r in rows:
+        assert abs(r["error"]) < 1.5e-3, r["gamma"]
+        assert r["curve_rms"] < 2 * r["seed_rms"] + 0.2e-3
+    with pytest.raises(ValueError, match="at least 3"):
+        sink_predictor.fit([r for r in runs if r.gamma in (0.1, 0.2)])
+
+
+def test_predictor_leaves_toppled_seeds_out_of_the_final_depth():
+    runs = _synthetic_runs(gammas=(0.2, 0.3, 0.5, 1.0), seeds=2)
+    runs[-1] = runs[-1]._replace(toppled=True)
+    rows = sink_predictor.leave_one_gamma_out(runs)
+    last = rows[-1]
+    assert last["toppled"] == 1 and np.isnan(last["seed_sd"])
+    assert last["measured_final"] == pytest.approx(sink_predictor.final_depth(runs[-2]))
