@@ -37,6 +37,7 @@ def _registry():
     from .phase import NAME as FP, TITLE as TP, draw_phase
     from .regime_map import NAME as FR, TITLE as TR, draw_regime_map
     from .seed_rotations import NAME as FS, TITLE as TS, draw_seed_rotations
+    from .sink_prediction import NAME as FH, TITLE as TH, draw_sink_prediction
     from .snapshots import draw_snapshot, figure_name
     from .survival import NAME as FK, TITLE as TK, draw_survival
     from .tilt_model import NAME as F10, TITLE as T10, draw_tilt_model
@@ -56,6 +57,7 @@ def _registry():
         (F7, (T7, draw_final_values)),
         (F8, (T8, draw_times)),
         (F9, (T9, draw_model_fits)),
+        (FH, (TH, draw_sink_prediction)),
         (F10, (T10, draw_tilt_model)),
         (FP, (TP, draw_phase)),
         (FB, (TB, draw_bed_slip)),

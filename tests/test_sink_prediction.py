@@ -157,3 +157,19 @@ def test_predictor_leaves_toppled_seeds_out_of_the_final_depth():
     last = rows[-1]
     assert last["toppled"] == 1 and np.isnan(last["seed_sd"])
     assert last["measured_final"] == pytest.approx(sink_predictor.final_depth(runs[-2]))
+
+
+def test_the_figure_draws_the_held_out_prediction_over_paper2d():
+    import os
+    import figures
+    from figures.sink_prediction import NAME
+    store = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "validation", "paper2d")
+    fig = figures.draw_figure(NAME, store)
+    axes = fig.axes
+    assert len(axes) == 16   # 2 intruders x 8 Gamma
+    dashed = [line for ax in axes for line in ax.get_lines() if line.get_linestyle() == "--"]
+    assert len(dashed) == 16
+    # the first panel's title is the held-out row's error at Gamma = 0.1
+    study, summary = figures.data.load_store(store)
+    row = sink_predictor.leave_one_gamma_out(sink_predictor.runs_of(study, summary, "noring"))[0]
+    assert axes[0].get_title().startswith("Γ = 0.1: error %+.1f mm" % (1e3 * row["error"]))
