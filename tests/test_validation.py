@@ -798,3 +798,28 @@ def test_sink_prediction_claims_come_from_paper2d():
         assert out.stdout == f.read()
     # every run of the flat base gets a p (the old recipe left 48 of 80 runs without one)
     assert "runs with a p: 40 of 40" in out.stdout
+
+
+def test_sink_prediction_numbers_in_the_docs_are_the_claims():
+    """docs/validation.md 0.8 quotes validation/sink-prediction/claims.txt (each number beside its source line)."""
+    with open(os.path.join(VALIDATION, "sink-prediction", "claims.txt"), encoding="utf-8") as f:
+        claims = f.read()
+    with open(os.path.join(os.path.dirname(VALIDATION), "docs", "validation.md"), encoding="utf-8") as f:
+        docs = f.read().split("### 0.8 ", 1)[1].split("## The archives", 1)[0]
+    pairs = [("runs with a p: 40 of 40; best p = 0 in 29, = 1 in 9", ("40 of 40", "29", "in 9")),
+             ("(indifferent): 20; leaves out p = 1: 17", ("in 20", "in 17")),
+             ("Gamma >= 1: 10 with a p, indifferent 8", ("8 of 10",)),
+             ("runs with a p: 31 of 40", ("31 of 40",)),
+             ("no p (8): fewer than 6 whole cycles", ("(8)",)),
+             ("alpha 50.3 mm per unit Gamma, Gamma* 0.027, h_max 23.6 mm, c 1.66 1/s, n 0.01",
+              ("50.3 mm", "0.027", "23.6 mm", "1.66 /s", "n 0.01")),
+             ("within one seed sd: 6 of 8 held-out Gamma; smaller than the baseline's: 4 of 8; median |error| 1.2 mm "
+              "(baseline 1.6 mm); curve rms / seeds' rms: median 1.00, range 0.83-1.25",
+              ("6 of 8", "4 of 8", "1.2 against 1.6 mm", "median of 1.00", "0.83–1.25")),
+             ("smaller than the baseline's: 5 of 6", ("5 of 6",)),
+             ("0.75      5     3          23.4          26.0        0.8    -2.7", ("−2.7", "0.8")),
+             ("1         5     1          23.9          26.7        1.0    -2.8", ("−2.8", "1.0 mm"))]
+    for line, quoted in pairs:
+        assert line in claims, line
+        for q in quoted:
+            assert q in docs, q
