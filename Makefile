@@ -11,13 +11,15 @@ OUT ?= results/$(PRESET)
 
 setup: yade venv
 
-# YADE runs its own interpreter (/usr/bin/python3 with Debian's numpy and h5py).
+# YADE runs its own interpreter (/usr/bin/python3 with Debian's numpy and h5py); the CF checker of
+# the tests (cfchecks) needs the UDUNITS-2 C library.
 yade:
-	@if command -v yade >/dev/null && /usr/bin/python3 -c 'import h5py' 2>/dev/null; then \
+	@if command -v yade >/dev/null && /usr/bin/python3 -c 'import h5py' 2>/dev/null \
+	    && /sbin/ldconfig -p | grep -q libudunits2.so.0; then \
 	  echo "yade: $$(command -v yade) present"; \
 	else \
-	  echo "yade: installing from Debian (yade python3-h5py)"; \
-	  $(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq yade python3-h5py; \
+	  echo "yade: installing from Debian (yade python3-h5py libudunits2-0)"; \
+	  $(SUDO) apt-get update -qq && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq yade python3-h5py libudunits2-0; \
 	fi
 
 venv: $(VENV)/.installed

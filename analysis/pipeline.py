@@ -34,7 +34,7 @@ import os
 
 import numpy as np
 
-from results_schema import cf, layout, summary_layout
+from results_schema import cf, layout, netcdf, summary_layout
 from results_schema.study_extras import is_design_run
 from results_schema.tilt import fold_intruder_tilt, rotation_since_start
 
@@ -105,7 +105,7 @@ def _criteria(o):
                                                       "results_schema.tilt.FOLD_PERIOD of the intruder)"),
         final_tilt_folded_std="std of the whole-cycle means averaged for final_tilt_folded",
         max_tilt_raw="maximum of the raw tilt over the record",
-        initial_tilt="the raw tilt at the first recorded sample (the start of the shaking)",
+        start_tilt="the raw tilt at the first recorded sample (the start of the shaking)",
         max_rotation="maximum over the record of the angle between the axis and the axis at the start of the "
                      "shaking (from tilt and tilt_azimuth; the raw tilt for a study without tilt_azimuth)",
         final_rotation_folded=final % (o["final_cycles"], "the rotation since the start, folded as tilt_folded"),
@@ -286,7 +286,7 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
              max_tilt_raw=_max_or_nan(tilt))
     fr, _, _ = fin.final_value(t, rotation_folded, freq, n_cycles=o["final_cycles"])
     finite_tilt = tilt[np.isfinite(tilt)]
-    r.update(initial_tilt=float(finite_tilt[0]) if finite_tilt.size else nan, max_rotation=_max_or_nan(rotation),
+    r.update(start_tilt=float(finite_tilt[0]) if finite_tilt.size else nan, max_rotation=_max_or_nan(rotation),
              final_rotation_folded=fr, record_end=float(t[-1]) if t.size else nan,
              tilt_passage_time=fin.first_passage(t, rotation, reg.TILT_DEG),
              topple_passage_time=fin.first_passage(t, rotation, reg.TOPPLE_DEG))
@@ -784,7 +784,7 @@ def write_summary(summary, out_dir):
     """
     nc_path = os.path.join(out_dir, SUMMARY_FILE)
     csv_path = os.path.join(out_dir, CSV_FILE)
-    _atomic(nc_path, lambda p: summary.to_netcdf(p, engine="netcdf4"))
+    _atomic(nc_path, lambda p: netcdf.write_dataset(summary, p))
     # Broadcast scalars and per-level variables onto the run rows.
     run_dims = summary["final_depth"].dims
     table = summary.drop_vars([c for c in summary.coords if summary[c].dims == ()])

@@ -30,7 +30,7 @@ import h5py
 import numpy as np
 import xarray as xr
 
-from results_schema import cf, layout
+from results_schema import cf, layout, netcdf
 from results_schema import parameters as P
 from results_schema import study_extras
 from results_schema.errors import SinktiltError
@@ -192,8 +192,9 @@ def _coord_attrs(name):
     if name in layout.STUDY_COORDS:
         return layout.STUDY_COORDS[name].attrs()
     param = P.PARAMETERS[name]
-    units = param.units or ("" if param.kind is str else "1")
-    return {"units": units, "long_name": param.doc}
+    if param.kind is str:   # text has no units (CF 1.8 section 3.1), as layout.Var.attrs
+        return {"long_name": param.doc}
+    return {"units": param.units or "1", "long_name": param.doc}
 
 
 def time_grid(runs):
@@ -446,21 +447,14 @@ def inputs_fingerprint(sweep, states):
 
 
 def write_netcdf(ds, path, compress=True):
-    """Write ``ds`` with the netCDF4 engine, atomically (temporary name, then rename).
+    """Write ``ds`` as a store file (:mod:`results_schema.netcdf`), atomically (temporary name, then rename).
 
     ``compress=False`` for the per-run snapshots: particle positions hardly
     compress (zlib saved 22 %) and compressing took half of the time of
     collecting a 1000-run study (bench/collect_at_scale.py).
     """
-    encoding = {}
-    for name in ds.coords:
-        encoding[name] = {"_FillValue": None}
-    for name, var in ds.data_vars.items():
-        if var.dtype.kind == "f":
-            encoding[name] = {"_FillValue": np.nan, "zlib": True, "complevel": 4} if compress \
-                else {"_FillValue": np.nan}
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+        netcdf.write_dataset(ds, tmp, compress=compress)
 
 
 def collect(store, sweep=None, say=print, force=False, jobs=None, warn=None):

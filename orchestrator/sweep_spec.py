@@ -156,9 +156,9 @@ class Sweep(object):
         return record.label(self.extra_dims)
 
     def describe(self):
-        """The sweep for the study's ``sweep`` attribute (JSON-able dict)."""
+        """The sweep for the study's ``sweep`` attribute (JSON-able dict); its source as :func:`portable_source`."""
         return OrderedDict([
-            ("name", self.name), ("kind", self.kind), ("source", self.source),
+            ("name", self.name), ("kind", self.kind), ("source", portable_source(self.source)),
             ("title", self.title), ("description", self.description),
             ("spec", self.spec), ("varied", list(self.varied)), ("run_ids", self.run_ids),
         ])
@@ -242,6 +242,24 @@ def load_sweep_file(path, name=None, kind="sweep"):
     if name is None:
         name = os.path.splitext(os.path.basename(path))[0]
     return sweep_from_dict(data, path, name, kind, text)
+
+
+#: the project's root: a sweep file under it is named relative to it in what a study records
+PROJECT_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def portable_source(source):
+    """A sweep file's name as a study records it: no path of the machine that made it.
+
+    A file of the project (a preset, a campaign under ``validation/``) is
+    named relative to the project's root, ``validation/base-roughness.toml``;
+    any other by its base name.  Text that is not a path (``"preset quick"``)
+    is kept.
+    """
+    if not source or not os.path.isabs(source):
+        return source
+    relative = os.path.relpath(source, PROJECT_ROOT)
+    return os.path.basename(source) if relative.startswith(os.pardir) else relative
 
 
 def sweep_from_dict(data, source, name, kind="sweep", text=""):

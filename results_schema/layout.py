@@ -88,8 +88,12 @@ class Var(object):
         self.cf = dict(cf or {})
 
     def attrs(self):
-        """The netCDF attributes of the variable: units, long_name and any CF ones (axis, standard_name)."""
-        out = {"units": self.units, "long_name": self.long_name}
+        """The netCDF attributes of the variable: units, long_name and any CF ones (axis, standard_name).
+
+        Text has no units (CF 1.8 §3.1 gives units to quantities): a text
+        variable, declared with units '', gets none.
+        """
+        out = {"long_name": self.long_name} if self.units == "" else {"units": self.units, "long_name": self.long_name}
         out.update(self.cf)
         return out
 
@@ -192,8 +196,9 @@ SNAPSHOTS = ("initial", "final")
 #: parameters are coordinates too (see the module's docstring), declared by
 #: results_schema.parameters rather than here.
 STUDY_COORDS = OrderedDict([
-    ("time", Var("s", "time since shaking started", "float64", ("time",),
-                 cf={"axis": "T", "standard_name": "time"})),
+    # a duration, not a CF time coordinate: CF 1.8 §4.4 gives a time coordinate (standard_name time or
+    # axis T) units of "s since <a date>", and the shaking's start has no date (cfchecks: an error)
+    ("time", Var("s", "time since shaking started", "float64", ("time",))),
     ("intruder", Var("", "intruder shape", "str", ("intruder",))),
     ("gamma", Var("1", "dimensionless shaking acceleration Gamma", "float64", ("gamma",))),
     ("seed", Var("1", "random seed of the bed", "int64", ("seed",))),

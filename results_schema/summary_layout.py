@@ -63,7 +63,8 @@ SUMMARY_VARS = OrderedDict([
                                          "the last whole cycles)")),
     ("final_tilt_folded_std", _run("degree", "spread of the final folded tilt (std of the averaged cycle means)")),
     ("max_tilt_raw", _run("degree", "largest raw tilt over the record")),
-    ("initial_tilt", _run("degree", "raw tilt at the start of the shaking (a body that rests leaning)")),
+    # not "initial_tilt", the parameter (the tilt the intruder is placed at): a study and its summary merge
+    ("start_tilt", _run("degree", "raw tilt at the start of the shaking (a body that rests leaning)")),
     ("max_rotation", _run("degree", "largest rotation of the axis since the start of the shaking")),
     ("final_rotation_folded", _run("degree", "final rotation since the start of the shaking, folded (mean over "
                                              "the last whole cycles)")),

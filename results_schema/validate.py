@@ -35,7 +35,7 @@ import importlib
 import json
 from collections.abc import Mapping
 
-from . import layout, study_extras
+from . import layout, netcdf, study_extras
 
 RUN = layout.RUN
 
@@ -217,7 +217,7 @@ def validate(ds, kind="study"):
         if name in declared:
             continue
         attrs = ds[name].attrs
-        if "units" not in attrs:
+        if "units" not in attrs and not netcdf.is_text(ds[name].values):
             problems.append("%s %r has no units" % ("coordinate" if name in ds.coords else "variable", name))
         if not attrs.get("long_name"):
             problems.append("%s %r has no long_name" % ("coordinate" if name in ds.coords else "variable", name))
@@ -253,7 +253,9 @@ def _check_var(what, name, array, var):
     problems = []
     attrs = array.attrs
     if "units" not in attrs:
-        problems.append("%s %r has no units (expected %r)" % (what, name, var.units))
+        # text has none (Var.attrs); a store written before that said units = ''
+        if var.units != "":
+            problems.append("%s %r has no units (expected %r)" % (what, name, var.units))
     elif str(attrs["units"]) != var.units:
         problems.append("%s %r has units %r, expected %r" % (what, name, attrs["units"], var.units))
     if not attrs.get("long_name"):

@@ -40,7 +40,8 @@ def _schema_problems(ds):
             dims += run_dims if d == layout.RUN else [d]
         if tuple(ds[name].dims) != tuple(dims):
             problems.append("%s dims %s != %s" % (name, ds[name].dims, dims))
-        if ds[name].attrs.get("units") != var.units or not ds[name].attrs.get("long_name"):
+        # text declares units '' and carries none (layout.Var.attrs)
+        if ds[name].attrs.get("units", "") != var.units or not ds[name].attrs.get("long_name"):
             problems.append("%s units/long_name" % name)
     for name in summary_layout.SUMMARY_COORDS:
         if name not in ds.coords:

@@ -1,4 +1,4 @@
-"""CF metadata of the store: cf_xarray finds the time axis; both files say where they come from."""
+"""CF metadata of the store: the time is a duration, not a CF time axis; both files say where they come from."""
 
 import os
 
@@ -13,8 +13,10 @@ from tests.synthetic import make_synthetic_study
 
 def test_a_collected_study_has_its_axes_and_provenance(smoke_run):
     with xr.open_dataset(smoke_run["out"] + "/study.nc") as ds:
-        assert ds.cf.axes["T"] == ["time"]
-        assert ds.cf["time"].attrs["standard_name"] == "time"
+        # time since the shaking started has no date, so it is no CF time coordinate (tests/test_cf_checker.py)
+        assert "T" not in ds.cf.axes
+        assert ds["time"].attrs["units"] == "s" and ds["time"].attrs["long_name"] == "time since shaking started"
+        assert "axis" not in ds["time"].attrs and "standard_name" not in ds["time"].attrs
         for name in ("Conventions", "source", "references", "history", "code_version"):
             assert ds.attrs[name], name
         assert "arXiv:1605.08024" in ds.attrs["references"]

@@ -109,7 +109,7 @@ def test_a_sparse_design_has_one_variant_per_combination(sparse):
                                           "restitution=0.5, timestep_fraction=0.125",
                                           "restitution=0.7, timestep_fraction=0.125"]
     assert ds.sizes == {"intruder": 2, "gamma": 1, "seed": 2, "variant": 4, "time": ds.sizes["time"]}
-    assert ds["variant"].attrs["units"] == "" and ds["variant"].attrs["long_name"]
+    assert "units" not in ds["variant"].attrs and ds["variant"].attrs["long_name"]   # text has none
     np.testing.assert_allclose(ds["restitution"].values, [0.3, 0.5, 0.5, 0.7])
     np.testing.assert_allclose(ds["timestep_fraction"].values, [0.125, 0.08, 0.125, 0.125])
     for name in ("restitution", "timestep_fraction"):
@@ -140,7 +140,9 @@ def test_every_parameter_is_a_coordinate_with_units(sparse):
     for name in P.ID_PARAMETERS:
         coord = name + "_parameter" if name in ("n_grains", "intruder_height", "intruder_diameter") else name
         assert coord in ds.coords, coord
-        assert "units" in ds[coord].attrs and ds[coord].attrs["long_name"], coord
+        # a quantity has units, text none (CF 1.8 section 3.1)
+        assert ("units" in ds[coord].attrs) == (P.PARAMETERS[name].kind is not str), coord
+        assert ds[coord].attrs["long_name"], coord
     assert ds["friction"].dims == () and float(ds["friction"]) == 0.3 and ds["friction"].attrs["units"] == "1"
     assert ds["contact_time"].attrs["units"] == "s" and str(ds["geometry"].values) == "plane"
     assert int(ds["n_grains_parameter"]) == 300 and ds["n_grains"].dims == ds["status"].dims  # measured, per run

@@ -68,7 +68,9 @@ def test_collect_labels_statuses_and_units(tmp_path, fake_run):
         assert list(ds["intruder"].values) == ["noring", "ring"]
         assert np.allclose(ds["gamma"], [0.2, 0.6]) and list(ds["seed"].values) == [1, 2]
         for name in ds.variables:
-            assert "units" in ds[name].attrs and ds[name].attrs.get("long_name"), name
+            # a quantity has units; text has none (CF 1.8 section 3.1)
+            text = ds[name].dtype.kind in "OUS"
+            assert ("units" in ds[name].attrs) != text and ds[name].attrs.get("long_name"), name
         assert ds["depth"].attrs["units"] == "m" and ds["tilt"].attrs["units"] == "degree"
         assert ds["time"].attrs["units"] == "s"
         # selection by label gives that run's series against time
