@@ -34,7 +34,7 @@ import os
 
 import numpy as np
 
-from results_schema import cf, layout, netcdf, summary_layout
+from results_schema import cf, layout, netcdf, states, summary_layout
 from results_schema.study_extras import is_design_run
 from results_schema.tilt import fold_intruder_tilt, rotation_since_start
 
@@ -337,7 +337,7 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
 
 
 def _exclusion_reason(status, t, depth, freq):
-    if status != "ok":
+    if status != states.OK:
         return "status '%s'" % status
     if not np.any(np.isfinite(depth)):
         return "depth all NaN"
@@ -519,7 +519,7 @@ def _inputs(study):
     a.rotation, a.rotation_folded = _rotations(study, a)
     a.t = study["time"].values.astype(float)
     a.freq = per_run("freq", np.nan, float)
-    a.status = per_run("status", "ok", object)
+    a.status = per_run("status", states.OK, object)
     a.has_ids = "run_id" in study.variables
     a.run_id = per_run("run_id", "", object)
     a.ramp = per_run("ramp_time", 0.0, float)
@@ -570,7 +570,7 @@ def _analyze_runs(study, a, o):
     if "surface_slip" in study.variables:
         slip = study["surface_slip"].transpose(*(a.run_dims + ("time",))).values
         for idx in np.ndindex(*a.shape):
-            if str(a.status[idx]) == "ok":
+            if str(a.status[idx]) == states.OK:
                 r.res["surface_slip_amplitude"][idx] = fluidization.slip_amplitude(
                     a.t, slip[idx], float(a.freq[idx]), o["slip_cycles"])
         # relative to the run's own wall amplitude A = Gamma g / (2 pi f)^2

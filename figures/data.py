@@ -17,6 +17,7 @@ import xarray as xr
 
 from results_schema.errors import BadInput
 from results_schema.layout import VARIANT
+from results_schema import states
 from results_schema.study_extras import is_design_run
 
 STUDY_FILE = "study.nc"
@@ -168,7 +169,7 @@ def ok_runs(study):
     if status is None:
         # no status recorded: a run counts if it has any depth value
         return study["depth"].notnull().any("time")
-    return status.astype(str) == "ok"
+    return status.astype(str) == str(states.OK)
 
 
 def design_runs(study):

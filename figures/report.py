@@ -19,6 +19,8 @@ from collections import OrderedDict
 
 import numpy as np
 
+from results_schema import states
+
 from . import FIGURES, data, figure_files
 from .aggregate import mean_and_spread
 from .compare import DASH, compare, fmt
@@ -120,7 +122,7 @@ def _runs(study):
             where = ", ".join(str(study[d].values[j]) if d in study.coords else str(j)
                               for d, j in zip(extra, idx[2:]))
             out.append((intr, float(gammas[idx[0]]), study["seed"].values[idx[1]].item(),
-                        str(status_v[cell]) if status_v is not None else "ok",
+                        str(status_v[cell]) if status_v is not None else str(states.OK),
                         str(id_v[cell]) if id_v is not None else "",
                         data.provenance_record(prov_v[cell]) if prov_v is not None else {}, where))
     return out
@@ -387,7 +389,7 @@ def _figures(out_dir):
 
 def _failures(study, summary, runs):
     lines = ["## What failed", ""]
-    bad = [r for r in runs if r[3] != "ok"]
+    bad = [r for r in runs if r[3] != states.OK]
     if bad:
         # the other run dimensions (variant) get a column when the study has them
         extra = [d for d in study["status"].dims if d not in ("intruder", "gamma", "seed")] \

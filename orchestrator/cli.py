@@ -14,6 +14,7 @@ from .machine import speed_factor
 from .executors.base import EXECUTORS, default_jobs, make_executor
 from .lock import LockedError, StoreLock
 from results_schema.errors import BadInput, SinktiltError
+from results_schema import states
 
 from .store import REPO_ROOT, Store
 from .sweep_spec import SweepError
@@ -321,7 +322,7 @@ def dry_run(sweep, store, only, args):
     jobs = args.jobs or default_jobs()
     result = DryRun([r.run_id for r in done], [(r.run_id, sweep.label(r), why[r.run_id], costs.run_cost(r.params))
                                                for r in records], 0.0, 0.0, jobs)
-    missing = sum(1 for _, why in todo if why == "missing")
+    missing = sum(1 for _, why in todo if why == states.MISSING)
     say("dry run: sweep %r into %s: %d runs; %d done, %d to run (%d missing, %d invalid)"
         % (sweep.name, store.root, len(done) + len(todo), len(done), len(todo), missing, len(todo) - missing))
     if records:

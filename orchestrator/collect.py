@@ -42,7 +42,7 @@ from .atomic import atomic_path
 from .journal import last_ends, now_iso, read_journal
 from .records import RunRecord
 from .sweep_spec import Sweep
-from .states import STUDY_STATUSES, study_status
+from results_schema.states import FAILED, MISSING, OK, STUDY_STATUSES, study_status
 from .sweep_runner import stored_sweep
 
 #: bump when collection changes what it writes from the same inputs
@@ -170,7 +170,7 @@ def collected_run_ids(study):
     """The ids of the completed ('ok') runs of a collected study (a set)."""
     status = study["status"].values.ravel().astype(str)
     ids = study["run_id"].values.ravel().astype(str)
-    return set(i for i, st in zip(ids, status) if st == "ok")
+    return set(i for i, st in zip(ids, status) if st == OK)
 
 
 def _coord_values(sweep, name):
@@ -229,7 +229,7 @@ def provenance(record, status, data, end, store):
     if data is not None:
         info["file"] = os.path.relpath(data.path, store.root) if store else data.path
         info["attributes"] = data.attrs
-    if end is not None and status != "ok":
+    if end is not None and status != OK:
         info["last_attempt"] = OrderedDict((k, end.get(k)) for k in (
             "outcome", "exit_status", "message", "log", "log_tail", "start", "end", "host"))
     return json.dumps(info, default=str)
@@ -270,7 +270,7 @@ def build_study(sweep, states, store=None):
     index = dict((d, dict((v, i) for i, v in enumerate(coords[d][1].tolist()))) for d in layout.STUDY_RUN_DIMS)
     variant_of = dict(zip(sweep.run_ids, variants.index))
 
-    ok_runs = [data for status, data, _ in states.values() if status == "ok"]
+    ok_runs = [data for status, data, _ in states.values() if status == OK]
     grid = time_grid(ok_runs)
     time_attrs = dict(layout.STUDY_COORDS["time"].attrs())
     time_attrs["comment"] = ("common grid: the coarsest record interval among the runs, from 0 to the longest "
@@ -300,9 +300,9 @@ def build_study(sweep, states, store=None):
         run_vars["run_id"][cell] = run_id
         run_vars["status"][cell] = status
         run_vars["provenance"][cell] = provenance(record, status, data, end, store)
-        if status == "failed":
+        if status == FAILED:
             failed.append(run_id)
-        elif status == "missing":
+        elif status == MISSING:
             missing.append(run_id)
         if data is None:
             continue
@@ -513,7 +513,7 @@ def collect(store, sweep=None, say=print, force=False, jobs=None, warn=None):
                 before = collected_run_ids(old)
         except (OSError, ValueError, KeyError):
             before = set()
-        now = set(run_id for run_id, (status, _, _) in states.items() if status == "ok")
+        now = set(run_id for run_id, (status, _, _) in states.items() if status == OK)
         lost = sorted(before - now)
         if lost:
             raise CollectError(
@@ -546,7 +546,7 @@ def write_snapshots(sweep, states, store, jobs=None):
     count = 0
     todo = []
     for run_id, (status, data, _) in states.items():
-        if status != "ok" or not data.has_snapshots:
+        if status != OK or not data.has_snapshots:
             continue
         count += 1
         path = store.snapshot_file(run_id)

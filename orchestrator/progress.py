@@ -5,6 +5,8 @@ import sys
 import threading
 import time
 
+from results_schema import states
+
 
 class Progress(object):
     """Counts runs done, failed and running, and shows them.
@@ -50,7 +52,7 @@ class Progress(object):
         """A run ended with ``outcome`` ('ok', 'failed', 'timeout', ...)."""
         with self._lock:
             self.running = max(0, self.running - 1)
-            if outcome == "ok":
+            if outcome == states.OK:
                 self.ok += 1
             else:
                 self.failed += 1
@@ -60,7 +62,7 @@ class Progress(object):
             if self._bar is not None:
                 self._bar.update(1)
                 self._refresh()
-                if outcome != "ok":
+                if outcome != states.OK:
                     self._bar.write("%s: %s %s" % (outcome.upper(), label, message), file=self.stream)
             else:
                 took = " in %.1f s" % wall_time if wall_time is not None else ""

@@ -16,6 +16,7 @@ import sys
 import time
 
 from results_schema.run_file import validate_run_file
+from results_schema import states
 
 from .journal import now_iso
 
@@ -206,18 +207,18 @@ def judge(task, outcome, status, timed_out=False):
     problems = validate_run_file(task.out_path, expected_run_id=task.run_id)
     if not problems:
         # "done" means the file validates, whatever happened at exit
-        outcome["outcome"] = "ok"
+        outcome["outcome"] = str(states.OK)
         outcome["message"] = "" if status == 0 and not timed_out else (
             "exit status %s%s, but the run file validates" % (status, " (timed out)" if timed_out else ""))
         return outcome
     if timed_out:
-        outcome["outcome"] = "timeout"
+        outcome["outcome"] = str(states.TIMEOUT)
         outcome["message"] = "killed after the timeout of %g s" % task.timeout
     elif status != 0:
-        outcome["outcome"] = "failed"
+        outcome["outcome"] = str(states.FAILED)
         outcome["message"] = describe_exit(status, log_tail(task.log_path))
     else:
-        outcome["outcome"] = "failed"
+        outcome["outcome"] = str(states.FAILED)
         outcome["message"] = "exit status 0 but the run file is not valid: " + "; ".join(problems[:3])
     if os.path.exists(task.out_path):
         # keep it for inspection, out of the way of the next attempt

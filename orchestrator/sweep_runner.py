@@ -26,7 +26,7 @@ from . import machine
 from .journal import Journal, last_ends, read_journal
 from .progress import Progress
 from .runner import RunTask
-from .states import FAILURES, INTERRUPTED
+from results_schema.states import FAILED, FAILURES, INTERRUPTED, MISSING, OK
 from .store import REPO_ROOT, SCRIPT, StoreUnwritable
 from .sweep_spec import Sweep
 
@@ -112,7 +112,7 @@ def plan(sweep, store, only=None):
             continue
         path = store.run_file(record.run_id)
         if not os.path.exists(path):
-            todo.append((record, "missing"))
+            todo.append((record, MISSING))
             if debug:
                 LOG.debug("plan: run %s (%s): to do, no %s", record.run_id, sweep.label(record), path)
             continue
@@ -244,17 +244,17 @@ class _Events(object):
         with self.lock:
             self.ended_ids.add(task.run_id)
             self.result.ran.append(task.run_id)
-            if outcome.get("outcome") == "ok":
+            if outcome.get("outcome") == OK:
                 self.result.ok.append(task.run_id)
         fields = dict(outcome)
         fields.pop("run_id", None)
         fields["label"] = task.label
-        if outcome.get("outcome") != "ok":
+        if outcome.get("outcome") != OK:
             fields["params"] = task.params
         self.journal.write("end", run_id=task.run_id, **fields)  # StoreUnwritable if it cannot
-        self.progress.finished(task.label, outcome.get("outcome", "failed"), outcome.get("wall_time"),
+        self.progress.finished(task.label, outcome.get("outcome", str(FAILED)), outcome.get("wall_time"),
                                outcome.get("message", ""))
-        if outcome.get("outcome") != "ok" and self.store is not None:
+        if outcome.get("outcome") != OK and self.store is not None:
             said = " ".join(outcome.get("log_tail") or [])
             problem = self.store.write_problem()
             if problem or any(words in said for words in _WRITE_ERRORS):
@@ -272,7 +272,7 @@ class _Events(object):
 
 
 def failure_records(sweep, store, only=None):
-    """Failure records of the runs not done whose last attempt failed (:data:`orchestrator.states.FAILURES`).
+    """Failure records of the runs not done whose last attempt failed (:data:`results_schema.states.FAILURES`).
 
     Returns
     -------
@@ -288,7 +288,7 @@ def failure_records(sweep, store, only=None):
             continue
         end = ends.get(record.run_id)
         if end is None or end.get("outcome") not in FAILURES:
-            continue  # done, never started, or interrupted (a resume runs it: orchestrator.states)
+            continue  # done, never started, or interrupted (a resume runs it: results_schema.states)
         if not validate_run_file(store.run_file(record.run_id), expected_run_id=record.run_id):
             continue
         records.append(OrderedDict([
@@ -337,8 +337,8 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
     done, todo = plan(sweep, store, only)
     result.total = len(done) + len(todo)
     result.already_done = [r.run_id for r in done]
-    missing = [r for r, why in todo if why == "missing"]
-    invalid = [(r, why) for r, why in todo if why != "missing"]
+    missing = [r for r, why in todo if why == MISSING]
+    invalid = [(r, why) for r, why in todo if why != MISSING]
     say("sweep %r: %d runs; %d done, %d to run (%d missing, %d invalid)"
         % (sweep.name, result.total, len(done), len(todo), len(missing), len(invalid)))
     journal = Journal(store.journal_path)
@@ -377,7 +377,7 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
         except BaseException as err:
             events.interrupted(tasks)
             try:
-                journal.write("sweep_end", sweep=sweep.name, outcome="interrupted",
+                journal.write("sweep_end", sweep=sweep.name, outcome=str(INTERRUPTED),
                               wall_time=time.time() - t0)
             except StoreUnwritable:
                 pass
@@ -396,7 +396,7 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
                               % (store.failures_path, err.strerror or err))
     result.wall_time = time.time() - t0
     if todo:
-        journal.write("sweep_end", sweep=sweep.name, outcome="ok" if not result.failures else "failures",
+        journal.write("sweep_end", sweep=sweep.name, outcome=str(OK) if not result.failures else "failures",
                       ran=len(result.ran), ok=len(result.ok), failed=len(result.failures),
                       wall_time=result.wall_time)
     report(result, store, say, rerun_command)

@@ -9,7 +9,7 @@ EXIT_SIMULATION_FAILED = 3
 EXIT_DIVERGED = 4
 
 MEANING = {
-    EXIT_OK: "ok",
+    EXIT_OK: "completed",
     EXIT_BAD_INPUT: "bad input",
     EXIT_SIMULATION_FAILED: "the simulation failed",
     EXIT_DIVERGED: "the run diverged and its watchdog stopped it",

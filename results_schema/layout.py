@@ -46,6 +46,8 @@ design.
 
 from collections import OrderedDict
 
+from . import states
+
 #: File names in the bed cache (a study's beds/): the deposited bed of a
 #: ``parameters.bed_key``, and the bed with the intruder settled on it of a
 #: ``parameters.settle_key``.  The run script writes them, the orchestrator
@@ -214,11 +216,9 @@ STUDY_RUN_DIMS = ("intruder", "gamma", "seed")
 VARIANT = "variant"
 #: Its index coordinate: one readable label per combination.
 VARIANT_COORD = Var("", "combination of the values of the other parameters the sweep varies", "str", (VARIANT,))
-#: ``status`` of a cell that is no run of the design (see the module's docstring).
-ABSENT = "absent"
-#: The values of a study's ``status``: the design runs' ('ok', 'failed',
-#: 'missing'), then :data:`ABSENT`.
-CELL_STATUSES = ("ok", "failed", "missing", ABSENT)
+#: ``status`` of a cell that is no run of the design, and every value of a study's ``status``
+#: (:mod:`results_schema.states`, their one owner)
+ABSENT, CELL_STATUSES = states.ABSENT, states.CELL_STATUSES
 #: The study attribute naming the layout of a study collected with
 #: :data:`VARIANT` (``study_layout = "variant"``); absent in older studies.
 LAYOUT_ATTR = "study_layout"

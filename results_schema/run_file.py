@@ -9,6 +9,7 @@ import json
 import os
 
 from . import layout
+from . import states
 from . import parameters as _parameters
 
 
@@ -113,7 +114,7 @@ def _inspect(h5, path, expected_run_id, problems):
     if schema and schema not in layout.READABLE_RUN_SCHEMAS:
         problems.append("%s: schema_version %r, expected one of %s"
                         % (path, schema, ", ".join(layout.READABLE_RUN_SCHEMAS)))
-    if "status" in present and _text(attrs["status"]) != "ok":
+    if "status" in present and _text(attrs["status"]) != states.OK:
         problems.append("%s: status %r" % (path, _text(attrs["status"])))
     if expected_run_id is not None and "run_id" in present and _text(attrs["run_id"]) != expected_run_id:
         problems.append("%s: run_id %r, expected %r" % (path, _text(attrs["run_id"]), expected_run_id))

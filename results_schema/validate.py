@@ -35,7 +35,7 @@ import importlib
 import json
 from collections.abc import Mapping
 
-from . import layout, netcdf, study_extras
+from . import layout, netcdf, states, study_extras
 
 RUN = layout.RUN
 
@@ -235,7 +235,7 @@ def _status_problems(ds):
     if unknown:
         problems.append("variable 'status' has values %s, expected %s"
                         % (", ".join(repr(u) for u in unknown), ", ".join(repr(c) for c in layout.CELL_STATUSES)))
-    for name, wanted in (("failed_runs", "failed"), ("missing_runs", "missing")):
+    for name, wanted in (("failed_runs", states.FAILED), ("missing_runs", states.MISSING)):
         try:
             listed = json.loads(ds.attrs[name])
         except (KeyError, TypeError, ValueError):

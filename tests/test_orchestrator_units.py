@@ -476,7 +476,7 @@ def test_a_closed_pipe_ends_quietly(tmp_path):
 
 
 def test_an_interrupted_run_is_missing_for_the_study_and_not_a_failure(tmp_path):
-    from orchestrator import states
+    from results_schema import states
     from orchestrator.journal import Journal
     from orchestrator.store import Store
     from orchestrator.sweep_runner import failure_records

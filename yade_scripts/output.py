@@ -12,6 +12,7 @@ import h5py
 import numpy as np
 
 from results_schema import layout, parameters
+from results_schema import states
 from results_schema.run_file import CHECKSUM_ATTR, checksum, validate_run_file
 
 
@@ -65,7 +66,7 @@ def write_run_file(out, record, result, script_dir, repo_dir, started):
     rid = parameters.run_id(record)
     attrs = dict(result.attrs)
     attrs.update({
-        "schema_version": layout.SCHEMA_VERSION, "model_version": parameters.PARAMETERS_VERSION, "run_id": rid, "status": "ok", "exit_status": 0,
+        "schema_version": layout.SCHEMA_VERSION, "model_version": parameters.PARAMETERS_VERSION, "run_id": rid, "status": str(states.OK), "exit_status": 0,
         "yade_version": str(yade.config.version), "script_sha256": script_hash(script_dir),
         "git_commit": git_commit(repo_dir), "host": socket.gethostname(),
         "start_time": _iso(started), "end_time": _iso(ended), "wall_time": ended - started,

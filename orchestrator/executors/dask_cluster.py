@@ -11,6 +11,8 @@ processes is started.  Results are taken as each run finishes
 import socket
 import uuid
 
+from results_schema import states
+
 from ..journal import now_iso
 from ..runner import log_tail, run_one
 from .base import Executor, find_program
@@ -111,7 +113,7 @@ class DaskExecutor(Executor):
                 try:
                     outcome = future.result()
                 except Exception as err:  # noqa: BLE001 - a lost worker is a failed run, not a crash
-                    outcome = {"run_id": task.run_id, "outcome": "failed", "exit_status": None,
+                    outcome = {"run_id": task.run_id, "outcome": str(states.FAILED), "exit_status": None,
                                "start": None, "end": now_iso(), "wall_time": None, "log": task.log_path,
                                "message": "Dask task failed: %s: %s" % (type(err).__name__, err),
                                "log_tail": log_tail(task.log_path)}

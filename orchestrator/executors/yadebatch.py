@@ -16,6 +16,8 @@ import re
 import subprocess
 import time
 
+from results_schema import states
+
 from ..journal import now_iso
 from ..runner import judge, kill_group, run_environment
 from ..table import batch_command, path_problems, read_table, relative_to, write_table
@@ -111,7 +113,7 @@ class YadeBatchExecutor(Executor):
         for task in tasks:
             if task.run_id not in ended:
                 outcome = self._outcome(task, started.get(task.run_id), None)
-                if outcome["outcome"] != "ok":
+                if outcome["outcome"] != states.OK:
                     outcome["message"] = ("yade-batch (exit status %s) did not report this run; see %s"
                                           % (status, relative_to(batch_log, cwd)))
                 events.finished(task, outcome)
