@@ -36,6 +36,7 @@ import numpy as np
 
 from results_schema import cf, layout, netcdf, states, summary_layout
 from results_schema.study_extras import is_design_run
+from results_schema.study_folder import Study
 from results_schema.tilt import fold_intruder_tilt, rotation_since_start
 
 from . import cycles
@@ -69,9 +70,6 @@ DEFAULT_OPTIONS = dict(
     gravity=model.G,
 )
 
-STUDY_FILE = "study.nc"
-SUMMARY_FILE = "summary.nc"
-CSV_FILE = "summary.csv"
 
 
 def _criteria(o):
@@ -782,8 +780,8 @@ def write_summary(summary, out_dir):
     every summary variable as a column, per-(intruder, gamma) and
     per-intruder values repeated on the rows they apply to.
     """
-    nc_path = os.path.join(out_dir, SUMMARY_FILE)
-    csv_path = os.path.join(out_dir, CSV_FILE)
+    folder = Study(out_dir)
+    nc_path, csv_path = folder.summary_path, folder.summary_csv_path
     _atomic(nc_path, lambda p: netcdf.write_dataset(summary, p))
     # Broadcast scalars and per-level variables onto the run rows.
     run_dims = summary["final_depth"].dims
@@ -810,8 +808,8 @@ def analyze_store(out_dir, options=None):
     str
         Path of the written ``summary.nc``.
     """
-    path = os.path.join(out_dir, STUDY_FILE)
-    if not os.path.exists(path):
-        raise FileNotFoundError("no study at %s (run `python run.py collect --out %s` first)" % (path, out_dir))
-    from results_schema.reading import load_dataset
-    return write_summary(analyze_study(load_dataset(path), options), out_dir)
+    folder = Study(out_dir)
+    if not os.path.exists(folder.study_path):
+        raise FileNotFoundError("no study at %s (run `python run.py collect --out %s` first)"
+                                % (folder.study_path, out_dir))
+    return write_summary(analyze_study(folder.open_study(), options), out_dir)

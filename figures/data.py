@@ -19,10 +19,8 @@ from results_schema.errors import BadInput
 from results_schema.layout import VARIANT
 from results_schema import states
 from results_schema.study_extras import is_design_run
+from results_schema.study_folder import STUDY_FILE, SUMMARY_FILE, Study
 
-STUDY_FILE = "study.nc"
-SUMMARY_FILE = "summary.nc"
-SNAPSHOT_DIR = "snapshots"
 
 #: Display order of the intruders (others follow in study order).
 INTRUDER_ORDER = ("noring", "ring")
@@ -71,8 +69,9 @@ def load_full_store(out_dir):
     MissingInputError
         Naming every missing file.
     """
+    folder = Study(out_dir)
     require_files(out_dir, [STUDY_FILE, SUMMARY_FILE])
-    return _open(os.path.join(out_dir, STUDY_FILE)), _open(os.path.join(out_dir, SUMMARY_FILE))
+    return _open(folder.study_path), _open(folder.summary_path)
 
 
 def load_store(out_dir):
@@ -133,7 +132,7 @@ def first_of_extra_dims(ds):
 
 def snapshot_paths(out_dir):
     """Map run_id -> path of the snapshot files in ``out_dir/snapshots`` (sorted)."""
-    paths = sorted(glob.glob(os.path.join(out_dir, SNAPSHOT_DIR, "*.nc")))
+    paths = sorted(glob.glob(os.path.join(Study(out_dir).snapshots_dir, "*.nc")))
     return dict((os.path.splitext(os.path.basename(p))[0], p) for p in paths)
 
 

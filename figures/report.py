@@ -20,6 +20,7 @@ from collections import OrderedDict
 import numpy as np
 
 from results_schema import states
+from results_schema.study_folder import Study
 
 from . import FIGURES, data, figure_files
 from .aggregate import mean_and_spread
@@ -27,8 +28,6 @@ from .compare import DASH, compare, fmt
 from .markdown_html import to_html
 from .phase import REGIME_MARKERS
 
-REPORT_MD = "report.md"
-REPORT_HTML = "report.html"
 
 #: Provenance keys shown in the report, with their headings.
 _PROVENANCE_KEYS = OrderedDict([
@@ -553,7 +552,7 @@ def write_report(out_dir):
         If ``study.nc`` or ``summary.nc`` is absent.
     """
     markdown = render(out_dir)
-    md_path = os.path.join(out_dir, REPORT_MD)
-    _write(md_path, markdown)
-    _write(os.path.join(out_dir, REPORT_HTML), to_html(markdown, title="sinktilt report"))
-    return md_path
+    folder = Study(out_dir)
+    _write(folder.report_md_path, markdown)
+    _write(folder.report_html_path, to_html(markdown, title="sinktilt report"))
+    return folder.report_md_path

@@ -21,8 +21,7 @@ import textwrap
 import matplotlib
 from matplotlib.figure import Figure
 
-#: Sub-directory of the store that holds the figures.
-FIGURE_DIR = "figures"
+from results_schema.study_folder import FIGURE_DIR, Study  # noqa: F401  (FIGURE_DIR: the figures' folder)
 
 #: One colour per intruder, used by every figure so they read together.
 INTRUDER_COLORS = {"noring": "#1f77b4", "ring": "#d62728"}
@@ -151,7 +150,7 @@ def subplots(nrows=1, ncols=1, *, sharex=False, sharey=False, squeeze=True, widt
 
 def figure_dir(out_dir):
     """Return (and create) ``out_dir/figures``."""
-    path = os.path.join(out_dir, FIGURE_DIR)
+    path = Study(out_dir).figures_dir
     os.makedirs(path, exist_ok=True)
     return path
 

@@ -232,7 +232,7 @@ def check_arguments(args):
         problems.append("stage 'collect' needs a study folder: --out %s does not exist (run `run.py sweep` "
                         "first)" % args.out)
     if args.out and args.stage in ("analyze", "figures", "report") and \
-            not os.path.exists(os.path.join(args.out, "study.nc")):
+            not os.path.exists(Store(args.out).study_path):
         problems.append("stage %r needs a collected study: no study.nc in --out %s (run `run.py sweep` and "
                         "`run.py collect` first)" % (args.stage, args.out))
     if args.dry_run and args.stage not in ("all", "sweep"):

@@ -1,23 +1,14 @@
-"""The paths of a study directory ``DIR`` (the ``--out`` of ``run.py``).
+"""The orchestrator's study folder: :class:`results_schema.study_folder.Study` and what only the orchestrator does to it.
 
-::
-
-    DIR/runs/<run_id>.h5     raw run, written by yade_scripts/shake.py
-    DIR/runs/<run_id>.json   the parameter file passed to YADE
-    DIR/logs/<run_id>.log    the run's output
-    DIR/beds/                deposited beds (the YADE script caches them)
-    DIR/snapshots/<id>.nc    particle snapshots for figures (collect)
-    DIR/study.nc             the collected study
-    DIR/sweep.json           the sweep this directory holds
-    DIR/journal.jsonl        start, end and outcome of every run
-    DIR/failures.json        the failed runs of the last sweep
-    DIR/jobs.table           yade-batch job table
-    DIR/.lock                held by the orchestrator working on DIR
+The folder's paths are the Study's (its module lists them); a ``Store``
+adds the checks and the housekeeping of a folder that runs are written
+into: room for a run file, the bed cache, the temporaries of dead runs.
 """
 
 import os
 
 from results_schema.errors import SinktiltError
+from results_schema.study_folder import Study
 
 #: The repository root (the parent of this package; installed from the wheel,
 #: the site-packages folder that holds yade_scripts/ and presets/ too); YADE
@@ -42,8 +33,8 @@ def _alive(pid):
     return True
 
 
-class Store(object):
-    """Paths of one study directory.
+class Store(Study):
+    """A study folder the orchestrator works on (:class:`results_schema.study_folder.Study`'s paths).
 
     Parameters
     ----------
@@ -51,35 +42,6 @@ class Store(object):
         The study directory; made absolute so that runs started elsewhere
         (Dask workers, yade-batch) write to the same place.
     """
-
-    def __init__(self, root):
-        self.root = os.path.abspath(root)
-        self.runs_dir = os.path.join(self.root, "runs")
-        self.logs_dir = os.path.join(self.root, "logs")
-        self.beds_dir = os.path.join(self.root, "beds")
-        self.snapshots_dir = os.path.join(self.root, "snapshots")
-        self.study_path = os.path.join(self.root, "study.nc")
-        self.sweep_path = os.path.join(self.root, "sweep.json")
-        self.journal_path = os.path.join(self.root, "journal.jsonl")
-        self.failures_path = os.path.join(self.root, "failures.json")
-        self.table_path = os.path.join(self.root, "jobs.table")
-        self.lock_path = os.path.join(self.root, ".lock")
-
-    def run_file(self, run_id):
-        """Path of the raw run file of ``run_id``."""
-        return os.path.join(self.runs_dir, run_id + ".h5")
-
-    def params_file(self, run_id):
-        """Path of the JSON parameter file of ``run_id``."""
-        return os.path.join(self.runs_dir, run_id + ".json")
-
-    def log_file(self, run_id):
-        """Path of the log of ``run_id``."""
-        return os.path.join(self.logs_dir, run_id + ".log")
-
-    def snapshot_file(self, run_id):
-        """Path of the collected snapshot file of ``run_id``."""
-        return os.path.join(self.snapshots_dir, run_id + ".nc")
 
     def write_problem(self):
         """Why the study cannot take another run file ('' if it can): full, read-only or unwritable.

@@ -7,10 +7,11 @@ which names the file and says how to rebuild it.
 """
 
 from .errors import BadInput
+from .study_folder import STUDY_FILE, SUMMARY_FILE
 
 #: how each store file is rebuilt, by name
-REBUILD = {"study.nc": "`python run.py collect --force --out DIR` rebuilds it from the run files",
-           "summary.nc": "`python run.py analyze --out DIR` rebuilds it from study.nc"}
+REBUILD = {STUDY_FILE: "`python run.py collect --force --out DIR` rebuilds it from the run files",
+           SUMMARY_FILE: "`python run.py analyze --out DIR` rebuilds it from %s" % STUDY_FILE}
 
 
 class UnreadableStoreFile(BadInput, OSError):

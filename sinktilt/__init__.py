@@ -175,8 +175,8 @@ def open_study(out):
     """
     import os
     import xarray as xr
-    from orchestrator.store import Store
-    path = Store(str(out)).study_path
+    from results_schema.study_folder import Study
+    path = Study(out).study_path
     if not os.path.exists(path):
         raise BadInput("no study in %s: run sinktilt.sweep and sinktilt.collect first" % out)
     return xr.load_dataset(path)
@@ -186,8 +186,8 @@ def open_summary(out):
     """Read ``out/summary.nc`` into memory as an xarray Dataset (closed at once, as :func:`open_study`)."""
     import os
     import xarray as xr
-    from analysis.pipeline import SUMMARY_FILE
-    path = os.path.join(str(out), SUMMARY_FILE)
+    from results_schema.study_folder import Study
+    path = Study(out).summary_path
     if not os.path.exists(path):
         raise BadInput("no summary in %s: run sinktilt.analyze first" % out)
     return xr.load_dataset(path)

@@ -42,3 +42,30 @@ def test_the_states_compare_equal_to_what_files_store():
     assert json.dumps([states.MISSING]) == '["missing"]'
     assert np.array([states.OK, states.TIMEOUT]).dtype.kind == "U"
     assert states.CELL_STATUSES == ("ok", "failed", "missing", "absent")
+
+
+#: a study folder's file names, spelled only by their owner
+FOLDER_LITERAL = re.compile(r"\"(study|summary)\.nc\"|\"summary\.csv\"|\"report\.(md|html)\"")
+
+
+def test_the_study_folder_names_its_files_once():
+    """Library and claims scripts take every path of a study folder from results_schema.study_folder."""
+    owner = os.path.join("results_schema", "study_folder.py")
+    scripts = [os.path.join("validation", n) for n in os.listdir(os.path.join(REPO, "validation")) if n.endswith(".py")]
+    found = []
+    for path in list(_library_files()) + scripts:
+        if path == owner:
+            continue
+        with open(os.path.join(REPO, path), encoding="utf-8") as f:
+            for number, line in enumerate(f, 1):
+                code = line.split("#", 1)[0]
+                if FOLDER_LITERAL.search(code) and '"""' not in code:
+                    found.append("%s:%d: %s" % (path, number, line.strip()))
+    assert found == [], "\n".join(found)
+
+
+def test_the_orchestrators_store_is_a_study():
+    from orchestrator.store import Store
+    from results_schema.study_folder import Study
+    store = Store("somewhere")
+    assert isinstance(store, Study) and store.summary_path.endswith(os.path.join("somewhere", "summary.nc"))

@@ -18,8 +18,12 @@ import shutil
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-KEEP = ("study.nc", "summary.nc", "summary.csv", "report.md", "report.html", "sweep.json", "journal.jsonl",
-        "failures.json", "snapshots", "figures")
+sys.path.insert(0, os.path.dirname(HERE))
+
+from results_schema.study_folder import ARCHIVED  # noqa: E402
+
+#: the files of a study an archive keeps (never snapshots/: rebuilt by `run.py collect` from the run files)
+KEEP = ARCHIVED
 
 
 def archive(store, runs=False):

@@ -30,6 +30,7 @@ sys.path.insert(0, REPO)
 
 from analysis import paired  # noqa: E402
 from analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
+from results_schema.study_folder import Study  # noqa: E402
 
 SWEEP = os.path.join(HERE, "base-roughness.toml")
 STUDY = os.path.join(HERE, "base-roughness")
@@ -47,7 +48,7 @@ ALPHA = 0.05
 def load(study):
     """The study's summary.nc, loaded."""
     import xarray as xr
-    path = os.path.join(study, "summary.nc")
+    path = Study(study).summary_path
     if not os.path.exists(path):
         raise SystemExit("%s: no summary.nc (run `run.py collect` and `run.py analyze` on it first)" % study)
     return xr.load_dataset(path)

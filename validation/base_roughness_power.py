@@ -25,7 +25,11 @@ import xarray as xr
 from statsmodels.stats.power import TTestPower
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-PAPER2D = os.path.join(HERE, "paper2d", "summary.nc")
+sys.path.insert(0, os.path.dirname(HERE))
+
+from results_schema.study_folder import Study  # noqa: E402
+
+PAPER2D = Study(os.path.join(HERE, "paper2d")).summary_path
 #: the campaign's Gamma values (validation/base-roughness.toml)
 GAMMAS = (0.3, 0.5, 0.75, 1.0)
 #: the smallest change of the No-ring's seed-mean largest rotation worth finding (degree): about a third

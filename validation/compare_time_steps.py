@@ -13,12 +13,12 @@ folded tilt, and each run's regime (docs/performance.md section 3).
 import os
 import sys
 
-import xarray as xr
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
 from analysis.pipeline import analyze_study  # noqa: E402
+from results_schema.study_folder import Study  # noqa: E402
 
 #: the common duration (s): model 2 shook 2.5 s, model 3 2.0 s
 UNTIL = 2.0
@@ -26,7 +26,7 @@ UNTIL = 2.0
 
 def summary(name):
     """The archived study ``validation/NAME`` cut at UNTIL and analysed again."""
-    ds = xr.load_dataset(os.path.join(HERE, name, "study.nc"))
+    ds = Study(os.path.join(HERE, name)).open_study()
     return analyze_study(ds.sel(time=ds.time[ds.time <= UNTIL + 1e-9]))
 
 

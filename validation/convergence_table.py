@@ -30,12 +30,12 @@ import os
 import sys
 
 import numpy as np
-import xarray as xr
 from scipy import stats
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 from results_schema.layout import ABSENT  # noqa: E402
+from results_schema.study_folder import Study  # noqa: E402
 
 #: the default contact time (s) and time step fraction of model 3
 CONTACT, FRACTION = 0.00025, 0.125
@@ -145,8 +145,8 @@ def print_ten_seeds(summary):
 
 
 def main(folder):
-    summary = xr.load_dataset(os.path.join(folder, "summary.nc"))
-    study = xr.load_dataset(os.path.join(folder, "study.nc"))
+    summary = Study(folder).open_summary()
+    study = Study(folder).open_study()
     every = levels(summary)
     default = variant(summary, contact_time=CONTACT, timestep_fraction=FRACTION)
     print("levels: %s (a cell's reference: its finest time step done; the stiffness against t_c/8)"

@@ -24,6 +24,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
 from figures import style  # noqa: E402
+from results_schema.study_folder import Study  # noqa: E402
 
 
 def slip_ratio_curves():
@@ -31,7 +32,7 @@ def slip_ratio_curves():
     curves = {}
     for name in ("bare-bed", "bare-bed-stiffness"):
         folder = os.path.join(HERE, name)
-        with xr.open_dataset(os.path.join(folder, "summary.nc")) as s:
+        with xr.open_dataset(Study(folder).summary_path) as s:
             ratio = s["surface_slip_ratio"].mean("seed").squeeze("intruder", drop=True).load()
         if "contact_time" in ratio.dims:
             for tc in ratio["contact_time"].values:
@@ -50,10 +51,10 @@ VARIANTS = (("paper2d-seeds", "1 ms contacts, 3 seeds (mean ± s.d.)", "-"),
 
 def _summary(name):
     """The archived summary of ``name`` with the study's intruder_height added, or None."""
-    path = os.path.join(HERE, name, "summary.nc")
+    path = Study(os.path.join(HERE, name)).summary_path
     if not os.path.exists(path):
         return None
-    with xr.open_dataset(path) as s, xr.open_dataset(os.path.join(HERE, name, "study.nc")) as st:
+    with xr.open_dataset(path) as s, xr.open_dataset(Study(os.path.join(HERE, name)).study_path) as st:
         s = s.load()
         s["intruder_height"] = st["intruder_height"].load()
     return s

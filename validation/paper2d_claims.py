@@ -27,7 +27,6 @@ import os
 import sys
 
 import numpy as np
-import xarray as xr
 from scipy import stats
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -42,6 +41,7 @@ from analysis.regime import TILT_DEG, TOPPLE_DEG, count as regime_count  # noqa:
 from analysis.regime_map import base_depth  # noqa: E402
 from figures.data import design_runs  # noqa: E402
 from analysis.tilt_onset import cylinder_floating_margin  # noqa: E402
+from results_schema.study_folder import Study  # noqa: E402
 
 TILTED = ("tilts", "topples")
 #: the toppled counts are pooled from this Gamma on, where both intruders tilt in every seed
@@ -71,8 +71,8 @@ def fraction(summary, intruder, gamma, which):
 
 
 def main(folder):
-    summary = xr.load_dataset(os.path.join(folder, "summary.nc"))
-    study = xr.load_dataset(os.path.join(folder, "study.nc"))
+    summary = Study(folder).open_summary()
+    study = Study(folder).open_study()
     if "regime" not in summary:
         sys.exit("%s: its summary has no regimes (model %s); this script reads model 3's measures"
                  % (folder, summary.attrs.get("model_version", "1")))

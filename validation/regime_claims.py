@@ -29,7 +29,6 @@ import os
 import sys
 
 import numpy as np
-import xarray as xr
 from scipy import stats
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -40,6 +39,7 @@ from convergence_table import interval  # noqa: E402
 from analysis import regime_map, tilt_onset  # noqa: E402
 from analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
 from figures.regime_map import MODEL_NAMES, foundation_label, gamma_slide_of, map_and_model, shares  # noqa: E402
+from results_schema.study_folder import Study  # noqa: E402
 
 #: the contrast at H/W = 1 is pooled over these Gamma: from the sliding onset, below the strongest
 CONTRAST_GAMMA = (0.25, 0.35, 0.6)
@@ -57,8 +57,8 @@ def from_onset(g):
 
 def load(folder):
     """(study, summary, rows, models, width, member) of the campaign in ``folder``."""
-    study = xr.load_dataset(os.path.join(folder, "study.nc"))
-    summary = xr.load_dataset(os.path.join(folder, "summary.nc"))
+    study = Study(folder).open_study()
+    summary = Study(folder).open_summary()
     rows, models, width, member = map_and_model(study, summary)
     return study, summary, rows, models, width, member
 
@@ -398,10 +398,10 @@ ASPECT_GAMMA_SLIDE = 0.25
 
 def print_aspect(folder, width, member):
     """The campaign between H/W = 1 and 2 (validation/regime-aspect) against the models frozen on the map."""
-    if not os.path.exists(os.path.join(folder, "study.nc")):
+    if not os.path.exists(Study(folder).study_path):
         return
-    study = xr.load_dataset(os.path.join(folder, "study.nc"))
-    summary = xr.load_dataset(os.path.join(folder, "summary.nc"))
+    study = Study(folder).open_study()
+    summary = Study(folder).open_summary()
     rows = regime_map.regime_table(study, summary)
     judged = sum(r["seeds"] for r in rows)
     print("\n== %s: %d runs judged; each model as fitted on the map (%s), Gamma_s = %g"

@@ -37,7 +37,7 @@ sys.path.insert(0, REPO)
 
 from analysis import sink_fit, sink_predictor  # noqa: E402
 from analysis.model import P_VALUES  # noqa: E402
-from results_schema.reading import load_dataset  # noqa: E402
+from results_schema.study_folder import Study  # noqa: E402
 
 STUDY = os.path.join(HERE, "paper2d")
 
@@ -135,8 +135,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("study", nargs="?", default=STUDY, help="a collected study folder (default paper2d)")
     args = parser.parse_args(argv)
-    study = load_dataset(os.path.join(args.study, "study.nc"))
-    summary = load_dataset(os.path.join(args.study, "summary.nc"))
+    study = Study(args.study).open_study()
+    summary = Study(args.study).open_summary()
     name = os.path.basename(os.path.normpath(args.study))
     print("sink prediction on %s (issue 30): Eq. 9 from the start of the shaking (the ramp on the shaking clock), "
           "a toppled run cut at its topple" % name)

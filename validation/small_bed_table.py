@@ -28,11 +28,12 @@ import sys
 from collections import Counter
 
 import numpy as np
-import xarray as xr
 from scipy import stats
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+
+from results_schema.study_folder import Study  # noqa: E402
 from convergence_table import analysed, difference, interval  # noqa: E402  (the validation scripts share their statistics)
 
 #: the measures compared, their label and their display factor
@@ -71,8 +72,8 @@ def regimes(summary, variant, **cell):
 
 
 def main(folder):
-    summary = xr.load_dataset(os.path.join(folder, "summary.nc"))
-    study = xr.load_dataset(os.path.join(folder, "study.nc"))
+    summary = Study(folder).open_summary()
+    study = Study(folder).open_study()
     every = beds(summary, study)
     (ref_label, ref), others = every[0], every[1:]
     print("beds: %s; the reference is the paper-size bed (%s)" % ("; ".join(l for l, _ in every), ref_label))
