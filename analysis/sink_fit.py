@@ -3,28 +3,38 @@
 Eq. 9, ``h' + a h**(p+1) = b``, written for ``u = h / h_eq`` with the
 equilibrium depth ``h_eq = (b / a)**(1 / (p + 1))``, reads::
 
-    du/dt = lam * (1 - u**(p+1)),      lam = b / h_eq  (1/s)
+    du/dt = lam * (1 - u**(p+1)),      lam = b / h_eq = a h_eq**p  (1/s)
 
-In the paper's model (Eq. 8) both a and b are inversely proportional to
-the bed's viscosity gamma, so the shaking sets the rate ``lam`` alone, and
-``h_eq`` is set by the buoyancy alone.  The walls here ramp their
-amplitude linearly over ``ramp_time``, so that Gamma(t) = Gamma min(1,
-t / ramp_time).  The fits take the bed's fluidity 1/gamma as a power of
-the shaking, ``lam(t) = lam (Gamma(t) / Gamma)**n``, so that u follows one
-curve ``U_p`` of the shaking clock ``tau(t) = integral of lam(t) dt``:
-``U_0 = 1 - exp(-tau)`` (Eq. 10), ``U_1 = tanh(tau)`` (Eq. 11), and the
-solution of ``dU/dtau = 1 - U**(p+1)`` in between.  Without a ramp the
+What sets the constants in the paper's model (Eq. 8):
+``h_eq = [(p + 1) m h_f**p / (rho_sl S)]**(1 / (p + 1))``.  At p = 0 that is
+the isostatic depth ``m / (rho_sl S)``, which does not depend on Gamma (about
+H for an isodense body, if rho_sl is the bed's bulk density); at p = 1 it
+grows as the square root of the fluidized depth h_f, which Gamma sets
+(Eq. 1).  ``b = m g / (D gamma)`` measures the bed's fluidity, and ``lam``
+depends on h_f too where p > 0.  These fits do not assume either: they
+measure h_eq, lam and b per run, and :mod:`analysis.sink_predictor` asks
+how they go with Gamma.
+
+The walls ramp their amplitude linearly over ``ramp_time``, so that
+Gamma(t) = Gamma min(1, t / ramp_time).  The fits take the fluidity during
+the ramp as a power of the shaking, ``lam(t) = lam (Gamma(t) / Gamma)**n``,
+with h_eq fixed, so that u follows one curve ``U_p`` of the shaking clock
+``tau(t) = integral of lam(t) dt``: ``U_0 = 1 - exp(-tau)`` (Eq. 10),
+``U_1 = tanh(tau)`` (Eq. 11), and the solution of ``dU/dtau = 1 - U**(p+1)``
+in between.  A layer that deepens during the ramp looks the same to these
+data as a fluidity that grows (the predictor ramps h_eq instead and finds
+n near 0), so n describes the ramp's shape and no more.  Without a ramp the
 clock is ``lam t`` and the fits are Eq. 10 and 11 from t = 0 as the paper
 fits them, with ``h(0) = 0`` (the depth's own origin) and no free offset.
 
 The fits compare the model with whole-cycle means of the depth
-(:func:`analysis.cycles.cycle_means`), one value per cycle at its middle:
-the cycle mean cancels the walls' oscillation, and the residuals of
-successive cycles are closer to independent than those of the raw
-samples, which the oscillation correlates.  They stay correlated where the
-model misses the creep, so the interval of p (:func:`scan_p`) is a
-profile-likelihood interval that takes them as independent and may be
-too narrow; it says so in its result.
+(:func:`analysis.cycles.cycle_means`), one value per cycle, each against
+the model's own mean over the cycle (:func:`cycle_average`): the cycle
+mean cancels the walls' oscillation.  Successive cycle means are still
+correlated where the model misses the creep (a lag-1 autocorrelation of
+about 0.4 on paper2d), so the interval of p (:func:`scan_p`) counts the
+cycles as the effective number of independent ones that an AR(1) process
+with that autocorrelation has.
 
 A body that toppled is not sinking: the caller passes ``t_end``, the time
 it first turned past the topple angle, and the fit stops there.
@@ -270,7 +280,26 @@ def fit_from_start(t, depth, freq, ramp_time, p=0.0, t_end=None, n=None):
     a, b = _a_b(h_eq, rate, p)
     return dict(h_eq=float(h_eq), rate=float(rate), n=float(nn) if ramped else float("nan"), a=float(a), b=float(b),
                 p=float(p), rms=float(np.sqrt(np.mean(r ** 2))), ssr=float(np.sum(r ** 2)), n_cycles=int(mid.size),
-                success=bool(best.success), reason="" if best.success else str(best.message))
+                residuals=r, success=bool(best.success), reason="" if best.success else str(best.message))
+
+
+def effective_count(residuals):
+    """The effective number of independent residuals of an AR(1) series: ``n (1 - r1) / (1 + r1)``.
+
+    ``r1`` is the lag-1 autocorrelation of the residuals; a negative one
+    counts as 0 (no fewer than n, and no more).
+
+    Returns
+    -------
+    (float, float)
+        The effective count (at least 2, at most n) and r1.
+    """
+    r = np.asarray(residuals, dtype=float)
+    r = r - r.mean()
+    denominator = float(np.sum(r ** 2))
+    r1 = float(np.sum(r[1:] * r[:-1]) / denominator) if r.size > 2 and denominator > 0 else 0.0
+    kept = min(max(r1, 0.0), 0.999)
+    return float(min(max(r.size * (1.0 - kept) / (1.0 + kept), 2.0), r.size)), r1
 
 
 def scan_p(t, depth, freq, ramp_time, p_values=P_VALUES, t_end=None, level=0.95):
@@ -295,20 +324,22 @@ def scan_p(t, depth, freq, ramp_time, p_values=P_VALUES, t_end=None, level=0.95)
     dict
         ``p`` (the grid), ``ssr`` (m^2 per p, NaN where the fit failed),
         ``best_p``, ``p_lo`` and ``p_hi`` (the ends of the grid's p whose
-        ``n_cycles ln(ssr / ssr_min)`` stays within the chi-square(1)
-        quantile: the likelihood-ratio interval for residuals taken as
-        independent and normal), ``at_edge`` ("low", "high", "both" or ""
-        where the interval reaches an end of the grid: the data do not bound
-        p there), ``n_cycles``, ``reason`` (why there is no p, else "") and
-        ``caveat``.
+        ``n_eff ln(ssr / ssr_min)`` stays within the chi-square(1)
+        quantile: the likelihood-ratio interval for normal residuals, with
+        the cycles counted as ``n_eff`` independent ones,
+        :func:`effective_count` of the best fit's residuals), ``at_edge``
+        ("low", "high", "both" or "" where the interval reaches an end of the
+        grid: the data do not bound p there), ``n_cycles``, ``n_eff``,
+        ``lag1`` (the residuals' lag-1 autocorrelation), ``reason`` (why
+        there is no p, else "") and ``caveat``.
     """
     p_values = np.asarray(p_values, dtype=float)
     fits = [fit_from_start(t, depth, freq, ramp_time, p=p, t_end=t_end) for p in p_values]
     ssr = np.array([f["ssr"] if f["success"] else np.nan for f in fits])
     nan = float("nan")
-    out = dict(p=p_values, ssr=ssr, best_p=nan, p_lo=nan, p_hi=nan, at_edge="", n_cycles=0,
-               caveat="the interval takes successive cycle means as independent; where the model misses "
-                      "the creep they are not, and the interval is too narrow")
+    out = dict(p=p_values, ssr=ssr, best_p=nan, p_lo=nan, p_hi=nan, at_edge="", n_cycles=0, n_eff=nan, lag1=nan,
+               caveat="the cycles count as an AR(1) series' effective number; a correlation longer than one "
+                      "cycle would still make the interval too narrow")
     if not np.isfinite(ssr).any():
         out["reason"] = fits[0]["reason"] or "no p could be fitted"
         return out
@@ -318,9 +349,10 @@ def scan_p(t, depth, freq, ramp_time, p_values=P_VALUES, t_end=None, level=0.95)
         out.update(best_p=float(p_values[i]), p_lo=float(p_values[i]), p_hi=float(p_values[i]), n_cycles=n_cyc,
                    reason="an exact fit: no residual to bound p with")
         return out
-    inside = np.isfinite(ssr) & (n_cyc * np.log(ssr / ssr[i]) <= chi2.ppf(level, 1))
+    n_eff, lag1 = effective_count(fits[i]["residuals"])
+    inside = np.isfinite(ssr) & (n_eff * np.log(ssr / ssr[i]) <= chi2.ppf(level, 1))
     lo, hi = p_values[inside].min(), p_values[inside].max()
     edge = ("low" if lo == p_values.min() else "") + ("high" if hi == p_values.max() else "")
-    out.update(best_p=float(p_values[i]), p_lo=float(lo), p_hi=float(hi), n_cycles=n_cyc,
+    out.update(best_p=float(p_values[i]), p_lo=float(lo), p_hi=float(hi), n_cycles=n_cyc, n_eff=n_eff, lag1=lag1,
                at_edge="both" if edge == "lowhigh" else edge, reason="")
     return out

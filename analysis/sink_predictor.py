@@ -1,14 +1,17 @@
-"""A sinking model that predicts h(t) at a Gamma it was not fitted on.
+"""A sinking model that predicts h(t) at a Gamma it was not fitted on: phenomenological, after the paper's Eq. 1.
 
-The paper's model has two parts.  Eq. 1 sets how deep the bed is
-fluidized, ``h_f = alpha (Gamma - Gamma*)`` above the onset Gamma*, and
-Eq. 9 sinks the body towards its equilibrium depth at a rate the bed's
-viscosity sets.  A body cannot sink past the fluidized layer, and in a
-deep layer it stops where the buoyancy holds it, so its equilibrium depth
-is ``h_eq(Gamma) = min(alpha (Gamma - Gamma*), h_max)`` (0 below Gamma*).
-The rate is ``lam(Gamma) = c Gamma**n`` (1/s): the fluidity as a power of
-the shaking, as in :mod:`analysis.sink_fit`.  With p = 0 (the paper's
-choice after Eq. 12) the depth follows::
+The paper's Eq. 1 sets how deep the bed is fluidized, ``h_f = alpha (Gamma
+- Gamma*)`` above the onset Gamma*.  The runs' own fits from the start of
+the shaking (:mod:`analysis.sink_fit`) show the final depth rising with
+Gamma and then holding at a plateau, while the rate changes little.  Eq. 9
+does not give that: at p = 0 its equilibrium is the isostatic depth, which
+does not depend on Gamma and is about H here, not the plateau's 0.6 H.
+So the predictor is a relaxation towards an equilibrium depth that is the
+fluidized layer's up to an empirical plateau,
+``h_eq(Gamma) = min(alpha (Gamma - Gamma*), h_max)`` (0 below Gamma*).
+h_max is measured, not derived: it is what holds the body above its
+isostatic depth (the bed's yield or friction; not resolved here).  The rate
+is ``lam(Gamma) = c Gamma**n`` (1/s).  The depth follows::
 
     dh/dt = lam(Gamma(t)) * (h_eq(Gamma(t)) - h)      while h < h_eq, else 0
 
@@ -17,8 +20,12 @@ the ramp's early, shallow layer is passed.  Five constants per intruder
 (alpha, Gamma*, h_max, c, n) are fitted to every cycle mean of the
 training runs together (:func:`fit`); :func:`predict_depth` then needs
 only Gamma, the ramp and the times, the inputs of a run.
-:func:`leave_one_gamma_out` holds each Gamma out in turn and states the
-error against the seeds' own spread.
+:func:`leave_one_gamma_out` holds each Gamma out in turn, states the
+error against the seeds' own scatter and the standard error of their
+mean, and against a baseline without a model: the neighbouring Gamma's
+measured curves, interpolated in Gamma (extrapolated linearly at the
+ends).  The form (the cap) was chosen after the fits of every Gamma had
+been seen, so the held-out scores test the constants, not the form.
 
 A toppled body is not sinking: each run is used up to the first time it
 turned past the topple angle (its ``t_end``), and the final depths compared
@@ -188,20 +195,80 @@ def final_depth(run):
     return float("nan") if run.toppled else float(np.mean(run.mean[-FINAL_CYCLES:]))
 
 
-def _interpolated_final(runs, gamma):
-    """The runs' seed-mean final depth interpolated linearly in Gamma at ``gamma`` (m; nearest outside)."""
-    finals = {}
-    for r in runs:
-        finals.setdefault(r.gamma, []).append(final_depth(r))
-    known = sorted((g, np.nanmean(v)) for g, v in finals.items() if np.isfinite(v).any())
-    if not known:
+def _cycle_index(run):
+    """Each cycle mean's index in the record (cycle k is [k/f, (k+1)/f))."""
+    return np.round(run.mid * run.freq - 0.5).astype(int)
+
+
+def cell_curves(runs):
+    """Per Gamma, the seeds' cycle means on one cycle index: {Gamma: (n_cycles, n_seeds) array, NaN where cut}."""
+    out = {}
+    for gamma in sorted(set(r.gamma for r in runs)):
+        cell = [r for r in runs if r.gamma == gamma]
+        length = max(int(_cycle_index(r).max()) + 1 for r in cell)
+        table = np.full((length, len(cell)), np.nan)
+        for j, r in enumerate(cell):
+            table[_cycle_index(r), j] = r.mean
+        out[gamma] = table
+    return out
+
+
+def seed_scatter(table):
+    """The seeds' standard deviation about their cell mean, pooled over the cycles (m; NaN without 2 seeds).
+
+    A model that gave the cell's true mean curve would miss each seed by
+    this much (rms): the benchmark of :func:`leave_one_gamma_out`'s
+    ``curve_rms``.
+    """
+    counts = np.sum(np.isfinite(table), axis=1)
+    rows = counts >= 2
+    if not rows.any():
         return float("nan")
-    g, v = zip(*known)
-    return float(np.interp(gamma, g, v))
+    deviations = table[rows] - np.nanmean(table[rows], axis=1, keepdims=True)
+    return float(np.sqrt(np.nansum(deviations ** 2) / np.sum(counts[rows] - 1)))
+
+
+def _line_in_gamma(known, gamma):
+    """Linear interpolation in Gamma, and linear extrapolation from the two nearest outside (clipped at 0)."""
+    g, v = (np.asarray(x, dtype=float) for x in zip(*known))
+    if g.size == 1:
+        return float(v[0])
+    if g[0] <= gamma <= g[-1]:
+        return float(np.interp(gamma, g, v))
+    pair = slice(0, 2) if gamma < g[0] else slice(-2, None)
+    slope = (v[pair][1] - v[pair][0]) / (g[pair][1] - g[pair][0])
+    return float(max(0.0, v[pair][0] + slope * (gamma - g[pair][0])))
+
+
+def baseline_curve(curves, gamma, length):
+    """The baseline a predictor must beat: the other Gamma's seed-mean curves, cycle by cycle, linear in Gamma.
+
+    Parameters
+    ----------
+    curves : dict
+        :func:`cell_curves` of the training runs.
+    gamma : float
+        The held-out Gamma.
+    length : int
+        Cycles to give.
+
+    Returns
+    -------
+    numpy.ndarray
+        One value per cycle (m), from the Gamma with a seed still standing
+        at that cycle; NaN where fewer than one has.
+    """
+    out = np.full(length, np.nan)
+    for c in range(length):
+        known = [(g, float(np.nanmean(t[c]))) for g, t in sorted(curves.items())
+                 if c < t.shape[0] and np.isfinite(t[c]).any()]
+        if known:
+            out[c] = _line_in_gamma(known, gamma)
+    return out
 
 
 def leave_one_gamma_out(runs):
-    """Hold each Gamma out, fit on the others, predict the held-out runs.
+    """Hold each Gamma out, fit on the others, predict the held-out runs, and score it against a baseline.
 
     Parameters
     ----------
@@ -211,21 +278,30 @@ def leave_one_gamma_out(runs):
     Returns
     -------
     list of dict
-        One per held-out Gamma: ``gamma``, ``seeds`` (runs), ``toppled``
-        (of them), ``constants`` (fitted without it), ``predicted_final``
-        (m, the prediction at the record's end), ``measured_final`` (mean
-        over the seeds that did not topple, m), ``seed_sd`` (their standard
-        deviation, m; NaN with fewer than 2), ``error`` (predicted -
-        measured, m), ``curve_rms`` (m: the prediction against each seed's
-        cycle means, up to its topple, pooled) and ``seed_rms`` (m: each
-        seed against the other seeds' mean at the same cycles, pooled: the
-        error a perfect model of the mean would still make); and the baseline
-        a model must beat, ``baseline_final`` (m: the training Gamma's
-        measured finals interpolated linearly in Gamma, the nearest one
-        outside their range) and ``baseline_error``.
+        One per held-out Gamma:
+
+        - ``gamma``, ``seeds`` (runs), ``toppled`` (of them), ``standing``
+          (the others), ``inside`` (whether the Gamma lies between trained
+          ones: else the prediction extrapolates), ``constants`` (fitted
+          without it);
+        - ``predicted_final`` (m, the prediction's mean over the record's
+          last :data:`FINAL_CYCLES` cycles), ``measured_final`` (the standing
+          seeds' mean of :func:`final_depth`), ``seed_sd`` (their standard
+          deviation), ``error`` (predicted - measured) and ``z`` (the error
+          over the standard error of the measured mean, NaN with fewer than
+          2 standing seeds);
+        - ``curve_rms`` (m: the prediction against every seed's cycle
+          means, up to its topple, pooled) and ``seed_scatter`` (m:
+          :func:`seed_scatter`, what ``curve_rms`` would be for a model of
+          the true mean curve);
+        - the baseline's ``baseline_final``, ``baseline_error`` and
+          ``baseline_curve_rms`` (:func:`baseline_curve`; its final from the
+          same last cycles).
     """
+    curves = cell_curves(runs)
     rows = []
-    for gamma in sorted(set(r.gamma for r in runs)):
+    gammas = sorted(curves)
+    for gamma in gammas:
         held = [r for r in runs if r.gamma == gamma]
         trained = fit([r for r in runs if r.gamma != gamma])
         k = trained["constants"]
@@ -234,22 +310,20 @@ def leave_one_gamma_out(runs):
         finals = np.array([final_depth(r) for r in held])
         standing = finals[np.isfinite(finals)]
         curve_err = np.concatenate([predict_cycles(r, k) - r.mean for r in held])
-        seed_err = []
-        for i, r in enumerate(held):
-            others = [o for j, o in enumerate(held) if j != i]
-            for m, v in zip(r.mid, r.mean):
-                vals = [o.mean[np.argmin(np.abs(o.mid - m))] for o in others if np.min(np.abs(o.mid - m)) < 1e-6]
-                if vals:
-                    seed_err.append(v - np.mean(vals))
+        base = baseline_curve(dict((g, t) for g, t in curves.items() if g != gamma), gamma, curves[gamma].shape[0])
+        base_err = np.concatenate([base[_cycle_index(r)] - r.mean for r in held])
         measured = float(np.mean(standing)) if standing.size else float("nan")
-        baseline = _interpolated_final([r for r in runs if r.gamma != gamma], gamma)
+        sd = float(np.std(standing, ddof=1)) if standing.size > 1 else float("nan")
+        final = float(np.mean(predicted[-FINAL_CYCLES:]))
+        base_final = float(np.mean(base[-FINAL_CYCLES:]))
         rows.append(OrderedDict([
             ("gamma", gamma), ("seeds", len(held)), ("toppled", int(sum(r.toppled for r in held))),
-            ("constants", k), ("predicted_final", float(predicted[-1])), ("measured_final", measured),
-            ("seed_sd", float(np.std(standing, ddof=1)) if standing.size > 1 else float("nan")),
-            ("error", float(predicted[-1]) - measured),
-            ("curve_rms", float(np.sqrt(np.mean(curve_err ** 2)))),
-            ("seed_rms", float(np.sqrt(np.mean(np.square(seed_err)))) if seed_err else float("nan")),
-            ("baseline_final", baseline), ("baseline_error", baseline - measured),
+            ("standing", int(standing.size)), ("inside", bool(gammas[0] < gamma < gammas[-1])), ("constants", k),
+            ("predicted_final", final), ("measured_final", measured), ("seed_sd", sd),
+            ("error", final - measured), ("z", (final - measured) / (sd / np.sqrt(standing.size))
+                                          if standing.size > 1 and sd > 0 else float("nan")),
+            ("curve_rms", float(np.sqrt(np.mean(curve_err ** 2)))), ("seed_scatter", seed_scatter(curves[gamma])),
+            ("baseline_final", base_final), ("baseline_error", base_final - measured),
+            ("baseline_curve_rms", float(np.sqrt(np.nanmean(base_err ** 2)))),
         ]))
     return rows

@@ -25,8 +25,8 @@ MIN_GAMMAS = 4
 def _panel_title(gamma, row):
     if not np.isfinite(row["error"]):
         return "Γ = %g: every seed toppled" % gamma
-    spread = "" if not np.isfinite(row["seed_sd"]) else ", seeds' sd %.1f" % (1e3 * row["seed_sd"])
-    return "Γ = %g: error %+.1f mm%s" % (gamma, 1e3 * row["error"], spread)
+    z = "" if not np.isfinite(row["z"]) else ", z %+.1f" % row["z"]
+    return "Γ = %g: error %+.1f mm%s (%d standing)" % (gamma, 1e3 * row["error"], z, row["standing"])
 
 
 def draw_sink_prediction(study, summary, store_dir):
@@ -56,6 +56,7 @@ def draw_sink_prediction(study, summary, store_dir):
             have = sorted(set(run.gamma for run in runs))
             rows = dict((row["gamma"], row) for row in sink_predictor.leave_one_gamma_out(runs)) \
                 if len(have) >= MIN_GAMMAS else {}
+            curves = sink_predictor.cell_curves(runs) if runs else {}
             for c, gamma in enumerate(gammas):
                 ax = axes[r, c]
                 held = [run for run in runs if run.gamma == float(gamma)]
@@ -71,6 +72,10 @@ def draw_sink_prediction(study, summary, store_dir):
                 t = np.r_[0.0, longest.mid]
                 ax.plot(t, 1e3 * sink_predictor.predict_depth(t, float(gamma), longest.ramp_time, row["constants"]),
                         "--", color="k", lw=1.6, label="predicted (fitted without this Γ)")
+                others = dict((g, v) for g, v in curves.items() if g != float(gamma))
+                base = sink_predictor.baseline_curve(others, float(gamma), curves[float(gamma)].shape[0])
+                ax.plot((np.arange(base.size) + 0.5) / longest.freq, 1e3 * base, ":", color="0.35", lw=1.2,
+                        label="baseline (the other Γ, interpolated)")
                 ax.set_title(_panel_title(float(gamma), row), fontsize="small")
                 if c == 0:
                     ax.set_ylabel("%s: depth h (mm)" % data.intruder_name(intruder))

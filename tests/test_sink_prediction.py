@@ -84,6 +84,21 @@ def test_fit_stops_where_the_body_toppled():
     assert not whole["success"] and "does not saturate" in whole["reason"]
 
 
+def test_effective_count_of_correlated_residuals():
+    # white noise keeps (nearly) its count; an AR(1) series of phi = 0.6 counts about n (1 - 0.6) / (1 + 0.6)
+    rng = np.random.default_rng(1)
+    white = rng.standard_normal(4000)
+    n_white, r_white = sink_fit.effective_count(white)
+    assert abs(r_white) < 0.05 and n_white > 3600
+    ar = np.zeros(4000)
+    for i in range(1, ar.size):
+        ar[i] = 0.6 * ar[i - 1] + white[i]
+    n_ar, r_ar = sink_fit.effective_count(ar)
+    assert r_ar == pytest.approx(0.6, abs=0.05) and n_ar == pytest.approx(4000 * 0.4 / 1.6, rel=0.15)
+    # an anticorrelated series counts as many as it has, never more
+    assert sink_fit.effective_count([1.0, -1.0] * 10)[0] == 20
+
+
 def test_scan_p_bounds_p_where_the_data_do():
     # p = 0 with little noise: the interval holds 0 and leaves 1 out
     h0 = sink_fit.model_depth(T, 0.02, 1.0, 0.0, 1.0, 1.0)
@@ -96,6 +111,7 @@ def test_scan_p_bounds_p_where_the_data_do():
     # noise as large as the difference between the curves: p is not bounded ("indifferent")
     s_noisy = sink_fit.scan_p(T, _record(h0, noise=3e-3, seed=3), FREQ, 1.0)
     assert s_noisy["at_edge"] == "both"
+    assert s0["n_eff"] <= s0["n_cycles"] and np.isfinite(s0["lag1"])
     # a run that does not sink says so
     none = sink_fit.scan_p(T, _record(np.zeros_like(T)), FREQ, 1.0)
     assert np.isnan(none["best_p"]) and "no net sinking" in none["reason"]
@@ -145,9 +161,19 @@ def test_predictor_fits_the_constants_back_and_predicts_held_out_gamma():
     assert [r["gamma"] for r in rows] == [0.1, 0.2, 0.3, 0.5, 0.75, 1.0]
     for r in rows:
         assert abs(r["error"]) < 1.5e-3, r["gamma"]
-        assert r["curve_rms"] < 2 * r["seed_rms"] + 0.2e-3
+        assert r["curve_rms"] < 2 * r["seed_scatter"] + 0.2e-3 and r["baseline_curve_rms"] > 0
     with pytest.raises(ValueError, match="at least 3"):
         sink_predictor.fit([r for r in runs if r.gamma in (0.1, 0.2)])
+
+
+def test_the_baseline_interpolates_and_extrapolates_in_gamma():
+    curves = {0.2: np.array([[1.0, 3.0], [2.0, 4.0]]), 0.4: np.array([[3.0, 5.0], [np.nan, 6.0]])}
+    # cycle 0: means 2 and 4 at 0.2 and 0.4; cycle 1: 3 and 6
+    assert sink_predictor.baseline_curve(curves, 0.3, 2) == pytest.approx([3.0, 4.5])
+    assert sink_predictor.baseline_curve(curves, 0.6, 2) == pytest.approx([6.0, 9.0])   # linear beyond the last
+    assert sink_predictor.baseline_curve(curves, 0.0, 2) == pytest.approx([0.0, 0.0])   # clipped at 0
+    # the seeds' scatter about their mean, pooled: cycle 0 (1, 3), cycle 1 (2, 4): sqrt((1 + 1 + 1 + 1) / 2)
+    assert sink_predictor.seed_scatter(curves[0.2]) == pytest.approx(np.sqrt(2.0))
 
 
 def test_predictor_leaves_toppled_seeds_out_of_the_final_depth():
@@ -155,7 +181,7 @@ def test_predictor_leaves_toppled_seeds_out_of_the_final_depth():
     runs[-1] = runs[-1]._replace(toppled=True)
     rows = sink_predictor.leave_one_gamma_out(runs)
     last = rows[-1]
-    assert last["toppled"] == 1 and np.isnan(last["seed_sd"])
+    assert last["toppled"] == 1 and last["standing"] == 1 and np.isnan(last["seed_sd"]) and np.isnan(last["z"])
     assert last["measured_final"] == pytest.approx(sink_predictor.final_depth(runs[-2]))
 
 

@@ -805,20 +805,30 @@ def test_sink_prediction_numbers_in_the_docs_are_the_claims():
     with open(os.path.join(VALIDATION, "sink-prediction", "claims.txt"), encoding="utf-8") as f:
         claims = f.read()
     with open(os.path.join(os.path.dirname(VALIDATION), "docs", "validation.md"), encoding="utf-8") as f:
-        docs = f.read().split("### 0.8 ", 1)[1].split("## The archives", 1)[0]
-    pairs = [("runs with a p: 40 of 40; best p = 0 in 29, = 1 in 9", ("40 of 40", "29", "in 9")),
-             ("(indifferent): 20; leaves out p = 1: 17", ("in 20", "in 17")),
-             ("Gamma >= 1: 10 with a p, indifferent 8", ("8 of 10",)),
+        # the section's text with its line breaks as spaces
+        docs = " ".join(f.read().split("### 0.8 ", 1)[1].split("## The archives", 1)[0].split())
+    pairs = [("runs with a p: 40 of 40; best p = 0 in 29", ("40 of 40",)),
+             ("autocorrelation: median 0.38", ("median 0.38",)),
+             ("Gamma <= 1: 35 with a p; interval holds all of [0, 1] (indifferent) in 31, leaves out p = 1 in 3, "
+              "p = 0 in 1", ("31 of 35", "p = 1 in 3 and p = 0 in 1")),
+             ("Gamma <= 1: 30 with a p; interval holds all of [0, 1] (indifferent) in 24", ("24 of 30",)),
+             ("Gamma = 1.3: 5 with a p; interval holds all of [0, 1] (indifferent) in 5, leaves out p = 1 in 0, "
+              "p = 0 in 0; best p = 0 in 4", ("5 of 5", "0 in 4 of 5")),
              ("runs with a p: 31 of 40", ("31 of 40",)),
-             ("no p (8): fewer than 6 whole cycles", ("(8)",)),
+             ("no p (8): fewer than 6 whole cycles", ("8 had fewer than 6",)),
              ("alpha 50.3 mm per unit Gamma, Gamma* 0.027, h_max 23.6 mm, c 1.66 1/s, n 0.01",
               ("50.3 mm", "0.027", "23.6 mm", "1.66 /s", "n 0.01")),
-             ("within one seed sd: 6 of 8 held-out Gamma; smaller than the baseline's: 4 of 8; median |error| 1.2 mm "
-              "(baseline 1.6 mm); curve rms / seeds' rms: median 1.00, range 0.83-1.25",
-              ("6 of 8", "4 of 8", "1.2 against 1.6 mm", "median of 1.00", "0.83–1.25")),
-             ("smaller than the baseline's: 5 of 6", ("5 of 6",)),
-             ("0.75      5     3          23.4          26.0        0.8    -2.7", ("−2.7", "0.8")),
-             ("1         5     1          23.9          26.7        1.0    -2.8", ("−2.8", "1.0 mm"))]
+             ("inside (6 Gamma): |z| <= 2 in 3 of 6; final |error| below the baseline's in 2 of 6 (median 1.9 "
+              "against 1.5 mm); curve rms below the baseline's in 2 of 6 (median 2.3 against 2.2 mm); curve rms "
+              "over the seeds' scatter: median 1.22",
+              ("3 of the 6", "2 of 6 (median 1.9 against 1.5 mm)", "2 of 6 (median 2.3 against 2.2 mm)",
+               "median 1.22")),
+             ("at the ends (2 Gamma): |z| <= 2 in 2 of 2; final |error| below the baseline's in 2 of 2 (median 0.8 "
+              "against 2.6 mm)", ("2 of 2, median 0.8 against 2.6 mm",)),
+             ("0.75      2/5               23.4          26.0        0.8    -2.7      -4.7", ("−2.7", "−4.7", "2 of 5")),
+             ("1         4/5               23.9          26.7        1.0    -2.8      -5.8", ("−2.8", "−5.8")),
+             ("0.5    5/5       23.1", ("23.1 mm at 0.5",)),
+             ("1.3    5/5       23.3     2.30        54.1", ("54.1 mm/s",))]
     for line, quoted in pairs:
         assert line in claims, line
         for q in quoted:

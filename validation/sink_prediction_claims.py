@@ -77,24 +77,32 @@ def print_fits(intruder, fits):
                  1e3 * med["rms"]))
 
 
+def _p_counts(scans):
+    """(with a p, indifferent, p = 1 left out, p = 0 left out) of a list of scans."""
+    have = [s for s in scans if np.isfinite(s["best_p"])]
+    return (len(have), sum(s["at_edge"] == "both" for s in have), sum(s["p_hi"] < 1.0 for s in have),
+            sum(s["p_lo"] > 0.0 for s in have))
+
+
 def print_p(intruder, fits):
     scans = [(g, s) for g, rows in fits.items() for _, s in rows]
     have = [(g, s) for g, s in scans if np.isfinite(s["best_p"])]
-    both = sum(s["at_edge"] == "both" for _, s in have)
-    no_one = sum(s["p_hi"] < 1.0 for _, s in have)
-    no_zero = sum(s["p_lo"] > 0.0 for _, s in have)
-    print("  %s: Eq. 12's p (grid %g..%g, %d values; %g %% profile interval)"
-          % (intruder, P_VALUES[0], P_VALUES[-1], P_VALUES.size, 95))
-    print("    runs with a p: %d of %d; best p = 0 in %d, = 1 in %d, between in %d"
+    top = max(fits)
+    print("  %s: Eq. 12's p (grid %g..%g, %d values; 95 %% profile interval, cycles counted as an AR(1) "
+          "series' effective number)" % (intruder, P_VALUES[0], P_VALUES[-1], P_VALUES.size))
+    print("    runs with a p: %d of %d; best p = 0 in %d, = 1 in %d, between in %d; residuals' lag-1 "
+          "autocorrelation: median %.2f, range %.2f to %.2f"
           % (len(have), len(scans), sum(s["best_p"] == 0.0 for _, s in have),
-             sum(s["best_p"] == 1.0 for _, s in have), sum(0.0 < s["best_p"] < 1.0 for _, s in have)))
-    print("    interval holds all of [0, 1] (indifferent): %d; leaves out p = 1: %d; leaves out p = 0: %d"
-          % (both, no_one, no_zero))
-    # the paper: indifferent for Gamma <= 1, p = 0 best at 1.24
-    high = [s for g, s in have if g >= 1.0]
-    print("    Gamma >= 1: %d with a p, indifferent %d, p = 1 left out %d, p = 0 left out %d"
-          % (len(high), sum(s["at_edge"] == "both" for s in high), sum(s["p_hi"] < 1.0 for s in high),
-             sum(s["p_lo"] > 0.0 for s in high)))
+             sum(s["best_p"] == 1.0 for _, s in have), sum(0.0 < s["best_p"] < 1.0 for _, s in have),
+             _median([s["lag1"] for _, s in have]), min(s["lag1"] for _, s in have),
+             max(s["lag1"] for _, s in have)))
+    # the paper: indifferent for Gamma <= 1, p = 0 best at its strongest shaking (1.24; here the top Gamma)
+    for label, sel in (("Gamma <= 1", [s for g, s in scans if g <= 1.0]),
+                       ("Gamma = %g" % top, [s for g, s in scans if g == top])):
+        n, both, no_one, no_zero = _p_counts(sel)
+        best_zero = sum(s["best_p"] == 0.0 for s in sel if np.isfinite(s["best_p"]))
+        print("    %s: %d with a p; interval holds all of [0, 1] (indifferent) in %d, leaves out p = 1 in %d, "
+              "p = 0 in %d; best p = 0 in %d" % (label, n, both, no_one, no_zero, best_zero))
     reasons = {}
     for _, s in scans:
         if not np.isfinite(s["best_p"]):
@@ -112,23 +120,28 @@ def print_predictor(intruder, runs):
           % (intruder, every["n_runs"], 1e3 * k["alpha"], k["gamma_star"], 1e3 * k["h_max"], k["c"], k["n"],
              1e3 * every["rms"]))
     rows = sink_predictor.leave_one_gamma_out(runs)
-    print("    held out  seeds toppled  predicted/mm  measured/mm  sd/mm  error/mm  baseline error/mm  "
-          "curve rms/mm  seeds' rms/mm")
+    print("    held out  standing/seeds  predicted/mm  measured/mm  sd/mm  error/mm  z      baseline error/mm  "
+          "curve rms/mm  baseline curve rms/mm  seeds' scatter/mm")
     for r in rows:
-        print("    %-8g  %d     %d        %6.1f        %6.1f       %4.1f   %+5.1f     %+5.1f              %4.1f"
-              "          %4.1f"
-              % (r["gamma"], r["seeds"], r["toppled"], 1e3 * r["predicted_final"], 1e3 * r["measured_final"],
-                 1e3 * r["seed_sd"], 1e3 * r["error"], 1e3 * r["baseline_error"], 1e3 * r["curve_rms"],
-                 1e3 * r["seed_rms"]))
-    judged = [r for r in rows if np.isfinite(r["error"])]
-    within = sum(abs(r["error"]) <= r["seed_sd"] for r in judged if np.isfinite(r["seed_sd"]))
-    with_sd = sum(np.isfinite(r["seed_sd"]) for r in judged)
-    better = sum(abs(r["error"]) < abs(r["baseline_error"]) for r in judged)
-    ratio = [r["curve_rms"] / r["seed_rms"] for r in rows if r["seed_rms"] > 0]
-    print("    |error| within one seed sd: %d of %d held-out Gamma; smaller than the baseline's: %d of %d; "
-          "median |error| %.1f mm (baseline %.1f mm); curve rms / seeds' rms: median %.2f, range %.2f-%.2f"
-          % (within, with_sd, better, len(judged), 1e3 * _median([abs(r["error"]) for r in judged]),
-             1e3 * _median([abs(r["baseline_error"]) for r in judged]), _median(ratio), min(ratio), max(ratio)))
+        print("    %-5g%s    %d/%d             %6.1f        %6.1f       %4.1f   %+5.1f     %+5.1f  %+5.1f              "
+              "%4.1f          %4.1f                   %4.1f"
+              % (r["gamma"], " " if r["inside"] else "*", r["standing"], r["seeds"], 1e3 * r["predicted_final"],
+                 1e3 * r["measured_final"], 1e3 * r["seed_sd"], 1e3 * r["error"], r["z"],
+                 1e3 * r["baseline_error"], 1e3 * r["curve_rms"], 1e3 * r["baseline_curve_rms"],
+                 1e3 * r["seed_scatter"]))
+    print("    (* outside the trained Gamma: extrapolated; z = error / standard error of the standing seeds' mean)")
+    for label, part in (("inside", [r for r in rows if r["inside"]]), ("at the ends", [r for r in rows if not r["inside"]])):
+        judged = [r for r in part if np.isfinite(r["error"])]
+        with_z = [r for r in judged if np.isfinite(r["z"])]
+        print("    %s (%d Gamma): |z| <= 2 in %d of %d; final |error| below the baseline's in %d of %d (median %.1f "
+              "against %.1f mm); curve rms below the baseline's in %d of %d (median %.1f against %.1f mm); curve rms "
+              "over the seeds' scatter: median %.2f"
+              % (label, len(part), sum(abs(r["z"]) <= 2 for r in with_z), len(with_z),
+                 sum(abs(r["error"]) < abs(r["baseline_error"]) for r in judged), len(judged),
+                 1e3 * _median([abs(r["error"]) for r in judged]), 1e3 * _median([abs(r["baseline_error"]) for r in judged]),
+                 sum(r["curve_rms"] < r["baseline_curve_rms"] for r in part), len(part),
+                 1e3 * _median([r["curve_rms"] for r in part]), 1e3 * _median([r["baseline_curve_rms"] for r in part]),
+                 _median([r["curve_rms"] / r["seed_scatter"] for r in part if r["seed_scatter"] > 0])))
 
 
 def main(argv=None):
@@ -145,12 +158,12 @@ def main(argv=None):
     fits = dict((i, run_fits(study, summary, i)) for i in intruders)
     for i in intruders:
         print_fits(i, fits[i])
-    print("2. Eq. 12 with every constant fitted per p (the interval takes cycle means as independent: "
-          "too narrow where the model misses the creep)")
+    print("2. Eq. 12 with every constant fitted per p")
     for i in intruders:
         print_p(i, fits[i])
-    print("3. the predictor: h_eq = min(alpha (Gamma - Gamma*), h_max), rate c Gamma**n, Gamma(t) the ramp; "
-          "final depth = the last %d cycles, toppled seeds left out" % sink_predictor.FINAL_CYCLES)
+    print("3. the predictor (phenomenological): h_eq = min(alpha (Gamma - Gamma*), h_max), rate c Gamma**n, "
+          "Gamma(t) the ramp; final depth = the last %d cycles, toppled seeds left out; the baseline: the other "
+          "Gamma's seed-mean curves, linear in Gamma" % sink_predictor.FINAL_CYCLES)
     for i in intruders:
         print_predictor(i, sink_predictor.runs_of(study, summary, i))
     return 0
