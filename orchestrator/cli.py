@@ -11,8 +11,9 @@ import textwrap
 
 from . import cost as costs
 from .machine import speed_factor
-from .executors.base import EXECUTORS, default_jobs, make_executor
+from .executors.base import default_jobs, make_executor
 from .lock import LockedError, StoreLock
+from .options import add_options
 from results_schema.errors import BadInput, SinktiltError
 from results_schema import states
 
@@ -71,30 +72,7 @@ def build_parser():
                          "xarray store (netCDF4/HDF5), analyses them and makes the figures and the report."))
     parser.add_argument("stage", nargs="?", default="all", choices=STAGES, metavar="STAGE",
                         help="one of: %s (default: all)" % ", ".join(STAGES))
-    source = parser.add_mutually_exclusive_group()
-    source.add_argument("--preset", metavar="NAME", help="a preset, presets/NAME.toml (see `run.py presets`)")
-    source.add_argument("--sweep", metavar="FILE.toml", help="your own sweep file (same format as the presets)")
-    source.add_argument("--table", metavar="FILE", help="a yade-batch table whose lines are the runs")
-    parser.add_argument("--out", metavar="DIR", help="the study directory")
-    parser.add_argument("--executor", choices=EXECUTORS, default="local",
-                        help="local: a pool of processes on this machine (default); yade-batch: YADE's batch "
-                             "runner on DIR/jobs.table; dask: a Dask cluster (--scheduler) or a LocalCluster")
-    parser.add_argument("--jobs", type=int, metavar="N",
-                        help="runs at a time, each single-threaded (default: the %d cores here)" % default_jobs())
-    parser.add_argument("--scheduler", metavar="ADDR",
-                        help="with --executor dask: address of a running Dask scheduler, e.g. tcp://head:8786 "
-                             "(default: start a LocalCluster of --jobs workers)")
-    parser.add_argument("--timeout", type=float, metavar="S", help="kill a run after S seconds (it is recorded "
-                                                                    "as failed; default: 3x the run's estimate "
-                                                                    "+ 1 min; 0: no limit)")
-    parser.add_argument("--runs", metavar="ID[,ID...]",
-                        help="sweep only these run ids (as printed for failed runs)")
-    parser.add_argument("--force", action="store_true",
-                        help="collect: rebuild study.nc even if up to date, or if it would hold fewer completed "
-                             "runs than the one there")
-    parser.add_argument("--dry-run", action="store_true",
-                        help="sweep, all: print the plan (runs done and to do, their cost and timeouts) and stop; "
-                             "nothing is run or written")
+    add_options(parser)
     parser.add_argument("--version", action="version", version=version_text())
     loudness = parser.add_mutually_exclusive_group()
     loudness.add_argument("-q", "--quiet", action="store_true", help="print only warnings and errors")

@@ -28,36 +28,10 @@ from results_schema.errors import BadInput, SinktiltError
 __all__ = ["sweep", "collect", "analyze", "figures", "figure", "figure_names", "report", "open_study",
            "open_summary", "presets", "BadInput", "SinktiltError", "__version__"]
 
-#: keyword -> the command line's option (``args`` attribute) where they differ
-_RENAMED = {"sweep_file": "sweep"}
-#: what the API sets itself
-_RESERVED = ("stage", "out", "quiet", "verbose", "version")
-
-
 def _arguments(stage, out, options):
-    """The command line's parsed arguments for ``stage`` on ``out`` with ``options``."""
-    from orchestrator.cli import build_parser
-    parser = build_parser()
-    args = parser.parse_args([stage] + (["--out", str(out)] if out is not None else []))
-    # the options' types, as the command line would convert them
-    types = dict((a.dest, a.type) for a in parser._actions if a.type in (int, float))
-    # the keywords: the options' attribute names, with --sweep spelled sweep_file
-    keywords = dict((k, k) for k in vars(args) if k not in _RESERVED and k not in _RENAMED.values())
-    keywords.update(_RENAMED)
-    for key, value in options.items():
-        if key not in keywords:
-            raise TypeError("sinktilt.%s: unknown option %r (known: %s)" % (stage, key, ", ".join(sorted(keywords))))
-        if key == "runs" and value is not None and not isinstance(value, str):
-            value = ",".join(value)
-        kind = types.get(keywords[key])
-        if kind is not None and value is not None:
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or \
-                    (kind is int and isinstance(value, float) and not value.is_integer()):
-                raise BadInput("sinktilt.%s: option %s = %r: expected %s" % (
-                    stage, key, value, "a whole number" if kind is int else "a number"))
-            value = kind(value)
-        setattr(args, keywords[key], value)
-    return args
+    """The stage's arguments from the API's keywords (:func:`orchestrator.options.stage_arguments`; no parser)."""
+    from orchestrator.options import stage_arguments
+    return stage_arguments(stage, out, options)
 
 
 def _execute(stage, out, options):

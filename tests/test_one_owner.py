@@ -7,9 +7,10 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LIBRARY = ("analysis", "figures", "orchestrator", "results_schema", "sinktilt", "yade_scripts")
 #: a run state written as a literal in code (docstrings quote them in single quotes)
 STATE_LITERAL = re.compile(r"\"(ok|failed|missing|timeout|interrupted|absent)\"")
-#: the one owner, and the one line that names another thing: coreutils' timeout program
+#: the one owner, and the lines that name another thing: coreutils' timeout program, the --timeout option
 ALLOWED = {os.path.join("results_schema", "states.py"): None,
-           os.path.join("orchestrator", "executors", "yadebatch.py"): 'find_program("timeout")'}
+           os.path.join("orchestrator", "executors", "yadebatch.py"): 'find_program("timeout")',
+           os.path.join("orchestrator", "options.py"): 'Option("timeout", "--timeout"'}
 
 
 def _library_files():
@@ -69,3 +70,18 @@ def test_the_orchestrators_store_is_a_study():
     from results_schema.study_folder import Study
     store = Store("somewhere")
     assert isinstance(store, Study) and store.summary_path.endswith(os.path.join("somewhere", "summary.nc"))
+
+
+def test_the_api_and_the_command_line_make_the_same_arguments_from_one_table():
+    """sinktilt.* fill the stages' arguments from orchestrator.options, as run.py's parser does, without argparse."""
+    from orchestrator.cli import build_parser
+    from orchestrator.options import OPTIONS, stage_arguments
+    cli = vars(build_parser().parse_args(["sweep", "--out", "d", "--sweep", "s.toml", "--jobs", "3", "--timeout",
+                                          "60", "--runs", "a,b", "--dry-run"]))
+    api = vars(stage_arguments("sweep", "d", dict(sweep_file="s.toml", jobs=3, timeout=60, runs=["a", "b"],
+                                                  dry_run=True)))
+    assert api == cli
+    assert set(api) == set(o.dest for o in OPTIONS) | {"stage", "quiet", "verbose"}
+    with open(os.path.join(REPO, "sinktilt", "__init__.py"), encoding="utf-8") as f:
+        api_source = f.read()
+    assert "argparse" not in api_source and "_actions" not in api_source
