@@ -419,7 +419,7 @@ def execute(args):
         except ValueError as err:
             raise InputProblems([str(err)])
         problems.extend(executor.preflight(store))
-    if args.stage == "table" or (executor is not None and executor.name == "yade-batch"):
+    if args.stage == "table" or (executor is not None and executor.needs_table):
         from .table import path_problems, table_problems
         if args.stage == "table":
             problems.extend(path_problems(store.root, "--out"))

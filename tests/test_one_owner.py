@@ -85,3 +85,18 @@ def test_the_api_and_the_command_line_make_the_same_arguments_from_one_table():
     with open(os.path.join(REPO, "sinktilt", "__init__.py"), encoding="utf-8") as f:
         api_source = f.read()
     assert "argparse" not in api_source and "_actions" not in api_source
+
+
+def test_every_executor_comes_from_the_one_registry():
+    from orchestrator.executors.base import EXECUTORS, REGISTRY, Executor, executor_class, make_executor
+    assert EXECUTORS == ("local", "yade-batch", "dask")
+    for name in REGISTRY:
+        cls = executor_class(name)
+        assert issubclass(cls, Executor) and cls.name == name
+        assert cls.needs_table == (name == "yade-batch")
+    assert make_executor("local", jobs=3).jobs == 3
+    batch = make_executor("yade-batch", jobs=2, timeout=30.0)
+    assert batch.timeout == 30.0 and batch.jobs == 2
+    import pytest
+    with pytest.raises(ValueError, match="unknown executor 'slurm' \\(choose from local, yade-batch, dask\\)"):
+        make_executor("slurm")

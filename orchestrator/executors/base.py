@@ -1,7 +1,18 @@
-"""The executor interface and the factory behind ``--executor``."""
+"""The executor interface, and the registry behind ``--executor``.
 
+An executor is a subclass of :class:`Executor` named in :data:`REGISTRY`
+(name -> module and class, imported only when picked: Dask's distributed
+is an extra).  It says what it needs from the options
+(:meth:`Executor.from_options`), whether it can run here at all
+(:meth:`Executor.check_available`), and whether it runs a yade-batch
+table (:attr:`Executor.needs_table`).  Adding one is a module with its
+class and one line in :data:`REGISTRY`.
+"""
+
+import importlib
 import os
 import shutil
+from collections import OrderedDict
 
 
 class Executor(object):
@@ -14,9 +25,20 @@ class Executor(object):
     """
 
     name = "base"
+    #: whether the runs go through a yade-batch table (DIR/jobs.table), whose paths and cells are checked first
+    needs_table = False
 
     def __init__(self, jobs=None):
         self.jobs = int(jobs or default_jobs())
+
+    @classmethod
+    def check_available(cls):
+        """Raise :class:`results_schema.errors.BadInput` if this executor cannot run in this install."""
+
+    @classmethod
+    def from_options(cls, jobs=None, scheduler=None, timeout=None):
+        """The executor from the command line's ``--jobs``, ``--scheduler`` and ``--timeout`` (each takes what it uses)."""
+        return cls(jobs)
 
     def preflight(self, store):
         """Problems that would stop this executor (list of str), checked before any run.
@@ -63,24 +85,25 @@ def find_program(name):
     return shutil.which(name)
 
 
+#: name -> (module, class) of every executor ``--executor`` can pick, in the order of the help
+REGISTRY = OrderedDict([
+    ("local", ("orchestrator.executors.local", "LocalExecutor")),
+    ("yade-batch", ("orchestrator.executors.yadebatch", "YadeBatchExecutor")),
+    ("dask", ("orchestrator.executors.dask_cluster", "DaskExecutor")),
+])
+EXECUTORS = tuple(REGISTRY)
+
+
+def executor_class(name):
+    """The :class:`Executor` subclass registered as ``name`` (ValueError naming the known ones otherwise)."""
+    if name not in REGISTRY:
+        raise ValueError("unknown executor %r (choose from %s)" % (name, ", ".join(EXECUTORS)))
+    module, cls = REGISTRY[name]
+    return getattr(importlib.import_module(module), cls)
+
+
 def make_executor(name, jobs=None, scheduler=None, timeout=None):
-    """Build the executor called ``name`` ('local', 'yade-batch' or 'dask')."""
-    if name == "local":
-        from .local import LocalExecutor
-        return LocalExecutor(jobs)
-    if name == "yade-batch":
-        from .yadebatch import YadeBatchExecutor
-        return YadeBatchExecutor(jobs, timeout=timeout)
-    if name == "dask":
-        try:
-            import distributed  # noqa: F401  (the cluster extra, not a dependency of the default path)
-        except ImportError:
-            from results_schema.errors import BadInput
-            raise BadInput("--executor dask needs Dask's distributed, which the default install leaves out: "
-                           "pip install 'sinktilt[cluster]' (or dask[distributed])") from None
-        from .dask_cluster import DaskExecutor
-        return DaskExecutor(jobs, scheduler=scheduler)
-    raise ValueError("unknown executor %r (choose from %s)" % (name, ", ".join(EXECUTORS)))
-
-
-EXECUTORS = ("local", "yade-batch", "dask")
+    """Build the executor registered as ``name`` from the command line's options."""
+    cls = executor_class(name)
+    cls.check_available()
+    return cls.from_options(jobs=jobs, scheduler=scheduler, timeout=timeout)

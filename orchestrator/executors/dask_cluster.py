@@ -44,6 +44,19 @@ class DaskExecutor(Executor):
 
     name = "dask"
 
+    @classmethod
+    def check_available(cls):
+        try:
+            import distributed  # noqa: F401  (the cluster extra, not a dependency of the default path)
+        except ImportError:
+            from results_schema.errors import BadInput
+            raise BadInput("--executor dask needs Dask's distributed, which the default install leaves out: "
+                           "pip install 'sinktilt[cluster]' (or dask[distributed])") from None
+
+    @classmethod
+    def from_options(cls, jobs=None, scheduler=None, timeout=None):
+        return cls(jobs, scheduler=scheduler)
+
     def __init__(self, jobs=None, scheduler=None, connect_timeout=CONNECT_TIMEOUT):
         Executor.__init__(self, jobs)
         self.scheduler = scheduler

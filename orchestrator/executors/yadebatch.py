@@ -40,6 +40,11 @@ class YadeBatchExecutor(Executor):
     """Run tasks through ``yade-batch`` on a written job table."""
 
     name = "yade-batch"
+    needs_table = True
+
+    @classmethod
+    def from_options(cls, jobs=None, scheduler=None, timeout=None):
+        return cls(jobs, timeout=timeout)
 
     def __init__(self, jobs=None, timeout=None):
         Executor.__init__(self, jobs)
