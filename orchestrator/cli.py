@@ -12,6 +12,7 @@ import textwrap
 from . import cost as costs
 from .machine import speed_factor
 from .executors.base import default_jobs, make_executor
+from . import stage_stamps
 from .lock import LockedError, StoreLock
 from .options import add_options
 from results_schema.errors import BadInput, SinktiltError
@@ -460,8 +461,13 @@ def _run_stages(args, sweep, store, executor, only):
             from .collect import collect
             collect(store, sweep, say=say, force=args.force, warn=warn)
             results[stage] = store.study_path
+        elif not args.force and stage_stamps.up_to_date(store, stage):
+            say("%s: up to date (its inputs and code are unchanged since it ran; --force redoes it)" % stage)
+            results[stage] = stage_stamps.outputs(store, stage)
         else:
+            stage_stamps.forget(store, stage)
             results[stage] = stage_external(stage, store.root)
+            stage_stamps.record(store, stage)
     return status, results
 
 

@@ -68,7 +68,8 @@ def _options():
                "0: no limit)", "S"),
         Option("runs", "--runs", list, "sweep only these run ids (as printed for failed runs)", "ID[,ID...]"),
         Option("force", "--force", bool, "collect: rebuild study.nc even if up to date, or if it would hold fewer "
-                                         "completed runs than the one there", default=False),
+                                         "completed runs than the one there; analyze, figures, report: redo them "
+                                         "even if their inputs are unchanged", default=False),
         Option("dry_run", "--dry-run", bool, "sweep, all: print the plan (runs done and to do, their cost and "
                                              "timeouts) and stop; nothing is run or written", default=False),
     )

@@ -14,6 +14,7 @@
     DIR/sweep.json           the sweep this directory holds
     DIR/journal.jsonl        start, end and outcome of every run
     DIR/failures.json        the failed runs of the last sweep
+    DIR/stages.json          what analyze, figures and report last read (to skip them when unchanged)
     DIR/jobs.table           yade-batch job table
     DIR/.lock                held by the orchestrator working on DIR
 
@@ -37,6 +38,8 @@ SNAPSHOT_DIR = "snapshots"
 SWEEP_FILE = "sweep.json"
 JOURNAL_FILE = "journal.jsonl"
 FAILURES_FILE = "failures.json"
+#: the fingerprints of the analysis stages' inputs (orchestrator/stage_stamps.py); a cache, not archived
+STAGES_FILE = "stages.json"
 #: what an archive of a campaign keeps (validation/archive.py); the snapshots and the PDFs are rebuilt
 ARCHIVED = (STUDY_FILE, SUMMARY_FILE, SUMMARY_CSV, REPORT_MD, REPORT_HTML, SWEEP_FILE, JOURNAL_FILE, FAILURES_FILE,
             FIGURE_DIR)
@@ -67,6 +70,7 @@ class Study(object):
         self.sweep_path = os.path.join(self.root, SWEEP_FILE)
         self.journal_path = os.path.join(self.root, JOURNAL_FILE)
         self.failures_path = os.path.join(self.root, FAILURES_FILE)
+        self.stages_path = os.path.join(self.root, STAGES_FILE)
         self.table_path = os.path.join(self.root, "jobs.table")
         self.lock_path = os.path.join(self.root, ".lock")
 

@@ -1,0 +1,112 @@
+"""Skip an analysis stage whose inputs are unchanged since it last ran, as the sweep skips finished runs.
+
+After ``analyze``, ``figures`` or ``report`` succeeds, ``DIR/stages.json``
+keeps a fingerprint of what it read: the content of its input files and
+the source of the code that made it.  Run again, the stage is skipped when
+its outputs are there and the fingerprint is the same; ``--force`` redoes
+it.
+
+=========  ======================================  =======================================
+stage      inputs                                  outputs that must exist
+=========  ======================================  =======================================
+analyze    study.nc; analysis/, results_schema/    summary.nc
+figures    study.nc, summary.nc, snapshots/;       figures/ (every figure's PNG)
+           figures/, analysis/, results_schema/
+report     study.nc, summary.nc, figures/*.png;    report.md, report.html
+           figures/, analysis/, results_schema/
+=========  ======================================  =======================================
+"""
+
+import glob
+import hashlib
+import json
+import os
+
+from .atomic import write_json
+
+_PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+#: each stage's code: the packages whose source its output depends on
+CODE = {"analyze": ("analysis", "results_schema"),
+        "figures": ("figures", "analysis", "results_schema"),
+        "report": ("figures", "analysis", "results_schema")}
+
+
+def _inputs(store, stage):
+    """The input files of ``stage`` in ``store``, sorted."""
+    files = [store.study_path]
+    if stage in ("figures", "report"):
+        files.append(store.summary_path)
+    if stage == "figures":
+        files += sorted(glob.glob(os.path.join(store.snapshots_dir, "*.nc")))
+    if stage == "report":
+        files += sorted(glob.glob(os.path.join(store.figures_dir, "*.png")))
+    return files
+
+
+def _outputs_present(store, stage):
+    if stage == "analyze":
+        return os.path.exists(store.summary_path)
+    if stage == "figures":
+        from figures import figure_names
+        return all(os.path.exists(os.path.join(store.figures_dir, name + ".png")) for name in figure_names())
+    return os.path.exists(store.report_md_path) and os.path.exists(store.report_html_path)
+
+
+def outputs(store, stage):
+    """What ``stage`` returns when it runs: summary.nc's path, the figures' files, report.md's path."""
+    if stage == "analyze":
+        return store.summary_path
+    if stage == "figures":
+        from figures import figure_files, figure_names
+        paths = [os.path.join(store.root, f) for name in figure_names() for f in figure_files(name)]
+        return [p for p in paths if os.path.exists(p)]
+    return store.report_md_path
+
+
+def _digest_file(digest, path, label):
+    digest.update(label.encode("utf-8") + b"\0")
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+
+
+def fingerprint(store, stage):
+    """SHA-256 of ``stage``'s inputs in ``store`` and of its code's source."""
+    digest = hashlib.sha256(stage.encode("utf-8"))
+    for path in _inputs(store, stage):
+        if os.path.exists(path):
+            _digest_file(digest, path, os.path.relpath(path, store.root))
+    for package in CODE[stage]:
+        for path in sorted(glob.glob(os.path.join(_PACKAGE_ROOT, package, "**", "*.py"), recursive=True)):
+            _digest_file(digest, path, os.path.relpath(path, _PACKAGE_ROOT))
+    return digest.hexdigest()
+
+
+def _stamps(store):
+    path = store.stages_path
+    try:
+        with open(path, encoding="utf-8") as f:
+            data = json.load(f)
+        return data if isinstance(data, dict) else {}
+    except (OSError, ValueError):
+        return {}
+
+
+def up_to_date(store, stage):
+    """Whether ``stage``'s outputs are there and its inputs and code are what they were when it made them."""
+    stamp = _stamps(store).get(stage)
+    return bool(stamp) and _outputs_present(store, stage) and stamp == fingerprint(store, stage)
+
+
+def record(store, stage):
+    """Keep ``stage``'s fingerprint, after it succeeded."""
+    stamps = _stamps(store)
+    stamps[stage] = fingerprint(store, stage)
+    write_json(store.stages_path, stamps)
+
+
+def forget(store, stage):
+    """Drop ``stage``'s fingerprint (before it runs: a stage that dies half way is not up to date)."""
+    stamps = _stamps(store)
+    if stamps.pop(stage, None) is not None:
+        write_json(store.stages_path, stamps)
