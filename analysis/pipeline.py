@@ -35,6 +35,7 @@ import os
 import numpy as np
 
 from results_schema import cf, layout, netcdf, states, summary_layout
+from results_schema.atomic import atomic_path
 from results_schema.study_extras import is_design_run
 from results_schema.study_folder import Study
 from results_schema.tilt import fold_intruder_tilt, rotation_since_start
@@ -749,16 +750,6 @@ def _attributes(out, study, o, excluded):
                                      dated=False))
 
 
-def _atomic(path, write):
-    tmp = "%s.tmp%d" % (path, os.getpid())
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-
-
 def write_summary(summary, out_dir):
     """Write ``summary.nc`` (netCDF4) and ``summary.csv`` atomically.
 
@@ -782,14 +773,16 @@ def write_summary(summary, out_dir):
     """
     folder = Study(out_dir)
     nc_path, csv_path = folder.summary_path, folder.summary_csv_path
-    _atomic(nc_path, lambda p: netcdf.write_dataset(summary, p))
+    with atomic_path(nc_path) as tmp:
+        netcdf.write_dataset(summary, tmp)
     # Broadcast scalars and per-level variables onto the run rows.
     run_dims = summary["final_depth"].dims
     table = summary.drop_vars([c for c in summary.coords if summary[c].dims == ()])
     df = table.to_dataframe().reorder_levels(list(run_dims)).sort_index()
     columns = [c for c in summary_layout.SUMMARY_VARS if c in df.columns]
     columns += [c for c in df.columns if c not in columns]
-    _atomic(csv_path, lambda p: df[columns].to_csv(p, float_format="%.10g"))
+    with atomic_path(csv_path) as tmp:
+        df[columns].to_csv(tmp, float_format="%.10g")
     return nc_path
 
 

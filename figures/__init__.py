@@ -21,6 +21,7 @@ backend: the figures are plain :class:`matplotlib.figure.Figure` objects,
 which ``Figure.savefig`` writes with the canvas of the file's format.
 """
 
+import os
 import traceback
 from collections import OrderedDict
 
@@ -147,11 +148,20 @@ def make_figures(out_dir, strict=False):
         If ``study.nc`` or ``summary.nc`` is absent (the message names it).
     """
     study, summary = data.load_store(out_dir)
-    paths = []
+    paths, not_drawn = [], OrderedDict()
     for name, (title, func) in FIGURES.items():
         try:
+            fig = func(study, summary, out_dir)
+            reason = style.not_drawn_reason(fig)
+            if reason:
+                # nothing to show: listed, not saved as a placeholder; an older drawing of it is stale
+                not_drawn[name] = reason
+                for stale in figure_files(name):
+                    if os.path.exists(os.path.join(out_dir, stale)):
+                        os.remove(os.path.join(out_dir, stale))
+                continue
             # saving renders the artists: an error there is the drawing's too
-            paths += style.save(func(study, summary, out_dir), out_dir, name)
+            paths += style.save(fig, out_dir, name)
         except Exception as err:  # noqa: BLE001 -- one broken figure must not stop the others
             if strict:
                 raise
@@ -160,4 +170,7 @@ def make_figures(out_dir, strict=False):
             paths += style.missing_figure(
                 out_dir, name, title, "could not draw this figure: %s: %s (%s line %d)"
                 % (type(err).__name__, err, last.filename.rsplit("/", 1)[-1], last.lineno))
+    from results_schema.atomic import write_json
+    os.makedirs(style.figure_dir(out_dir), exist_ok=True)
+    write_json(style.not_drawn_path(out_dir), not_drawn)
     return paths

@@ -375,11 +375,15 @@ def _regime_map(whole, whole_summary):
 
 
 def _figures(out_dir):
+    from .style import read_not_drawn
     lines = ["## Figures", ""]
+    not_drawn = read_not_drawn(out_dir)
     for name, (title, _) in FIGURES.items():
         png, pdf = figure_files(name)
         lines += ["### %s" % title, ""]
-        if os.path.exists(os.path.join(out_dir, png)):
+        if name in not_drawn:
+            lines += ["Not drawn: %s." % not_drawn[name].rstrip("."), ""]
+        elif os.path.exists(os.path.join(out_dir, png)):
             lines += ["![%s](%s)" % (title, png), "", "[PDF](%s)" % pdf, ""]
         else:
             lines += ["Not generated: `%s` is missing (run `python run.py figures --out DIR`)." % png, ""]

@@ -21,7 +21,7 @@ import textwrap
 import matplotlib
 from matplotlib.figure import Figure
 
-from results_schema.study_folder import FIGURE_DIR, Study  # noqa: F401  (FIGURE_DIR: the figures' folder)
+from results_schema.study_folder import FIGURE_DIR, NOT_DRAWN_FILE, Study  # noqa: F401  (FIGURE_DIR: the figures' folder)
 
 #: One colour per intruder, used by every figure so they read together.
 INTRUDER_COLORS = {"noring": "#1f77b4", "ring": "#d62728"}
@@ -256,7 +256,34 @@ def notice_figure(title, message):
         ax.set_axis_off()
         ax.set_title(title)
         note_missing(ax, message)
+    # a figure that only says it cannot be drawn: make_figures lists it as not drawn instead of saving it
+    setattr(fig, NOTICE_ATTR, message)
     return fig
+
+
+#: Attribute of a :func:`notice_figure`: the reason it holds nothing else.
+NOTICE_ATTR = "_sinktilt_not_drawn"
+
+
+def not_drawn_reason(fig):
+    """Why ``fig`` is only a notice (:func:`notice_figure`), or '' for a figure with data."""
+    return getattr(fig, NOTICE_ATTR, "")
+
+
+def not_drawn_path(out_dir):
+    """``DIR/figures/not_drawn.json``: the figures a store's data cannot give, with why."""
+    return os.path.join(Study(out_dir).figures_dir, NOT_DRAWN_FILE)
+
+
+def read_not_drawn(out_dir):
+    """{figure name: why it was not drawn} of the last ``make_figures`` ({} if none)."""
+    import json
+    try:
+        with open(not_drawn_path(out_dir), encoding="utf-8") as f:
+            data = json.load(f)
+        return data if isinstance(data, dict) else {}
+    except (OSError, ValueError):
+        return {}
 
 
 def missing_figure(out_dir, name, title, message):

@@ -38,7 +38,7 @@ from results_schema.tilt import fold_intruder_tilt
 from results_schema.run_file import validate_run_file
 from results_schema.validate import validate
 
-from .atomic import atomic_path
+from results_schema.atomic import atomic_path
 from .journal import last_ends, now_iso, read_journal
 from .records import RunRecord
 from .sweep_spec import Sweep

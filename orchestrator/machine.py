@@ -22,7 +22,7 @@ import os
 import subprocess
 import tempfile
 
-from . import atomic
+from results_schema import atomic
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PROBE_SCRIPT = os.path.join(os.path.dirname(HERE), "yade_scripts", "speed_probe.py")

@@ -10,7 +10,8 @@ it.
 stage      inputs                                  outputs that must exist
 =========  ======================================  =======================================
 analyze    study.nc; analysis/, results_schema/    summary.nc
-figures    study.nc, summary.nc, snapshots/;       figures/ (every figure's PNG)
+figures    study.nc, summary.nc, snapshots/;       figures/ (each figure's PNG, or its reason
+                                                   in figures/not_drawn.json)
            figures/, analysis/, results_schema/
 report     study.nc, summary.nc, figures/*.png;    report.md, report.html
            figures/, analysis/, results_schema/
@@ -22,7 +23,7 @@ import hashlib
 import json
 import os
 
-from .atomic import write_json
+from results_schema.atomic import write_json
 
 _PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 #: each stage's code: the packages whose source its output depends on
@@ -48,7 +49,10 @@ def _outputs_present(store, stage):
         return os.path.exists(store.summary_path)
     if stage == "figures":
         from figures import figure_names
-        return all(os.path.exists(os.path.join(store.figures_dir, name + ".png")) for name in figure_names())
+        from figures.style import read_not_drawn
+        not_drawn = read_not_drawn(store.root)
+        return all(name in not_drawn or os.path.exists(os.path.join(store.figures_dir, name + ".png"))
+                   for name in figure_names())
     return os.path.exists(store.report_md_path) and os.path.exists(store.report_html_path)
 
 

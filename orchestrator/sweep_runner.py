@@ -20,7 +20,7 @@ from collections import OrderedDict
 
 from results_schema.run_file import validate_run_file
 
-from . import atomic
+from results_schema import atomic
 from . import cost
 from . import machine
 from .journal import Journal, last_ends, read_journal

@@ -18,7 +18,7 @@ from collections import OrderedDict
 from results_schema import parameters as P
 from results_schema.cells import CellError, evaluate_cell
 
-from . import atomic
+from results_schema import atomic
 from .sweep_spec import Sweep, SweepError, normalize_candidates
 
 #: Columns a table may have besides parameters (ignored when reading).

@@ -61,7 +61,7 @@ def write_dataset(ds, path, compress=True):
     """Write ``ds`` to ``path`` (netCDF-4) with :func:`encoding`.
 
     The callers write to a temporary name and rename it
-    (:func:`orchestrator.atomic.atomic_path`), so that a run that dies
+    (:func:`results_schema.atomic.atomic_path`), so that a run that dies
     leaves the old file or the new one.
 
     Parameters

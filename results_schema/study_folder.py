@@ -38,6 +38,8 @@ SNAPSHOT_DIR = "snapshots"
 SWEEP_FILE = "sweep.json"
 JOURNAL_FILE = "journal.jsonl"
 FAILURES_FILE = "failures.json"
+#: inside figures/: the figures the data cannot give, with why (figures.make_figures)
+NOT_DRAWN_FILE = "not_drawn.json"
 #: the fingerprints of the analysis stages' inputs (orchestrator/stage_stamps.py); a cache, not archived
 STAGES_FILE = "stages.json"
 #: what an archive of a campaign keeps (validation/archive.py); the snapshots and the PDFs are rebuilt

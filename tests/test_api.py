@@ -24,7 +24,8 @@ def test_the_api_runs_the_stages_and_returns_what_they_made(smoke_store, tmp_pat
     assert type(fig).__name__ == "Figure" and fig.axes
     assert sorted(os.listdir(out)) == before, "drawing a figure saved something"
     paths = sinktilt.figures(out)
-    assert len(paths) == 2 * len(names) and all(os.path.exists(p) for p in paths)
+    from figures.style import read_not_drawn
+    assert len(paths) == 2 * (len(names) - len(read_not_drawn(out))) and all(os.path.exists(p) for p in paths)
     assert sinktilt.report(out).endswith("report.md")
 
 

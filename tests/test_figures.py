@@ -32,7 +32,15 @@ def _digest(path):
 
 
 def _expected(out_dir):
-    return [os.path.join(out_dir, f) for name in figures.FIGURES for f in figures.figure_files(name)]
+    """The files of every figure the store's data give (the others are listed in figures/not_drawn.json)."""
+    not_drawn = style.read_not_drawn(out_dir)
+    return [os.path.join(out_dir, f) for name in figures.FIGURES if name not in not_drawn
+            for f in figures.figure_files(name)]
+
+
+def _not_drawn(out_dir, name):
+    """Why ``name`` was not drawn (b'' when it was), as bytes like _png_text."""
+    return style.read_not_drawn(out_dir).get(name, "").encode("utf-8")
 
 
 def _png_text(path):
@@ -44,6 +52,11 @@ def test_every_figure_file_exists_and_is_nonempty(figure_store):
     out_dir, paths = figure_store
     expected = _expected(out_dir)
     assert sorted(paths) == sorted(expected)
+    # every figure is drawn, or listed with why not: no placeholder is saved
+    not_drawn = style.read_not_drawn(out_dir)
+    assert set(not_drawn) | set(os.path.basename(p)[:-4] for p in expected) == set(figures.FIGURES)
+    assert all(reason for reason in not_drawn.values())
+    assert not any(os.path.exists(os.path.join(out_dir, f)) for n in not_drawn for f in figures.figure_files(n))
     for path in expected:
         assert os.path.getsize(path) > 1000, path
         with open(path, "rb") as fh:
@@ -75,14 +88,15 @@ def test_store_missing_one_intruder_still_gives_the_other_figures(tmp_path, monk
     paths = figures.make_figures(out_dir, strict=True)
     for path in _expected(out_dir):
         assert path in paths and os.path.getsize(path) > 0, path
-    # the Ring snapshot figure says it has no data; the No-ring one is drawn
-    assert b"no snapshot" in _png_text(os.path.join(out_dir, "figures", "fig05_snapshot_ring.png"))
+    # the Ring snapshot figure is not drawn, and says why; the No-ring one is drawn
+    assert b"no snapshot" in _not_drawn(out_dir, "fig05_snapshot_ring")
+    assert not os.path.exists(os.path.join(out_dir, "figures", "fig05_snapshot_ring.png"))
     assert b"no snapshot" not in _png_text(os.path.join(out_dir, "figures", "fig04_snapshot_noring.png"))
-    # a notice does not depend on where the store is either
+    # the reason does not depend on where the store is either
     again = copy_store(out_dir, str(tmp_path / "elsewhere"))
     monkeypatch.setattr(figures, "FIGURES", OrderedDict([("fig05_snapshot_ring", figures.FIGURES["fig05_snapshot_ring"])]))
-    for p2 in figures.make_figures(again, strict=True):
-        assert _digest(p2) == _digest(os.path.join(out_dir, "figures", os.path.basename(p2)))
+    assert figures.make_figures(again, strict=True) == []
+    assert _not_drawn(again, "fig05_snapshot_ring") == _not_drawn(out_dir, "fig05_snapshot_ring")
 
 
 def test_missing_summary_variables_are_said_on_the_figure(tmp_path, monkeypatch):
@@ -96,9 +110,10 @@ def test_missing_summary_variables_are_said_on_the_figure(tmp_path, monkeypatch)
     names = ("fig07_final_values", "fig08_times", "fig09_model_fits", "fig10_tilt_model")
     monkeypatch.setattr(figures, "FIGURES", OrderedDict((n, figures.FIGURES[n]) for n in names))
     paths = figures.make_figures(out_dir, strict=True)
-    assert len(paths) == 2 * len(names)
-    assert b"fit_p0_a" in _png_text(os.path.join(out_dir, "figures", "fig09_model_fits.png"))
-    assert b"fit_p0_a" in _png_text(os.path.join(out_dir, "figures", "fig10_tilt_model.png"))
+    # Figs. 9 and 10 have nothing to draw without the fits: not drawn, with why; Fig. 8 draws what it has
+    assert len(paths) == 2 * 2
+    assert b"fit_p0_a" in _not_drawn(out_dir, "fig09_model_fits")
+    assert b"fit_p0_a" in _not_drawn(out_dir, "fig10_tilt_model")
     assert b"sink_time" in _png_text(os.path.join(out_dir, "figures", "fig08_times.png"))
     # Fig. 7 still has all its data
     assert _png_text(os.path.join(out_dir, "figures", "fig07_final_values.png")) == b""
@@ -170,7 +185,7 @@ def test_with_the_synthetic_study_and_the_real_analysis(tmp_path):
     for name in ("fig06_time_series", "fig07_final_values", "fig08_times", "fig09_model_fits",
                  "fig10_tilt_model", "fig_phase_diagram"):
         assert _png_text(os.path.join(out_dir, "figures", name + ".png")) == b"", name
-    assert b"no snapshot" in _png_text(os.path.join(out_dir, "figures", "fig04_snapshot_noring.png"))
+    assert b"no snapshot" in _not_drawn(out_dir, "fig04_snapshot_noring")
 
 
 def test_smoke_store(smoke_store, tmp_path, monkeypatch):

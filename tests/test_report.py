@@ -43,11 +43,16 @@ def test_report_files_exist(written):
 def test_report_shows_every_figure_that_exists(written):
     out_dir, md, text = written
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
-    assert len(images) == len(figures.FIGURES)
+    from figures.style import read_not_drawn
+    not_drawn = read_not_drawn(out_dir)
+    # every figure is shown, or the report says why it was not drawn
+    assert len(images) + len(not_drawn) == len(figures.FIGURES)
     for rel in images:
         assert os.path.exists(os.path.join(out_dir, rel)), rel
+    for reason in not_drawn.values():
+        assert "Not drawn: %s" % reason.rstrip(".") in text
     page = _read(os.path.join(out_dir, "report.html")).decode("utf-8")
-    assert page.count("<img ") == len(figures.FIGURES)
+    assert page.count("<img ") == len(images)
 
 
 def test_report_compares_every_paper_value(written):
