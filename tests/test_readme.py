@@ -41,10 +41,11 @@ def sensitivity_study(root):
 
 def test_reading_the_results_runs_as_written(monkeypatch, tmp_path):
     blocks = python_blocks("Reading the results")
-    assert len(blocks) == 2 and "results/sensitivity/" in blocks[1]
+    assert len(blocks) == 3 and "results/sensitivity/" in blocks[1] and "validation/sensitivity/" in blocks[2]
     sensitivity = os.path.dirname(sensitivity_study(tmp_path / "sensitivity"))
     # `make run` writes results/quick; the archived default study is the same sweep
     monkeypatch.chdir(REPO)
+    spaces = []
     for code in blocks:
         code = code.replace("results/quick/", "validation/quick/").replace("results/sensitivity/",
                                                                            sensitivity + "/")
@@ -52,8 +53,12 @@ def test_reading_the_results_runs_as_written(monkeypatch, tmp_path):
         exec(compile(code, "README.md", "exec"), namespace)
         assert "ds" in namespace
         namespace["ds"].close()
-    assert list(namespace["halved"]["timestep_fraction"].values) == [0.04]
-    assert namespace["halved"].sizes["variant"] == 1
+        spaces.append(namespace)
+    # the sweep collected now, and the archive in the old layout stacked into the same view
+    for namespace in spaces[1:]:
+        assert list(namespace["halved"]["timestep_fraction"].values) == [0.04]
+        assert namespace["halved"].sizes["variant"] == 1
+    assert spaces[2]["ds"].sizes["variant"] == 6 and int((spaces[2]["ds"].status == "ok").sum()) == 16
 
 
 def test_from_python_runs_as_written(monkeypatch, tmp_path):
