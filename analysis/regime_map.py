@@ -253,8 +253,9 @@ def blocks(rows, width, member):
     return [tilt_onset.Block(width, row["aspect"] * width, feet=row["feet"], member=member) for row in rows]
 
 
-#: the immersions a model can take as its input: a column of :func:`regime_table`
-DEPTHS = ("final_immersion", "onset_immersion")
+#: the immersions a model can take as its input: a column of :func:`regime_table` (predicted_immersion:
+#: added by :func:`analysis.predicted_immersion.add_to_rows`)
+DEPTHS = ("final_immersion", "onset_immersion", "predicted_immersion")
 #: the models' input by default: the depth that decided the turn (:func:`onset_immersion`), not the final one
 MODEL_DEPTH = "onset_immersion"
 

@@ -176,8 +176,9 @@ def fit(runs):
     # start alone finds a wrong minimum in synthetic tests; the layer starts out reaching the deepest
     # sinking at the largest Gamma, at a rate of 1/s
     lower = [-np.inf, 0.0, -np.inf, -np.inf, 0.0]
-    # a rate above 100/s sinks within one cycle, which cycle means cannot tell apart; the bound keeps the ramp's sum finite
-    upper = [np.inf, gammas[-1], np.log(5.0 * deepest), np.log(100.0), 8.0]
+    # a rate above 100/s sinks within one cycle, which cycle means cannot tell apart (the bound keeps the ramp's sum
+    # finite); a layer deepening by 10 m per unit Gamma is a step, as good as any steeper one
+    upper = [np.log(10.0), gammas[-1], np.log(5.0 * deepest), np.log(100.0), 8.0]
     res = None
     for onset in (0.1 * gammas[0], 0.9 * gammas[0]):
         for n in (0.2, 1.0, 2.5):

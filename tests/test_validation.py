@@ -833,3 +833,70 @@ def test_sink_prediction_numbers_in_the_docs_are_the_claims():
         assert line in claims, line
         for q in quoted:
             assert q in docs, q
+
+
+def _regime_prediction_table():
+    """The frozen part-1 table of validation/regime-prediction/claims.txt: {(aspect, feet, Gamma): s / H per input}."""
+    with open(os.path.join(VALIDATION, "regime-prediction", "claims.txt"), encoding="utf-8") as f:
+        text = f.read()
+    table = {}
+    for line in text.split("\n1. ", 1)[1].split("\n2. ", 1)[0].splitlines()[2:]:
+        aspect, feet, gamma, *regime, onset, final, predicted = line.split()
+        left, right = (int(v) for v in feet.split(","))
+        table[(float(aspect), (left, right), float(gamma))] = dict(
+            regime=" ".join(regime), onset_immersion=float(onset), final_immersion=float(final),
+            predicted_immersion=float(predicted))
+    return text, table
+
+
+def test_regime_prediction_scores_come_from_the_frozen_immersions():
+    """Every score of the claims follows from its table, and two shapes' predictions are recomputed (issue 30)."""
+    sys.path.insert(0, VALIDATION)
+    import regime_prediction_claims as rp
+    from analysis import predicted_immersion, regime_map
+    text, table = _regime_prediction_table()
+    study, summary = _open("regime", "study"), _open("regime")
+    rows = regime_map.regime_table(study, summary)
+    assert len(rows) == len(table) == 75
+    for r in rows:
+        frozen = table[(r["aspect"], r["feet"], r["gamma"])]
+        height = regime_map.blocks([r], rp.WIDTH, rp.MEMBER)[0].total_height
+        assert (r["regime"] or "-") == frozen["regime"]
+        assert round(r["onset_immersion"] / height, 2) == frozen["onset_immersion"]
+        # the frozen prediction, to the table's precision, stands in for the 75 fits
+        r["predicted_immersion"] = frozen["predicted_immersion"] * height
+    import io
+    from contextlib import redirect_stdout
+    out = io.StringIO()
+    with redirect_stdout(out):
+        rp.print_scores(rows, 0.25)
+        rp.print_baselines(rows, 0.25)
+    # the scores printed from the frozen predictions are the claims' (rounded inputs change no regime call here)
+    assert out.getvalue() in text, out.getvalue()
+    # two shapes' predictions recomputed from the archive: the flat square and the tall two-footed body
+    predicted = predicted_immersion.predicted_immersions(study, summary, shapes=[(1.0, (0, 0)), (2.0, (2, 2))])
+    assert len(predicted) == 10
+    for (aspect, feet, gamma), value in predicted.items():
+        height = regime_map.blocks([dict(aspect=aspect, feet=feet)], rp.WIDTH, rp.MEMBER)[0].total_height
+        assert round(value / height, 2) == table[(aspect, feet, gamma)]["predicted_immersion"], (aspect, feet, gamma)
+
+
+def test_regime_prediction_numbers_in_the_docs_are_the_claims():
+    """docs/regime.md's section on the predicted immersion quotes validation/regime-prediction/claims.txt."""
+    text, table = _regime_prediction_table()
+    claims = " ".join(text.replace("/  ", "/ ").replace("  /", " /").split())
+    with open(os.path.join(os.path.dirname(VALIDATION), "docs", "regime.md"), encoding="utf-8") as f:
+        docs = " ".join(f.read().split("## The models fed with a predicted immersion", 1)[1].split("\n## ", 1)[0].split())
+    pairs = [("input predicted_immersion φ = 0.54 [0.47, 0.60]; H/W = 1: 76 / 96 %; the others: 58 / 60 %", "58 / 60 %"),
+             ("input onset_immersion φ = 0.67 [0.33, 1.00]; H/W = 1: 76 / 88 %; the others: 58 / 58 %", "58 / 58 %"),
+             ("input predicted_immersion M = 2.93 [2.93, 2.93]; H/W = 1: 76 / 84 %; the others: 60 / 84 %", "60 / 84 %"),
+             ("input onset_immersion M = 1.73 [1.70, 1.76]; H/W = 1: 76 / 80 %; the others: 66 / 90 %", "66 / 90 %"),
+             ("86 / 86 % a body topples when it floats unstable", "86 / 86 %"),
+             ("92 / 92 % a body topples when it floats unstable at its immersion, at any Gamma (the floating "
+              "diagnostic) [input onset_immersion]", "92 / 92 %")]
+    for line, quoted in pairs:
+        assert line in claims, line
+        assert quoted in docs, quoted
+    assert "M moves to 2.93" in docs
+    tall = [v["predicted_immersion"] for (aspect, _, _), v in table.items() if aspect == 2.0]
+    assert "%.2f–%.2f of the height" % (min(tall), max(tall)) in docs

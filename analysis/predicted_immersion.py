@@ -1,0 +1,98 @@
+"""The regime models' input predicted from the inputs, not measured on the outcome (issue 30).
+
+The regime models (:mod:`analysis.tilt_onset`) decide from the body's
+immersion s.  The map gives them the depth measured when most of a cell's
+seeds had tilted (:func:`analysis.regime_map.onset_immersion`), a time that
+is itself the outcome.  Here s comes from the sinking predictor instead
+(:mod:`analysis.sink_predictor`): for each shape, fitted on the shape's
+other Γ and run at this one, from the walls' ramp and Γ alone, added to
+the immersion the body had when the shaking started (the settled state, an
+input of the run, not its outcome)::
+
+    s_predicted = s(t = 0) + h_predicted(end of the record)
+
+which is where the body would be had it sunk upright.  The same Γ's runs
+are never used for its own prediction.  A shape with fewer than
+:data:`analysis.sink_predictor` needs (3 Γ to fit, 1 held out) gets none.
+"""
+
+from collections import OrderedDict
+
+import numpy as np
+
+from . import sink_predictor
+from .regime_map import run_parameters, shape_of
+from .sink_fit import depth_cycles
+
+#: the fewest Γ of a shape: three to fit the predictor, one held out
+MIN_GAMMAS = 4
+
+
+def shape_runs(study, summary):
+    """{shape: [(Run, immersion at t = 0 in m), ...]} of every included run, shape as :func:`regime_map.shape_of`."""
+    t = study["time"].values
+    out = OrderedDict()
+    for where, params in run_parameters(study):
+        shape = shape_of(params)
+        if shape is None or not int(summary["included"].isel(where)):
+            continue
+        freq = float(params["freq"])
+        depth = study["depth"].isel(where).values
+        t_end = float(summary["topple_passage_time"].isel(where))
+        mid, mean = depth_cycles(t, depth, freq, t_end)
+        if not mid.size:
+            continue
+        ramp = float(study["ramp_time"].isel(where)) if "ramp_time" in study else 0.0
+        run = sink_predictor.Run(float(params["gamma"]), int(params["seed"]), ramp, freq, mid, mean, t_end,
+                                 bool(np.isfinite(t_end)))
+        start = float(study["immersion"].isel(where).values[0])
+        out.setdefault(shape, []).append((run, start))
+    return out
+
+
+def predicted_immersions(study, summary, shapes=None):
+    """{(aspect, feet, Γ): predicted immersion (m)} of every shape with at least :data:`MIN_GAMMAS` Γ.
+
+    Parameters
+    ----------
+    study, summary : xarray.Dataset
+        A collected map and its analysis.
+    shapes : collection of (aspect, feet), optional
+        Only these shapes (all by default).
+
+    Returns
+    -------
+    OrderedDict
+        The cell's seeds' mean of s(t = 0) plus the prediction's final depth
+        (its mean over the last :data:`analysis.sink_predictor.FINAL_CYCLES`
+        cycles of the cell's longest record), the predictor fitted on the
+        shape's other Γ.
+    """
+    out = OrderedDict()
+    for shape, pairs in shape_runs(study, summary).items():
+        if shapes is not None and shape not in shapes:
+            continue
+        runs = [r for r, _ in pairs]
+        gammas = sorted(set(r.gamma for r in runs))
+        if len(gammas) < MIN_GAMMAS:
+            continue
+        for gamma in gammas:
+            constants = sink_predictor.fit([r for r in runs if r.gamma != gamma])["constants"]
+            held = [(r, s0) for r, s0 in pairs if r.gamma == gamma]
+            longest = max((r for r, _ in held), key=lambda r: r.mid.size)
+            # the whole record's cycles, not only the longest run's up to its topple
+            n_cycles = int(round((study["time"].values[-1] + 1e-9) * longest.freq))
+            cycles = sink_predictor.Run(gamma, 0, longest.ramp_time, longest.freq,
+                                        (np.arange(n_cycles) + 0.5) / longest.freq, np.zeros(n_cycles),
+                                        float("nan"), False)
+            final = float(np.mean(sink_predictor.predict_cycles(cycles, constants)[-sink_predictor.FINAL_CYCLES:]))
+            out[(shape[0], shape[1], gamma)] = float(np.mean([s0 for _, s0 in held])) + final
+    return out
+
+
+def add_to_rows(rows, study, summary):
+    """Give each :func:`regime_map.regime_table` row its ``predicted_immersion`` (NaN where there is none)."""
+    predicted = predicted_immersions(study, summary)
+    for row in rows:
+        row["predicted_immersion"] = predicted.get((row["aspect"], row["feet"], row["gamma"]), float("nan"))
+    return rows
