@@ -172,16 +172,17 @@ def fit(runs):
         k = _unpack(x)
         return np.concatenate([predict_cycles(r, k) - r.mean for r in runs])
 
-    # a few starts: the layer's onset and the ramp exponent trade off against each other, and one
-    # start alone finds a wrong minimum in synthetic tests; the layer starts out reaching the deepest
-    # sinking at the largest Gamma, at a rate of 1/s
+    # eight starts: the layer's onset and the ramp exponent trade off against each other, and the
+    # cost has several minima (one start finds a wrong one in synthetic tests; six missed paper2d's
+    # best without Gamma = 0.4 by 1.5 % in rms); the layer starts out reaching the deepest sinking at
+    # the largest Gamma, at a rate of 1/s
     lower = [-np.inf, 0.0, -np.inf, -np.inf, 0.0]
     # a rate above 100/s sinks within one cycle, which cycle means cannot tell apart (the bound keeps the ramp's sum
     # finite); a layer deepening by 10 m per unit Gamma is a step, as good as any steeper one
     upper = [np.log(10.0), gammas[-1], np.log(5.0 * deepest), np.log(100.0), 8.0]
     res = None
     for onset in (0.1 * gammas[0], 0.9 * gammas[0]):
-        for n in (0.2, 1.0, 2.5):
+        for n in (0.0, 0.2, 1.0, 2.5):
             x0 = [np.log(deepest / max(gammas[-1] - onset, 1e-3)), onset, np.log(deepest), 0.0, n]
             trial = least_squares(residuals, x0, bounds=(lower, upper), x_scale="jac", max_nfev=2000)
             if res is None or trial.cost < res.cost:
