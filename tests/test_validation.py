@@ -887,7 +887,8 @@ def test_regime_prediction_numbers_in_the_docs_are_the_claims():
     claims = " ".join(text.replace("/  ", "/ ").replace("  /", " /").split())
     with open(os.path.join(os.path.dirname(VALIDATION), "docs", "regime.md"), encoding="utf-8") as f:
         docs = " ".join(f.read().split("## The models fed with a predicted immersion", 1)[1].split("\n## ", 1)[0].split())
-    pairs = [("input predicted_immersion φ = 0.54 [0.47, 0.60]; H/W = 1: 76 / 96 %; the others: 58 / 60 %", "58 / 60 %"),
+    pairs = [("input predicted_immersion φ = 0.54 [0.47, 0.60]; H/W = 1: 76 / 96 %; the others: 58 / 62 %", "58 / 62 %"),
+             ("input final_immersion φ = 0.53 [0.46, 0.60]; H/W = 1: 76 / 96 %; the others: 58 / 60 %", "58 / 60 %"),
              ("input onset_immersion φ = 0.67 [0.33, 1.00]; H/W = 1: 76 / 88 %; the others: 58 / 58 %", "58 / 58 %"),
              ("input predicted_immersion M = 2.93 [2.93, 2.93]; H/W = 1: 76 / 84 %; the others: 60 / 84 %", "60 / 84 %"),
              ("input onset_immersion M = 1.73 [1.70, 1.76]; H/W = 1: 76 / 80 %; the others: 66 / 90 %", "66 / 90 %"),
