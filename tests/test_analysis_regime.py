@@ -108,7 +108,7 @@ def test_a_leaning_body_that_keeps_its_lean_sinks_upright_and_one_that_turns_til
     depth = 0.01 * -np.expm1(-2.0 * T)
     immersion = 1e-3 + depth
     still = analyze_run(T, depth, lean, FREQ, immersion=immersion, rotation=np.zeros(T.shape))
-    assert still["initial_tilt"] == pytest.approx(14.0) and still["final_tilt_folded"] == pytest.approx(14.0)
+    assert still["start_tilt"] == pytest.approx(14.0) and still["final_tilt_folded"] == pytest.approx(14.0)
     assert still["max_rotation"] == 0.0 and np.isnan(still["tilt_passage_time"])
     assert reg.regime(still["immersion_after_startup"], FLOOR, still["max_rotation"],
                       still["final_rotation_folded"]) == "sinks upright"

@@ -78,7 +78,9 @@ def test_smoke_sweep_collected_validated_and_selected_by_label(smoke_run):
         assert prov["parameters"]["gamma"] == 1.0 and prov["attributes"]["host"]
         assert float(ds["amplitude"].sel(gamma=1.0)) == np.float64(9.81 / (2 * np.pi * 5.0) ** 2)
         for name in ds.variables:
-            assert "units" in ds[name].attrs and ds[name].attrs["long_name"], name
+            # a quantity has units, text none (CF 1.8 section 3.1)
+            text = ds[name].dtype.kind in "OUS"
+            assert ("units" in ds[name].attrs) != text and ds[name].attrs["long_name"], name
     with netCDF4.Dataset(path) as nc:
         assert nc["tilt"].units == "degree" and nc["time"].units == "s"
         assert nc.schema_version == layout.SCHEMA_VERSION == "3"
