@@ -34,14 +34,8 @@ def _alive(pid):
 
 
 class Store(Study):
-    """A study folder the orchestrator works on (:class:`results_schema.study_folder.Study`'s paths).
-
-    Parameters
-    ----------
-    root : str
-        The study directory; made absolute so that runs started elsewhere
-        (Dask workers, yade-batch) write to the same place.
-    """
+    """A study folder the orchestrator works on: :class:`results_schema.study_folder.Study`'s paths, and the
+    housekeeping below (its constructor is the Study's)."""
 
     def write_problem(self):
         """Why the study cannot take another run file ('' if it can): full, read-only or unwritable.
