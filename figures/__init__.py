@@ -148,7 +148,7 @@ def make_figures(out_dir, strict=False):
         If ``study.nc`` or ``summary.nc`` is absent (the message names it).
     """
     study, summary = data.load_store(out_dir)
-    paths, not_drawn = [], OrderedDict()
+    paths, not_drawn, failed = [], OrderedDict(), OrderedDict()
     for name, (title, func) in FIGURES.items():
         try:
             fig = func(study, summary, out_dir)
@@ -167,10 +167,11 @@ def make_figures(out_dir, strict=False):
                 raise
             # the half-drawn figure belongs to no pyplot manager: nothing to close
             last = traceback.extract_tb(err.__traceback__)[-1]
-            paths += style.missing_figure(
-                out_dir, name, title, "could not draw this figure: %s: %s (%s line %d)"
-                % (type(err).__name__, err, last.filename.rsplit("/", 1)[-1], last.lineno))
+            failed[name] = "could not draw this figure: %s: %s (%s line %d)" % (
+                type(err).__name__, err, last.filename.rsplit("/", 1)[-1], last.lineno)
+            paths += style.missing_figure(out_dir, name, title, failed[name])
     from results_schema.atomic import write_json
     os.makedirs(style.figure_dir(out_dir), exist_ok=True)
     write_json(style.not_drawn_path(out_dir), not_drawn)
+    write_json(style.failed_path(out_dir), failed)
     return paths

@@ -20,6 +20,7 @@ from collections import OrderedDict
 import numpy as np
 
 from results_schema import states
+from results_schema.atomic import write_text
 from results_schema.study_folder import Study
 
 from . import FIGURES, data, figure_files
@@ -530,10 +531,7 @@ def render(out_dir):
 
 
 def _write(path, text):
-    tmp = path + ".tmp"
-    with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
+    write_text(path, text)
 
 
 def write_report(out_dir):

@@ -21,7 +21,7 @@ import textwrap
 import matplotlib
 from matplotlib.figure import Figure
 
-from results_schema.study_folder import FIGURE_DIR, NOT_DRAWN_FILE, Study  # noqa: F401  (FIGURE_DIR: the figures' folder)
+from results_schema.study_folder import FAILED_FILE, FIGURE_DIR, NOT_DRAWN_FILE, Study  # noqa: F401  (FIGURE_DIR: the figures' folder)
 
 #: One colour per intruder, used by every figure so they read together.
 INTRUDER_COLORS = {"noring": "#1f77b4", "ring": "#d62728"}
@@ -273,6 +273,22 @@ def not_drawn_reason(fig):
 def not_drawn_path(out_dir):
     """``DIR/figures/not_drawn.json``: the figures a store's data cannot give, with why."""
     return os.path.join(Study(out_dir).figures_dir, NOT_DRAWN_FILE)
+
+
+def failed_path(out_dir):
+    """``DIR/figures/failed.json``: the figures whose drawing raised in the last ``make_figures``, with why."""
+    return os.path.join(Study(out_dir).figures_dir, FAILED_FILE)
+
+
+def read_failed(out_dir):
+    """{figure name: the error} of the last ``make_figures`` ({} if none failed)."""
+    import json
+    try:
+        with open(failed_path(out_dir), encoding="utf-8") as f:
+            data = json.load(f)
+        return data if isinstance(data, dict) else {}
+    except (OSError, ValueError):
+        return {}
 
 
 def read_not_drawn(out_dir):

@@ -47,7 +47,7 @@ from .sweep_runner import stored_sweep
 
 #: bump when collection changes what it writes from the same inputs
 #: (3: the ``variant`` dimension, 'absent' cells, every parameter a coordinate)
-COLLECTOR_VERSION = 3
+COLLECTOR_VERSION = 4
 
 #: Every per-run variable of a study: the layout's, then those read from run attributes.
 RUN_VARS = OrderedDict(list(layout.STUDY_RUN_VARS.items()) + list(study_extras.STUDY_RUN_ATTR_VARS.items()))
@@ -289,7 +289,7 @@ def build_study(sweep, states, store=None):
         else:
             run_vars[name] = np.full(shape, np.nan)
     # every cell is no run of the sweep until a run of the sweep fills it
-    run_vars["status"][...] = layout.ABSENT
+    run_vars["status"][...] = str(layout.ABSENT)
     by_id = sweep.by_id()
     failed, missing = [], []
     for run_id, (status, data, end) in states.items():
@@ -298,7 +298,7 @@ def build_study(sweep, states, store=None):
         if extra:
             cell += (variant_of[run_id],)
         run_vars["run_id"][cell] = run_id
-        run_vars["status"][cell] = status
+        run_vars["status"][cell] = str(status)   # plain text: xarray refuses a mix of str and its subclasses
         run_vars["provenance"][cell] = provenance(record, status, data, end, store)
         if status == FAILED:
             failed.append(run_id)
@@ -588,9 +588,9 @@ def build_snapshot(data, record):
         variables[field] = (("snapshot",) + var.dims, array, var.attrs())
     coords = {
         "snapshot": ("snapshot", np.array(layout.SNAPSHOTS, dtype=object),
-                     {"units": "", "long_name": "when: start ('initial') or end ('final') of shaking"}),
+                     {"long_name": "when: start ('initial') or end ('final') of shaking"}),
         "particle": ("particle", np.arange(count, dtype="int64"), {"units": "1", "long_name": "particle index"}),
-        "xyz": ("xyz", np.array(["x", "y", "z"], dtype=object), {"units": "", "long_name": "component"}),
+        "xyz": ("xyz", np.array(["x", "y", "z"], dtype=object), {"long_name": "component"}),
     }
     params = record.params
     attrs = OrderedDict([

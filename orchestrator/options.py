@@ -68,8 +68,9 @@ def _options():
                "0: no limit)", "S"),
         Option("runs", "--runs", list, "sweep only these run ids (as printed for failed runs)", "ID[,ID...]"),
         Option("force", "--force", bool, "collect: rebuild study.nc even if up to date, or if it would hold fewer "
-                                         "completed runs than the one there; analyze, figures, report: redo them "
-                                         "even if their inputs are unchanged", default=False),
+                                         "completed runs than the one there", default=False),
+        Option("redo", "--redo", bool, "analyze, figures, report: redo them even if their inputs and code are "
+                                       "unchanged since they ran (DIR/stages.json)", default=False),
         Option("dry_run", "--dry-run", bool, "sweep, all: print the plan (runs done and to do, their cost and "
                                              "timeouts) and stop; nothing is run or written", default=False),
     )
@@ -115,9 +116,13 @@ def _checked(stage, option, value):
     if option.kind is list:
         if isinstance(value, str):
             return value
-        if isinstance(value, (list, tuple)) and all(isinstance(v, str) for v in value):
-            return ",".join(value)
-        refuse("run ids (a list of str)")
+        try:
+            ids = list(value)
+        except TypeError:
+            refuse("run ids (a list of str)")
+        if not all(isinstance(v, str) for v in ids):
+            refuse("run ids (a list of str)")
+        return ",".join(ids)
     if isinstance(value, os.PathLike):
         return os.fspath(value)
     if not isinstance(value, str):

@@ -3,8 +3,11 @@
 After ``analyze``, ``figures`` or ``report`` succeeds, ``DIR/stages.json``
 keeps a fingerprint of what it read: the content of its input files and
 the source of the code that made it.  Run again, the stage is skipped when
-its outputs are there and the fingerprint is the same; ``--force`` redoes
-it.
+its outputs are there and the fingerprint is the same; ``--redo`` redoes
+it.  The fingerprint is taken before the stage runs, so that an input or a
+source file that changes while it runs makes the next run redo it; a
+figure whose drawing failed (figures/failed.json) keeps the figures stage
+from counting as done.
 
 =========  ======================================  =======================================
 stage      inputs                                  outputs that must exist
@@ -24,12 +27,13 @@ import json
 import os
 
 from results_schema.atomic import write_json
+from results_schema.study_folder import NOT_DRAWN_FILE
 
 _PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 #: each stage's code: the packages whose source its output depends on
-CODE = {"analyze": ("analysis", "results_schema"),
-        "figures": ("figures", "analysis", "results_schema"),
-        "report": ("figures", "analysis", "results_schema")}
+CODE = {"analyze": ("analysis", "results_schema", "yade_scripts"),
+        "figures": ("figures", "analysis", "results_schema", "yade_scripts"),
+        "report": ("figures", "analysis", "results_schema", "yade_scripts")}
 
 
 def _inputs(store, stage):
@@ -41,17 +45,20 @@ def _inputs(store, stage):
         files += sorted(glob.glob(os.path.join(store.snapshots_dir, "*.nc")))
     if stage == "report":
         files += sorted(glob.glob(os.path.join(store.figures_dir, "*.png")))
+        files.append(os.path.join(store.figures_dir, NOT_DRAWN_FILE))
     return files
 
 
 def _outputs_present(store, stage):
     if stage == "analyze":
-        return os.path.exists(store.summary_path)
+        return os.path.exists(store.summary_path) and os.path.exists(store.summary_csv_path)
     if stage == "figures":
-        from figures import figure_names
-        from figures.style import read_not_drawn
+        from figures import figure_files, figure_names
+        from figures.style import read_failed, read_not_drawn
         not_drawn = read_not_drawn(store.root)
-        return all(name in not_drawn or os.path.exists(os.path.join(store.figures_dir, name + ".png"))
+        if read_failed(store.root):
+            return False
+        return all(name in not_drawn or all(os.path.exists(os.path.join(store.root, f)) for f in figure_files(name))
                    for name in figure_names())
     return os.path.exists(store.report_md_path) and os.path.exists(store.report_html_path)
 
@@ -102,10 +109,10 @@ def up_to_date(store, stage):
     return bool(stamp) and _outputs_present(store, stage) and stamp == fingerprint(store, stage)
 
 
-def record(store, stage):
-    """Keep ``stage``'s fingerprint, after it succeeded."""
+def record(store, stage, fingerprint_before):
+    """Keep ``stage``'s fingerprint as it was before the stage ran, after it succeeded."""
     stamps = _stamps(store)
-    stamps[stage] = fingerprint(store, stage)
+    stamps[stage] = fingerprint_before
     write_json(store.stages_path, stamps)
 
 

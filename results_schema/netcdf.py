@@ -18,13 +18,17 @@ import numpy as np
 
 
 def is_text(array):
-    """Whether an array holds text (numpy unicode or bytes, or objects that are all str)."""
+    """Whether an array holds text: numpy unicode or bytes, or objects of which every non-missing one is str.
+
+    A missing value (None or NaN) in an object array of text is written as
+    the empty string (a char array has no fill value here).
+    """
     kind = array.dtype.kind
     if kind in "US":
         return True
     if kind == "O":
-        flat = np.asarray(array).ravel()
-        return flat.size > 0 and all(isinstance(v, str) for v in flat[:50])
+        present = [v for v in np.asarray(array).ravel() if v is not None and not (isinstance(v, float) and v != v)]
+        return bool(present) and all(isinstance(v, str) for v in present)
     return False
 
 
@@ -71,4 +75,21 @@ def write_dataset(ds, path, compress=True):
     compress : bool
         See :func:`encoding`.
     """
+    ds = _missing_text_as_empty(ds)
     ds.to_netcdf(path, engine="netcdf4", format="NETCDF4", encoding=encoding(ds, compress))
+
+
+def _missing_text_as_empty(ds):
+    """``ds`` with None or NaN in a text variable replaced by '' (a char array has no other missing value)."""
+    out = ds
+    for name, var in ds.variables.items():
+        if var.dtype.kind != "O" or name in ds.indexes or not is_text(var.values):
+            continue
+        values = np.asarray(var.values)
+        missing = np.asarray(np.frompyfunc(lambda v: v is None or (isinstance(v, float) and v != v), 1, 1)(values),
+                             dtype=bool)
+        if missing.any():
+            if out is ds:
+                out = ds.copy()
+            out[name] = var.copy(data=np.where(missing, "", values))
+    return out

@@ -40,6 +40,8 @@ JOURNAL_FILE = "journal.jsonl"
 FAILURES_FILE = "failures.json"
 #: inside figures/: the figures the data cannot give, with why (figures.make_figures)
 NOT_DRAWN_FILE = "not_drawn.json"
+#: inside figures/: the figures whose drawing raised, with the error (their PNG names it too)
+FAILED_FILE = "failed.json"
 #: the fingerprints of the analysis stages' inputs (orchestrator/stage_stamps.py); a cache, not archived
 STAGES_FILE = "stages.json"
 #: what an archive of a campaign keeps (validation/archive.py); the snapshots and the PDFs are rebuilt

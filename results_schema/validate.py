@@ -234,7 +234,7 @@ def _status_problems(ds):
     unknown = sorted(set(status) - set(layout.CELL_STATUSES))
     if unknown:
         problems.append("variable 'status' has values %s, expected %s"
-                        % (", ".join(repr(u) for u in unknown), ", ".join(repr(c) for c in layout.CELL_STATUSES)))
+                        % (", ".join(repr(u) for u in unknown), ", ".join(repr(str(c)) for c in layout.CELL_STATUSES)))
     for name, wanted in (("failed_runs", states.FAILED), ("missing_runs", states.MISSING)):
         try:
             listed = json.loads(ds.attrs[name])

@@ -80,27 +80,33 @@ def collect(out, **options):
     return open_study(out)
 
 
-def analyze(out):
+def analyze(out, redo=False):
     """Analyse ``out/study.nc`` into ``out/summary.nc`` and open it (``run.py analyze``).
+
+    Skipped when ``study.nc`` and the analysis code are unchanged since the
+    summary was made, unless ``redo``.
 
     Returns
     -------
     xarray.Dataset
         The summary.
     """
-    _execute("analyze", out, {})
+    _execute("analyze", out, {"redo": redo})
     return open_summary(out)
 
 
-def figures(out):
+def figures(out, redo=False):
     """Make and save every figure of the store ``out`` (``run.py figures``).
+
+    Skipped when the store and the figures' code are unchanged since they
+    were made, unless ``redo``.
 
     Returns
     -------
     list of str
         The PNG and PDF files written into ``out/figures``.
     """
-    return _execute("figures", out, {})["figures"]
+    return _execute("figures", out, {"redo": redo})["figures"]
 
 
 def figure(name, out):
@@ -129,9 +135,12 @@ def figure_names():
     return list(_figures.FIGURES)
 
 
-def report(out):
-    """Write ``out/report.md`` and ``out/report.html`` (``run.py report``); return the Markdown path."""
-    return _execute("report", out, {})["report"]
+def report(out, redo=False):
+    """Write ``out/report.md`` and ``out/report.html`` (``run.py report``); return the Markdown path.
+
+    Skipped when its inputs and code are unchanged since it was written, unless ``redo``.
+    """
+    return _execute("report", out, {"redo": redo})["report"]
 
 
 def presets():

@@ -133,6 +133,8 @@ def test_a_failing_figure_does_not_stop_the_stage(figure_store, tmp_path, monkey
     assert [os.path.basename(p) for p in paths] == ["fig08_times.png", "fig08_times.pdf",
                                                     "fig07_final_values.png", "fig07_final_values.pdf"]
     assert b"deliberately broken" in _png_text(os.path.join(out_dir, "figures", "fig08_times.png"))
+    # the failure is listed, so the figures stage does not count as done (orchestrator/stage_stamps.py)
+    assert "deliberately broken" in style.read_failed(out_dir)["fig08_times"]
     assert _png_text(os.path.join(out_dir, "figures", "fig07_final_values.png")) == b""
     with pytest.raises(RuntimeError):
         figures.make_figures(out_dir, strict=True)

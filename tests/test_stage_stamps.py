@@ -26,8 +26,8 @@ def test_analyze_figures_and_report_skip_unchanged_inputs_and_redo_changed_ones(
         again = run_py(stage, "--out", out)
         assert again.returncode == 0 and "%s: up to date" % stage in again.output, again
     assert _mtimes(out) == before
-    # --force redoes a stage; the same study gives the same summary, byte for byte, so the figures stay up to date
-    forced = run_py("analyze", "--out", out, "--force")
+    # --redo redoes a stage; the same study gives the same summary, byte for byte, so the figures stay up to date
+    forced = run_py("analyze", "--out", out, "--redo")
     assert forced.returncode == 0 and "up to date" not in forced.output
     assert "figures: up to date" in run_py("figures", "--out", out).output
     # a changed input (a note added to the summary) makes the figures and the report redo
