@@ -901,3 +901,11 @@ def test_regime_prediction_numbers_in_the_docs_are_the_claims():
     assert "M moves to 2.93" in docs
     tall = [v["predicted_immersion"] for (aspect, _, _), v in table.items() if aspect == 2.0]
     assert "%.2f–%.2f of the height" % (min(tall), max(tall)) in docs
+
+
+def test_the_archive_matches_its_manifest():
+    """validation/MANIFEST.sha256 lists every committed archive file with its SHA-256 (issue 29)."""
+    sys.path.insert(0, VALIDATION)
+    import manifest
+    assert manifest.read_manifest(), "validation/MANIFEST.sha256 is missing: run validation/manifest.py --write"
+    assert manifest.problems() == []

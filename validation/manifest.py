@@ -1,0 +1,86 @@
+"""The archive's manifest: the SHA-256 of every file committed under validation/ (issue 29).
+
+::
+
+    .venv/bin/python validation/manifest.py           # check: every listed file is there, unchanged, and
+                                                      # every committed file is listed (exit 1 if not)
+    .venv/bin/python validation/manifest.py --write   # rewrite validation/MANIFEST.sha256
+
+``MANIFEST.sha256`` is in the format of ``sha256sum`` (``sha256sum -c``
+reads it from validation/).  The files are those git tracks under
+validation/, the manifest itself left out; a campaign that commits run
+files or a new summary rewrites the manifest in the same commit, and
+tests/test_validation.py checks it.
+"""
+
+import argparse
+import hashlib
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+MANIFEST = os.path.join(HERE, "MANIFEST.sha256")
+
+
+def tracked_files():
+    """The files git tracks under validation/ (relative to it), the manifest left out, sorted."""
+    out = subprocess.run(["git", "-C", HERE, "ls-files", "-z", "--", "."], capture_output=True, check=True).stdout
+    names = [n for n in out.decode("utf-8").split("\0") if n]
+    return sorted(n for n in names if n != os.path.basename(MANIFEST) and os.path.isfile(os.path.join(HERE, n)))
+
+
+def sha256(path):
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def manifest_text(names):
+    return "".join("%s  %s\n" % (sha256(os.path.join(HERE, n)), n) for n in names)
+
+
+def read_manifest():
+    """{path: sha256} of the committed manifest ({} if there is none)."""
+    if not os.path.exists(MANIFEST):
+        return {}
+    entries = {}
+    with open(MANIFEST, encoding="utf-8") as f:
+        for line in f:
+            digest, name = line.rstrip("\n").split("  ", 1)
+            entries[name] = digest
+    return entries
+
+
+def problems():
+    """What does not match (list of str): a changed, a missing or an unlisted file."""
+    listed, found = read_manifest(), tracked_files()
+    out = ["%s: committed, not in the manifest" % n for n in found if n not in listed]
+    out += ["%s: in the manifest, not committed" % n for n in listed if n not in set(found)]
+    out += ["%s: its SHA-256 differs from the manifest's" % n for n in found
+            if n in listed and sha256(os.path.join(HERE, n)) != listed[n]]
+    return out
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--write", action="store_true", help="rewrite the manifest from the committed files")
+    args = parser.parse_args(argv)
+    if args.write:
+        names = tracked_files()
+        with open(MANIFEST + ".tmp", "w", encoding="utf-8") as f:
+            f.write(manifest_text(names))
+        os.replace(MANIFEST + ".tmp", MANIFEST)
+        print("wrote %s: %d files" % (MANIFEST, len(names)))
+        return 0
+    found = problems()
+    for line in found:
+        print(line)
+    print("%s: %s" % (MANIFEST, "%d problems" % len(found) if found else "every file matches"))
+    return 1 if found else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
