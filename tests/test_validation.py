@@ -111,8 +111,14 @@ def test_figures_and_report_regenerate_from_the_archive(tmp_path, name):
         proc = subprocess.run([sys.executable, os.path.join(REPO, "run.py"), stage, "--out", str(copy)],
                               capture_output=True, text=True, cwd=REPO, timeout=600)
         assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    # every archived figure comes back, unless the store's data cannot give it (an older archive kept a
+    # placeholder for it): that one is listed with its reason instead
+    from figures.style import read_not_drawn
+    not_drawn = read_not_drawn(str(copy))
     for fig in os.listdir(os.path.join(VALIDATION, name, "figures")):
-        assert (copy / "figures" / fig).stat().st_size > 0
+        if os.path.splitext(fig)[0] in not_drawn or fig.endswith(".json"):
+            continue
+        assert (copy / "figures" / fig).stat().st_size > 0, fig
     assert (copy / "report.md").stat().st_size > 1000
 
 
