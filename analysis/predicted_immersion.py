@@ -22,7 +22,7 @@ import numpy as np
 
 from . import sink_predictor
 from .regime_map import run_parameters, shape_of
-from .sink_fit import depth_cycles
+from .sink_fit import cycle_average
 
 #: the fewest Γ of a shape: three to fit the predictor, one held out
 MIN_GAMMAS = 4
@@ -36,15 +36,12 @@ def shape_runs(study, summary):
         shape = shape_of(params)
         if shape is None or not int(summary["included"].isel(where)):
             continue
-        freq = float(params["freq"])
-        depth = study["depth"].isel(where).values
-        t_end = float(summary["topple_passage_time"].isel(where))
-        mid, mean = depth_cycles(t, depth, freq, t_end)
-        if not mid.size:
-            continue
         ramp = float(study["ramp_time"].isel(where)) if "ramp_time" in study else 0.0
-        run = sink_predictor.Run(float(params["gamma"]), int(params["seed"]), ramp, freq, mid, mean, t_end,
-                                 bool(np.isfinite(t_end)))
+        run = sink_predictor.run_from_record(t, study["depth"].isel(where).values, float(params["freq"]), ramp,
+                                             float(summary["topple_passage_time"].isel(where)), params["gamma"],
+                                             params["seed"])
+        if run is None:
+            continue
         start = float(study["immersion"].isel(where).values[0])
         out.setdefault(shape, []).append((run, start))
     return out
@@ -80,12 +77,11 @@ def predicted_immersions(study, summary, shapes=None):
             constants = sink_predictor.fit([r for r in runs if r.gamma != gamma])["constants"]
             held = [(r, s0) for r, s0 in pairs if r.gamma == gamma]
             longest = max((r for r, _ in held), key=lambda r: r.mid.size)
-            # the whole record's cycles, not only the longest run's up to its topple
+            # the whole record's last cycles, not those of the longest run up to its topple
             n_cycles = int(round((study["time"].values[-1] + 1e-9) * longest.freq))
-            cycles = sink_predictor.Run(gamma, 0, longest.ramp_time, longest.freq,
-                                        (np.arange(n_cycles) + 0.5) / longest.freq, np.zeros(n_cycles),
-                                        float("nan"), False)
-            final = float(np.mean(sink_predictor.predict_cycles(cycles, constants)[-sink_predictor.FINAL_CYCLES:]))
+            last = (np.arange(n_cycles - sink_predictor.FINAL_CYCLES, n_cycles) + 0.5) / longest.freq
+            final = float(np.mean(cycle_average(
+                lambda tt: sink_predictor.predict_depth(tt, gamma, longest.ramp_time, constants), last, longest.freq)))
             out[(shape[0], shape[1], gamma)] = float(np.mean([s0 for _, s0 in held])) + final
     return out
 

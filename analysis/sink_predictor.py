@@ -107,6 +107,14 @@ def predict_cycles(run, constants, gamma=None):
     return cycle_average(lambda tt: predict_depth(tt, gamma, run.ramp_time, constants), run.mid, run.freq)
 
 
+def run_from_record(time, depth, freq, ramp_time, t_end, gamma, seed):
+    """A :class:`Run` from one run's depth record, cut at ``t_end`` (its topple; NaN: none); None if no whole cycle."""
+    mid, mean = depth_cycles(time, depth, freq, t_end)
+    if not mid.size:
+        return None
+    return Run(float(gamma), int(seed), float(ramp_time), float(freq), mid, mean, float(t_end), bool(np.isfinite(t_end)))
+
+
 def runs_of(study, summary, intruder):
     """The :class:`Run` of every included run of ``intruder`` in a collected study.
 
@@ -131,11 +139,11 @@ def runs_of(study, summary, intruder):
             at = dict(intruder=intruder, gamma=gamma, seed=seed)
             if not int(summary["included"].sel(at)):
                 continue
-            t_end = float(summary["topple_passage_time"].sel(at))
             ramp = float(study["ramp_time"].sel(at)) if "ramp_time" in study else 0.0
-            mid, mean = depth_cycles(t, study["depth"].sel(at).values, freq, t_end)
-            if mid.size:
-                out.append(Run(float(gamma), int(seed), ramp, freq, mid, mean, t_end, bool(np.isfinite(t_end))))
+            run = run_from_record(t, study["depth"].sel(at).values, freq, ramp,
+                                  float(summary["topple_passage_time"].sel(at)), gamma, seed)
+            if run is not None:
+                out.append(run)
     return out
 
 

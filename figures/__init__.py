@@ -171,7 +171,7 @@ def make_figures(out_dir, strict=False):
                 type(err).__name__, err, last.filename.rsplit("/", 1)[-1], last.lineno)
             paths += style.missing_figure(out_dir, name, title, failed[name])
     from results_schema.atomic import write_json
-    os.makedirs(style.figure_dir(out_dir), exist_ok=True)
+    style.figure_dir(out_dir)
     write_json(style.not_drawn_path(out_dir), not_drawn)
     write_json(style.failed_path(out_dir), failed)
     return paths

@@ -21,6 +21,7 @@ import textwrap
 import matplotlib
 from matplotlib.figure import Figure
 
+from results_schema.atomic import read_json_dict
 from results_schema.study_folder import FAILED_FILE, FIGURE_DIR, NOT_DRAWN_FILE, Study  # noqa: F401  (FIGURE_DIR: the figures' folder)
 
 #: One colour per intruder, used by every figure so they read together.
@@ -282,24 +283,12 @@ def failed_path(out_dir):
 
 def read_failed(out_dir):
     """{figure name: the error} of the last ``make_figures`` ({} if none failed)."""
-    import json
-    try:
-        with open(failed_path(out_dir), encoding="utf-8") as f:
-            data = json.load(f)
-        return data if isinstance(data, dict) else {}
-    except (OSError, ValueError):
-        return {}
+    return read_json_dict(failed_path(out_dir))
 
 
 def read_not_drawn(out_dir):
     """{figure name: why it was not drawn} of the last ``make_figures`` ({} if none)."""
-    import json
-    try:
-        with open(not_drawn_path(out_dir), encoding="utf-8") as f:
-            data = json.load(f)
-        return data if isinstance(data, dict) else {}
-    except (OSError, ValueError):
-        return {}
+    return read_json_dict(not_drawn_path(out_dir))
 
 
 def missing_figure(out_dir, name, title, message):

@@ -461,11 +461,13 @@ def _run_stages(args, sweep, store, executor, only):
             from .collect import collect
             collect(store, sweep, say=say, force=args.force, warn=warn)
             results[stage] = store.study_path
-        elif not args.redo and stage_stamps.up_to_date(store, stage):
-            say("%s: up to date (its inputs and code are unchanged since it ran; --redo redoes it)" % stage)
-            results[stage] = stage_stamps.outputs(store, stage)
         else:
+            # hashed once, before the stage: what it read is what the stamp says
             before = stage_stamps.fingerprint(store, stage)
+            if not args.redo and stage_stamps.up_to_date(store, stage, before):
+                say("%s: up to date (its inputs and code are unchanged since it ran; --redo redoes it)" % stage)
+                results[stage] = stage_stamps.outputs(store, stage)
+                continue
             stage_stamps.forget(store, stage)
             results[stage] = stage_external(stage, store.root)
             stage_stamps.record(store, stage, before)

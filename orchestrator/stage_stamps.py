@@ -23,10 +23,9 @@ report     study.nc, summary.nc, figures/*.png;    report.md, report.html
 
 import glob
 import hashlib
-import json
 import os
 
-from results_schema.atomic import write_json
+from results_schema.atomic import read_json_dict, write_json
 from results_schema.study_folder import NOT_DRAWN_FILE
 
 _PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -94,19 +93,18 @@ def fingerprint(store, stage):
 
 
 def _stamps(store):
-    path = store.stages_path
-    try:
-        with open(path, encoding="utf-8") as f:
-            data = json.load(f)
-        return data if isinstance(data, dict) else {}
-    except (OSError, ValueError):
-        return {}
+    return read_json_dict(store.stages_path)
 
 
-def up_to_date(store, stage):
-    """Whether ``stage``'s outputs are there and its inputs and code are what they were when it made them."""
+def up_to_date(store, stage, current=None):
+    """Whether ``stage``'s outputs are there and its inputs and code are what they were when it made them.
+
+    ``current``: the stage's :func:`fingerprint` now, if the caller has it (it is then not hashed again).
+    """
     stamp = _stamps(store).get(stage)
-    return bool(stamp) and _outputs_present(store, stage) and stamp == fingerprint(store, stage)
+    if not stamp or not _outputs_present(store, stage):
+        return False
+    return stamp == (current if current is not None else fingerprint(store, stage))
 
 
 def record(store, stage, fingerprint_before):

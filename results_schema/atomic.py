@@ -50,6 +50,16 @@ def write_text(path, text):
             handle.write(text)
 
 
+def read_json_dict(path):
+    """The JSON object at ``path`` (as :func:`write_json` wrote it); {} if absent, unreadable or not an object."""
+    try:
+        with open(path, encoding="utf-8") as handle:
+            data = json.load(handle)
+    except (OSError, ValueError):
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
 def write_json(path, data):
     """Atomically write ``data`` as indented JSON to ``path``."""
     write_text(path, json.dumps(data, indent=1, sort_keys=False) + "\n")

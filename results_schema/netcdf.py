@@ -17,6 +17,11 @@ written here, and its rules decide the encoding:
 import numpy as np
 
 
+def _missing(value):
+    """Whether an element of an object array of text is missing (None or NaN)."""
+    return value is None or (isinstance(value, float) and value != value)
+
+
 def is_text(array):
     """Whether an array holds text: numpy unicode or bytes, or objects of which every non-missing one is str.
 
@@ -27,7 +32,7 @@ def is_text(array):
     if kind in "US":
         return True
     if kind == "O":
-        present = [v for v in np.asarray(array).ravel() if v is not None and not (isinstance(v, float) and v != v)]
+        present = [v for v in np.asarray(array).ravel() if not _missing(v)]
         return bool(present) and all(isinstance(v, str) for v in present)
     return False
 
@@ -86,8 +91,7 @@ def _missing_text_as_empty(ds):
         if var.dtype.kind != "O" or name in ds.indexes or not is_text(var.values):
             continue
         values = np.asarray(var.values)
-        missing = np.asarray(np.frompyfunc(lambda v: v is None or (isinstance(v, float) and v != v), 1, 1)(values),
-                             dtype=bool)
+        missing = np.asarray(np.frompyfunc(_missing, 1, 1)(values), dtype=bool)
         if missing.any():
             if out is ds:
                 out = ds.copy()

@@ -148,8 +148,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("study", nargs="?", default=STUDY, help="a collected study folder (default paper2d)")
     args = parser.parse_args(argv)
-    study = Study(args.study).open_study()
-    summary = Study(args.study).open_summary()
+    folder = Study(args.study)
+    study, summary = folder.open_study(), folder.open_summary()
     name = os.path.basename(os.path.normpath(args.study))
     print("sink prediction on %s (issue 30): Eq. 9 from the start of the shaking (the ramp on the shaking clock), "
           "a toppled run cut at its topple" % name)
