@@ -158,11 +158,16 @@ def kaplan_meier(time, observed):
 def logrank(time, observed, group, strata=None):
     """Log-rank test of two groups' times to an event, stratified if ``strata`` is given: (chi2, p).
 
-    NaN when no event happened at all.
+    NaN when no event happened at all, or when the statistic has no
+    variance (every stratum's events tied across the two groups at the same
+    times: statsmodels then meets a singular matrix).
     """
     time, observed = np.asarray(time, float), np.asarray(observed, int)
     if not observed.any():
         return float("nan"), float("nan")
     kwargs = {} if strata is None else {"strata": np.asarray(strata)}
-    chi2, p = survdiff(time, observed, np.asarray(group), **kwargs)
+    try:
+        chi2, p = survdiff(time, observed, np.asarray(group), **kwargs)
+    except np.linalg.LinAlgError:
+        return float("nan"), float("nan")
     return float(chi2), float(p)

@@ -88,3 +88,11 @@ def test_logrank_of_6mp_against_placebo():
 def test_event_times_censor_at_the_end():
     t, seen = paired.event_times([1.5, np.nan, 0.2], 5.0)
     assert t.tolist() == [1.5, 5.0, 0.2] and seen.tolist() == [1, 0, 1]
+
+
+def test_logrank_without_variance_is_nan():
+    """Two groups with the same event times in every stratum: no variance, so NaN, not statsmodels' LinAlgError."""
+    from analysis import paired
+    time = np.array([1.0, 2.0, 1.0, 2.0])
+    chi2, p = paired.logrank(time, np.ones(4), np.array([0, 0, 1, 1]), strata=np.array([0, 1, 0, 1]))
+    assert np.isnan(chi2) and np.isnan(p)
