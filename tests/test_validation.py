@@ -915,3 +915,61 @@ def test_the_archive_matches_its_manifest():
     import manifest
     assert manifest.read_manifest(), "validation/MANIFEST.sha256 is missing: run validation/manifest.py --write"
     assert manifest.problems() == []
+
+
+def _synthetic_run_length_study(rotation_of_t, duration=10.0):
+    """A study.nc/summary.nc pair shaped as run-length's, with ``rotation_of_t(t)`` (deg) as every run's tilt."""
+    t = np.round(np.arange(0.0, duration + 1e-9, 0.005), 6)
+    coords = dict(intruder=["noring", "ring"], gamma=[0.5, 0.75], seed=[1, 2, 3], time=t)
+    shape = (2, 2, 3, t.size)
+    tilt = np.broadcast_to(rotation_of_t(t), shape).copy()
+    dims = ("intruder", "gamma", "seed", "time")
+    study = xr.Dataset(dict(tilt=(dims, tilt), tilt_azimuth=(dims, np.zeros(shape)),
+                            immersion=(dims, np.broadcast_to(0.001 * t, shape).copy())), coords=coords)
+    del coords["time"]
+    cell = ("intruder", "gamma", "seed")
+    rotation = rotation_of_t(t)
+    passage = dict((what, t[np.argmax(rotation > deg)] if (rotation > deg).any() else np.nan)
+                   for what, deg in (("tilt", 10.0), ("topple", 45.0)))
+    summary = xr.Dataset(dict(included=(cell, np.ones(shape[:3], int)), record_end=(cell, np.full(shape[:3], duration)),
+                              tilt_passage_time=(cell, np.full(shape[:3], passage["tilt"])),
+                              topple_passage_time=(cell, np.full(shape[:3], passage["topple"]))), coords=coords)
+    return study, summary
+
+
+def test_run_length_measures_recover_a_known_rotation():
+    """The run-length claims' slopes, plateau and largest rotations on a rotation of 3 deg/s up to 5 s, then flat."""
+    sys.path.insert(0, VALIDATION)
+    try:
+        import run_length_claims as rl
+    finally:
+        sys.path.remove(VALIDATION)
+    study, summary = _synthetic_run_length_study(lambda t: np.minimum(3.0 * t, 15.0))
+    runs = rl.Runs(study, summary)
+    assert list(runs.complete) == [0, 1, 2]
+    np.testing.assert_allclose(runs.r_end, 15.0)
+    np.testing.assert_allclose(runs.r_five, 15.0)
+    np.testing.assert_allclose(runs.slopes(runs.rotation, (1.0, 3.0)), 3.0, atol=1e-9)
+    np.testing.assert_allclose(runs.slopes(runs.rotation, rl.LATE), 0.0, atol=1e-9)
+    np.testing.assert_allclose(runs.slopes(runs.immersion_mm, rl.LATE), 1.0, atol=1e-9)  # 1 mm/s
+    level, when = rl.plateau(runs)
+    np.testing.assert_allclose(level, 15.0)
+    # within 3 deg of 15 from the cycle that starts when 3 t passes 12 deg: t = 4 s
+    np.testing.assert_allclose(when, 4.0, atol=0.2)
+    text = rl.claims(study, summary)
+    assert "INTERIM" in text and "3 of the design's 10 seeds" in text
+    assert "the default study's duration by this rule: 7 s" in text  # slopes over [T - 2, T] are 0 from T = 7
+
+
+def test_run_length_measures_see_a_rotation_that_keeps_growing():
+    """A rotation growing 2 deg/s to the end is never called stopped, and never has a plateau time."""
+    sys.path.insert(0, VALIDATION)
+    try:
+        import run_length_claims as rl
+    finally:
+        sys.path.remove(VALIDATION)
+    study, summary = _synthetic_run_length_study(lambda t: 2.0 * t)
+    runs = rl.Runs(study, summary)
+    level, when = rl.plateau(runs)
+    assert np.isinf(when).all()
+    assert "none within 10 s: the rotations have not stopped" in rl.claims(study, summary)

@@ -1,0 +1,363 @@
+"""The run-length campaign's tests and numbers (issue 26, test 2; hypotheses.md).
+
+::
+
+    .venv/bin/python validation/run_length_claims.py validation/run-length
+    .venv/bin/python validation/run_length_claims.py --runs-for-seeds 1,2,3
+
+The first form prints every number of the pre-registration
+(``validation/run-length/hypotheses.md``) from the study's ``study.nc`` and
+``summary.nc``: the late slopes of the rotation and of the immersion, the
+tests L1-L4 (one family, Holm), the plateaus, what 5 s missed, the
+experiment's criterion, the default study's duration by the stated trend
+test, and the check that the first 5 s repeat base-roughness's smooth runs
+bit for bit.  A seed counts when all four of its runs are analysed; with
+fewer than the design's 10 seeds every line is headed INTERIM.
+
+The second form prints the run ids of a part (comma-separated, for
+``run.py sweep --runs``): the runs of those seeds still to do.
+"""
+
+import argparse
+import os
+import sys
+
+import numpy as np
+from scipy import stats
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+sys.path.insert(0, REPO)
+
+from analysis import paired  # noqa: E402
+from analysis.cycles import cycle_means  # noqa: E402
+from analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
+from results_schema.study_folder import Study  # noqa: E402
+from results_schema.tilt import rotation_since_start  # noqa: E402
+
+SWEEP = os.path.join(HERE, "run-length.toml")
+STUDY = os.path.join(HERE, "run-length")
+BASE_ROUGHNESS = os.path.join(HERE, "base-roughness")
+#: the pre-registered design
+DESIGN_SEEDS = 10
+INTRUDERS = ("noring", "ring")
+FREQ = 5.0  # the sweep keeps the default shaking frequency
+#: the late window of the L tests (s)
+LATE = (6.0, 10.0)
+#: the window a trend at T looks back over (s), for the default study's duration
+TREND_WINDOW = 2.0
+#: a slope below this (deg/s) with p >= ALPHA reads as stopped
+STOPPED_DEG_PER_S = 1.0
+#: the plateau: the mean over the last PLATEAU_WINDOW s; the plateau time: within PLATEAU_BAND deg of it from then on
+PLATEAU_WINDOW = 2.0
+PLATEAU_BAND = 3.0
+#: the time of the runs' first look (base-roughness's length)
+FIVE_S = 5.0
+ALPHA = 0.05
+
+
+def load(study):
+    """(study.nc, summary.nc) of ``study``, loaded."""
+    import xarray as xr
+    folder = Study(study)
+    for path in (folder.study_path, folder.summary_path):
+        if not os.path.exists(path):
+            raise SystemExit("%s: no %s (run `run.py collect` and `run.py analyze` on it first)"
+                             % (study, os.path.basename(path)))
+    return xr.load_dataset(folder.study_path), xr.load_dataset(folder.summary_path)
+
+
+def _p(p):
+    return "n/a" if not np.isfinite(p) else ("%.2g" % p if p >= 1e-3 else "%.1e" % p)
+
+
+class Runs(object):
+    """Every run's series and measures as arrays [intruder, gamma, seed(, cycle)].
+
+    Attributes
+    ----------
+    gammas, seeds : list
+    t_cycle : ndarray
+        Mid times of the whole cycles (s).
+    rotation, immersion_mm : ndarray [intruder, gamma, seed, cycle]
+        Cycle means of the rotation since the start (deg) and of the immersion (mm).
+    r_end, r_five : ndarray [intruder, gamma, seed]
+        The largest rotation up to the end and up to 5 s (deg).
+    complete : ndarray of int
+        Indices of the seeds whose four runs are analysed.
+    """
+
+    def __init__(self, study, summary):
+        self.gammas = [float(g) for g in study["gamma"].values]
+        self.seeds = [int(s) for s in study["seed"].values]
+        included = summary["included"].transpose("intruder", "gamma", "seed").sel(intruder=list(INTRUDERS)).values
+        t = study["time"].values.astype(float)
+        shape = (len(INTRUDERS), len(self.gammas), len(self.seeds))
+        rotations, immersions = [], []
+        self.r_end = np.full(shape, np.nan)
+        self.r_five = np.full(shape, np.nan)
+        for idx in np.ndindex(*shape):
+            cell = dict(intruder=INTRUDERS[idx[0]], gamma=self.gammas[idx[1]], seed=self.seeds[idx[2]])
+            rotation = rotation_since_start(study["tilt"].sel(**cell).values, study["tilt_azimuth"].sel(**cell).values)
+            if included[idx] != 1:
+                rotation = np.full_like(rotation, np.nan)
+            tc, mean, _ = cycle_means(t, rotation, FREQ)
+            _, imm, _ = cycle_means(t, study["immersion"].sel(**cell).values * 1e3, FREQ)
+            rotations.append(mean)
+            immersions.append(np.where(np.isfinite(mean), imm, np.nan))
+            if np.isfinite(rotation).any():
+                self.r_end[idx] = np.nanmax(rotation)
+                self.r_five[idx] = np.nanmax(np.where(t <= FIVE_S + 1e-9, rotation, np.nan))
+        self.t_cycle = tc
+        self.rotation = np.array(rotations).reshape(shape + (-1,))
+        self.immersion_mm = np.array(immersions).reshape(shape + (-1,))
+        self.complete = np.where(np.isfinite(self.r_end).all(axis=(0, 1)))[0]
+
+    def slopes(self, series, window):
+        """Theil-Sen slope per run of ``series`` [.., cycle] over the cycles inside ``window``, [intruder, gamma, seed]."""
+        keep = (self.t_cycle > window[0]) & (self.t_cycle < window[1])
+        out = np.full(series.shape[:3], np.nan)
+        for idx in np.ndindex(*out.shape):
+            y = series[idx][keep]
+            x = self.t_cycle[keep]
+            ok = np.isfinite(y)
+            if ok.sum() >= 3:
+                out[idx] = stats.theilslopes(y[ok], x[ok])[0]
+        return out
+
+
+def plateau(runs):
+    """(plateau level, plateau time) per run [intruder, gamma, seed].
+
+    The level is θ's mean over the last :data:`PLATEAU_WINDOW` s; the time
+    is the start of the first cycle from which θ's cycle means stay within
+    :data:`PLATEAU_BAND` of it.  A run still turning at the end (late slope
+    S_θ of :data:`STOPPED_DEG_PER_S` or more) has no plateau: its time is inf
+    (censored at the end), since a rotation that grows slowly enough stays
+    inside any band around its own recent mean.
+    """
+    end = runs.t_cycle[-1] + 0.5 / FREQ
+    last = runs.t_cycle > end - PLATEAU_WINDOW
+    level = np.nanmean(runs.rotation[..., last], axis=-1)
+    late = runs.slopes(runs.rotation, LATE)
+    when = np.full(level.shape, np.inf)
+    for idx in np.ndindex(*level.shape):
+        if not np.isfinite(level[idx]):
+            when[idx] = np.nan
+            continue
+        if not late[idx] < STOPPED_DEG_PER_S:
+            continue
+        outside = np.where(np.abs(runs.rotation[idx] - level[idx]) > PLATEAU_BAND)[0]
+        first = 0 if not outside.size else outside[-1] + 1
+        when[idx] = runs.t_cycle[first] - 0.5 / FREQ
+    return level, when
+
+
+def regime_class(r):
+    """0 upright, 1 tilted, 2 toppled (NaN kept) from the largest rotation."""
+    return np.where(np.isfinite(r), np.where(r > TOPPLE_DEG, 2, np.where(r < TILT_DEG, 0, 1)), np.nan)
+
+
+def duration_lines(runs, seeds):
+    """The default study's duration by the pre-registered trend test, as text."""
+    lines = []
+    chosen = None
+    end = int(round(runs.t_cycle[-1] + 0.5 / FREQ))
+    for T in range(3, end + 1):
+        window = (T - TREND_WINDOW, float(T))
+        s = np.nanmean(runs.slopes(runs.rotation, window)[..., seeds], axis=1)
+        parts, stopped = [], True
+        for i, intruder in enumerate(INTRUDERS):
+            w = paired.wilcoxon_seeds(s[i], np.zeros_like(s[i]), "greater")
+            ok = (not np.isfinite(w.pvalue) or w.pvalue >= ALPHA) and w.median < STOPPED_DEG_PER_S
+            stopped = stopped and ok
+            parts.append("%s median %+.2f deg/s, p = %s" % (intruder, w.median, _p(w.pvalue)))
+        lines.append("  T = %2d s (slope over %g-%g s): %s%s\n"
+                     % (T, window[0], window[1], "; ".join(parts), " -> stopped" if stopped else ""))
+        if stopped and chosen is None:
+            chosen = T
+    lines.append("  the default study's duration by this rule: %s\n"
+                 % ("%d s" % chosen if chosen is not None else "none within %d s: the rotations have not stopped"
+                    % end))
+    return "".join(lines)
+
+
+def repeat_lines(study, runs, base_roughness=BASE_ROUGHNESS):
+    """Model 4 against model 3 over the first 5 s: R(5 s) paired by seed, and the largest series differences.
+
+    The seeds compared are those complete in both studies; each seed's value
+    is its mean over the Gamma of R(5 s), per intruder (hypotheses.md).
+    """
+    import xarray as xr
+    path = Study(base_roughness).study_path
+    if not os.path.exists(path):
+        return "  base-roughness's study.nc is not here: not compared\n"
+    other = xr.open_dataset(path)
+    smooth = [str(v) for v in other["variant"].values].index("intruder_surface=smooth")
+    other = other.isel(variant=smooth)
+    n_t = other["time"].size
+    same_time = np.array_equal(study["time"].values[:n_t], other["time"].values)
+    names = ("depth", "tilt", "tilt_azimuth", "center_x", "center_z", "wall_x", "immersion", "kinetic_energy")
+    worst = dict((name, 0.0) for name in names)
+    r_other = np.full(runs.r_five.shape, np.nan)
+    for i, intruder in enumerate(INTRUDERS):
+        for j, gamma in enumerate(runs.gammas):
+            for k, seed in enumerate(runs.seeds):
+                if gamma not in other["gamma"].values or seed not in other["seed"].values \
+                        or not np.isfinite(runs.r_five[i, j, k]):
+                    continue
+                b = other.sel(intruder=intruder, gamma=gamma, seed=seed)
+                rotation = rotation_since_start(b["tilt"].values, b["tilt_azimuth"].values)
+                if not np.isfinite(rotation).any():
+                    continue
+                r_other[i, j, k] = np.nanmax(rotation)
+                a = study.sel(intruder=intruder, gamma=gamma, seed=seed)
+                for name in [n for n in names if n in study and n in other]:
+                    d = np.abs(a[name].values[:n_t] - b[name].values)
+                    worst[name] = max(worst[name], float(np.nanmax(d)) if np.isfinite(d).any() else np.inf)
+    both = np.where(np.isfinite(r_other).all(axis=(0, 1)) & np.isfinite(runs.r_five).all(axis=(0, 1)))[0]
+    lines = ["  %d seeds in both (%s); times equal over 0-%g s: %s\n"
+             % (both.size, ", ".join(str(runs.seeds[k]) for k in both), float(other["time"].values[-1]), same_time)]
+    tests = [paired.wilcoxon_seeds(np.nanmean(runs.r_five[i][:, both], axis=0), np.nanmean(r_other[i][:, both], axis=0))
+             for i in range(len(INTRUDERS))]
+    adjusted = paired.holm([t.pvalue for t in tests])
+    for intruder, t, q in zip(INTRUDERS, tests, adjusted):
+        lines.append("  %-6s R(5 s), model 4 - model 3, seed means (two-sided Wilcoxon): median %+.1f deg, "
+                     "p = %s, Holm %s%s\n" % (intruder, t.median, _p(t.pvalue), _p(q),
+                                               " -> base-roughness's smooth arm is to be rerun on model 4"
+                                               if np.isfinite(q) and q < ALPHA else ""))
+    lines.append("  largest difference over 0-5 s: %s\n" % ", ".join("%s %.3g" % (k, v) for k, v in worst.items()))
+    return "".join(lines)
+
+
+def claims(study, summary):
+    """Every number of the pre-registration as text."""
+    runs = Runs(study, summary)
+    seeds = runs.complete
+    n = len(seeds)
+    interim = n < DESIGN_SEEDS
+    tag = " INTERIM" if interim else ""
+    out = []
+    say = out.append
+    say("run-length (issue 26, test 2): %d of the design's %d seeds complete (seeds %s)%s\n"
+        % (n, DESIGN_SEEDS, ", ".join(str(runs.seeds[s]) for s in seeds) or "none",
+           ": INTERIM, the tests are confirmatory on all %d only" % DESIGN_SEEDS if interim else ""))
+    slope = runs.slopes(runs.rotation, LATE)[..., seeds]
+    sink = runs.slopes(runs.immersion_mm, LATE)[..., seeds]
+    r_end, r_five = runs.r_end[..., seeds], runs.r_five[..., seeds]
+    say("per run and seed (columns), Gamma %s:\n" % ", ".join("%g" % g for g in runs.gammas))
+    for i, intruder in enumerate(INTRUDERS):
+        for j, gamma in enumerate(runs.gammas):
+            say("  %-6s Gamma %-4g R(5 s)  %s\n" % (intruder, gamma, " ".join("%5.1f" % v for v in r_five[i, j])))
+            say("  %-6s Gamma %-4g R(10 s) %s\n" % (intruder, gamma, " ".join("%5.1f" % v for v in r_end[i, j])))
+            say("  %-6s Gamma %-4g S_theta %s deg/s\n" % (intruder, gamma, " ".join("%+5.1f" % v for v in slope[i, j])))
+            say("  %-6s Gamma %-4g S_s    %s mm/s\n" % (intruder, gamma, " ".join("%+5.2f" % v for v in sink[i, j])))
+    seed_slope = np.nanmean(slope, axis=1) if n else np.zeros((len(INTRUDERS), 0))
+    seed_sink = np.nanmean(sink, axis=1) if n else np.zeros((len(INTRUDERS), 0))
+    tests = []
+    for i, intruder in enumerate(INTRUDERS):
+        w = paired.wilcoxon_seeds(seed_slope[i], np.zeros_like(seed_slope[i]), "greater")
+        tests.append(("L1%s %s still turning over %g-%g s: S_theta > 0 (one-sided Wilcoxon)"
+                      % (intruder[0], intruder, LATE[0], LATE[1]), w.pvalue,
+                      "median %+.2f deg/s, Hodges-Lehmann %+.2f deg/s, n = %d" % (w.median, w.hodges_lehmann, w.n),
+                      w.median))
+    for i, intruder in enumerate(INTRUDERS):
+        w = paired.wilcoxon_seeds(seed_sink[i], np.zeros_like(seed_sink[i]), "greater")
+        tests.append(("L2%s %s still sinking over %g-%g s: S_s > 0 (one-sided Wilcoxon)"
+                      % (intruder[0], intruder, LATE[0], LATE[1]), w.pvalue,
+                      "median %+.3f mm/s, Hodges-Lehmann %+.3f mm/s" % (w.median, w.hodges_lehmann), None))
+    mean_r = np.nanmean(r_end, axis=1) if n else np.zeros((len(INTRUDERS), 0))
+    w = paired.wilcoxon_seeds(mean_r[1], mean_r[0], "greater")
+    tests.append(("L3 R(10 s) Ring - No-ring, seed means (one-sided Wilcoxon)", w.pvalue,
+                  "median %+.1f deg, Hodges-Lehmann %+.1f deg" % (w.median, w.hodges_lehmann), None))
+    toppled = np.where(np.isfinite(r_end), r_end > TOPPLE_DEG, np.nan)
+    m = paired.mcnemar_pairs(toppled[1].ravel(), toppled[0].ravel())
+    tests.append(("L4 toppled at 10 s (R > %g), Ring vs No-ring, (seed, Gamma) pairs (exact McNemar)" % TOPPLE_DEG,
+                  m.pvalue, "Ring only %d, No-ring only %d, both %d, neither %d"
+                  % (m.first_only, m.second_only, m.both, m.neither), None))
+    adjusted = paired.holm([t[1] for t in tests])
+    say("\nThe family (Holm over %d tests, alpha %g)%s:\n" % (len(tests), ALPHA, tag))
+    for (name, p, detail, median), q in zip(tests, adjusted):
+        verdict = "n/a" if not np.isfinite(q) else ("supported" if q < ALPHA else "not shown")
+        if median is not None and np.isfinite(q) and q >= ALPHA:
+            verdict += ("; steady by %g s (median below %g deg/s)" % (LATE[0], STOPPED_DEG_PER_S)
+                        if median < STOPPED_DEG_PER_S else "; not called steady (median %+.2f deg/s)" % median)
+        say("  %s: p = %s, Holm %s -> %s; %s\n" % (name, _p(p), _p(q), verdict, detail))
+    level, when = plateau(runs)
+    say("\nWhere the rotation settles (plateau = mean over the last %g s; time = from when within %g deg of it)%s:\n"
+        % (PLATEAU_WINDOW, PLATEAU_BAND, tag))
+    for i, intruder in enumerate(INTRUDERS):
+        for j, gamma in enumerate(runs.gammas):
+            lv, wt = level[i, j, seeds], when[i, j, seeds]
+            say("  %-6s Gamma %-4g: plateau median %.1f deg (%.1f-%.1f); plateau time median %s s, %d of %d "
+                "not within the band by the end\n"
+                % (intruder, gamma, np.nanmedian(lv) if n else np.nan, np.nanmin(lv) if n else np.nan,
+                   np.nanmax(lv) if n else np.nan, "%.1f" % np.median(wt) if n else "n/a",
+                   int(np.sum(~np.isfinite(wt))), n))
+    say("\nWhat 5 s missed (secondary; class upright < %g, toppled > %g deg)%s:\n" % (TILT_DEG, TOPPLE_DEG, tag))
+    c5, c10 = regime_class(r_five), regime_class(r_end)
+    for i, intruder in enumerate(INTRUDERS):
+        changed = int(np.nansum(c5[i] != c10[i]))
+        m = paired.mcnemar_pairs((c10[i] == 2).ravel().astype(float), (c5[i] == 2).ravel().astype(float))
+        say("  %-6s: %d of %d runs change class between 5 and 10 s; toppled at 10 s only %d, at 5 s only %d "
+            "(exact McNemar p = %s)\n" % (intruder, changed, c5[i].size, m.first_only, m.second_only, _p(m.pvalue)))
+    say("\nThe experiment's criterion (No-ring upright, R(10 s) < %g, in >= 9 of 10 seeds at each Gamma):\n" % TILT_DEG)
+    for j, gamma in enumerate(runs.gammas):
+        values = r_end[0, j]
+        say("  Gamma %-4g: upright %d of %d (below 5 deg: %d)\n"
+            % (gamma, int(np.sum(values < TILT_DEG)), values.size, int(np.sum(values < 5.0))))
+    say("\nThe default study's duration (slope over [T - %g s, T], seed means over Gamma, one-sided Wilcoxon, "
+        "unadjusted; stopped = p >= %g and median < %g deg/s for both intruders)%s:\n"
+        % (TREND_WINDOW, ALPHA, STOPPED_DEG_PER_S, tag))
+    say(duration_lines(runs, seeds))
+    say("\nSecondary (labelled as such):\n")
+    say(survival_lines(summary, seeds))
+    say("\nModel 4 against model 3 (base-roughness's smooth runs, the same beds; the corner trackers the one "
+        "change):\n")
+    say(repeat_lines(study, runs))
+    return "".join(out)
+
+
+def survival_lines(summary, seeds):
+    """Log-rank Ring against No-ring pooled over Gamma, stratified by seed, as text."""
+    lines = []
+    sel = dict(intruder=list(INTRUDERS))
+    end = summary["record_end"].transpose("intruder", "gamma", "seed").sel(**sel).values[..., seeds]
+    strata = np.broadcast_to(np.arange(len(seeds))[None, :], end.shape[1:]).ravel()
+    for what in ("tilt", "topple"):
+        passage = summary["%s_passage_time" % what].transpose("intruder", "gamma", "seed").sel(**sel).values
+        passage = passage[..., seeds]
+        t1, o1 = paired.event_times(passage[1], end[1])
+        t2, o2 = paired.event_times(passage[0], end[0])
+        chi2, p = paired.logrank(np.r_[t1, t2], np.r_[o1, o2], np.r_[np.zeros(t1.size), np.ones(t2.size)],
+                                 strata=np.r_[strata, strata])
+        lines.append("  log-rank, time to %s, Ring vs No-ring, stratified by seed: events %d vs %d of %d, p = %s\n"
+                     % (what, o1.sum(), o2.sum(), o1.size, _p(p)))
+    return "".join(lines)
+
+
+def part_run_ids(seeds, study=STUDY):
+    """Ids of the sweep's runs of ``seeds`` without a run file in ``study``."""
+    from orchestrator.sweep_spec import load_sweep_file
+    sweep = load_sweep_file(SWEEP)
+    runs = Study(study).runs_dir
+    return [r.run_id for r in sweep.records
+            if r.params["seed"] in seeds and not os.path.exists(os.path.join(runs, r.run_id + ".h5"))]
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("study", nargs="?", default=STUDY)
+    parser.add_argument("--runs-for-seeds", help="print the ids still to run of these seeds (e.g. 1,2,3)")
+    args = parser.parse_args(argv)
+    if args.runs_for_seeds:
+        seeds = [int(s) for s in args.runs_for_seeds.split(",")]
+        print(",".join(part_run_ids(seeds, args.study)))
+        return 0
+    study, summary = load(args.study)
+    sys.stdout.write(claims(study, summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,115 @@
+"""The Gamma values and seeds of the run-length campaign, from base-roughness (issue 26, test 2).
+
+Prints the numbers ``validation/run-length/hypotheses.md`` quotes::
+
+    .venv/bin/python validation/run_length_power.py
+
+**The Gamma values.** base-roughness's pre-registration says the later
+tests use the two Gamma where the smooth base's intruders differ most; the
+rule here is the two Gamma with the largest median over seeds of
+R(Ring) - R(No-ring) on the smooth base (R = max_rotation, the largest
+rotation since the start, raw, the same measure for both intruders).
+
+**The seeds.** The campaign asks whether the rotation still grows late in a
+10 s run.  Per run, the growth is the Theil-Sen slope (deg/s) of the
+rotation's cycle means over the late window; a seed's value is its mean over
+the two Gamma (the unit is the seed).  base-roughness's runs last 5 s, so
+its only late window is 3-5 s (after the 1 s ramp and the fast sinking):
+the spread over its seeds of that seed value, per intruder, stands in for
+the campaign's 6-10 s window's.  A slope over a longer window is less noisy,
+so the stand-in is conservative; it is used unscaled.  The power is a
+one-sided one-sample t test's (statsmodels) at the smallest growth worth
+finding, inflated by the Wilcoxon signed-rank test's asymptotic relative
+efficiency 3 / pi.
+"""
+
+import math
+import os
+import sys
+
+import numpy as np
+import xarray as xr
+from scipy import stats
+from statsmodels.stats.power import TTestPower
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(HERE))
+
+from analysis.cycles import cycle_means  # noqa: E402
+from results_schema.study_folder import Study  # noqa: E402
+from results_schema.tilt import rotation_since_start  # noqa: E402
+
+BASE_ROUGHNESS = Study(os.path.join(HERE, "base-roughness"))
+SMOOTH = "intruder_surface=smooth"
+#: the late window of base-roughness's 5 s runs (s)
+WINDOW = (3.0, 5.0)
+#: the smallest late growth worth finding (deg/s): 8 degree over the campaign's 4 s late window, most
+#: of the 10 degree tilt threshold; a body turning that fast at the end of a run has not settled
+EFFECT_DEG_PER_S = 2.0
+ALPHA, POWER = 0.05, 0.8
+#: the issue's floor for test 2
+MIN_SEEDS = 5
+#: how many Gamma the campaign runs
+N_GAMMAS = 2
+
+
+def chosen_gammas(summary):
+    """The :data:`N_GAMMAS` Gamma with the largest seed-median R(Ring) - R(No-ring) on the smooth base, sorted."""
+    r = summary["max_rotation"].where(summary["included"] == 1).sel(variant=SMOOTH)
+    contrast = (r.sel(intruder="ring") - r.sel(intruder="noring")).median("seed")
+    order = np.argsort(-contrast.values)
+    gammas = sorted(float(g) for g in contrast["gamma"].values[order[:N_GAMMAS]])
+    return gammas, contrast
+
+
+def late_slope(t, tilt, azimuth, freq, window=WINDOW):
+    """Theil-Sen slope (deg/s) of the rotation's cycle means whose cycle lies in ``window``; NaN if too few."""
+    rotation = rotation_since_start(tilt, azimuth)
+    centres, means, _ = cycle_means(t, rotation, freq)
+    keep = (centres > window[0]) & (centres < window[1]) & np.isfinite(means)
+    if keep.sum() < 3:
+        return float("nan")
+    return float(stats.theilslopes(means[keep], centres[keep])[0])
+
+
+def seeds_needed(effect, spread):
+    """Seeds for a one-sided one-sample Wilcoxon test to find ``effect`` with spread ``spread``."""
+    n_t = TTestPower().solve_power(effect_size=effect / spread, alpha=ALPHA, power=POWER, alternative="larger")
+    return n_t, n_t / (3.0 / math.pi)
+
+
+def main(argv=None):
+    summary = xr.open_dataset(BASE_ROUGHNESS.summary_path)
+    study = xr.open_dataset(BASE_ROUGHNESS.study_path)
+    gammas, contrast = chosen_gammas(summary)
+    print("base-roughness, smooth base, seed-median R(Ring) - R(No-ring) [deg]: %s"
+          % ", ".join("Gamma %g: %+.1f" % (g, c) for g, c in zip(contrast["gamma"].values, contrast.values)))
+    print("chosen Gamma (the %d largest): %s" % (N_GAMMAS, ", ".join("%g" % g for g in gammas)))
+    t = study["time"].values
+    freq = 5.0  # validation/base-roughness.toml keeps the default shaking frequency
+    needed = [MIN_SEEDS]
+    for intruder in ("noring", "ring"):
+        per_seed = []
+        for seed in study["seed"].values:
+            cells = [dict(intruder=intruder, gamma=gamma, seed=seed, variant=SMOOTH) for gamma in gammas]
+            if not all(int(summary["included"].sel(**cell)) == 1 for cell in cells):
+                continue
+            per_seed.append(np.mean([late_slope(t, study["tilt"].sel(**cell).values,
+                                                study["tilt_azimuth"].sel(**cell).values, freq) for cell in cells]))
+        per_seed = np.array(per_seed)
+        sd = per_seed.std(ddof=1)
+        n_t, n_w = seeds_needed(EFFECT_DEG_PER_S, sd)
+        needed.append(int(math.ceil(n_w)))
+        print("%-6s late slope %g-%g s, seed means over Gamma %s (%d seeds): %s; median %+.2f, sd %.2f deg/s"
+              % (intruder, WINDOW[0], WINDOW[1], "/".join("%g" % g for g in gammas), per_seed.size,
+                 " ".join("%+.2f" % v for v in per_seed), np.median(per_seed), sd))
+        print("       a growth of %g deg/s (d = %.2f), one-sided alpha %g, power %g: paired t %.1f seeds, "
+              "Wilcoxon %.1f seeds" % (EFFECT_DEG_PER_S, EFFECT_DEG_PER_S / sd, ALPHA, POWER, n_t, n_w))
+    chosen = max(needed)
+    print("seeds: %d (the larger of the issue's %d and the calculations')" % (chosen, MIN_SEEDS))
+    print("the smallest one-sided exact Wilcoxon p with %d seeds: 1/2^%d = %.4f" % (chosen, chosen, 0.5 ** chosen))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
