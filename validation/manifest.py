@@ -4,13 +4,16 @@
 
     .venv/bin/python validation/manifest.py           # check: every listed file is there, unchanged, and
                                                       # every committed file is listed (exit 1 if not)
-    .venv/bin/python validation/manifest.py --write   # rewrite validation/MANIFEST.sha256
+    .venv/bin/python validation/manifest.py --write   # rewrite validation/MANIFEST.sha256 from what is staged
 
 ``MANIFEST.sha256`` is in the format of ``sha256sum`` (``sha256sum -c``
 reads it from validation/).  The files are those git tracks under
 validation/, the manifest itself left out; a campaign that commits run
 files or a new summary rewrites the manifest in the same commit, and
-tests/test_validation.py checks it.
+tests/test_validation.py checks it.  ``--write`` hashes the files as git
+has them staged (what the next commit holds: ``git add`` first), not as
+they are on disk, so that a campaign still writing its journal and run
+files beside a commit does not put their unfinished bytes in the manifest.
 """
 
 import argparse
@@ -38,8 +41,39 @@ def sha256(path):
     return digest.hexdigest()
 
 
-def manifest_text(names):
-    return "".join("%s  %s\n" % (sha256(os.path.join(HERE, n)), n) for n in names)
+def staged_digests():
+    """{path: sha256} of every file git has staged under validation/ (the manifest left out)."""
+    listing = subprocess.run(["git", "-C", HERE, "ls-files", "-s", "-z", "--", "."], capture_output=True,
+                             check=True).stdout.decode("utf-8")
+    blobs = []
+    for entry in filter(None, listing.split("\0")):
+        meta, name = entry.split("\t", 1)
+        if name != os.path.basename(MANIFEST):
+            blobs.append((name, meta.split()[1]))
+    digests = {}
+    # one `git cat-file --batch` streams every blob: "<oid> blob <size>\n<bytes>\n" each
+    proc = subprocess.Popen(["git", "-C", HERE, "cat-file", "--batch"], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE)
+    try:
+        for name, oid in blobs:
+            proc.stdin.write(oid.encode("ascii") + b"\n")
+            proc.stdin.flush()
+            size = int(proc.stdout.readline().split()[2])
+            digest, left = hashlib.sha256(), size
+            while left:
+                block = proc.stdout.read(min(left, 1 << 20))
+                digest.update(block)
+                left -= len(block)
+            proc.stdout.read(1)
+            digests[name] = digest.hexdigest()
+    finally:
+        proc.stdin.close()
+        proc.wait()
+    return digests
+
+
+def manifest_text(digests):
+    return "".join("%s  %s\n" % (digests[n], n) for n in sorted(digests))
 
 
 def read_manifest():
@@ -66,14 +100,15 @@ def problems():
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--write", action="store_true", help="rewrite the manifest from the committed files")
+    parser.add_argument("--write", action="store_true",
+                        help="rewrite the manifest from the files as staged (git add them first)")
     args = parser.parse_args(argv)
     if args.write:
-        names = tracked_files()
+        digests = staged_digests()
         with open(MANIFEST + ".tmp", "w", encoding="utf-8") as f:
-            f.write(manifest_text(names))
+            f.write(manifest_text(digests))
         os.replace(MANIFEST + ".tmp", MANIFEST)
-        print("wrote %s: %d files" % (MANIFEST, len(names)))
+        print("wrote %s: %d files, as staged" % (MANIFEST, len(digests)))
         return 0
     found = problems()
     for line in found:
