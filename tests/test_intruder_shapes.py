@@ -4,7 +4,9 @@ The regime map (aspect ratio H/W, feet of several heights, an uneven or a
 single foot) rests on these: a body's weight and its moment about an edge
 come from ``volume``, ``com`` and ``inertia``.  Each is compared with the
 same quantities integrated numerically over the envelope (a fine grid over
-the union of its boxes), and the members must fill that envelope.
+the union of its boxes), and the members must fill that envelope.  The
+smooth intruders (boxes in 2D, convex polyhedra in 3D) are the rough ones'
+envelope: the same volume, centre, inertia and lowest point.
 """
 
 import os
@@ -146,3 +148,104 @@ def test_a_smooth_surface_is_refused_outside_the_plane():
             normalize(dict(geometry=geometry, intruder_surface="smooth"))
     with pytest.raises(ParameterError, match="intruder_surface"):
         normalize(dict(geometry="plane", intruder_surface="polished"))
+
+
+# --- the smooth 3D intruder: convex polyhedra on the rough one's envelope ---
+
+#: (diameter, height, ring, grain diameter, spread): the tests' tiny 3D bed, the default and the
+#: experiment's cylinder (presets/paper3d), a flat one with a thick ring, one spread-free
+CYLINDERS = [(0.012, 0.012, False, 0.004, 0.2), (0.012, 0.012, True, 0.004, 0.2), (0.016, 0.016, True, 0.004, 0.2),
+             (0.044, 0.044, False, 0.004, 0.2), (0.044, 0.044, True, 0.004, 0.2), (0.03, 0.01, True, 0.002, 0.0)]
+
+
+def smooth_cylinder(diameter, height, ring, d, spread, ring_thickness_ratio=3.0 / 44.0):
+    """The smooth cylinder the run builds for these parameters (as intruder.shape_for does), and its sides."""
+    sides = G.polygon_sides(diameter / 2.0, G.SINK_TOLERANCE * d * (1.0 - spread))
+    return G.cylinder(diameter, height, d / 2.0, ring=ring, ring_thickness_ratio=ring_thickness_ratio,
+                      smooth=True, sides=sides), sides
+
+
+@pytest.mark.parametrize("diameter, height, ring, d, spread", CYLINDERS)
+def test_a_smooth_cylinder_is_the_rough_ones_envelope_in_polyhedra(diameter, height, ring, d, spread):
+    rough = G.cylinder(diameter, height, d / 2.0, ring=ring)
+    smooth, sides = smooth_cylinder(diameter, height, ring, d, spread)
+    # the same isodense body: volume, centre of mass, inertia and lowest point
+    assert smooth.volume == rough.volume
+    assert np.array_equal(smooth.com, rough.com) and np.array_equal(smooth.inertia, rough.inertia)
+    assert smooth.bottom == rough.bottom
+    assert len(smooth.centers) == 0 and len(smooth.boxes) == 0
+    # the prism, and one block of the ring per side of the polygon
+    assert len(smooth.polyhedra) == 1 + (sides if ring else 0)
+    assert sides % 4 == 0 and sides >= G.MIN_SIDES
+    big_r = diameter / 2.0
+    # every vertex on the envelope: on the cylinder's (or the ring's inner) circle, on a face's plane
+    v = smooth.vertices()
+    radii = np.hypot(v[:, 0], v[:, 1])
+    inner = big_r - 3.0 / 44.0 * diameter
+    assert np.all(np.isclose(radii, big_r, rtol=1e-12) | (ring & np.isclose(radii, inner, rtol=1e-12)))
+    faces = [-height / 2.0, height / 2.0] + ([smooth.bottom] if ring else [])
+    assert np.all(np.any(np.isclose(v[:, 2][:, None], faces, rtol=0, atol=1e-15), axis=1))
+    lo, hi = smooth.bounds(np.eye(3))
+    assert lo == pytest.approx([-big_r, -big_r, smooth.bottom], abs=1e-15)
+    assert hi == pytest.approx([big_r, big_r, height / 2.0], abs=1e-15)
+    # round at the grain scale: a flat side is at most d_min / 50 inside the cylinder
+    assert big_r * (1.0 - np.cos(np.pi / sides)) <= d * (1.0 - spread) / 50.0
+    assert sides == G.MIN_SIDES or big_r * (1.0 - np.cos(np.pi / (sides - 4))) > d * (1.0 - spread) / 50.0
+
+
+@pytest.mark.parametrize("diameter, height, ring, d, spread", CYLINDERS)
+def test_the_polyhedra_fill_the_envelope_but_for_the_polygons_shortfall(diameter, height, ring, d, spread):
+    from scipy.spatial import ConvexHull
+    smooth, sides = smooth_cylinder(diameter, height, ring, d, spread)
+    hulls = [ConvexHull(p) for p in smooth.polyhedra]
+    # each piece is convex: all of its vertices are on its hull
+    assert all(len(h.vertices) == len(p) for h, p in zip(hulls, smooth.polyhedra))
+    # a regular polygon inscribed in a circle covers n sin(2 pi / n) / (2 pi) of its disc
+    fill = sides * np.sin(2 * np.pi / sides) / (2 * np.pi)
+    assert sum(h.volume for h in hulls) == pytest.approx(fill * smooth.volume, rel=1e-9)
+    assert 1.0 - fill < 0.012  # under 1.2 % of the body's volume is outside the polyhedra
+
+
+def test_the_experiments_cylinder_has_44_sides_and_the_tiny_beds_24():
+    assert smooth_cylinder(0.044, 0.044, True, 0.004, 0.2)[1] == 44
+    assert smooth_cylinder(0.012, 0.012, True, 0.004, 0.2)[1] == 24
+    assert smooth_cylinder(0.016, 0.016, True, 0.004, 0.2)[1] == 28
+
+
+@pytest.mark.parametrize("tilt", [0.0, 20.0, -65.0])
+@pytest.mark.parametrize("ring", [False, True])
+def test_six_equal_point_masses_have_the_envelopes_centre_and_inertia(tilt, ring):
+    smooth, _ = smooth_cylinder(0.016, 0.016, ring, 0.004, 0.2)
+    rot = G.rotation_y(tilt)
+    points = smooth.mass_points().dot(rot.T)
+    com = points.mean(axis=0)
+    offsets = points - com
+    inertia = sum(o.dot(o) * np.eye(3) - np.outer(o, o) for o in offsets) / len(points)
+    assert com == pytest.approx(rot.dot(smooth.com), abs=1e-18)
+    assert inertia == pytest.approx(rot.dot(smooth.inertia).dot(rot.T), rel=1e-12, abs=1e-20)
+
+
+@pytest.mark.parametrize("ring", [False, True])
+def test_the_trackers_hull_holds_every_vertex(ring):
+    from scipy.spatial import Delaunay
+    smooth, _ = smooth_cylinder(0.016, 0.016, ring, 0.004, 0.2)
+    corners = smooth.hull_corners()
+    assert len(corners) == 8
+    lo, hi = corners.min(axis=0), corners.max(axis=0)
+    v = smooth.vertices()
+    assert np.all(v >= lo - 1e-15) and np.all(v <= hi + 1e-15)
+    # so, in any rigid motion, no vertex moves further than the furthest corner (a displacement is affine)
+    rng = np.random.default_rng(3)
+    hull = Delaunay(corners)
+    assert np.all(hull.find_simplex(v, tol=1e-12) >= 0)
+    for _ in range(20):
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        angle = rng.uniform(-0.5, 0.5)
+        k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+        turn = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k.dot(k)
+        shift = rng.normal(scale=1e-3, size=3)
+
+        def moved(p):
+            return np.linalg.norm(p.dot(turn.T) + shift - p, axis=1)
+        assert moved(v).max() <= moved(corners).max() * (1 + 1e-12)

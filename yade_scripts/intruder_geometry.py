@@ -24,15 +24,36 @@ Surfaces
 --------
 A ``rough`` intruder is the member spheres above: grains nest between
 members as large as themselves, so its flat base grips the bed as a row of
-small feet.  A ``smooth`` one (2D only) is the same envelope made of exact
-boxes: one for the square and one per foot, so its faces are flat at any
-scale (a grain on them sinks by its contact overlap only).  Both have the
-same envelope, hence the same isodense mass, centre of mass and inertia.
+small feet.  A ``smooth`` one is the same envelope with exact flat faces,
+so a grain on them sinks by its contact overlap only:
+
+- 2D: exact boxes, one for the square and one per foot;
+- 3D: convex polyhedra (YADE ``Polyhedra``): the cylinder as one right
+  prism on a regular polygon whose vertices lie on the cylinder (enough
+  sides, :func:`polygon_sides`, that a flat side is at most
+  :data:`SINK_TOLERANCE` of the smallest grain inside the round one), and
+  the Ring's annular foot as one convex block per side of the polygon.
+  One polyhedron gives a grain one contact wherever it touches it, edges
+  and corners included; a mesh of YADE ``Facet`` triangles would give two
+  on every edge (the base's rim, the seams of the flat faces), i.e. a
+  doubled stiffness there.  Polyhedra carry no mass
+  (:meth:`IntruderShape.mass_points` carries it).
+
+Both surfaces have the same envelope, hence the same isodense mass, centre
+of mass and inertia.
 """
 
 import math
 
 import numpy as np
+
+#: A smooth 3D intruder's polygon is inside the round cylinder by at most this
+#: fraction of the smallest grain diameter (the sinking allowed between two
+#: members of a smooth base, issue 26)
+SINK_TOLERANCE = 1.0 / 50.0
+#: ... and has at least this many sides (a multiple of 4: vertices on +-x and
+#: +-y, so the prism reaches the cylinder's extent along both)
+MIN_SIDES = 24
 
 
 class IntruderShape(object):
@@ -57,9 +78,12 @@ class IntruderShape(object):
     boxes : ndarray (m, 2, 3)
         Box members: each row's centre and half-extents, in the upright frame
         (m); empty for an intruder made of spheres alone.
+    polyhedra : list of ndarray (k, 3)
+        Convex polyhedron members: each one's vertices, in the upright frame
+        (m); empty but for a smooth 3D intruder.
     """
 
-    def __init__(self, centers, radius, volume, com, inertia, bottom, boxes=()):
+    def __init__(self, centers, radius, volume, com, inertia, bottom, boxes=(), polyhedra=()):
         self.centers = np.asarray(centers, dtype=float).reshape(-1, 3)
         self.radius = float(radius)
         self.volume = float(volume)
@@ -67,6 +91,44 @@ class IntruderShape(object):
         self.inertia = np.asarray(inertia, dtype=float)
         self.bottom = float(bottom)
         self.boxes = np.asarray(boxes, dtype=float).reshape(-1, 2, 3)
+        self.polyhedra = [np.asarray(v, dtype=float).reshape(-1, 3) for v in polyhedra]
+
+    def vertices(self):
+        """The vertices of every polyhedron member, upright frame (ndarray (k, 3), m)."""
+        if not self.polyhedra:
+            return np.zeros((0, 3))
+        return np.concatenate(self.polyhedra)
+
+    def mass_points(self):
+        """Six points whose equal masses have the envelope's centre of mass and inertia (ndarray (6, 3), m).
+
+        Two points on each principal axis of the envelope's inertia, at
+        ``com +- sqrt(3 s_k)`` where ``s_k = (I_1 + I_2 + I_3) / 2 - I_k`` is
+        the second moment of the mass along that axis (per unit mass): six
+        masses ``m / 6`` there have the envelope's centre, second moments,
+        hence inertia tensor, exactly.  YADE computes a clump's centre and
+        principal axes from its members' masses, and polyhedra carry none
+        (see :class:`intruder.Intruder`).
+        """
+        values, vectors = np.linalg.eigh(self.inertia)
+        second = np.clip(values.sum() / 2.0 - values, 0.0, None)
+        points = []
+        for k in range(3):
+            arm = math.sqrt(3.0 * second[k]) * vectors[:, k]
+            points += [self.com + arm, self.com - arm]
+        return np.array(points)
+
+    def hull_corners(self):
+        """The 8 corners of the upright bounding box of the polyhedra (ndarray (8, 3), m).
+
+        Their convex hull holds every polyhedron vertex, so in any rigid
+        motion no vertex moves further than the furthest of them (a
+        displacement is affine in the position): see ``Intruder``'s
+        trackers.
+        """
+        v = self.vertices()
+        lo, hi = v.min(axis=0), v.max(axis=0)
+        return np.array([(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
 
     def corners(self):
         """The corners of every box member, upright frame (ndarray (8 m, 3), m)."""
@@ -77,17 +139,18 @@ class IntruderShape(object):
         """(lowest, highest) corner of the bounding box of the shape turned by ``rot`` (two ndarrays (3,), m).
 
         Spheres reach their radius beyond their centres whatever the turn;
-        a box reaches its furthest corner.
+        a box or a polyhedron reaches its furthest corner.
         """
         los, his = [], []
         if len(self.centers):
             pts = self.centers.dot(np.asarray(rot).T)
             los.append(pts.min(axis=0) - self.radius)
             his.append(pts.max(axis=0) + self.radius)
-        if len(self.boxes):
-            pts = self.corners().dot(np.asarray(rot).T)
-            los.append(pts.min(axis=0))
-            his.append(pts.max(axis=0))
+        for pts in (self.corners(), self.vertices()):
+            if len(pts):
+                pts = pts.dot(np.asarray(rot).T)
+                los.append(pts.min(axis=0))
+                his.append(pts.max(axis=0))
         return np.min(los, axis=0), np.max(his, axis=0)
 
 
@@ -124,8 +187,46 @@ def _centered_steps(half_length, step):
     return np.linspace(-half_length, half_length, n)
 
 
+def polygon_sides(radius, tolerance, minimum=MIN_SIDES):
+    """The fewest sides (a multiple of 4, at least ``minimum``) of a polygon inscribed in a circle of ``radius``
+    whose sides are at most ``tolerance`` inside the circle.
+
+    A side's middle is ``radius (1 - cos(pi / n))`` inside the circle.
+    """
+    n = 4 * int(math.ceil(minimum / 4.0))
+    while radius * (1.0 - math.cos(math.pi / n)) > tolerance:
+        n += 4
+    return n
+
+
+def _circle(radius, z, sides):
+    """The ``sides`` vertices at height z of the regular polygon inscribed in the circle of ``radius``, one on +x."""
+    return [(radius * math.cos(2 * math.pi * k / sides), radius * math.sin(2 * math.pi * k / sides), z)
+            for k in range(sides)]
+
+
+def _smooth_cylinder(big_r, height, ring, ring_h, ring_t, sides):
+    """The convex pieces of a smooth cylinder: the prism, and the ring's blocks (list of vertex lists)."""
+    pieces = [_circle(big_r, -height / 2.0, sides) + _circle(big_r, height / 2.0, sides)]
+    if ring:
+        z0, z1 = -height / 2.0 - ring_h, -height / 2.0
+        inner = big_r - ring_t
+        if inner <= 1e-9 * big_r:  # the ring filled in: a solid foot, one convex prism
+            pieces.append(_circle(big_r, z0, sides) + _circle(big_r, z1, sides))
+        else:
+            # an annulus is not convex: one block per side of the polygon, between the outer
+            # and the inner polygon; the blocks' tops touch the prism's base
+            outer_lo, outer_hi = _circle(big_r, z0, sides), _circle(big_r, z1, sides)
+            inner_lo, inner_hi = _circle(inner, z0, sides), _circle(inner, z1, sides)
+            for k in range(sides):
+                j = (k + 1) % sides
+                pieces.append([outer_lo[k], outer_lo[j], inner_lo[k], inner_lo[j],
+                               outer_hi[k], outer_hi[j], inner_hi[k], inner_hi[j]])
+    return pieces
+
+
 def cylinder(diameter, height, member_radius, ring=False, ring_height_ratio=5.0 / 44.0,
-             ring_thickness_ratio=3.0 / 44.0):
+             ring_thickness_ratio=3.0 / 44.0, smooth=False, sides=MIN_SIDES):
     """A 3D cylinder intruder (optionally with a foundation ring).
 
     Parameters
@@ -138,6 +239,14 @@ def cylinder(diameter, height, member_radius, ring=False, ring_height_ratio=5.0 
         Add the foundation ring.
     ring_height_ratio, ring_thickness_ratio : float
         Ring height / cylinder height and ring thickness / diameter.
+    smooth : bool
+        Make the envelope of convex polyhedra instead of member spheres:
+        the cylinder a right prism on a regular polygon of ``sides`` sides
+        inscribed in it, the ring (its exact height and thickness) one block
+        per side between that polygon and the one inscribed in the ring's
+        inner circle.
+    sides : int
+        Sides of the smooth intruder's polygon (:func:`polygon_sides`).
 
     Returns
     -------
@@ -145,6 +254,31 @@ def cylinder(diameter, height, member_radius, ring=False, ring_height_ratio=5.0 
     """
     r = member_radius
     big_r = diameter / 2.0
+    parts = [(math.pi * big_r ** 2 * height, (0.0, 0.0, 0.0),
+              np.diag([(3 * big_r ** 2 + height ** 2) / 12.0, (3 * big_r ** 2 + height ** 2) / 12.0,
+                       big_r ** 2 / 2.0]))]
+    bottom = -height / 2.0
+    if ring:
+        ring_h = ring_height_ratio * height
+        ring_t = ring_thickness_ratio * diameter
+        inner = big_r - ring_t
+        z_ring = -height / 2.0 - ring_h / 2.0
+        ring_volume = math.pi * (big_r ** 2 - inner ** 2) * ring_h
+        ring_inertia = np.diag([(3 * (big_r ** 2 + inner ** 2) + ring_h ** 2) / 12.0] * 2
+                               + [(big_r ** 2 + inner ** 2) / 2.0])
+        parts.append((ring_volume, (0.0, 0.0, z_ring), ring_inertia))
+        bottom = -height / 2.0 - ring_h
+    volume, com, inertia = _combine(parts)
+    if smooth:
+        pieces = _smooth_cylinder(big_r, height, ring, ring_height_ratio * height, ring_thickness_ratio * diameter,
+                                  sides)
+        return IntruderShape([], r, volume, com, inertia, bottom, polyhedra=pieces)
+    centers = _cylinder_members(big_r, height, r, ring_height_ratio * height if ring else None)
+    return IntruderShape(centers, r, volume, com, inertia, bottom)
+
+
+def _cylinder_members(big_r, height, r, ring_h=None):
+    """The member-sphere centres of a rough cylinder (and of its ring, ``ring_h`` high, if given)."""
     step = 2.0 * r
     zs = _centered_steps(height / 2.0 - r, step)
     xs = _centered_steps(big_r - r, step)
@@ -162,28 +296,14 @@ def cylinder(diameter, height, member_radius, ring=False, ring_height_ratio=5.0 
             point = ((big_r - r) * math.cos(phi), (big_r - r) * math.sin(phi), z)
             if min(math.dist(point, c) for c in centers) > 0.9 * r:
                 centers.append(point)
-    parts = [(math.pi * big_r ** 2 * height, (0.0, 0.0, 0.0),
-              np.diag([(3 * big_r ** 2 + height ** 2) / 12.0, (3 * big_r ** 2 + height ** 2) / 12.0,
-                       big_r ** 2 / 2.0]))]
-    bottom = -height / 2.0
-    if ring:
-        ring_h = ring_height_ratio * height
-        ring_t = ring_thickness_ratio * diameter
-        inner = big_r - ring_t
-        z_ring = -height / 2.0 - ring_h / 2.0
-        ring_volume = math.pi * (big_r ** 2 - inner ** 2) * ring_h
-        ring_inertia = np.diag([(3 * (big_r ** 2 + inner ** 2) + ring_h ** 2) / 12.0] * 2
-                               + [(big_r ** 2 + inner ** 2) / 2.0])
-        parts.append((ring_volume, (0.0, 0.0, z_ring), ring_inertia))
+    if ring_h is not None:
         # members of the ring: their bottoms at the ring's bottom, outer edge at the rim
         z_member = -height / 2.0 - ring_h + r
         n_ring = max(6, int(round(2 * math.pi * (big_r - r) / step)))
         for k in range(n_ring):
             phi = 2 * math.pi * (k + 0.5) / n_ring
             centers.append(((big_r - r) * math.cos(phi), (big_r - r) * math.sin(phi), z_member))
-        bottom = -height / 2.0 - ring_h
-    volume, com, inertia = _combine(parts)
-    return IntruderShape(centers, r, volume, com, inertia, bottom)
+    return centers
 
 
 def square(width, height, thickness, member_radius, ring=False, ring_height_ratio=0.2,
