@@ -84,3 +84,26 @@ def test_a_run_made_to_diverge_stops_at_once_with_its_own_exit_status(tmp_path):
     said = proc.stderr.split("diverged at t = ")[1]
     assert float(said.split(" ")[0]) < 0.5  # long before the 2 s asked for
     assert not out.exists()
+
+
+def test_a_smooth_intruder_must_not_reach_a_wall_it_cannot_touch():
+    # boxes and polyhedra have no contact with YADE's walls: a smooth intruder there has gone through
+    record = parameters.normalize(dict(geometry="3d", intruder_surface="smooth", box_x=RECORD["box_x"]))
+    walls = watchdog.Watchdog(record, SURFACE, BED_MASS, parameters.shaking_amplitude(0.5, record["freq"]))
+    box_x, box_y = record["box_x"], record["box_y"]
+    inside = (np.array([0.04, 0.01, 0.02]), np.array([0.06, 0.02, 0.04]))
+    assert walls.check(0.0, sane_bed(), (0.06, 0.03), 1e-4, intruder_bounds=inside) == ""
+    for axis, value, words in ((0, -1e-4, "x "), (1, box_y + 1e-4, "y "), (2, -1e-4, "lowest point")):
+        lo, hi = (b.copy() for b in inside)
+        (hi if value > 0.01 else lo)[axis] = value
+        why = walls.check(0.0, sane_bed(), (0.06, 0.03), 1e-4, intruder_bounds=(lo, hi))
+        assert "smooth intruder reached a wall" in why and words in why, why
+    # the side walls move with the drive: past their start, inside once they have moved
+    lo, hi = inside[0].copy(), inside[1].copy()
+    hi[0] = box_x + 0.001
+    assert walls.check(0.0, sane_bed(), (0.06, 0.03), 1e-4, intruder_bounds=(lo, hi)) != ""
+    assert walls.check(0.002, sane_bed(), (0.06, 0.03), 1e-4, intruder_bounds=(lo, hi)) == ""
+    # in the plane there are no walls normal to y to reach
+    plane = guard()
+    assert plane.check(0.0, sane_bed(), (0.05, 0.06), 1e-4,
+                       intruder_bounds=(np.array([0.04, -1.0, 0.05]), np.array([0.06, 1.0, 0.07]))) == ""
