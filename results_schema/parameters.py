@@ -138,7 +138,8 @@ PARAMETER_LIST = [
     _P("member_diameter_ratio", 1.0, "", "intruder member spheres' diameter / grain_diameter (a smooth "
        "intruder's feet keep the sizes in whole members this gives)", minimum=0.1, maximum=3.0),
     _P("intruder_surface", "rough", "", "intruder's faces: 'rough', member spheres that grains nest between; "
-       "'smooth', the same envelope of exact flat boxes (YADE Box members; the plane geometry only)",
+       "'smooth', the same envelope with exact flat faces (the plane: YADE Box members; 3d: convex YADE "
+       "Polyhedra, a prism on a polygon inscribed in the cylinder; not quasi2d)",
        choices=("rough", "smooth")),
     _P("density_ratio", 1.0, "", "intruder mass / (bed bulk density * envelope volume); 1 = isodense",
        minimum=0.0, strict_minimum=True),
@@ -172,6 +173,8 @@ del _P
 
 #: The geometries one grain thick (the slab and the plane): square intruders, areas, psi6.
 TWO_D_GEOMETRIES = ("quasi2d", "plane")
+#: The geometries that have a smooth intruder (``intruder_surface = 'smooth'``)
+SMOOTH_GEOMETRIES = ("plane", "3d")
 
 #: The bare demo's parameters on top of the defaults: the tests' tiny 2D bed
 #: (300 grains in the plane, a 5 x 5 No-ring) shaken at Gamma = 0.5 for 1.2 s,
@@ -342,13 +345,14 @@ def consistency_problems(record):
         if -1.0 < record["intruder_friction"] < 0.0:
             problems.append("parameter 'intruder_friction' = %r: a friction coefficient is >= 0 (-1: the contact "
                             "friction)" % record["intruder_friction"])
-        if record["intruder_surface"] == "smooth" and record["geometry"] != "plane":
+        if record["intruder_surface"] == "smooth" and record["geometry"] not in SMOOTH_GEOMETRIES:
             # a Box member has no contact with YADE's walls (no Ig2 functor):
-            # in the slab its faces would pass through the slab's, and a
-            # round cylinder is not made of boxes
+            # in the slab its faces would pass through the slab's, which are
+            # a grain's width away
             problems.append(
-                "parameter 'intruder_surface' = 'smooth': built for geometry 'plane' only (geometry %r)"
-                % record["geometry"])
+                "parameter 'intruder_surface' = 'smooth': built for geometries %s only (geometry %r: the "
+                "smooth members have no contact with the slab's walls)"
+                % (" and ".join(repr(g) for g in SMOOTH_GEOMETRIES), record["geometry"]))
         members_across = width / (record["grain_diameter"] * record["member_diameter_ratio"])
         if members_across < 2.0:
             problems.append(

@@ -141,11 +141,13 @@ def test_a_turned_smooth_square_reaches_its_corners():
     assert hi[1] == pytest.approx(D / 2)
 
 
-def test_a_smooth_surface_is_refused_outside_the_plane():
+def test_a_smooth_surface_is_refused_in_the_slab_only():
     from results_schema.parameters import ParameterError, normalize
-    for geometry in ("quasi2d", "3d"):
-        with pytest.raises(ParameterError, match="intruder_surface"):
-            normalize(dict(geometry=geometry, intruder_surface="smooth"))
+    with pytest.raises(ParameterError, match="intruder_surface.*'quasi2d'"):
+        normalize(dict(geometry="quasi2d", intruder_surface="smooth"))
+    normalize(dict(geometry="plane", intruder_surface="smooth", intruder="ring", n_grains=1000, box_x=0.2,
+                   intruder_diameter=0.04, intruder_height=0.04))
+    normalize(dict(geometry="3d", intruder_surface="smooth", intruder="ring"))
     with pytest.raises(ParameterError, match="intruder_surface"):
         normalize(dict(geometry="plane", intruder_surface="polished"))
 

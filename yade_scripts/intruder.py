@@ -9,9 +9,15 @@ follow the rotation since creation.
 Mass and inertia are set explicitly (isodense by default): mass =
 ``density_ratio`` x the bed's measured bulk density x the envelope volume,
 inertia that of the uniform envelope (:mod:`intruder_geometry`), expressed in
-the clump's principal frame.  The members (spheres, or the boxes of a smooth
-intruder) keep the grain material, so their contacts have the same stiffness
-as grain contacts.
+the clump's principal frame.  The members (spheres, or the boxes or
+polyhedra of a smooth intruder) keep the grain material, so their contacts
+have the same stiffness as grain contacts.
+
+A smooth 3D intruder's polyhedra carry no mass: the clump also holds six
+point masses, never in a contact, that give YADE its centre of mass and
+principal axes, and eight trackers, in no contact either, whose motion makes
+the collider update the polyhedra's bounds when the body turns (see
+:meth:`Intruder._carriers`).  Neither is one of ``member_ids``.
 """
 
 
@@ -21,24 +27,36 @@ import numpy as np
 
 from yade import O, utils
 from yade.minieigenHP import Quaternion, Vector3
-from yade.wrapper import Box
+from yade.wrapper import Box, Sphere
 
 import intruder_geometry
+
+try:
+    from yade.wrapper import Polyhedra
+except ImportError:  # a YADE built without CGAL has no polyhedra: only a smooth 3D intruder needs them
+    Polyhedra = None
 
 
 def shape_for(record):
     """The :class:`intruder_geometry.IntruderShape` of a parameter record."""
     member_r = record["grain_diameter"] * record["member_diameter_ratio"] / 2.0
     ring = record["intruder"] == "ring"
+    smooth = record["intruder_surface"] == "smooth"
     from scene import box_width_y, is_two_dimensional
     if is_two_dimensional(record):
         return intruder_geometry.square(
             record["intruder_diameter"], record["intruder_height"], box_width_y(record), member_r, ring=ring,
             ring_height_ratio=record["ring_height_ratio"], ring_thickness_ratio=record["ring_thickness_ratio"],
-            right_foot_ratio=record["right_foot_ratio"], smooth=record["intruder_surface"] == "smooth")
+            right_foot_ratio=record["right_foot_ratio"], smooth=smooth)
+    sides = intruder_geometry.MIN_SIDES
+    if smooth:
+        smallest = record["grain_diameter"] * (1.0 - record["grain_spread"])
+        sides = intruder_geometry.polygon_sides(record["intruder_diameter"] / 2.0,
+                                                intruder_geometry.SINK_TOLERANCE * smallest)
     return intruder_geometry.cylinder(
         record["intruder_diameter"], record["intruder_height"], member_r, ring=ring,
-        ring_height_ratio=record["ring_height_ratio"], ring_thickness_ratio=record["ring_thickness_ratio"])
+        ring_height_ratio=record["ring_height_ratio"], ring_thickness_ratio=record["ring_thickness_ratio"],
+        smooth=smooth, sides=sides)
 
 
 def _vec(a):
@@ -70,22 +88,27 @@ class Intruder(object):
         self.shape = shape if shape is not None else shape_for(record)
         rot = intruder_geometry.rotation_y(record["initial_tilt"])
         centre = np.asarray(centre, dtype=float)
+        self.target_mass = record["density_ratio"] * bulk_density * self.shape.volume
         world = centre + self.shape.centers.dot(rot.T)
         members = [utils.sphere(_vec(p), self.shape.radius, material=material) for p in world]
         orientation = Quaternion(Vector3(0.0, 1.0, 0.0), math.radians(record["initial_tilt"]))
         for box_centre, half in self.shape.boxes:
             members.append(utils.box(center=_vec(centre + rot.dot(box_centre)), extents=_vec(half),
                                      orientation=orientation, material=material))
-        self.clump_id, self.member_ids = O.bodies.appendClumped(members)
+        for vertices in self.shape.polyhedra:
+            members.append(_polyhedron(centre + vertices.dot(rot.T), material))
+        carriers = self._carriers(centre, rot, material) if self.shape.polyhedra else []
+        self.clump_id, ids = O.bodies.appendClumped(members + carriers)
+        self.member_ids = list(ids[:len(members)])  # the members that meet grains
         clump = O.bodies[self.clump_id]
-        self.target_mass = record["density_ratio"] * bulk_density * self.shape.volume
         self._set_mass_and_inertia(clump, rot)
         import scene
         scene.set_contact_masses(clump_id=self.clump_id, member_ids=self.member_ids)
         # how far the clump's furthest member surface reaches from its centre of mass
-        spheres = [O.bodies[i] for i in self.member_ids if not isinstance(O.bodies[i].shape, Box)]
+        spheres = [O.bodies[i] for i in self.member_ids if isinstance(O.bodies[i].shape, Sphere)]
         self.reach = max([(b.state.pos - clump.state.pos).norm() + b.shape.radius for b in spheres]
-                         + [(p - clump.state.pos).norm() for p in self._box_corners()])
+                         + [(p - clump.state.pos).norm() for p in self._box_corners()]
+                         + [float(np.linalg.norm(p - _arr(clump.state.pos))) for p in self._polyhedron_vertices()])
         q = clump.state.ori
         q_inv = q.conjugate()
         self.axis_local = q_inv * _vec(rot.dot([0.0, 0.0, 1.0]))
@@ -105,6 +128,42 @@ class Intruder(object):
             if isinstance(value, (Vector3, np.ndarray)):
                 value = [float(value[0]), float(value[1]), float(value[2])]
             out[name] = value
+        return out
+
+    def _carriers(self, centre, rot, material):
+        """The mass points and the trackers of a clump of massless polyhedra (list of Body).
+
+        YADE puts a clump at its members' centre of mass, along their
+        principal axes of inertia, and asserts a positive mass (a clump of
+        massless members aborts the process).  Polyhedra given their own
+        mass would not do: YADE turns a non-spherical member's inertia the
+        wrong way (checked in tests/yade_checks/check_smooth3d.py), so a
+        clump built tilted would get principal axes tilted the other way.
+        Six point masses
+        (:meth:`intruder_geometry.IntruderShape.mass_points`, zero-size
+        boxes without bounds: never in a contact) have the envelope's centre
+        and inertia exactly, turned by their positions alone.
+
+        The collider updates a body's bounds only when some body has moved
+        further than its Verlet distance, and tracks positions alone: a
+        polyhedron turning about its own centre would reach past its stale
+        bounds unseen.  Eight trackers at the corners of the polyhedra's
+        bounding box (zero-size boxes with bounds and mask 0: moved and
+        tracked, never in a contact) move at least as far as any vertex in
+        any rigid motion, so they set the collider off first; the engines
+        then give every body the whole Verlet distance
+        (:func:`scene.make_engines`), so no vertex has left its bounds.
+        """
+        out = []
+        for p in self.shape.mass_points():
+            b = utils.box(center=_vec(centre + rot.dot(p)), extents=Vector3(0.0, 0.0, 0.0), material=material)
+            b.bounded = False
+            b.state.mass = self.target_mass / 6.0
+            b.state.inertia = Vector3(0.0, 0.0, 0.0)
+            out.append(b)
+        for p in self.shape.hull_corners():
+            out.append(utils.box(center=_vec(centre + rot.dot(p)), extents=Vector3(0.0, 0.0, 0.0), material=material,
+                                 mask=0))
         return out
 
     @classmethod
@@ -162,21 +221,58 @@ class Intruder(object):
                               for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1))
         return points
 
+    def _polyhedron_vertices(self):
+        """The vertices of every polyhedron member, world frame (ndarray (k, 3), m; empty without polyhedra).
+
+        From a table of the vertices in the clump's own frame, made once
+        from the clump's record of its members (the same table after a
+        saved state is loaded), turned by the clump's orientation: one
+        matrix product, not a Python loop over hundreds of vertices at every
+        record.
+        """
+        if getattr(self, "_local_vertices", None) is None:
+            clump = O.bodies[self.clump_id]
+            relative = clump.shape.members
+            local = []
+            for i in self.member_ids:
+                b = O.bodies[i]
+                if Polyhedra is not None and isinstance(b.shape, Polyhedra):
+                    pos, ori = relative[i]
+                    local.extend(_arr(pos + ori * v) for v in b.shape.v)
+            self._local_vertices = np.array(local, dtype=float).reshape(-1, 3)
+        if not len(self._local_vertices):
+            return self._local_vertices
+        st = O.bodies[self.clump_id].state
+        rot = np.array(st.ori.toRotationMatrix(), dtype=float).reshape(3, 3)
+        return _arr(st.pos) + self._local_vertices.dot(rot.T)
+
     def _span(self, axis):
         """(lowest, highest) coordinate along ``axis`` of the members' surfaces (m).
 
         A sphere reaches its radius beyond its centre whatever the turn; a
-        box reaches its furthest corner.
+        box or a polyhedron reaches its furthest corner.
         """
         lo, hi = math.inf, -math.inf
         for i in self.member_ids:
             b = O.bodies[i]
-            if not isinstance(b.shape, Box):
+            if isinstance(b.shape, Sphere):
                 c, r = b.state.pos[axis], b.shape.radius
                 lo, hi = min(lo, c - r), max(hi, c + r)
         for p in self._box_corners():
             lo, hi = min(lo, p[axis]), max(hi, p[axis])
+        vertices = self._polyhedron_vertices()
+        if len(vertices):
+            lo, hi = min(lo, float(vertices[:, axis].min())), max(hi, float(vertices[:, axis].max()))
         return lo, hi
+
+    def bounds(self):
+        """(lowest, highest) corner of the bounding box of the members' surfaces (two ndarrays (3,), m)."""
+        spans = [self._span(axis) for axis in range(3)]
+        return np.array([s[0] for s in spans]), np.array([s[1] for s in spans])
+
+    def meets_walls(self):
+        """Whether every member has a contact with YADE's walls (spheres do; boxes and polyhedra do not)."""
+        return all(isinstance(O.bodies[i].shape, Sphere) for i in self.member_ids)
 
     def lowest_point(self):
         """Lowest member surface point, z (m): the base, or the feet of a Ring."""
@@ -209,6 +305,16 @@ class Intruder(object):
     def speed(self):
         """Speed of the clump's centre of mass (m/s)."""
         return O.bodies[self.clump_id].state.vel.norm()
+
+
+def _polyhedron(vertices, material):
+    """A massless convex polyhedron member with these world-frame vertices (see :meth:`Intruder._carriers`)."""
+    if Polyhedra is None:
+        raise RuntimeError("this YADE has no Polyhedra (it was built without CGAL): a smooth 3D intruder needs them")
+    b = utils.polyhedron([_vec(v) for v in vertices], material=material)
+    b.state.mass = 0.0
+    b.state.inertia = Vector3(0.0, 0.0, 0.0)
+    return b
 
 
 def placement_centre(record, shape, surface_z_at):

@@ -25,7 +25,13 @@ The contact model is chosen here, in one place:
   their real reduced mass is about m: they lasted sqrt(2) t_c and restituted
   e = 0.63 instead of 0.5.  :func:`set_contact_masses` gives walls an
   "infinite" mass and clump members the clump's mass, so YADE's reduced mass
-  is the real one (tests/yade_checks/check_collisions.py measures all three).
+  is the real one (tests/yade_checks/check_collisions.py measures all three;
+  check_smooth3d.py a grain on a smooth 3D intruder's polyhedra).
+- **Smooth intruders**: boxes (plane) or convex polyhedra (3D) clumped
+  together meet the grains through YADE's box-sphere and sphere-polyhedron
+  functors (ScGeom, so the same law and material); neither has a contact
+  with a wall.  A scene with polyhedra gives every body the whole Verlet
+  distance (:func:`make_engines`).
 - **Time step** ``timestep_fraction * contact_time`` while shaking;
   deposition and settling at ``PREPARATION_TIMESTEP_FRACTION`` (0.08, 12.5
   steps per collision), so that runs differing in the time step share their
@@ -52,6 +58,11 @@ from yade.wrapper import (ViscElMat, ForceResetter, InsertionSortCollider, Bo1_S
                           NewtonIntegrator, HarmonicMotionEngine, MatchMaker, Sphere,
                           Wall)  # noqa: F401 (Wall: used by simulation)
 from yade.minieigenHP import Vector3
+
+try:  # the contact of a smooth 3D intruder's polyhedra (YADE built with CGAL)
+    from yade.wrapper import Bo1_Polyhedra_Aabb, Ig2_Sphere_Polyhedra_ScGeom, Polyhedra
+except ImportError:
+    Bo1_Polyhedra_Aabb = Ig2_Sphere_Polyhedra_ScGeom = Polyhedra = None
 
 
 #: Mass given to walls so that YADE's reduced mass of a grain-wall pair is the
@@ -202,19 +213,40 @@ def make_engines(record, damping, verlet_distance=None, timestep_fraction=None):
         verlet_distance = parameters.PREPARATION_VERLET_DISTANCE
     if timestep_fraction is None:
         timestep_fraction = parameters.PREPARATION_TIMESTEP_FRACTION
+    # boxes (2D) and polyhedra (3D) are the members of a smooth intruder: they
+    # meet grains, never walls (YADE has no wall-box functor, and its
+    # wall-polyhedron one makes a PolyhedraGeom, which the ViscEl law does
+    # not take); the watchdog stops a run whose smooth intruder reaches one
+    bounders = [Bo1_Sphere_Aabb(), Bo1_Wall_Aabb(), Bo1_Box_Aabb()]
+    geometries = [Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(), Ig2_Box_Sphere_ScGeom()]
+    if Polyhedra is not None:
+        # one contact per grain and polyhedron, at the closest point of its surface (edges and corners too)
+        bounders.append(Bo1_Polyhedra_Aabb())
+        geometries.append(Ig2_Sphere_Polyhedra_ScGeom())
+    collider = InsertionSortCollider(bounders, verletDist=-verlet_distance, label="collider")
+    if has_polyhedra():
+        # every body's bounds enlarged by the whole Verlet distance: by default YADE
+        # enlarges each by how far its own centre has moved, i.e. not at all for a
+        # polyhedron turning about its centre, whose corners then leave their bounds
+        # (the intruder's trackers set the collider off: Intruder._carriers)
+        collider.targetInterv = -1
     O.engines = [
         ForceResetter(),
-        # boxes are the members of a smooth intruder: they meet grains, never
-        # walls (YADE has no wall-box functor; the plane's intruder stays far
-        # from the floor and the side walls)
-        InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb(), Bo1_Box_Aabb()], verletDist=-verlet_distance,
-                              label="collider"),
-        InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(), Ig2_Box_Sphere_ScGeom()],
-                        [physics_functor()],
-                        [Law2_ScGeom_ViscElPhys_Basic()]),
+        collider,
+        InteractionLoop(geometries, [physics_functor()], [Law2_ScGeom_ViscElPhys_Basic()]),
         NewtonIntegrator(gravity=(0, 0, -record["gravity"]), damping=damping, label="newton"),
     ]
     O.dt = timestep_fraction * record["contact_time"]
+
+
+def has_polyhedra():
+    """Whether the scene holds a polyhedron (the members of a smooth 3D intruder)."""
+    if Polyhedra is None:
+        return False
+    for b in O.bodies:
+        if b.isClumpMember and isinstance(b.shape, Polyhedra):
+            return True
+    return False
 
 
 def physics_functor():

@@ -87,7 +87,10 @@ def place_intruder(record, bed):
     material = scene.make_intruder_material(record)
     if material != 0:  # its friction is matched by the contact functor: rebuild the (preparation) engines
         scene.make_engines(record, record["deposit_damping"])
-    return Intruder(record, material, centre, bed["bulk_density"], shape=shape)
+    intruder = Intruder(record, material, centre, bed["bulk_density"], shape=shape)
+    if shape.polyhedra:  # the collider of a scene with polyhedra (scene.make_engines): rebuild
+        scene.make_engines(record, record["deposit_damping"])
+    return intruder
 
 
 #: O.tags keys of a settled state: the intruder tracker's attributes, the settling time
@@ -268,6 +271,8 @@ def shake(record, result, intruder, walls, frames=None):
     recorder = Recorder(result, intruder, walls[0], t0, z0, surface_grains(record, result), record)
     bed_mass = sum(O.bodies[i].state.mass for i in recorder.grains)
     guard = watchdog.Watchdog(record, result.attrs["bed_surface_z"], bed_mass, amplitude)
+    # a smooth intruder's boxes or polyhedra have no contact with the walls: the watchdog watches its extent
+    fenced = intruder is not None and not intruder.meets_walls()
     every = record_interval_steps(record)
     total = int(round(record["duration"] / O.dt))
     done = 0
@@ -292,7 +297,8 @@ def shake(record, result, intruder, walls, frames=None):
         recorder.record()
         series = result.series
         centre = (series["center_x"][-1], series["center_z"][-1]) if intruder else None
-        why = guard.check(series["wall_x"][-1], recorder.grains_xz, centre, series["kinetic_energy"][-1])
+        why = guard.check(series["wall_x"][-1], recorder.grains_xz, centre, series["kinetic_energy"][-1],
+                          intruder_bounds=intruder.bounds() if fenced else None)
         if why:
             raise DivergedError("diverged at t = %.3f s: %s" % (O.time - t0, why))
         if frames is not None and (frames.due(O.time - t0) or done >= total):
