@@ -349,6 +349,19 @@ def test_the_smallest_grain_sinks_into_a_rough_base_and_not_into_a_smooth_one(tm
     nested = (big_r + r) - ((big_r + r) ** 2 - r * r) ** 0.5
     assert got["rough"]["sink"] == pytest.approx(nested + got["rough"]["overlap"], rel=1e-3)
     assert got["rough"]["sink"] > 5 * d_min / 50.0
+    # 3D, the experiment's 44 mm cylinder: the smooth No-ring's base is one polyhedron face, the
+    # smooth Ring's foot one block per side; a grain there sinks by its overlap alone, anywhere
+    for name in ("smooth3d", "ring3d"):
+        assert got[name]["sink"] <= d_min / 50.0, got[name]
+        assert got[name]["sinks"] == pytest.approx(got[name]["overlaps"], rel=1e-6), got[name]
+    assert got["smooth3d"]["contacts"] == [1, 1, 1]  # one contact wherever it touches the face
+    # on the seam between two of the foot's blocks it touches both, flush: half the overlap
+    assert got["ring3d"]["contacts"] == [2, 1]
+    assert got["ring3d"]["sinks"][0] == pytest.approx(got["ring3d"]["sinks"][1] / 2.0, rel=1e-3)
+    # in the hollow between four 4 mm members of the rough base, (R + r) - sqrt((R + r)^2 - 2 r^2) = 1.37 mm
+    nested = (big_r + r) - ((big_r + r) ** 2 - 2 * r * r) ** 0.5
+    assert got["rough3d"]["contacts"] == [1, 4]
+    assert got["rough3d"]["sinks"][1] == pytest.approx(nested + got["rough3d"]["overlaps"][1], rel=1e-3)
 
 
 def test_a_smooth_intruder_is_three_boxes_on_the_same_bed(runs):
