@@ -227,14 +227,24 @@ def test_six_equal_point_masses_have_the_envelopes_centre_and_inertia(tilt, ring
     assert inertia == pytest.approx(rot.dot(smooth.inertia).dot(rot.T), rel=1e-12, abs=1e-20)
 
 
-@pytest.mark.parametrize("ring", [False, True])
-def test_the_trackers_hull_holds_every_vertex(ring):
+def _smooth(kind):
+    """A smooth 3D cylinder or 2D square of the runs' sizes (the 2D Ring's right foot shorter: an uneven hull)."""
+    if kind.startswith("cylinder"):
+        return smooth_cylinder(0.016, 0.016, kind.endswith("ring"), 0.004, 0.2)[0]
+    return G.square(0.02, 0.02, THICK, D / 2, ring=kind.endswith("ring"), right_foot_ratio=0.5, smooth=True)
+
+
+@pytest.mark.parametrize("kind", ["cylinder", "cylinder ring", "square", "square ring"])
+def test_the_trackers_hull_holds_every_vertex(kind):
     from scipy.spatial import Delaunay
-    smooth, _ = smooth_cylinder(0.016, 0.016, ring, 0.004, 0.2)
+    smooth = _smooth(kind)
+    assert smooth.is_smooth() and not G.square(0.02, 0.02, THICK, D / 2).is_smooth()
     corners = smooth.hull_corners()
     assert len(corners) == 8
     lo, hi = corners.min(axis=0), corners.max(axis=0)
-    v = smooth.vertices()
+    v = np.concatenate([smooth.vertices(), smooth.corners()])  # the polyhedra's vertices, the boxes' corners
+    assert len(v) == (8 * len(smooth.boxes) if kind.startswith("square") else len(smooth.vertices()))
+    assert lo == pytest.approx(v.min(axis=0), abs=1e-18) and hi == pytest.approx(v.max(axis=0), abs=1e-18)
     assert np.all(v >= lo - 1e-15) and np.all(v <= hi + 1e-15)
     # so, in any rigid motion, no vertex moves further than the furthest corner (a displacement is affine)
     rng = np.random.default_rng(3)

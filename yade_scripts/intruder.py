@@ -13,11 +13,12 @@ the clump's principal frame.  The members (spheres, or the boxes or
 polyhedra of a smooth intruder) keep the grain material, so their contacts
 have the same stiffness as grain contacts.
 
-A smooth 3D intruder's polyhedra carry no mass: the clump also holds six
-point masses, never in a contact, that give YADE its centre of mass and
-principal axes, and eight trackers, in no contact either, whose motion makes
-the collider update the polyhedra's bounds when the body turns (see
-:meth:`Intruder._carriers`).  Neither is one of ``member_ids``.
+A smooth intruder's clump also holds eight trackers, never in a contact,
+whose motion makes the collider update the boxes' or polyhedra's bounds
+when the body turns; a smooth 3D intruder's polyhedra carry no mass, and
+six point masses, never in a contact either, give YADE its centre of mass
+and principal axes (see :meth:`Intruder._carriers`).  Neither is one of
+``member_ids``.
 """
 
 
@@ -97,7 +98,7 @@ class Intruder(object):
                                      orientation=orientation, material=material))
         for vertices in self.shape.polyhedra:
             members.append(_polyhedron(centre + vertices.dot(rot.T), material))
-        carriers = self._carriers(centre, rot, material) if self.shape.polyhedra else []
+        carriers = self._carriers(centre, rot, material) if self.shape.is_smooth() else []
         self.clump_id, ids = O.bodies.appendClumped(members + carriers)
         self.member_ids = list(ids[:len(members)])  # the members that meet grains
         clump = O.bodies[self.clump_id]
@@ -131,7 +132,7 @@ class Intruder(object):
         return out
 
     def _carriers(self, centre, rot, material):
-        """The mass points and the trackers of a clump of massless polyhedra (list of Body).
+        """The trackers of a smooth clump, and the mass points of a clump of massless polyhedra (list of Body).
 
         YADE puts a clump at its members' centre of mass, along their
         principal axes of inertia, and asserts a positive mass (a clump of
@@ -145,17 +146,19 @@ class Intruder(object):
         and inertia exactly, turned by their positions alone.
 
         The collider updates a body's bounds only when some body has moved
-        further than its Verlet distance, and tracks positions alone: a
-        polyhedron turning about its own centre would reach past its stale
-        bounds unseen.  Eight trackers at the corners of the polyhedra's
-        bounding box (zero-size boxes with bounds and mask 0: moved and
-        tracked, never in a contact) move at least as far as any vertex in
+        further than its Verlet distance, and tracks positions alone: a box
+        or a polyhedron turning about its own centre would reach past its
+        stale bounds unseen (tests/yade_checks/check_smooth2d.py and
+        check_smooth3d.py).  Eight trackers at the corners of the bounding
+        box of the boxes or polyhedra (:meth:`intruder_geometry.IntruderShape.hull_corners`;
+        zero-size boxes with bounds and mask 0, no mass: moved and tracked,
+        never in a contact) move at least as far as any corner or vertex in
         any rigid motion, so they set the collider off first; the engines
         then give every body the whole Verlet distance
-        (:func:`scene.make_engines`), so no vertex has left its bounds.
+        (:func:`scene.make_engines`), so no corner has left its bounds.
         """
         out = []
-        for p in self.shape.mass_points():
+        for p in (self.shape.mass_points() if self.shape.polyhedra else ()):
             b = utils.box(center=_vec(centre + rot.dot(p)), extents=Vector3(0.0, 0.0, 0.0), material=material)
             b.bounded = False
             b.state.mass = self.target_mass / 6.0

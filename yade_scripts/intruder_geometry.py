@@ -118,15 +118,18 @@ class IntruderShape(object):
             points += [self.com + arm, self.com - arm]
         return np.array(points)
 
-    def hull_corners(self):
-        """The 8 corners of the upright bounding box of the polyhedra (ndarray (8, 3), m).
+    def is_smooth(self):
+        """Whether the members are flat-faced (boxes or polyhedra), not spheres."""
+        return bool(len(self.boxes) or self.polyhedra)
 
-        Their convex hull holds every polyhedron vertex, so in any rigid
-        motion no vertex moves further than the furthest of them (a
-        displacement is affine in the position): see ``Intruder``'s
-        trackers.
+    def hull_corners(self):
+        """The 8 corners of the upright bounding box of a smooth intruder (ndarray (8, 3), m).
+
+        Their convex hull holds every box corner and polyhedron vertex, so in any rigid motion no point of it moves further than
+        the furthest of them (a displacement is affine in the position):
+        see ``Intruder``'s trackers.
         """
-        v = self.vertices()
+        v = np.concatenate([self.vertices(), self.corners()])
         lo, hi = v.min(axis=0), v.max(axis=0)
         return np.array([(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
 

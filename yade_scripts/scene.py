@@ -30,8 +30,8 @@ The contact model is chosen here, in one place:
 - **Smooth intruders**: boxes (plane) or convex polyhedra (3D) clumped
   together meet the grains through YADE's box-sphere and sphere-polyhedron
   functors (ScGeom, so the same law and material); neither has a contact
-  with a wall.  A scene with polyhedra gives every body the whole Verlet
-  distance (:func:`make_engines`).
+  with a wall.  A scene with a smooth intruder gives every body the whole
+  Verlet distance (:func:`make_engines`).
 - **Time step** ``timestep_fraction * contact_time`` while shaking;
   deposition and settling at ``PREPARATION_TIMESTEP_FRACTION`` (0.08, 12.5
   steps per collision), so that runs differing in the time step share their
@@ -224,11 +224,11 @@ def make_engines(record, damping, verlet_distance=None, timestep_fraction=None):
         bounders.append(Bo1_Polyhedra_Aabb())
         geometries.append(Ig2_Sphere_Polyhedra_ScGeom())
     collider = InsertionSortCollider(bounders, verletDist=-verlet_distance, label="collider")
-    if has_polyhedra():
+    if has_smooth_members():
         # every body's bounds enlarged by the whole Verlet distance: by default YADE
         # enlarges each by how far its own centre has moved, i.e. not at all for a
-        # polyhedron turning about its centre, whose corners then leave their bounds
-        # (the intruder's trackers set the collider off: Intruder._carriers)
+        # box or polyhedron turning about its centre, whose corners then leave their
+        # bounds (the intruder's trackers set the collider off: Intruder._carriers)
         collider.targetInterv = -1
     O.engines = [
         ForceResetter(),
@@ -239,12 +239,10 @@ def make_engines(record, damping, verlet_distance=None, timestep_fraction=None):
     O.dt = timestep_fraction * record["contact_time"]
 
 
-def has_polyhedra():
-    """Whether the scene holds a polyhedron (the members of a smooth 3D intruder)."""
-    if Polyhedra is None:
-        return False
+def has_smooth_members():
+    """Whether the scene holds a clump member that is not a sphere (a smooth intruder's boxes or polyhedra)."""
     for b in O.bodies:
-        if b.isClumpMember and isinstance(b.shape, Polyhedra):
+        if b.isClumpMember and not isinstance(b.shape, Sphere):
             return True
     return False
 

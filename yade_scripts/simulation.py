@@ -88,7 +88,7 @@ def place_intruder(record, bed):
     if material != 0:  # its friction is matched by the contact functor: rebuild the (preparation) engines
         scene.make_engines(record, record["deposit_damping"])
     intruder = Intruder(record, material, centre, bed["bulk_density"], shape=shape)
-    if shape.polyhedra:  # the collider of a scene with polyhedra (scene.make_engines): rebuild
+    if shape.is_smooth():  # the collider of a scene with a smooth intruder (scene.make_engines): rebuild
         scene.make_engines(record, record["deposit_damping"])
     return intruder
 
