@@ -142,7 +142,8 @@ RUN_ATTRS = OrderedDict([
     ("shake_steps", Var("1", "time steps while shaking", "int64")),
     ("dt", Var("s", "time step")),
     ("n_grains", Var("1", "bed grains", "int64")),
-    ("n_intruder_members", Var("1", "spheres in the intruder clump", "int64")),
+    ("n_intruder_members", Var("1", "intruder clump members that meet grains: spheres (rough), boxes or convex "
+                                    "polyhedra (smooth); not a smooth clump's trackers or point masses", "int64")),
     ("amplitude", Var("m", "wall amplitude A = Gamma g / (2 pi f)^2")),
     ("bed_key", Var("", "key of the deposited bed", "str")),
     ("bed_reused", Var("1", "1 if the deposited bed came from the cache", "int64")),
