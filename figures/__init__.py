@@ -170,6 +170,17 @@ def make_figures(out_dir, strict=False):
             failed[name] = "could not draw this figure: %s: %s (%s line %d)" % (
                 type(err).__name__, err, last.filename.rsplit("/", 1)[-1], last.lineno)
             paths += style.missing_figure(out_dir, name, title, failed[name])
+    from .animation import NAME as ANIMATION, make_animation
+    try:
+        movie, reason = make_animation(out_dir)
+        if movie:
+            paths.append(movie)
+        else:
+            not_drawn[ANIMATION] = reason
+    except Exception as err:  # noqa: BLE001 -- as a figure: the stage goes on
+        if strict:
+            raise
+        failed[ANIMATION] = "could not draw the animation: %s: %s" % (type(err).__name__, err)
     from results_schema.atomic import write_json
     style.figure_dir(out_dir)
     write_json(style.not_drawn_path(out_dir), not_drawn)

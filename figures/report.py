@@ -388,6 +388,14 @@ def _figures(out_dir):
             lines += ["![%s](%s)" % (title, png), "", "[PDF](%s)" % pdf, ""]
         else:
             lines += ["Not generated: `%s` is missing (run `python run.py figures --out DIR`)." % png, ""]
+    from .animation import NAME as ANIMATION, PATH as MOVIE, TITLE as MOVIE_TITLE
+    lines += ["### %s" % MOVIE_TITLE, ""]
+    if ANIMATION in not_drawn:
+        lines += ["Not drawn: %s." % not_drawn[ANIMATION].rstrip("."), ""]
+    elif os.path.exists(os.path.join(out_dir, MOVIE)):
+        lines += ["![%s](%s)" % (MOVIE_TITLE, MOVIE), ""]
+    else:
+        lines += ["Not generated: `%s` is missing (run `python run.py figures --out DIR`)." % MOVIE, ""]
     return lines
 
 

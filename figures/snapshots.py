@@ -17,11 +17,11 @@ import os
 import matplotlib
 import numpy as np
 from matplotlib import cm, colors
-from matplotlib.collections import EllipseCollection
+from matplotlib.collections import EllipseCollection, PolyCollection
 
 from results_schema.parameters import TWO_D_GEOMETRIES
 
-from . import data, style
+from . import data, intruder_outline, style
 
 #: Figure file names per intruder (the paper's Fig. 4 is No-ring, Fig. 5 Ring).
 NAMES = {"noring": "fig04_snapshot_noring", "ring": "fig05_snapshot_ring"}
@@ -97,11 +97,11 @@ def _section(snap, which):
     """Masks and arrays of the grains and members shown in one snapshot."""
     pos, rad, present, member = particles(snap, which)
     grains = present & ~member
-    if str(snap.attrs.get("geometry", "3d")) in TWO_D_GEOMETRIES or not member.any():
+    y_mid = float(np.mean(pos[member, 1])) if member.any() else _pose(snap, which).get("center_y", np.nan)
+    if str(snap.attrs.get("geometry", "3d")) in TWO_D_GEOMETRIES or not np.isfinite(y_mid):
         shown = grains
     else:
         d = 2.0 * float(np.median(rad[grains])) if grains.any() else 0.0
-        y_mid = float(np.mean(pos[member, 1]))
         shown = grains & (np.abs(pos[:, 1] - y_mid) < d)
     return pos, rad, shown, member
 
@@ -117,7 +117,39 @@ def _draw(ax, snap, which, depth0, norm, cmap):
                                  offsets=xy, offset_transform=ax.transData, facecolors=face,
                                  edgecolors=edge, linewidths=0.25, zorder=z)
         ax.add_collection(coll)
+    if not member.any():
+        polygons = envelope(snap, which)
+        if polygons:
+            ax.add_collection(PolyCollection([1e3 * p for p in polygons], facecolors=INTRUDER_FILL, edgecolors="k",
+                                             linewidths=0.5, zorder=2))
     return pos, rad
+
+
+def _pose(snap, which):
+    """The intruder's recorded pose at ``which`` (dict of center_x, center_y, ...), {} if the file has none."""
+    try:
+        names = str(snap.attrs["pose_names"]).split()
+        return dict(zip(names, np.atleast_1d(snap.attrs["pose_%s" % which]).astype(float)))
+    except (KeyError, ValueError):
+        return {}
+
+
+def envelope(snap, which):
+    """The intruder's envelope outline at ``which`` (x-z polygons, m), for an intruder with no member sphere.
+
+    Empty for a bare bed, or a snapshot file collected before it kept the
+    intruder's pose and parameters.
+    """
+    import json
+    pose = _pose(snap, which)
+    try:
+        params = json.loads(str(snap.attrs["parameters"]))
+    except (KeyError, ValueError):
+        return []
+    if not pose or params.get("intruder", "none") == "none":
+        return []
+    return intruder_outline.outline(params, (pose["center_x"], pose["center_z"]), pose["tilt"],
+                                    pose["tilt_azimuth"])
 
 
 def draw_snapshot(study, summary, store_dir, intruder):
@@ -169,6 +201,12 @@ def draw_snapshot(study, summary, store_dir, intruder):
         r2 = np.concatenate([rad0[present0], rad1[present1]])
         xlim = (1e3 * np.min(every[:, 0] - r2), 1e3 * np.max(every[:, 0] + r2))
         zlim = (1e3 * np.min(every[:, 2] - r2), 1e3 * np.max(every[:, 2] + r2))
+        # a smooth intruder's envelope is not among the particles: keep it inside the panels too
+        corners = [c for which in ("initial", "final") if not member0.any() for c in envelope(snap, which)]
+        if corners:
+            corners = 1e3 * np.concatenate(corners)
+            xlim = (min(xlim[0], corners[:, 0].min()), max(xlim[1], corners[:, 0].max()))
+            zlim = (min(zlim[0], corners[:, 1].min()), max(zlim[1], corners[:, 1].max()))
         aspect = (xlim[1] - xlim[0]) / max(zlim[1] - zlim[0], 1e-9)
         stacked = aspect > 1.5
         fig, axes = style.subplots(2 if stacked else 1, 1 if stacked else 2, layout="constrained",

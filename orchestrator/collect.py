@@ -564,6 +564,10 @@ def _write_snapshot(task):
     write_netcdf(build_snapshot(data, record), path, compress=False)
 
 
+#: the series whose first and last values a snapshot file keeps as ``pose_initial`` and ``pose_final``
+SNAPSHOT_POSE = ("center_x", "center_y", "center_z", "tilt", "tilt_azimuth")
+
+
 def build_snapshot(data, record):
     """The snapshot dataset of one run (dims snapshot, particle, xyz)."""
     groups = OrderedDict()
@@ -574,6 +578,10 @@ def build_snapshot(data, record):
                 group = h5["snapshots"][name]
                 groups[name] = dict((f, np.asarray(group[f][()])) for f in layout.SNAPSHOT_FIELDS)
                 times[name] = _float(_py(group.attrs.get("time", np.nan)))
+        # the intruder's pose at the first and last record: a smooth intruder has no member sphere in the
+        # snapshot, so the figures draw its envelope there (figures/intruder_outline.py)
+        series = h5["series"]
+        pose = np.array([np.asarray(series[name][()], dtype=float) for name in SNAPSHOT_POSE])
     count = max(len(g["radius"]) for g in groups.values())
     variables = OrderedDict()
     for field, var in layout.SNAPSHOT_FIELDS.items():
@@ -600,5 +608,9 @@ def build_snapshot(data, record):
         ("amplitude", P.shaking_amplitude(params["gamma"], params["freq"], params["gravity"])),
         ("geometry", params["geometry"]),
         ("time_initial", times.get("initial", np.nan)), ("time_final", times.get("final", np.nan)),
+        ("pose_names", " ".join(SNAPSHOT_POSE)),
+        ("pose_initial", pose[:, 0] if pose.shape[1] else np.full(len(SNAPSHOT_POSE), np.nan)),
+        ("pose_final", pose[:, -1] if pose.shape[1] else np.full(len(SNAPSHOT_POSE), np.nan)),
+        ("parameters", json.dumps(params, sort_keys=True)),
     ])
     return xr.Dataset(variables, coords=coords, attrs=attrs)

@@ -189,6 +189,18 @@ SNAPSHOT_FIELDS = OrderedDict([
 ])
 SNAPSHOTS = ("initial", "final")
 
+#: Arrays of a run file's ``frames`` group (``frame_interval`` > 0): every
+#: sphere's position at evenly spaced times of the shaking, for an animation
+#: (figures/animation.py).  The positions are float32: 0.02 µm at 0.3 m, far
+#: below a grain, at half the bytes; the particles are the same in every
+#: frame, so their radii and membership are kept once.
+FRAME_FIELDS = OrderedDict([
+    ("time", Var("s", "time since shaking started", "float64", ("frame",))),
+    ("position", Var("m", "particle centre", "float32", ("frame", "particle", "xyz"))),
+    ("radius", Var("m", "particle radius", "float64", ("particle",))),
+    ("is_intruder", Var("1", "1 for a member of the intruder clump", "int8", ("particle",))),
+])
+
 # ---------------------------------------------------------------- study.nc
 #: Coordinates every study has.  ``intruder``, ``gamma`` and ``seed`` are
 #: always dimensions; ``freq`` is a scalar coordinate, or on ``variant`` when

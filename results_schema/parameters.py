@@ -167,6 +167,8 @@ PARAMETER_LIST = [
        "VTK_DIR is taken in the study folder", in_id=False),
     _P("vtk_interval", 0.0, "s", "with vtk_dir: seconds of shaking between ParaView frames (0: only the start and "
        "the end)", minimum=0.0, in_id=False),
+    _P("frame_interval", 0.0, "s", "seconds of shaking between the frames kept in the run file's 'frames' group "
+       "(every sphere's position, for the animation of figures/animation.py); 0: none", minimum=0.0, in_id=False),
 ]
 del _P
 

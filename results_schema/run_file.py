@@ -36,7 +36,13 @@ def _checksum_problem(path, where, dataset, required):
     stored = dataset.attrs.get(CHECKSUM_ATTR)
     if stored is None:
         return "%s: %s has no checksum" % (path, where) if required else ""
-    if _text(stored) != checksum(dataset[()]):
+    try:
+        values = dataset[()]
+    except OSError as err:
+        # a damaged compressed chunk does not inflate: h5py cannot give the values to check
+        return "%s: %s could not be read to check its checksum (%s; the file was altered or truncated)" % (
+            path, where, err)
+    if _text(stored) != checksum(values):
         return "%s: %s does not match its checksum (the file was altered or truncated)" % (path, where)
     return ""
 
@@ -157,6 +163,20 @@ def _inspect(h5, path, expected_run_id, problems):
                 bad = _checksum_problem(path, "snapshot %r field %r" % (snap, field), group[field], required)
                 if bad:
                     problems.append(bad)
+    if "frames" in h5:
+        group = h5["frames"]
+        for field in layout.FRAME_FIELDS:
+            if field not in group:
+                problems.append("%s: frames lack %r" % (path, field))
+                continue
+            bad = _checksum_problem(path, "frames field %r" % field, group[field], required)
+            if bad:
+                problems.append(bad)
+        if all(field in group for field in ("time", "position", "radius")):
+            n_frames, n_particles = group["time"].shape[0], group["radius"].shape[0]
+            if group["position"].shape != (n_frames, n_particles, 3):
+                problems.append("%s: frames position has shape %s, not (%d frames, %d particles, 3)"
+                                % (path, group["position"].shape, n_frames, n_particles))
 
 
 def _text(value):

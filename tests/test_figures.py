@@ -54,7 +54,9 @@ def test_every_figure_file_exists_and_is_nonempty(figure_store):
     assert sorted(paths) == sorted(expected)
     # every figure is drawn, or listed with why not: no placeholder is saved
     not_drawn = style.read_not_drawn(out_dir)
-    assert set(not_drawn) | set(os.path.basename(p)[:-4] for p in expected) == set(figures.FIGURES)
+    from figures.animation import NAME as ANIMATION
+    # the synthetic store has no run file: no frames, so no animation, listed with why
+    assert set(not_drawn) | set(os.path.basename(p)[:-4] for p in expected) == set(figures.FIGURES) | {ANIMATION}
     assert all(reason for reason in not_drawn.values())
     assert not any(os.path.exists(os.path.join(out_dir, f)) for n in not_drawn for f in figures.figure_files(n))
     for path in expected:

@@ -45,8 +45,8 @@ def test_report_shows_every_figure_that_exists(written):
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
     from figures.style import read_not_drawn
     not_drawn = read_not_drawn(out_dir)
-    # every figure is shown, or the report says why it was not drawn
-    assert len(images) + len(not_drawn) == len(figures.FIGURES)
+    # every figure and the animation is shown, or the report says why it was not drawn
+    assert len(images) + len(not_drawn) == len(figures.FIGURES) + 1
     for rel in images:
         assert os.path.exists(os.path.join(out_dir, rel)), rel
     for reason in not_drawn.values():
@@ -105,7 +105,7 @@ def test_report_is_deterministic(written, tmp_path):
 def test_report_without_figures_says_so(tmp_path):
     out_dir = write_store(str(tmp_path / "nofig"), snapshots=False)
     text = _read(report.write_report(out_dir)).decode("utf-8")
-    assert text.count("Not generated") == len(figures.FIGURES)
+    assert text.count("Not generated") == len(figures.FIGURES) + 1  # and the animation
 
 
 def test_report_missing_summary_is_named(tmp_path):

@@ -31,9 +31,12 @@ def flip_a_byte(path, dataset):
     """Invert one byte in the middle of ``dataset``'s stored data, in place (the HDF5 structure intact)."""
     with h5py.File(path, "r") as h5:
         ds = h5[dataset]
-        offset = ds.id.get_offset()
-        assert offset is not None, "not a contiguous dataset"
-        middle = offset + ds.id.get_storage_size() // 2
+        if ds.chunks is None:
+            offset, size = ds.id.get_offset(), ds.id.get_storage_size()
+        else:  # compressed: a byte of its first chunk's stored (deflated) bytes
+            chunk = ds.id.get_chunk_info(0)
+            offset, size = chunk.byte_offset, chunk.size
+        middle = offset + size // 2
     with open(path, "r+b") as f:
         f.seek(middle)
         byte = f.read(1)
@@ -60,7 +63,9 @@ def test_a_flipped_byte_is_found_and_named(run_file, tmp_path, dataset):
     flip_a_byte(copy, dataset)
     problems = validate_run_file(copy)
     name = dataset.split("/")[1]
-    assert any("series %r does not match its checksum" % name in p for p in problems), problems
+    # a flipped byte of deflated data either inflates to other values or does not inflate at all
+    assert any("series %r does not match its checksum" % name in p or "series %r could not be read" % name in p
+               for p in problems), problems
 
 
 def test_a_truncated_file_is_invalid(run_file, tmp_path):

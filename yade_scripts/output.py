@@ -15,6 +15,13 @@ from results_schema import layout, parameters
 from results_schema import states
 from results_schema.run_file import CHECKSUM_ATTR, checksum, validate_run_file
 
+#: How every array of a run file is stored: gzip level 4 after the byte
+#: shuffle, which groups the slowly varying high bytes of neighbouring floats
+#: (a series shrinks to 0.59 of its bytes, against 0.69 with gzip alone;
+#: measured on base-roughness's run files).  Lossless: the checksums are of
+#: the values.
+COMPRESSION = dict(compression="gzip", compression_opts=4, shuffle=True)
+
 
 def script_hash(script_dir):
     """SHA-256 over the YADE scripts and the parameter table, in name order."""
@@ -80,7 +87,7 @@ def write_run_file(out, record, result, script_dir, repo_dir, started):
             group = h5.create_group("series")
             for name, var in layout.RUN_SERIES.items():
                 data = np.asarray(result.series[name], dtype=var.dtype if var.dtype != "str" else None)
-                ds = group.create_dataset(name, data=data)
+                ds = group.create_dataset(name, data=data, **COMPRESSION)
                 ds.attrs["units"] = var.units
                 ds.attrs["long_name"] = var.long_name
                 ds.attrs[CHECKSUM_ATTR] = checksum(ds[()])
@@ -90,10 +97,19 @@ def write_run_file(out, record, result, script_dir, repo_dir, started):
                     g = snaps.create_group(stage)
                     g.attrs["time"] = snap["time"]
                     for field, var in layout.SNAPSHOT_FIELDS.items():
-                        ds = g.create_dataset(field, data=snap[field], compression="gzip", compression_opts=4)
+                        ds = g.create_dataset(field, data=snap[field], **COMPRESSION)
                         ds.attrs["units"] = var.units
                         ds.attrs["long_name"] = var.long_name
                         ds.attrs[CHECKSUM_ATTR] = checksum(ds[()])
+            if result.frames is not None and result.frames.times:
+                g = h5.create_group("frames")
+                fields = {"time": result.frames.times, "position": result.frames.positions,
+                          "radius": result.frames.radius, "is_intruder": result.frames.is_intruder}
+                for field, var in layout.FRAME_FIELDS.items():
+                    ds = g.create_dataset(field, data=np.asarray(fields[field], dtype=var.dtype), **COMPRESSION)
+                    ds.attrs["units"] = var.units
+                    ds.attrs["long_name"] = var.long_name
+                    ds.attrs[CHECKSUM_ATTR] = checksum(ds[()])
         problems = validate_run_file(tmp, expected_run_id=rid)
         if problems:
             raise RuntimeError("run file does not validate: %s" % "; ".join(problems))

@@ -24,13 +24,50 @@ class DivergedError(SimulationError):
 
 
 class Result(object):
-    """What a run produced: series (dict of lists), attrs (dict), snapshots (dict)."""
+    """What a run produced: series (dict of lists), attrs (dict), snapshots (dict), frames (:class:`FrameStore` or None)."""
 
     def __init__(self):
         from results_schema.layout import RUN_SERIES
         self.series = dict((name, []) for name in RUN_SERIES)
         self.attrs = {}
         self.snapshots = {}
+        self.frames = None
+
+
+class FrameStore(object):
+    """The frames a run file keeps (``frame_interval`` > 0): every sphere's position at evenly spaced times.
+
+    The particles do not change during the shaking, so their radii and which
+    belong to the intruder are kept once, from the first frame.  Has the
+    ``due``/``write`` interface of :class:`paraview_output.ParaViewSeries`,
+    so the shaking loop feeds both alike.
+
+    Parameters
+    ----------
+    interval : float
+        Seconds of shaking between frames (> 0).
+    """
+
+    def __init__(self, interval):
+        self.interval = float(interval)
+        self.times, self.positions = [], []
+        self.radius = self.is_intruder = None
+        self.next_time = 0.0
+
+    def due(self, time):
+        """Whether a frame is due at shaking time ``time`` (s)."""
+        return not self.times or time >= self.next_time - 1e-9
+
+    def write(self, time, frame):
+        """Keep one frame (a :func:`snapshot`) taken at shaking time ``time``."""
+        if self.times and abs(self.times[-1] - time) < 1e-12:
+            return
+        if self.radius is None:
+            self.radius, self.is_intruder = frame["radius"], frame["is_intruder"]
+        self.times.append(float(time))
+        self.positions.append(frame["position"])
+        while self.next_time <= time + 1e-9:
+            self.next_time += self.interval
 
 
 def _log(message):
@@ -252,8 +289,13 @@ def record_interval_steps(record):
     return max(1, int(round(1.0 / (40.0 * record["freq"] * O.dt))))
 
 
-def shake(record, result, intruder, walls, frames=None):
-    """Shake for ``duration`` seconds, recording every few steps (and ParaView ``frames``, if given)."""
+def shake(record, result, intruder, walls, frames=()):
+    """Shake for ``duration`` seconds, recording every few steps.
+
+    ``frames`` are the frame sinks (:class:`FrameStore`, ParaView series):
+    each gets a :func:`snapshot` at the start, whenever it is due, and at
+    the end.
+    """
     newton = scene.engine("newton")
     newton.damping = 0.0  # no numerical damping while shaking: the contacts dissipate
     amplitude = scene.start_shaking(record, walls)
@@ -272,8 +314,7 @@ def shake(record, result, intruder, walls, frames=None):
     total = int(round(record["duration"] / O.dt))
     done = 0
     recorder.record()
-    if frames is not None:
-        frames.write(0.0, snapshot(intruder))
+    _feed(frames, 0.0, intruder, True)
     started, last_log = time.time(), time.time()
     cpu_started = time.process_time()
     while done < total:
@@ -295,8 +336,7 @@ def shake(record, result, intruder, walls, frames=None):
         why = guard.check(series["wall_x"][-1], recorder.grains_xz, centre, series["kinetic_energy"][-1])
         if why:
             raise DivergedError("diverged at t = %.3f s: %s" % (O.time - t0, why))
-        if frames is not None and (frames.due(O.time - t0) or done >= total):
-            frames.write(O.time - t0, snapshot(intruder))
+        _feed(frames, O.time - t0, intruder, done >= total)
         if time.time() - last_log > 10.0:
             last_log = time.time()
             rate = done / (last_log - started)
@@ -310,6 +350,15 @@ def shake(record, result, intruder, walls, frames=None):
     result.attrs["shake_collider_runs"] = collider.numAction - collider_runs
     result.attrs["interactions"] = len(O.interactions)
     result.attrs["real_interactions"] = O.interactions.countReal()
+
+
+def _feed(sinks, time, intruder, last):
+    """Give one :func:`snapshot` to every sink due at shaking time ``time`` (all of them if ``last``)."""
+    due = [sink for sink in sinks if last or sink.due(time)]
+    if due:
+        frame = snapshot(intruder)
+        for sink in due:
+            sink.write(time, frame)
 
 
 def run(record, out):
@@ -350,8 +399,10 @@ def run(record, out):
     result.attrs["dt"] = O.dt
     if record["snapshots"]:
         result.snapshots["initial"] = snapshot(intruder)
-    frames = paraview_series(record)
-    shake(record, result, intruder, walls, frames)
+    if record["frame_interval"] > 0:
+        result.frames = FrameStore(record["frame_interval"])
+    sinks = [sink for sink in (result.frames, paraview_series(record)) if sink is not None]
+    shake(record, result, intruder, walls, sinks)
     if record["snapshots"]:
         result.snapshots["final"] = snapshot(intruder)
     result.attrs["steps"] = O.iter
