@@ -21,6 +21,12 @@ from results_schema.run_file import CHECKSUM_ATTR, checksum, validate_run_file
 #: measured on base-roughness's run files).  Lossless: the checksums are of
 #: the values.
 COMPRESSION = dict(compression="gzip", compression_opts=4, shuffle=True)
+#: The HDF5 file format of a run file: 1.10's compact object headers and
+#: chunk indices (a run file of base-roughness shrinks to 0.82 of its bytes
+#: with COMPRESSION, against 0.98 in the 1.8 format that h5py writes by
+#: default, whose metadata outweighs the saving).  Pinned to 1.10, not
+#: 'latest', so Debian's HDF5 1.10 (YADE's h5py) reads what a newer one writes.
+FILE_FORMAT = ("v110", "v110")
 
 
 def script_hash(script_dir):
@@ -81,7 +87,7 @@ def write_run_file(out, record, result, script_dir, repo_dir, started):
     })
     tmp = "%s.tmp%d" % (out, os.getpid())
     try:
-        with h5py.File(tmp, "w") as h5:
+        with h5py.File(tmp, "w", libver=FILE_FORMAT) as h5:
             for name, value in attrs.items():
                 h5.attrs[name] = value
             group = h5.create_group("series")
