@@ -1,7 +1,7 @@
 """Benchmark: the cost of a shaking step in the plane against the slab, and of YADE's O.run chunks.
 
 Runs ``bench/yade/profile_step.py`` inside YADE on the default study's bed
-(presets/quick.toml, no intruder) in the two one-grain-thick geometries,
+(sinktilt/presets/quick.toml, no intruder) in the two one-grain-thick geometries,
 one after the other in this invocation, and prints for each: CPU
 milliseconds per step (one long ``O.run``, ``O.run`` in record-interval
 chunks, ``O.step()`` loops: the run script uses the last), interactions,
@@ -25,7 +25,7 @@ PROFILE = os.path.join(REPO, "bench", "yade", "profile_step.py")
 
 def quick_bed():
     """The default study's base parameters."""
-    with open(os.path.join(REPO, "presets", "quick.toml"), "rb") as f:
+    with open(os.path.join(REPO, "sinktilt", "presets", "quick.toml"), "rb") as f:
         return dict(tomllib.load(f)["base"])
 
 

@@ -6,7 +6,7 @@ One module per job:
 ``atomic``     write-then-rename helpers
 ``records``    a run record: full parameters and their stable id
 ``sweep_spec``   what a sweep is: products and explicit lists of runs, TOML sweep files
-``presets``    the presets shipped as TOML files under ``presets/``
+``presets``    the presets shipped as TOML files under ``sinktilt/presets/``
 ``cost``       estimated cost of a run or sweep in core-seconds
 ``table``      yade-batch job tables (write and read)
 ``journal``    the JSON-lines journal ``DIR/journal.jsonl``

@@ -24,9 +24,9 @@ from .sweep_spec import SweepError
 STAGES = ("all", "sweep", "collect", "analyze", "figures", "report", "table", "presets")
 #: the stages other packages provide: stage -> (module, function)
 EXTERNAL = {
-    "analyze": ("analysis.pipeline", "analyze_store"),
-    "figures": ("figures", "make_figures"),
-    "report": ("figures.report", "write_report"),
+    "analyze": ("sinktilt.analysis.pipeline", "analyze_store"),
+    "figures": ("sinktilt.plots", "make_figures"),
+    "report": ("sinktilt.plots.report", "write_report"),
 }
 
 EPILOG = """\
@@ -34,13 +34,13 @@ stages:
   all       (default) sweep, collect, analyze, figures, report
   sweep     run the runs not yet done into DIR/runs/ (missing or invalid ones only)
   collect   gather DIR/runs/*.h5 into DIR/study.nc (and DIR/snapshots/)
-  analyze   DIR/study.nc -> DIR/summary.nc (analysis.pipeline)
-  figures   the figures from the store (figures.make_figures)
-  report    DIR/report.md (figures.report)
+  analyze   DIR/study.nc -> DIR/summary.nc (sinktilt.analysis.pipeline)
+  figures   the figures from the store (sinktilt.plots.make_figures)
+  report    DIR/report.md (sinktilt.plots.report)
   table     write DIR/jobs.table for yade-batch and print the command that runs it
   presets   list the presets with their run counts and estimated cost
 
-The runs of a study come from --preset NAME (presets/NAME.toml), --sweep FILE.toml
+The runs of a study come from --preset NAME (sinktilt/presets/NAME.toml), --sweep FILE.toml
 (a sweep file of your own, same format) or --table FILE (a yade-batch table).
 Every stage is resumable: rerunning does only what is missing.  A study
 directory DIR holds runs/ (one HDF5 file per run), logs/, beds/, journal.jsonl
@@ -329,7 +329,7 @@ def _only(args):
 
 
 def stage_external(stage, out):
-    """Call another package's stage (analysis, figures, report), imported only now (xarray, matplotlib)."""
+    """Call a stage of sinktilt.analysis or sinktilt.plots, imported only now (xarray, matplotlib)."""
     module_name, function_name = EXTERNAL[stage]
     result = getattr(importlib.import_module(module_name), function_name)(out)
     if isinstance(result, (list, tuple)):

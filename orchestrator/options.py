@@ -48,7 +48,7 @@ class Option(object):
 def _options():
     from .executors.base import EXECUTORS, default_jobs
     return (
-        Option("preset", "--preset", str, "a preset, presets/NAME.toml (see `run.py presets`)", "NAME",
+        Option("preset", "--preset", str, "a preset, sinktilt/presets/NAME.toml (see `run.py presets`)", "NAME",
                group="source"),
         Option("sweep", "--sweep", str, "your own sweep file (same format as the presets)", "FILE.toml",
                group="source", keyword="sweep_file"),

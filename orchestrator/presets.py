@@ -1,4 +1,4 @@
-"""The presets: TOML sweep files under ``presets/`` at the repository root."""
+"""The presets: TOML sweep files under ``sinktilt/presets/`` (data of the ``sinktilt`` package, not a package)."""
 
 import os
 
@@ -6,7 +6,7 @@ from .store import REPO_ROOT
 from .sweep_spec import SweepError, load_sweep_file
 
 #: Where the preset files live.
-PRESETS_DIR = os.path.join(REPO_ROOT, "presets")
+PRESETS_DIR = os.path.join(REPO_ROOT, "sinktilt", "presets")
 
 
 def preset_names():

@@ -12,12 +12,14 @@ from counting as done.
 =========  ======================================  =======================================
 stage      inputs                                  outputs that must exist
 =========  ======================================  =======================================
-analyze    study.nc; analysis/, results_schema/    summary.nc
+analyze    study.nc; sinktilt/analysis/,           summary.nc
+           results_schema/
 figures    study.nc, summary.nc, snapshots/;       figures/ (each figure's PNG, or its reason
-                                                   in figures/not_drawn.json)
-           figures/, analysis/, results_schema/
+           sinktilt/plots/, sinktilt/analysis/,    in figures/not_drawn.json)
+           results_schema/
 report     study.nc, summary.nc, figures/*.png;    report.md, report.html
-           figures/, analysis/, results_schema/
+           sinktilt/plots/, sinktilt/analysis/,
+           results_schema/
 =========  ======================================  =======================================
 """
 
@@ -29,10 +31,11 @@ from results_schema.atomic import read_json_dict, write_json
 from results_schema.study_folder import NOT_DRAWN_FILE
 
 _PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-#: each stage's code: the packages whose source its output depends on
-CODE = {"analyze": ("analysis", "results_schema", "yade_scripts"),
-        "figures": ("figures", "analysis", "results_schema", "yade_scripts"),
-        "report": ("figures", "analysis", "results_schema", "yade_scripts")}
+_ANALYSIS, _PLOTS = os.path.join("sinktilt", "analysis"), os.path.join("sinktilt", "plots")
+#: each stage's code: the packages whose source its output depends on (folders under the package root)
+CODE = {"analyze": (_ANALYSIS, "results_schema", "yade_scripts"),
+        "figures": (_PLOTS, _ANALYSIS, "results_schema", "yade_scripts"),
+        "report": (_PLOTS, _ANALYSIS, "results_schema", "yade_scripts")}
 
 
 def _inputs(store, stage):
@@ -52,8 +55,8 @@ def _outputs_present(store, stage):
     if stage == "analyze":
         return os.path.exists(store.summary_path) and os.path.exists(store.summary_csv_path)
     if stage == "figures":
-        from figures import figure_files, figure_names
-        from figures.style import read_failed, read_not_drawn
+        from sinktilt.plots import figure_files, figure_names
+        from sinktilt.plots.style import read_failed, read_not_drawn
         not_drawn = read_not_drawn(store.root)
         if read_failed(store.root):
             return False
@@ -67,7 +70,7 @@ def outputs(store, stage):
     if stage == "analyze":
         return store.summary_path
     if stage == "figures":
-        from figures import figure_files, figure_names
+        from sinktilt.plots import figure_files, figure_names
         paths = [os.path.join(store.root, f) for name in figure_names() for f in figure_files(name)]
         return [p for p in paths if os.path.exists(p)]
     return store.report_md_path

@@ -11,7 +11,7 @@ from results_schema.errors import SinktiltError
 from results_schema.study_folder import Study
 
 #: The repository root (the parent of this package; installed from the wheel,
-#: the site-packages folder that holds yade_scripts/ and presets/ too); YADE
+#: the site-packages folder that holds yade_scripts/ and sinktilt/presets/ too); YADE
 #: runs from here.
 REPO_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 #: The single-run YADE script.

@@ -38,7 +38,7 @@ SNAPSHOT_DIR = "snapshots"
 SWEEP_FILE = "sweep.json"
 JOURNAL_FILE = "journal.jsonl"
 FAILURES_FILE = "failures.json"
-#: inside figures/: the figures the data cannot give, with why (figures.make_figures)
+#: inside figures/: the figures the data cannot give, with why (sinktilt.plots.make_figures)
 NOT_DRAWN_FILE = "not_drawn.json"
 #: inside figures/: the figures whose drawing raised, with the error (their PNG names it too)
 FAILED_FILE = "failed.json"

@@ -1,7 +1,7 @@
 """Names, units and shapes of the analysis summary ``DIR/summary.nc``.
 
 Plain Python (no xarray), like :mod:`results_schema.layout`, whose
-:class:`~results_schema.layout.Var` it uses.  ``analysis.pipeline`` writes
+:class:`~results_schema.layout.Var` it uses.  ``sinktilt.analysis.pipeline`` writes
 exactly these names; ``results_schema.validate`` checks them.
 
 Three levels:

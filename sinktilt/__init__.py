@@ -20,6 +20,15 @@ there are several); every other error meant for the user is a
 them).  Nothing here starts a figure backend: :func:`figure` returns a
 ``matplotlib.figure.Figure``; show it in a notebook by leaving it as a
 cell's value, or save it with ``fig.savefig``.
+
+Everything but the run scripts (``yade_scripts``), the orchestrator and the
+store's schema (``results_schema``) lives under this one import root, so
+that a user's own ``analysis.py`` or ``figures.py`` shadows nothing:
+:mod:`sinktilt.analysis` (study -> summary), :mod:`sinktilt.plots` (the
+figures and the report; not ``sinktilt.figures``, which is the function
+above) and the presets, TOML files in ``sinktilt/presets/`` (data, not a
+package: ``sinktilt.presets`` is the function below).  Importing this
+package imports neither of the two subpackages, nor xarray or matplotlib.
 """
 
 from orchestrator import __version__
@@ -123,16 +132,16 @@ def figure(name, out):
     -------
     matplotlib.figure.Figure
     """
-    import figures as _figures
-    if name not in _figures.FIGURES:
-        raise BadInput("no figure %r (figures: %s)" % (name, ", ".join(_figures.FIGURES)))
-    return _figures.draw_figure(name, str(out))
+    from . import plots
+    if name not in plots.FIGURES:
+        raise BadInput("no figure %r (figures: %s)" % (name, ", ".join(plots.FIGURES)))
+    return plots.draw_figure(name, str(out))
 
 
 def figure_names():
     """The names of the figures, in the paper's order (list of str)."""
-    import figures as _figures
-    return list(_figures.FIGURES)
+    from . import plots
+    return list(plots.FIGURES)
 
 
 def report(out, redo=False):

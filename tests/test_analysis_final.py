@@ -1,9 +1,9 @@
-"""Known answers for per-run values (analysis.cycles, analysis.final)."""
+"""Known answers for per-run values (sinktilt.analysis.cycles, sinktilt.analysis.final)."""
 
 import numpy as np
 import pytest
 
-from analysis import cycles, final
+from sinktilt.analysis import cycles, final
 
 FREQ = 5.0
 PERIOD = 1.0 / FREQ
@@ -136,7 +136,7 @@ def test_final_rate_known_answer():
 
 
 def test_rocking_amplitude_is_told_from_a_steady_lean():
-    from analysis.cycles import oscillation_amplitude
+    from sinktilt.analysis.cycles import oscillation_amplitude
     lean = 12.0 + 0.0 * T
     rocking = 20.0 + 15.0 * np.sin(2 * np.pi * FREQ * T + 0.3) + 0.5 * T  # rocks, and drifts
     assert oscillation_amplitude(T, lean, FREQ) == pytest.approx(0.0, abs=1e-12)

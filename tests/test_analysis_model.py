@@ -1,9 +1,9 @@
-"""Known answers for the Newtonian model (analysis.model): Eqs. 7, 10-13."""
+"""Known answers for the Newtonian model (sinktilt.analysis.model): Eqs. 7, 10-13."""
 
 import numpy as np
 import pytest
 
-from analysis import model
+from sinktilt.analysis import model
 
 FREQ = 5.0
 T = np.arange(0.0, 8.0 + 1e-9, 0.005)

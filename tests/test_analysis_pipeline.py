@@ -1,4 +1,4 @@
-"""analysis.pipeline end to end: a synthetic store with known answers, and the real smoke store."""
+"""sinktilt.analysis.pipeline end to end: a synthetic store with known answers, and the real smoke store."""
 
 import hashlib
 import json
@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis.pipeline import analyze_store
+from sinktilt.analysis.pipeline import analyze_store
 from results_schema import layout, summary_layout
-from analysis import thresholds as thr
+from sinktilt.analysis import thresholds as thr
 from tests.synthetic import (synthetic_final_depth, synthetic_final_immersion, synthetic_final_tilt,
                                       write_synthetic_store)
 

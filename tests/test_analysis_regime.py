@@ -1,9 +1,9 @@
-"""The folded tilt (results_schema.tilt) and the regime rule (analysis.regime), on known answers."""
+"""The folded tilt (results_schema.tilt) and the regime rule (sinktilt.analysis.regime), on known answers."""
 
 import numpy as np
 import pytest
 
-from analysis import regime as reg
+from sinktilt.analysis import regime as reg
 from results_schema.tilt import FOLD_PERIOD, fold_intruder_tilt, fold_period, fold_tilt
 
 FREQ = 5.0
@@ -39,7 +39,7 @@ def _run(final_raw, immersion_gain, overshoot=0.0, tau=0.5):
 
 
 def _regime(raw, immersion, intruder="noring"):
-    from analysis import final
+    from sinktilt.analysis import final
 
     folded = fold_intruder_tilt(raw, intruder)
     fi = final.final_value(T, immersion, FREQ)[0]
@@ -103,7 +103,7 @@ def test_the_rotation_since_the_start_is_the_angle_the_axis_turned():
 
 
 def test_a_leaning_body_that_keeps_its_lean_sinks_upright_and_one_that_turns_tilts():
-    from analysis.pipeline import analyze_run
+    from sinktilt.analysis.pipeline import analyze_run
     lean = np.full(T.shape, 14.0)
     depth = 0.01 * -np.expm1(-2.0 * T)
     immersion = 1e-3 + depth
@@ -122,7 +122,7 @@ def test_a_leaning_body_that_keeps_its_lean_sinks_upright_and_one_that_turns_til
 
 
 def test_first_passage_interpolates_and_censors():
-    from analysis.final import first_passage
+    from sinktilt.analysis.final import first_passage
     t = np.array([0.0, 1.0, 2.0, 3.0])
     assert first_passage(t, [0.0, 4.0, 12.0, 8.0], 10.0) == pytest.approx(1.75)
     assert first_passage(t, [11.0, 4.0, 12.0, 8.0], 10.0) == 0.0
@@ -130,7 +130,7 @@ def test_first_passage_interpolates_and_censors():
 
 
 def test_count_judges_the_included_runs_with_a_regime_only():
-    from analysis.regime import TILTED, count
+    from sinktilt.analysis.regime import TILTED, count
     regimes = np.array([["topples", "tilts", "", "sinks upright"], ["tilts", "topples", "topples", "at rest"]])
     included = np.array([[1, 1, 1, 0], [1, 0, 1, 1]])
     k, n = count(regimes, included, TILTED)

@@ -1,9 +1,9 @@
-"""Known answers for the thresholds across Gamma (analysis.thresholds)."""
+"""Known answers for the thresholds across Gamma (sinktilt.analysis.thresholds)."""
 
 import numpy as np
 import pytest
 
-from analysis import thresholds as thr
+from sinktilt.analysis import thresholds as thr
 
 HEIGHT = 0.044  # m
 

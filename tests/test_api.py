@@ -24,7 +24,7 @@ def test_the_api_runs_the_stages_and_returns_what_they_made(smoke_store, tmp_pat
     assert type(fig).__name__ == "Figure" and fig.axes
     assert sorted(os.listdir(out)) == before, "drawing a figure saved something"
     paths = sinktilt.figures(out)
-    from figures.style import read_not_drawn
+    from sinktilt.plots.style import read_not_drawn
     assert len(paths) == 2 * (len(names) - len(read_not_drawn(out))) and all(os.path.exists(p) for p in paths)
     assert sinktilt.report(out).endswith("report.md")
 
@@ -54,7 +54,7 @@ def test_bad_options_are_refused_by_name_and_nothing_is_created(tmp_path):
 
 
 def test_every_error_meant_for_the_user_has_the_one_base_class():
-    from figures.data import MissingInputError
+    from sinktilt.plots.data import MissingInputError
     from orchestrator.cli import InputProblems
     from orchestrator.collect import CollectError
     from orchestrator.lock import LockedError

@@ -5,7 +5,7 @@ import os
 import cf_xarray  # noqa: F401  (registers the .cf accessor)
 import xarray as xr
 
-from analysis.pipeline import analyze_study
+from sinktilt.analysis.pipeline import analyze_study
 from results_schema import cf
 from tests.conftest import REPO
 from tests.synthetic import make_synthetic_study

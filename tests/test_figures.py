@@ -16,9 +16,9 @@ import pytest
 import xarray as xr
 from matplotlib.figure import Figure
 
-import figures
-from figures import data, phase, style
-from figures.data import MissingInputError
+from sinktilt import plots
+from sinktilt.plots import data, phase, style
+from sinktilt.plots.data import MissingInputError
 
 from tests.test_figures_store import copy_store, figure_store, write_store  # noqa: F401
 
@@ -34,8 +34,8 @@ def _digest(path):
 def _expected(out_dir):
     """The files of every figure the store's data give (the others are listed in figures/not_drawn.json)."""
     not_drawn = style.read_not_drawn(out_dir)
-    return [os.path.join(out_dir, f) for name in figures.FIGURES if name not in not_drawn
-            for f in figures.figure_files(name)]
+    return [os.path.join(out_dir, f) for name in plots.FIGURES if name not in not_drawn
+            for f in plots.figure_files(name)]
 
 
 def _not_drawn(out_dir, name):
@@ -54,9 +54,9 @@ def test_every_figure_file_exists_and_is_nonempty(figure_store):
     assert sorted(paths) == sorted(expected)
     # every figure is drawn, or listed with why not: no placeholder is saved
     not_drawn = style.read_not_drawn(out_dir)
-    assert set(not_drawn) | set(os.path.basename(p)[:-4] for p in expected) == set(figures.FIGURES)
+    assert set(not_drawn) | set(os.path.basename(p)[:-4] for p in expected) == set(plots.FIGURES)
     assert all(reason for reason in not_drawn.values())
-    assert not any(os.path.exists(os.path.join(out_dir, f)) for n in not_drawn for f in figures.figure_files(n))
+    assert not any(os.path.exists(os.path.join(out_dir, f)) for n in not_drawn for f in plots.figure_files(n))
     for path in expected:
         assert os.path.getsize(path) > 1000, path
         with open(path, "rb") as fh:
@@ -68,7 +68,7 @@ def test_regeneration_is_byte_identical(figure_store, tmp_path):
     """Regenerated from a copy of the inputs alone, elsewhere: the same bytes."""
     out_dir, paths = figure_store
     again = copy_store(out_dir, str(tmp_path / "again"))
-    paths2 = figures.make_figures(again, strict=True)
+    paths2 = plots.make_figures(again, strict=True)
     assert [os.path.basename(p) for p in paths2] == [os.path.basename(p) for p in paths]
     for p1, p2 in zip(paths, paths2):
         assert _digest(p1) == _digest(p2), os.path.basename(p1)
@@ -78,14 +78,14 @@ def test_missing_input_file_is_named(tmp_path):
     out_dir = write_store(str(tmp_path / "s"), snapshots=False)
     os.remove(os.path.join(out_dir, "summary.nc"))
     with pytest.raises(MissingInputError) as err:
-        figures.make_figures(out_dir)
+        plots.make_figures(out_dir)
     assert "summary.nc" in str(err.value)
     assert not os.path.exists(os.path.join(out_dir, "figures"))
 
 
 def test_store_missing_one_intruder_still_gives_the_other_figures(tmp_path, monkeypatch):
     out_dir = write_store(str(tmp_path / "noring_only"), intruders=("noring",))
-    paths = figures.make_figures(out_dir, strict=True)
+    paths = plots.make_figures(out_dir, strict=True)
     for path in _expected(out_dir):
         assert path in paths and os.path.getsize(path) > 0, path
     # the Ring snapshot figure is not drawn, and says why; the No-ring one is drawn
@@ -94,8 +94,8 @@ def test_store_missing_one_intruder_still_gives_the_other_figures(tmp_path, monk
     assert b"no snapshot" not in _png_text(os.path.join(out_dir, "figures", "fig04_snapshot_noring.png"))
     # the reason does not depend on where the store is either
     again = copy_store(out_dir, str(tmp_path / "elsewhere"))
-    monkeypatch.setattr(figures, "FIGURES", OrderedDict([("fig05_snapshot_ring", figures.FIGURES["fig05_snapshot_ring"])]))
-    assert figures.make_figures(again, strict=True) == []
+    monkeypatch.setattr(plots, "FIGURES", OrderedDict([("fig05_snapshot_ring", plots.FIGURES["fig05_snapshot_ring"])]))
+    assert plots.make_figures(again, strict=True) == []
     assert _not_drawn(again, "fig05_snapshot_ring") == _not_drawn(out_dir, "fig05_snapshot_ring")
 
 
@@ -108,8 +108,8 @@ def test_missing_summary_variables_are_said_on_the_figure(tmp_path, monkeypatch)
     summary.to_netcdf(path)
     # only the figures that read those variables, to keep the test fast
     names = ("fig07_final_values", "fig08_times", "fig09_model_fits", "fig10_tilt_model")
-    monkeypatch.setattr(figures, "FIGURES", OrderedDict((n, figures.FIGURES[n]) for n in names))
-    paths = figures.make_figures(out_dir, strict=True)
+    monkeypatch.setattr(plots, "FIGURES", OrderedDict((n, plots.FIGURES[n]) for n in names))
+    paths = plots.make_figures(out_dir, strict=True)
     # Figs. 9 and 10 have nothing to draw without the fits: not drawn, with why; Fig. 8 draws what it has
     assert len(paths) == 2 * 2
     assert b"fit_p0_a" in _not_drawn(out_dir, "fig09_model_fits")
@@ -126,10 +126,10 @@ def test_a_failing_figure_does_not_stop_the_stage(figure_store, tmp_path, monkey
         raise RuntimeError("deliberately broken")
 
     # two figures only, to keep the test fast: the broken one and a real one
-    registry = OrderedDict([("fig08_times", (figures.FIGURES["fig08_times"][0], broken)),
-                            ("fig07_final_values", figures.FIGURES["fig07_final_values"])])
-    monkeypatch.setattr(figures, "FIGURES", registry)
-    paths = figures.make_figures(out_dir)
+    registry = OrderedDict([("fig08_times", (plots.FIGURES["fig08_times"][0], broken)),
+                            ("fig07_final_values", plots.FIGURES["fig07_final_values"])])
+    monkeypatch.setattr(plots, "FIGURES", registry)
+    paths = plots.make_figures(out_dir)
     assert [os.path.basename(p) for p in paths] == ["fig08_times.png", "fig08_times.pdf",
                                                     "fig07_final_values.png", "fig07_final_values.pdf"]
     assert b"deliberately broken" in _png_text(os.path.join(out_dir, "figures", "fig08_times.png"))
@@ -137,12 +137,12 @@ def test_a_failing_figure_does_not_stop_the_stage(figure_store, tmp_path, monkey
     assert "deliberately broken" in style.read_failed(out_dir)["fig08_times"]
     assert _png_text(os.path.join(out_dir, "figures", "fig07_final_values.png")) == b""
     with pytest.raises(RuntimeError):
-        figures.make_figures(out_dir, strict=True)
+        plots.make_figures(out_dir, strict=True)
 
 
 def test_phase_diagram_marks_every_regime_of_the_analysis():
-    # the rule itself is analysis.regime's (tests/test_analysis_regime.py); the figure reads it from the summary
-    from analysis.regime import REGIMES
+    # the rule itself is sinktilt.analysis.regime's (tests/test_analysis_regime.py); the figure reads it from the summary
+    from sinktilt.analysis.regime import REGIMES
     assert set(phase.REGIME_MARKERS) == set(REGIMES)
 
 
@@ -155,7 +155,7 @@ def test_axis_labels_carry_units():
 
 def test_snapshot_section_keeps_a_slab_around_the_intruder(figure_store):
     out_dir, _ = figure_store
-    from figures.snapshots import _section, choose_snapshot
+    from sinktilt.plots.snapshots import _section, choose_snapshot
     study = data.load_store(out_dir)[0]
     path, snap = choose_snapshot(out_dir, study, "noring")
     assert snap.attrs["geometry"] == "3d" and snap.attrs["gamma"] == max(study["gamma"].values)
@@ -171,7 +171,7 @@ def test_snapshot_section_keeps_a_slab_around_the_intruder(figure_store):
 
 
 def test_with_the_synthetic_study_and_the_real_analysis(tmp_path):
-    from analysis import pipeline
+    from sinktilt.analysis import pipeline
     from tests import synthetic
     out_dir = str(tmp_path / "syn")
     synthetic.write_synthetic_store(out_dir, gammas=(0.1, 0.3, 0.5, 0.75, 1.0, 1.25), seeds=(1, 2),
@@ -179,7 +179,7 @@ def test_with_the_synthetic_study_and_the_real_analysis(tmp_path):
                                     failed=[("ring", 0.1, 2)])
     pipeline.analyze_store(out_dir)
     # no snapshots/ here (the hand-built store tests them): Figs. 4, 5 say so
-    paths = figures.make_figures(out_dir, strict=True)
+    paths = plots.make_figures(out_dir, strict=True)
     assert len(paths) == len(_expected(out_dir))
     for path in paths:
         assert os.path.getsize(path) > 1000
@@ -195,9 +195,9 @@ def test_smoke_store(smoke_store, tmp_path, monkeypatch):
     src = str(smoke_store)
     out_dir = copy_store(src, str(tmp_path / "smoke"))
     if not os.path.exists(os.path.join(out_dir, "summary.nc")):
-        from analysis.pipeline import analyze_store
+        from sinktilt.analysis.pipeline import analyze_store
         analyze_store(out_dir)
-    paths = figures.make_figures(out_dir, strict=True)
+    paths = plots.make_figures(out_dir, strict=True)
     assert len(paths) == len(_expected(out_dir))
     for path in paths:
         assert os.path.getsize(path) > 1000, path
@@ -207,8 +207,8 @@ def test_smoke_store(smoke_store, tmp_path, monkeypatch):
     # regenerated from a second copy, the figures drawn from real data hash the same
     again = copy_store(out_dir, str(tmp_path / "smoke2"))
     names = ("fig04_snapshot_noring", "fig05_snapshot_ring", "fig06_time_series")
-    monkeypatch.setattr(figures, "FIGURES", OrderedDict((n, figures.FIGURES[n]) for n in names))
-    for p2 in figures.make_figures(again, strict=True):
+    monkeypatch.setattr(plots, "FIGURES", OrderedDict((n, plots.FIGURES[n]) for n in names))
+    for p2 in plots.make_figures(again, strict=True):
         p1 = os.path.join(out_dir, "figures", os.path.basename(p2))
         assert _digest(p1) == _digest(p2), os.path.basename(p1)
 
@@ -228,10 +228,10 @@ import json, sys
 import matplotlib
 used = []
 matplotlib.use = lambda *args, **kwargs: used.append(args)  # any backend selection is recorded
-import figures
-from figures import style
+from sinktilt import plots
+from sinktilt.plots import style
 seen = {"import": "matplotlib.pyplot" in sys.modules}
-fig = figures.draw_figure(sys.argv[1], sys.argv[2])
+fig = plots.draw_figure(sys.argv[1], sys.argv[2])
 seen["draw"] = "matplotlib.pyplot" in sys.modules
 style.save(fig, sys.argv[3], sys.argv[1])
 seen["save"] = "matplotlib.pyplot" in sys.modules
@@ -260,10 +260,10 @@ def test_draw_figure_returns_every_figure_unsaved(figure_store, tmp_path):
     out_dir, paths = figure_store
     store = copy_store(out_dir, str(tmp_path / "store"))
     before = _listing(store)
-    assert figures.figure_names() == list(figures.FIGURES)
+    assert plots.figure_names() == list(plots.FIGURES)
     drawn = {}
-    for name in figures.figure_names():
-        fig = figures.draw_figure(name, store)
+    for name in plots.figure_names():
+        fig = plots.draw_figure(name, store)
         assert isinstance(fig, Figure), name
         drawn[name] = fig
     assert _listing(store) == before
@@ -281,15 +281,15 @@ def test_draw_figure_returns_every_figure_unsaved(figure_store, tmp_path):
 
 def test_draw_figure_names_the_known_figures(figure_store):
     with pytest.raises(KeyError) as err:
-        figures.draw_figure("fig99_nonsense", figure_store[0])
+        plots.draw_figure("fig99_nonsense", figure_store[0])
     assert "fig99_nonsense" in str(err.value) and "fig07_final_values" in str(err.value)
 
 
 def test_the_passage_time_figure_draws_every_analysed_run_and_opens_the_censored(tmp_path):
     """fig_passage_times: one marker per analysed intruder run, open where a time was never reached."""
     import xarray as xr
-    from analysis import pipeline
-    from figures.passage_times import draw_passage_times
+    from sinktilt.analysis import pipeline
+    from sinktilt.plots.passage_times import draw_passage_times
     from tests import synthetic
     out_dir = str(tmp_path / "syn")
     synthetic.write_synthetic_store(out_dir, gammas=(0.1, 0.5, 1.0), seeds=(1, 2), duration=3.0,
@@ -309,8 +309,8 @@ def test_the_passage_time_figure_draws_every_analysed_run_and_opens_the_censored
 def test_the_seed_rotation_figure_draws_every_completed_run_and_counts_the_toppled(tmp_path):
     """fig_seed_rotations: one line per completed run on its Gamma's panel, the title's counts the summary's."""
     import xarray as xr
-    from analysis import pipeline
-    from figures.seed_rotations import draw_seed_rotations
+    from sinktilt.analysis import pipeline
+    from sinktilt.plots.seed_rotations import draw_seed_rotations
     from tests import synthetic
     out_dir = str(tmp_path / "syn")
     synthetic.write_synthetic_store(out_dir, gammas=(0.1, 0.5, 1.0), seeds=(1, 2), duration=3.0,
@@ -336,8 +336,8 @@ def test_the_survival_figure_steps_down_at_each_passage_and_ticks_the_censored(t
     """fig_survival: a Kaplan-Meier curve per intruder and Gamma, its last value the share never past the
     threshold, a tick per censored run."""
     import xarray as xr
-    from analysis import pipeline
-    from figures.survival import EVENTS, draw_survival
+    from sinktilt.analysis import pipeline
+    from sinktilt.plots.survival import EVENTS, draw_survival
     from tests import synthetic
     out_dir = str(tmp_path / "syn")
     synthetic.write_synthetic_store(out_dir, gammas=(0.1, 0.5, 1.0), seeds=(1, 2), duration=3.0,
@@ -364,7 +364,7 @@ def test_the_survival_figure_steps_down_at_each_passage_and_ticks_the_censored(t
 
 
 def test_a_folded_tilts_interval_stops_at_zero():
-    from figures.aggregate import error_bars
+    from sinktilt.plots.aggregate import error_bars
     yerr = error_bars("final_tilt_folded", [2.0, 30.0, 5.0], [5.0, 4.0, np.nan])
     assert yerr[0].tolist() == [2.0, 4.0, 0.0] and yerr[1].tolist() == [5.0, 4.0, 0.0]
     # a measure without a bound keeps its symmetric interval
@@ -373,7 +373,7 @@ def test_a_folded_tilts_interval_stops_at_zero():
 
 def test_a_few_gamma_values_get_a_colour_each_and_a_stepped_bar():
     from matplotlib.figure import Figure
-    from figures import style
+    from sinktilt.plots import style
     norm, cmap, ticks = style.gamma_colours([0.3, 0.4, 0.55, 0.4])
     assert ticks == [0.3, 0.4, 0.55]
     shades = [tuple(cmap(norm(g))) for g in (0.3, 0.32, 0.4, 0.55)]

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis import regime as reg
-from analysis import thresholds as thr
+from sinktilt.analysis import regime as reg
+from sinktilt.analysis import thresholds as thr
 from results_schema import layout, study_extras
 from results_schema import parameters as P
 from results_schema.tilt import fold_intruder_tilt
@@ -324,8 +324,8 @@ def figure_store(tmp_path_factory):
     Imported by several test modules, each of which gets its own fixture
     object; the cache makes the (slow) figures once per session all the same.
     """
-    import figures
+    from sinktilt import plots
     if "store" not in _BUILT:
         out_dir = write_store(str(tmp_path_factory.mktemp("figstore")))
-        _BUILT["store"] = (out_dir, figures.make_figures(out_dir, strict=True))
+        _BUILT["store"] = (out_dir, plots.make_figures(out_dir, strict=True))
     return _BUILT["store"]

@@ -1,8 +1,8 @@
-"""Known answers for the bed's sliding threshold (analysis.fluidization)."""
+"""Known answers for the bed's sliding threshold (sinktilt.analysis.fluidization)."""
 
 import numpy as np
 
-from analysis import fluidization
+from sinktilt.analysis import fluidization
 
 
 def _slip(amplitude, drift=0.0, freq=5.0, duration=1.5, dt=0.005, noise=0.0, seed=0):
@@ -34,7 +34,7 @@ def test_threshold_missing_when_nothing_slides():
 
 
 def test_pipeline_slip_ratio_and_threshold_from_a_study():
-    from analysis.pipeline import analyze_study
+    from sinktilt.analysis.pipeline import analyze_study
     from tests.synthetic import make_synthetic_study
     study = make_synthetic_study(intruders=("none",), seeds=(1,), duration=1.5)
     gamma = study["gamma"].values

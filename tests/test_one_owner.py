@@ -4,7 +4,7 @@ import os
 import re
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-LIBRARY = ("analysis", "figures", "orchestrator", "results_schema", "sinktilt", "yade_scripts")
+LIBRARY = ("orchestrator", "results_schema", "sinktilt", "yade_scripts")  # sinktilt holds analysis/ and plots/
 #: a run state written as a literal in code (docstrings quote them in single quotes)
 STATE_LITERAL = re.compile(r"\"(ok|failed|missing|timeout|interrupted|absent)\"")
 #: the one owner, and the lines that name another thing: coreutils' timeout program, the --timeout option

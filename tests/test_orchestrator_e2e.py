@@ -190,7 +190,7 @@ def test_dask_local_cluster(store_copy, smoke_store):
 
 def test_a_failing_run_is_recorded_and_the_others_go_on(store_copy, tmp_path):
     out = store_copy(drop=[IDS[0]])
-    smoke = open(os.path.join(REPO, "presets", "smoke.toml")).read()
+    smoke = open(os.path.join(REPO, "sinktilt", "presets", "smoke.toml")).read()
     sweep = tmp_path / "fail.toml"
     # settling cannot finish within 1 ms of simulated time: YADE exits non-zero
     sweep.write_text(smoke + "\n[[runs]]\nintruder = \"noring\"\ngamma = 0.2\nsettle_max_time = 0.001\n")

@@ -20,8 +20,7 @@ import pytest
 from .conftest import REPO
 
 #: what the wheel is built from
-SOURCES = ("pyproject.toml", "README.md", "LICENSE", "sinktilt", "orchestrator", "results_schema", "analysis",
-           "figures", "presets", "yade_scripts")
+SOURCES = ("pyproject.toml", "README.md", "LICENSE", "sinktilt", "orchestrator", "results_schema", "yade_scripts")
 
 TINY = """title = "one tiny run from the wheel"
 [base]
@@ -76,14 +75,14 @@ def _run(installed, *argv, timeout=300):
 
 def test_the_wheel_holds_the_packages_presets_and_yade_scripts(installed):
     prefix, site, env, work = installed
-    for path in ("orchestrator/executors/local.py", "presets/quick.toml", "yade_scripts/shake.py",
+    for path in ("orchestrator/executors/local.py", "sinktilt/presets/quick.toml", "yade_scripts/shake.py",
                  "sinktilt/__init__.py", "results_schema/parameters.py"):
         assert os.path.exists(os.path.join(site, path)), path
     version = _run(installed, "--version")
     assert version.returncode == 0 and version.stdout.startswith("sinktilt (sinktilt) "), version
     listed = _run(installed, "presets")
     assert listed.returncode == 0, listed.stderr
-    assert os.path.join(site, "presets") in listed.stdout and "quick" in listed.stdout
+    assert os.path.join(site, "sinktilt", "presets") in listed.stdout and "quick" in listed.stdout
     # the metadata says what the code is and under which licence (issue 28)
     info = glob.glob(os.path.join(site, "sinktilt-*.dist-info", "METADATA"))
     assert len(info) == 1

@@ -1,9 +1,9 @@
-"""analysis.paired against textbook examples (issue 26: each test checked against a worked example)."""
+"""sinktilt.analysis.paired against textbook examples (issue 26: each test checked against a worked example)."""
 
 import numpy as np
 import pytest
 
-from analysis import paired
+from sinktilt.analysis import paired
 
 #: Darwin's Zea mays, as Fisher (The Design of Experiments, 1935) gave them: the height differences
 #: (eighths of an inch) of 15 pairs of cross- and self-fertilised plants grown in the same pots

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis import regime_map as M
+from sinktilt.analysis import regime_map as M
 
 
 def test_the_shape_of_a_run_is_its_aspect_ratio_and_feet_in_members():
@@ -116,7 +116,7 @@ def test_the_censored_median_needs_more_than_half_the_runs_to_cross():
 
 @pytest.mark.parametrize("aspect,angle", [(0.5, 63.43), (1.0, 45.0), (2.0, 26.57)])
 def test_a_flat_blocks_overturn_angle_is_atan_of_half_its_width_over_its_centres_height(aspect, angle):
-    from analysis.tilt_onset import Block
+    from sinktilt.analysis.tilt_onset import Block
     assert Block(0.04, aspect * 0.04).overturn_angle == pytest.approx(angle, abs=0.01)
     # feet raise the centre of mass: a footed square overturns sooner
     assert Block(0.04, 0.04, feet=(2, 2)).overturn_angle < 45.0
@@ -125,7 +125,7 @@ def test_a_flat_blocks_overturn_angle_is_atan_of_half_its_width_over_its_centres
 def test_the_maps_model_boundaries_fall_on_the_cell_edges_where_its_regime_changes():
     """Solid where the model passes to tilted, dashed where it passes to toppled, none where it does not change."""
     from matplotlib.figure import Figure
-    from figures.regime_map import BOUNDARIES, _draw_boundary
+    from sinktilt.plots.regime_map import BOUNDARIES, _draw_boundary
     ax = Figure().subplots()
     # aspect row 0: rest | upright | tilts | topples; row 1: upright | upright | topples | (no cell)
     grid = [["at rest", "sinks upright", "tilts", "topples"], ["sinks upright", "sinks upright", "topples", None]]

@@ -8,12 +8,12 @@ import re
 import pytest
 import xarray as xr
 
-import figures
-from figures import report
-from figures.compare import compare
-from figures.data import MissingInputError
-from figures.markdown_html import to_html
-from figures.paper_values import PAPER_VALUES
+from sinktilt import plots
+from sinktilt.plots import report
+from sinktilt.plots.compare import compare
+from sinktilt.plots.data import MissingInputError
+from sinktilt.plots.markdown_html import to_html
+from sinktilt.plots.paper_values import PAPER_VALUES
 
 from tests.test_figures_store import FAILED, copy_store, figure_store, write_store  # noqa: F401
 
@@ -43,10 +43,10 @@ def test_report_files_exist(written):
 def test_report_shows_every_figure_that_exists(written):
     out_dir, md, text = written
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
-    from figures.style import read_not_drawn
+    from sinktilt.plots.style import read_not_drawn
     not_drawn = read_not_drawn(out_dir)
     # every figure is shown, or the report says why it was not drawn
-    assert len(images) + len(not_drawn) == len(figures.FIGURES)
+    assert len(images) + len(not_drawn) == len(plots.FIGURES)
     for rel in images:
         assert os.path.exists(os.path.join(out_dir, rel)), rel
     for reason in not_drawn.values():
@@ -60,7 +60,7 @@ def test_report_compares_every_paper_value(written):
     for entry in PAPER_VALUES.values():
         assert entry.quantity in text, entry.key
     # known answers of the hand-built store: onset 0.3 (paper 0.3), plateau 0.7 (paper 0.75)
-    from figures.data import load_store
+    from sinktilt.plots.data import load_store
     rows = dict((r["key"], r) for r in compare(*load_store(out_dir)))
     assert rows["onset_noring"]["this"] == "0.3" and rows["onset_noring"]["difference"] == "+0"
     assert rows["plateau_noring"]["difference"] == "-0.05"
@@ -74,7 +74,7 @@ def test_report_compares_every_paper_value(written):
 
 def test_report_names_what_failed(written):
     out_dir, md, text = written
-    from figures.data import load_store
+    from sinktilt.plots.data import load_store
     study = load_store(out_dir)[0]
     failed_id = str(study["run_id"].sel(intruder=FAILED[0], gamma=FAILED[1], seed=FAILED[2]).values)
     section = text.split("## What failed", 1)[1].split("\n## ", 1)[0]
@@ -105,7 +105,7 @@ def test_report_is_deterministic(written, tmp_path):
 def test_report_without_figures_says_so(tmp_path):
     out_dir = write_store(str(tmp_path / "nofig"), snapshots=False)
     text = _read(report.write_report(out_dir)).decode("utf-8")
-    assert text.count("Not generated") == len(figures.FIGURES)
+    assert text.count("Not generated") == len(plots.FIGURES)
 
 
 def test_report_missing_summary_is_named(tmp_path):
@@ -164,7 +164,7 @@ def test_report_maps_every_shape_and_gamma_with_its_seeds_regimes(written):
 
 def test_report_leaves_cells_without_a_judged_run_out_of_the_map(written):
     """A campaign in progress: a shape and Γ with no judged run is left out of the table, and counted."""
-    from figures import report
+    from sinktilt.plots import report
     out_dir, md, text = written
     with xr.open_dataset(os.path.join(out_dir, "study.nc")) as st, \
             xr.open_dataset(os.path.join(out_dir, "summary.nc")) as su:

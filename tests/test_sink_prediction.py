@@ -1,4 +1,4 @@
-"""analysis.sink_fit and analysis.sink_predictor (issue 30): Eq. 9 from the start of the shaking, and a predictor.
+"""sinktilt.analysis.sink_fit and sinktilt.analysis.sink_predictor (issue 30): Eq. 9 from the start of the shaking, and a predictor.
 
 Each fit is checked on records made from known constants, with the walls'
 oscillation and noise on top, and must give the constants back.
@@ -7,7 +7,7 @@ oscillation and noise on top, and must give the constants back.
 import numpy as np
 import pytest
 
-from analysis import sink_fit, sink_predictor
+from sinktilt.analysis import sink_fit, sink_predictor
 
 FREQ = 5.0
 T = np.arange(0.0, 5.0 + 1e-9, 0.005)
@@ -187,15 +187,15 @@ def test_predictor_leaves_toppled_seeds_out_of_the_final_depth():
 
 def test_the_figure_draws_the_held_out_prediction_over_paper2d():
     import os
-    import figures
-    from figures.sink_prediction import NAME
+    from sinktilt import plots
+    from sinktilt.plots.sink_prediction import NAME
     store = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "validation", "paper2d")
-    fig = figures.draw_figure(NAME, store)
+    fig = plots.draw_figure(NAME, store)
     axes = fig.axes
     assert len(axes) == 16   # 2 intruders x 8 Gamma
     dashed = [line for ax in axes for line in ax.get_lines() if line.get_linestyle() == "--"]
     assert len(dashed) == 16
     # the first panel's title is the held-out row's error at Gamma = 0.1
-    study, summary = figures.data.load_store(store)
+    study, summary = plots.data.load_store(store)
     row = sink_predictor.leave_one_gamma_out(sink_predictor.runs_of(study, summary, "noring"))[0]
     assert axes[0].get_title().startswith("Γ = 0.1: error %+.1f mm" % (1e3 * row["error"]))

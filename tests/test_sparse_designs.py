@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from analysis.pipeline import analyze_store, analyze_study
+from sinktilt.analysis.pipeline import analyze_store, analyze_study
 from orchestrator.collect import build_study, collect, run_states
 from orchestrator.journal import Journal
 from orchestrator.store import Store
@@ -228,7 +228,7 @@ def test_the_analysis_leaves_absent_cells_out_without_listing_them(sparse):
 
 
 def test_the_report_counts_the_runs_of_the_design(sparse):
-    from figures import data, report
+    from sinktilt.plots import data, report
     sweep, store, _ = sparse
     analyze_store(store.root)
     text = report.render(store.root)
@@ -258,7 +258,7 @@ def test_validate_counts_runs_of_the_design(sparse):
 
 def test_an_old_dense_study_still_counts_its_design_runs():
     """validation/sensitivity was collected as a dense product: 144 cells, 16 runs."""
-    from figures import data
+    from sinktilt.plots import data
     study = xr.load_dataset(os.path.join(REPO, "validation", "sensitivity", "study.nc"))
     assert layout.LAYOUT_ATTR not in study.attrs and study["status"].size == 144
     assert int(data.design_runs(study).sum()) == 16

@@ -1,10 +1,10 @@
-"""The tilt and topple model (analysis/tilt_onset.py): its limits, and its fit recovering a known φ."""
+"""The tilt and topple model (sinktilt/analysis/tilt_onset.py): its limits, and its fit recovering a known φ."""
 
 import math
 
 import pytest
 
-from analysis import tilt_onset as T
+from sinktilt.analysis import tilt_onset as T
 
 W = 0.04
 D = 0.004
@@ -133,7 +133,7 @@ def test_the_bootstrap_spans_the_brackets_of_the_seeds_drawn_again():
     Drawing each cell's seeds again widens the bracket, thirty times as many seeds a cell shrink it back, and a
     map whose every cell is unanimous draws the same seeds every time: its interval is the fit's bracket."""
     import numpy as np
-    from analysis import tilt_onset as T
+    from sinktilt.analysis import tilt_onset as T
     square, footed = T.Block(0.04, 0.04), T.Block(0.04, 0.04, feet=(2, 2))
     split = [(footed, g, 0.015, 3, 3, k) for g, k in ((0.3, 0), (0.63, 0), (0.65, 1), (0.67, 2), (0.69, 3),
                                                      (0.72, 3), (0.9, 3))]

@@ -113,7 +113,7 @@ def test_figures_and_report_regenerate_from_the_archive(tmp_path, name):
         assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     # every archived figure comes back, unless the store's data cannot give it (an older archive kept a
     # placeholder for it): that one is listed with its reason instead
-    from figures.style import read_not_drawn
+    from sinktilt.plots.style import read_not_drawn
     not_drawn = read_not_drawn(str(copy))
     for fig in os.listdir(os.path.join(VALIDATION, name, "figures")):
         if os.path.splitext(fig)[0] in not_drawn or fig.endswith(".json"):
@@ -254,7 +254,7 @@ def test_the_default_study_is_model_3_and_its_predecessor_model_2(quick):
 
 
 def test_the_default_study_is_the_calibrated_bed(quick):
-    """presets/quick.toml runs the bed validation/small-bed calibrated: 1500 grains in the paper's 30 cm box."""
+    """sinktilt/presets/quick.toml runs the bed validation/small-bed calibrated: 1500 grains in the paper's 30 cm box."""
     study = _open("quick", "study")
     assert set(study["n_grains"].values.ravel()) == {1500}
     assert json.loads(str(study["provenance"].values.ravel()[0]))["parameters"]["box_x"] == 0.30
@@ -297,7 +297,7 @@ def test_the_1000_grain_bed_showed_the_contrast(quick_1000):
 def test_the_larger_time_step_kept_the_physics():
     """Model 3 (dt = t_c / 8) against model 2 (t_c / 12.5) on the same beds and settled intruders, over the
     same first 2 s: the means over seeds differ by less than the seeds' spread (docs/performance.md)."""
-    from analysis.pipeline import analyze_study
+    from sinktilt.analysis.pipeline import analyze_study
     old = _open("quick-model2", "study")
     old = analyze_study(old.sel(time=old.time[old.time <= 2.0 + 1e-9]))
     new = _open("quick-1000")
@@ -329,7 +329,7 @@ REANALYSED = ("quick", "convergence", "paper2d", "small-bed", "regime", "regime-
 @pytest.mark.parametrize("name", REANALYSED)
 def test_reanalysing_an_archived_study_gives_its_summary(name):
     """An analysis regression fails here instead of leaving the archived claims green (issue 13)."""
-    from analysis.pipeline import analyze_study
+    from sinktilt.analysis.pipeline import analyze_study
     archived = _open(name)
     again = analyze_study(_open(name, "study"))
     compared = [n for n in ("final_immersion", "final_tilt_folded", "final_depth", "max_tilt_raw", "max_rotation",
@@ -390,7 +390,7 @@ def test_paper2d_the_ring_topples_and_the_no_ring_does_not(paper2d):
     assert ring.count("topples") == 20 and noring.count("topples") == 5
     assert stats.fisher_exact([[20, 5], [5, 20]])[1] < 1e-4
     # and within each Gamma (exact, stratified by Gamma)
-    from analysis.thresholds import stratified_exact_test
+    from sinktilt.analysis.thresholds import stratified_exact_test
     tables = [tuple((r.count("topples"), len(r) - r.count("topples")) for r in (_regimes(paper2d, i, [g])
                                                                                 for i in ("ring", "noring")))
               for g in strong]
@@ -621,7 +621,7 @@ def test_regime_models_frozen_on_seeds_1_2_score_seed_3_as_they_scored_before(re
     """The values committed before seed 3 was collected (regime_claims.FROZEN) are what seeds 1+2 still give;
     scored on seed 3 alone, the floating model is right on toppled in >= 85 % of the other aspect ratios'
     cells, and M refitted on all three seeds lies in the seeds 1+2 bootstrap interval."""
-    from analysis import regime_map, tilt_onset
+    from sinktilt.analysis import regime_map, tilt_onset
     claims = regime["claims"]
     fitted_on, scored_on, depth, on_record = claims.FROZEN[1]
     assert (fitted_on, scored_on, depth) == ({1, 2}, {3}, regime_map.MODEL_DEPTH)
@@ -661,7 +661,7 @@ def test_regime_aspect_the_floating_model_frozen_on_the_map_predicts_the_unseen_
     models as the complete map fitted them, on record before it ran (regime_claims.ASPECT_ON_RECORD), scored
     on it.  The floating model is right on toppled in >= 11 of its 12 cells, the Coulomb-torque model (which
     never topples a flat base) in at most half; every flat block of H/W >= 1.5 toppled."""
-    from analysis import regime_map, tilt_onset
+    from sinktilt.analysis import regime_map, tilt_onset
     claims = regime["claims"]
     folder = os.path.join(VALIDATION, "regime-aspect")
     rows = regime_map.regime_table(_open("regime-aspect", "study"), _open("regime-aspect"))
@@ -750,7 +750,7 @@ def test_3d_wide_by_its_base_a_toppled_body_sits_shallower_than_one_that_stood()
     stood; by the lowest point (which a lean deepens by (D/2) sin theta) the Rings are the deeper."""
     sys.path.insert(0, VALIDATION)
     from paper2d_claims import base_middle
-    from analysis.final import final_value
+    from sinktilt.analysis.final import final_value
     study = xr.load_dataset(os.path.join(VALIDATION, "3d-wide", "study.nc"))
     summary = _open("3d-wide")
     t, freq = study["time"].values, float(study["freq"].values)
@@ -859,7 +859,7 @@ def test_regime_prediction_scores_come_from_the_frozen_immersions():
     """Every score of the claims follows from its table, and two shapes' predictions are recomputed (issue 30)."""
     sys.path.insert(0, VALIDATION)
     import regime_prediction_claims as rp
-    from analysis import predicted_immersion, regime_map
+    from sinktilt.analysis import predicted_immersion, regime_map
     text, table = _regime_prediction_table()
     study, summary = _open("regime", "study"), _open("regime")
     rows = regime_map.regime_table(study, summary)

@@ -1,6 +1,6 @@
 """The tiny beds the tests run, spelled once: the smoke preset's base.
 
-``presets/smoke.toml`` is the smallest real study (300 grains in the plane,
+``sinktilt/presets/smoke.toml`` is the smallest real study (300 grains in the plane,
 5 x 5 member intruders, 1 ms contacts and a one-cycle ramp for speed); the YADE tests run its bed directly and the sweep
 tests write it into their own TOML files, so all of them share one bed key
 (and one cached deposition) and change together when the preset changes.
@@ -14,8 +14,8 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def smoke_base():
-    """The ``[base]`` table of ``presets/smoke.toml`` as a dict."""
-    with open(os.path.join(REPO, "presets", "smoke.toml"), "rb") as f:
+    """The ``[base]`` table of ``sinktilt/presets/smoke.toml`` as a dict."""
+    with open(os.path.join(REPO, "sinktilt", "presets", "smoke.toml"), "rb") as f:
         return dict(tomllib.load(f)["base"])
 
 

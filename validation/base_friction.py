@@ -5,7 +5,7 @@ On each seed's bed of the base-roughness campaign (paper2d's bed, at rest,
 grains) with its rotation blocked (``yade_scripts/drag.py``); mu_b is the
 mean -F_x over the mean F_z of the contacts on its members after the first
 quarter of the drag.  Both surfaces on the same bed: the difference is
-paired by seed (exact Wilcoxon, :mod:`analysis.paired`).
+paired by seed (exact Wilcoxon, :mod:`sinktilt.analysis.paired`).
 
 ::
 
@@ -30,7 +30,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, REPO)
 
-from analysis import paired  # noqa: E402
+from sinktilt.analysis import paired  # noqa: E402
 
 OUT = os.path.join(HERE, "base-friction")
 #: the campaign whose beds (and settled intruders) the drags start from

@@ -28,8 +28,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, REPO)
 
-from analysis import paired  # noqa: E402
-from analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
+from sinktilt.analysis import paired  # noqa: E402
+from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 
 SWEEP = os.path.join(HERE, "base-roughness.toml")

@@ -17,7 +17,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
-from analysis.pipeline import analyze_study  # noqa: E402
+from sinktilt.analysis.pipeline import analyze_study  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 
 #: the common duration (s): model 2 shook 2.5 s, model 3 2.0 s

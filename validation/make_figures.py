@@ -23,7 +23,7 @@ import xarray as xr
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
-from figures import style  # noqa: E402
+from sinktilt.plots import style  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 
 

@@ -35,12 +35,12 @@ sys.path.insert(0, os.path.dirname(HERE))
 from convergence_table import analysed, difference, interval  # noqa: E402
 from regime_claims import ASPECT_ON_RECORD  # noqa: E402
 
-from analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
-from analysis.final import final_value  # noqa: E402
-from analysis.regime import TILT_DEG, TOPPLE_DEG, count as regime_count  # noqa: E402
-from analysis.regime_map import base_depth  # noqa: E402
-from figures.data import design_runs  # noqa: E402
-from analysis.tilt_onset import cylinder_floating_margin  # noqa: E402
+from sinktilt.analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
+from sinktilt.analysis.final import final_value  # noqa: E402
+from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG, count as regime_count  # noqa: E402
+from sinktilt.analysis.regime_map import base_depth  # noqa: E402
+from sinktilt.plots.data import design_runs  # noqa: E402
+from sinktilt.analysis.tilt_onset import cylinder_floating_margin  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 
 TILTED = ("tilts", "topples")
@@ -184,7 +184,7 @@ def main(folder):
 
 
 def base_middle(sel):
-    """The depth series of the base's middle (:func:`analysis.regime_map.base_depth` at the raw tilt: the cylinder's own base)."""
+    """The depth series of the base's middle (:func:`sinktilt.analysis.regime_map.base_depth` at the raw tilt: the cylinder's own base)."""
     return base_depth(sel["immersion"].values, sel["tilt"].values, float(sel["intruder_diameter"]))
 
 

@@ -3,7 +3,7 @@
 
 Reads ``study.nc`` and ``summary.nc`` of the regime campaign (3 aspect
 ratios x 5 foundations x 5 Gamma, seeds 1-3) through the map's own table
-(:func:`analysis.regime_map.regime_table`), so that it counts what the
+(:func:`sinktilt.analysis.regime_map.regime_table`), so that it counts what the
 report and the figure count, and prints:
 
 - the map: per shape and Gamma the seeds tilted / toppled of those judged;
@@ -15,7 +15,7 @@ report and the figure count, and prints:
 - the tall bodies below the sliding onset: sunk and toppled anyway, with
   the floating-stability diagnostic at the measured immersion, and the
   immersion gained below the onset per aspect ratio;
-- the two models (:mod:`analysis.tilt_onset`: the Coulomb-torque model,
+- the two models (:mod:`sinktilt.analysis.tilt_onset`: the Coulomb-torque model,
   phi, and the floating model, M): fitted on H/W = 1 and tested on the
   rest, then fitted with each aspect ratio left out in turn, the cells where
   each is wrong, and what rules without a parameter get right;
@@ -36,9 +36,9 @@ sys.path.insert(0, os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 from convergence_table import interval  # noqa: E402
 
-from analysis import regime_map, tilt_onset  # noqa: E402
-from analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
-from figures.regime_map import MODEL_NAMES, foundation_label, gamma_slide_of, map_and_model, shares  # noqa: E402
+from sinktilt.analysis import regime_map, tilt_onset  # noqa: E402
+from sinktilt.analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
+from sinktilt.plots.regime_map import MODEL_NAMES, foundation_label, gamma_slide_of, map_and_model, shares  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 
 #: the contrast at H/W = 1 is pooled over these Gamma: from the sliding onset, below the strongest
@@ -85,7 +85,7 @@ def fisher(a, b):
 def by_gamma(rows, gammas, which):
     """Fisher's test of the footed shapes against the flat base at H/W = 1, stratified by Gamma.
 
-    Returns (observed, expected, p) of :func:`analysis.thresholds.stratified_exact_test`
+    Returns (observed, expected, p) of :func:`sinktilt.analysis.thresholds.stratified_exact_test`
     for ``which`` ("tilted" or "toppled"): within each Gamma the foundations
     are compared with the flat base only, so that pooling Gammas where the
     shapes were run in different proportions cannot make a contrast.
@@ -371,7 +371,7 @@ def print_unseen(models, width, member, slide):
     every immersed fraction s of the envelope, s the models' input over
     the envelope's height: the depth of the base's middle when most of a
     cell's seeds had tilted 10° (the final one if most never did,
-    :func:`analysis.regime_map.onset_immersion`).  The range of s at which
+    :func:`sinktilt.analysis.regime_map.onset_immersion`).  The range of s at which
     the body stays on its face is the prediction to check against the
     campaign's measured s.
     """

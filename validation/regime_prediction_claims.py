@@ -10,7 +10,7 @@ a few minutes: 75 fits of the sinking predictor).  It prints:
 1. per cell (shape and Γ) the DEM's regime and the three immersions a model
    can take, as fractions of the body's height: the depth when most seeds
    had tilted (the map's input, which depends on the outcome), the final
-   one, and the predicted one (:mod:`analysis.predicted_immersion`: the
+   one, and the predicted one (:mod:`sinktilt.analysis.predicted_immersion`: the
    sinking predictor fitted on the shape's other Γ);
 2. each model (Coulomb-torque, phi; floating, M) fitted on H/W = 1 and scored
    on the other shapes, with each input;
@@ -32,8 +32,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 
-from analysis import predicted_immersion, regime_map  # noqa: E402
-from figures.regime_map import MODEL_NAMES, gamma_slide_of, shares  # noqa: E402
+from sinktilt.analysis import predicted_immersion, regime_map  # noqa: E402
+from sinktilt.plots.regime_map import MODEL_NAMES, gamma_slide_of, shares  # noqa: E402
 from regime_claims import BASELINES  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 

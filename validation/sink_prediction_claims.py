@@ -9,14 +9,14 @@ reads a collected study on (intruder, gamma, seed, time) and its
 ``validation/sink-prediction/claims.txt``) and prints:
 
 1. per intruder and Gamma, the seeds' median of Eq. 10 (p = 0) fitted from
-   the start of the shaking on the shaking clock (:mod:`analysis.sink_fit`):
+   the start of the shaking on the shaking clock (:mod:`sinktilt.analysis.sink_fit`):
    h_eq, the rate b / h_eq, b, the ramp exponent n and the rms, with how many
    runs it fitted;
 2. Eq. 12's p by the profile of the residuals, per run: how many runs have
    a p, its interval, and how many intervals hold the whole of [0, 1] (the
    paper's "indifferent to p"), leave out 1, or leave out 0; and why the
    others have none;
-3. the predictor (:mod:`analysis.sink_predictor`), its constants on every
+3. the predictor (:mod:`sinktilt.analysis.sink_predictor`), its constants on every
    Gamma, then held out one Gamma at a time: the predicted final depth
    against the seeds' (and their spread), the curve's rms against the
    seeds' own, and the baseline of interpolating the neighbours.
@@ -35,8 +35,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, REPO)
 
-from analysis import sink_fit, sink_predictor  # noqa: E402
-from analysis.model import P_VALUES  # noqa: E402
+from sinktilt.analysis import sink_fit, sink_predictor  # noqa: E402
+from sinktilt.analysis.model import P_VALUES  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 
 STUDY = os.path.join(HERE, "paper2d")

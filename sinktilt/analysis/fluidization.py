@@ -25,7 +25,7 @@ from . import cycles
 def slip_amplitude(time, slip, freq, n_cycles=3):
     """Half the peak-to-peak surface slip over the last whole cycles (m).
 
-    :func:`analysis.cycles.oscillation_amplitude` of ``surface_slip``.
+    :func:`sinktilt.analysis.cycles.oscillation_amplitude` of ``surface_slip``.
     """
     return cycles.oscillation_amplitude(time, slip, freq, n_cycles)
 

@@ -1,9 +1,9 @@
 """The sinking predicted at a Γ held out of the fit, over the measured depth of every seed.
 
 A row per intruder, a column per Γ.  Thin lines are the seeds' cycle-mean
-depths (:func:`analysis.sink_fit.depth_cycles`), each up to the time it
+depths (:func:`sinktilt.analysis.sink_fit.depth_cycles`), each up to the time it
 toppled (a cross marks where a seed's turn cut it); the thick dashed line
-is :mod:`analysis.sink_predictor` fitted on the other Γ of the study and
+is :mod:`sinktilt.analysis.sink_predictor` fitted on the other Γ of the study and
 run from that Γ and the walls' ramp alone.  Each panel's title gives the
 predicted final depth's error against the mean of the seeds that did not
 topple, and the spread of those seeds.
@@ -11,7 +11,7 @@ topple, and the spread of those seeds.
 
 import numpy as np
 
-from analysis import sink_predictor
+from sinktilt.analysis import sink_predictor
 
 from . import data, style
 

@@ -2,15 +2,15 @@
 
 ``make_figures(out_dir)`` reads only ``DIR/study.nc``, ``DIR/summary.nc``
 and ``DIR/snapshots/`` and writes every figure, PNG and PDF, into
-``DIR/figures/``; ``figures.report.write_report(out_dir)`` writes
+``DIR/figures/``; ``sinktilt.plots.report.write_report(out_dir)`` writes
 ``DIR/report.md`` and ``DIR/report.html``.
 
 One module per figure; each figure is a function ``(study, summary,
 store_dir) -> matplotlib.figure.Figure`` that draws (with the project's
-rcParams, :func:`figures.style.style`) and saves nothing: ``store_dir`` is
+rcParams, :func:`sinktilt.plots.style.style`) and saves nothing: ``store_dir`` is
 only read, by the snapshot figures.  :data:`FIGURES` maps each figure's
 file name to its title and that function; :func:`make_figures` saves what
-they return through :func:`figures.style.save`, and :func:`draw_figure`
+they return through :func:`sinktilt.plots.style.save`, and :func:`draw_figure`
 returns one figure unsaved (for notebooks and scripts).  A figure whose
 data are missing says so on itself; one whose drawing fails outright is
 replaced, by :func:`make_figures`, by a figure naming the error, so the
@@ -112,13 +112,13 @@ def draw_figure(name, out_dir):
     -------
     matplotlib.figure.Figure
         Attached to no pyplot manager; save it with ``fig.savefig`` (or,
-        byte-reproducibly, ``figures.style.save(fig, out_dir, name)``).
+        byte-reproducibly, ``sinktilt.plots.style.save(fig, out_dir, name)``).
 
     Raises
     ------
     KeyError
         If ``name`` is not a figure (the message lists the known ones).
-    figures.data.MissingInputError
+    sinktilt.plots.data.MissingInputError
         If ``study.nc`` or ``summary.nc`` is absent (the message names it).
     """
     func = _function(name)
@@ -144,7 +144,7 @@ def make_figures(out_dir, strict=False):
 
     Raises
     ------
-    figures.data.MissingInputError
+    sinktilt.plots.data.MissingInputError
         If ``study.nc`` or ``summary.nc`` is absent (the message names it).
     """
     study, summary = data.load_store(out_dir)

@@ -174,7 +174,7 @@ def draw_final_values(study, summary, store_dir):
     Returns
     -------
     matplotlib.figure.Figure
-        The figure, unsaved (``figures.make_figures`` saves it).
+        The figure, unsaved (``sinktilt.plots.make_figures`` saves it).
     """
     with style.style():
         names = data.intruders(summary)

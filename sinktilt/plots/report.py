@@ -7,7 +7,7 @@ the fractions of seeds that tilt and topple, the regimes), the figures, what
 failed, and the provenance.
 The runs counted, listed as failed and described in the provenance are the
 sweep's, over the whole study: a cell with status 'absent' is no run
-(:func:`figures.data.design_runs`).  The tables, like the figures, show one
+(:func:`sinktilt.plots.data.design_runs`).  The tables, like the figures, show one
 variant of a study that varies more than intruder, Γ and seed, and say which.
 The same store gives the same bytes (no generation time, fixed ordering and
 number formats).
@@ -194,7 +194,7 @@ def _comparison(study, summary):
     rows = [(r["quantity"], r["this"], r["paper"], r["difference"], r["source"], r["note"] or "")
             for r in compare(study, summary)]
     return (["## This study beside the paper", "",
-             "The paper's values are in `figures/paper_values.py` (from `physics.md`). Its experiments "
+             "The paper's values are in `sinktilt/plots/paper_values.py` (from `physics.md`). Its experiments "
              "use a 3D bed of 140 µm beads and 44 mm cylinders, its DEM a quasi-2D slab of 4 mm spheres; "
              "this study's bed and intruder are in *Provenance* below. Differences are this study minus "
              "the paper (for a range: the distance outside it).", ""]
@@ -366,7 +366,7 @@ def _regime_map(whole, whole_summary):
         lines += ["No model boundary: the summary has no sliding threshold `gamma_slide`, or the study no judged "
                   "H/W = 1 shape to fit the models on.", ""]
     else:
-        lines += ["Two models of the boundary (`analysis/tilt_onset.py`, docs/regime.md), each with one parameter "
+        lines += ["Two models of the boundary (`sinktilt/analysis/tilt_onset.py`, docs/regime.md), each with one parameter "
                   "fitted on the H/W = 1 shapes and tested on the others; right means the model's regime agrees "
                   "with the majority of a cell's seeds on tilted or not and on toppled or not. Their input is the depth "
                   "that decided the turn (the table's models' input); a toppled body's final immersion is that of "
@@ -512,7 +512,7 @@ def render(out_dir):
     str
     """
     # the runs are counted, listed and described over the whole study; the tables and figures
-    # show one variant (figures.data.first_of_extra_dims)
+    # show one variant (sinktilt.plots.data.first_of_extra_dims)
     whole, whole_summary = data.load_full_store(out_dir)
     study, summary = data.first_of_extra_dims(whole), data.first_of_extra_dims(whole_summary)
     runs = _runs(whole)
@@ -550,7 +550,7 @@ def write_report(out_dir):
 
     Raises
     ------
-    figures.data.MissingInputError
+    sinktilt.plots.data.MissingInputError
         If ``study.nc`` or ``summary.nc`` is absent.
     """
     markdown = render(out_dir)

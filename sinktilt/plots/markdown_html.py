@@ -1,6 +1,6 @@
 """A small Markdown to HTML conversion for the report (no dependency).
 
-It knows exactly what :mod:`figures.report` writes: ATX headings, paragraphs,
+It knows exactly what :mod:`sinktilt.plots.report` writes: ATX headings, paragraphs,
 ``-`` bullet lists, pipe tables, images on a line of their own, fenced code
 blocks, and inline code, bold, italics and links.  Output is deterministic.
 """

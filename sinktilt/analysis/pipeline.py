@@ -2,8 +2,8 @@
 
 ``analyze_store(out_dir)`` is what ``python run.py analyze --out DIR`` calls.
 The names written are those of :mod:`results_schema.summary_layout`; the
-rules behind them are those of :mod:`analysis.final`,
-:mod:`analysis.thresholds` and :mod:`analysis.regime`, restated in each
+rules behind them are those of :mod:`sinktilt.analysis.final`,
+:mod:`sinktilt.analysis.thresholds` and :mod:`sinktilt.analysis.regime`, restated in each
 variable's ``criterion`` attribute with the values used.
 
 A study collected before the immersion and the folded tilt were recorded
@@ -624,7 +624,7 @@ def _floors(a, r, o):
 
 
 def _regimes(a, r, floors):
-    """Step 2b: the regime of each included run (:func:`analysis.regime.regime`)."""
+    """Step 2b: the regime of each included run (:func:`sinktilt.analysis.regime.regime`)."""
     regimes = np.full(a.shape, "", dtype=object)
     # the centre's sinking stands in for the immersion where a run has none (older studies)
     gain = np.where(np.isfinite(r.res["immersion_after_startup"]), r.res["immersion_after_startup"],
@@ -746,7 +746,7 @@ def _attributes(out, study, o, excluded):
         source_study_inputs_sha256=str(study.attrs.get("inputs_sha256", "")),
         source_study_title=str(study.attrs.get("title", "")),
     )
-    out.attrs.update(cf.global_attrs("analysis.pipeline.analyze_study", str(study.attrs.get("history", "")),
+    out.attrs.update(cf.global_attrs("sinktilt.analysis.pipeline.analyze_study", str(study.attrs.get("history", "")),
                                      dated=False))
 
 

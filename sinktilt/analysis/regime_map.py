@@ -15,7 +15,7 @@ for every shape), the median times to sink and to tilt, the seeds that
 never settled or never tilted counted as censored (:func:`censored_median`),
 and how close to the container's floor the body came.
 :func:`compare_with_model` fits the tilt-onset model
-(:mod:`analysis.tilt_onset`) on part of the map and scores it on the rest.
+(:mod:`sinktilt.analysis.tilt_onset`) on part of the map and scores it on the rest.
 """
 
 import json
@@ -254,7 +254,7 @@ def blocks(rows, width, member):
 
 
 #: the immersions a model can take as its input: a column of :func:`regime_table` (predicted_immersion:
-#: added by :func:`analysis.predicted_immersion.add_to_rows`)
+#: added by :func:`sinktilt.analysis.predicted_immersion.add_to_rows`)
 DEPTHS = ("final_immersion", "onset_immersion", "predicted_immersion")
 #: the models' input by default: the depth that decided the turn (:func:`onset_immersion`), not the final one
 MODEL_DEPTH = "onset_immersion"
@@ -279,7 +279,7 @@ def compare_with_model(rows, gamma_slide, width=0.04, member=0.004, train=lambda
                        model="coulomb", depth=MODEL_DEPTH, **kw):
     """Fit a model's one parameter on the rows ``train`` selects and score it on the others.
 
-    Each row's immersion, the model's input (:mod:`analysis.tilt_onset`),
+    Each row's immersion, the model's input (:mod:`sinktilt.analysis.tilt_onset`),
     is its seeds' mean ``depth``: by default the depth of the base's middle
     when most seeds had tilted (:func:`onset_immersion`), or the final
     immersion.
@@ -287,7 +287,7 @@ def compare_with_model(rows, gamma_slide, width=0.04, member=0.004, train=lambda
     Parameters
     ----------
     model : str
-        A key of :data:`analysis.tilt_onset.MODELS`: "coulomb" (the
+        A key of :data:`sinktilt.analysis.tilt_onset.MODELS`: "coulomb" (the
         paper's Coulomb and torque argument, parameter φ) or "floating"
         (floating stability with an empirical margin M).
 
@@ -297,7 +297,7 @@ def compare_with_model(rows, gamma_slide, width=0.04, member=0.004, train=lambda
         ``model``, the ``depth`` it took, its parameter's ``symbol``, the
         fitted ``value``, its ``interval`` of values as likely and its
         ``bootstrap`` interval over the fitted cells
-        (:func:`analysis.tilt_onset.bootstrap`); ``train`` and ``test`` (:func:`analysis.tilt_onset.score`:
+        (:func:`sinktilt.analysis.tilt_onset.bootstrap`); ``train`` and ``test`` (:func:`sinktilt.analysis.tilt_onset.score`:
         loss per case, share right on tilted, share right on toppled);
         ``predicted``: the model's regime per (aspect, feet, gamma).
 

@@ -23,7 +23,7 @@ tilt) is one that tilts or topples.
 :data:`TOPPLE_DEG` is the brief's 45 degree for every shape.  A body's own
 overturn angle, atan(W / 2 z_c) (63 degree for a flat H/W = 0.5 block, 45
 for the square, 27 for H/W = 2), is the other measure;
-:mod:`analysis.regime_map` reports the runs past it too.
+:mod:`sinktilt.analysis.regime_map` reports the runs past it too.
 """
 
 import numpy as np

@@ -37,7 +37,7 @@ def draw_time_series(study, summary, store_dir):
     Returns
     -------
     matplotlib.figure.Figure
-        The figure, unsaved (``figures.make_figures`` saves it), or a
+        The figure, unsaved (``sinktilt.plots.make_figures`` saves it), or a
         notice of what is missing if it cannot be drawn.
     """
     with style.style():

@@ -1,10 +1,10 @@
 """The regime models' input predicted from the inputs, not measured on the outcome (issue 30).
 
-The regime models (:mod:`analysis.tilt_onset`) decide from the body's
+The regime models (:mod:`sinktilt.analysis.tilt_onset`) decide from the body's
 immersion s.  The map gives them the depth measured when most of a cell's
-seeds had tilted (:func:`analysis.regime_map.onset_immersion`), a time that
+seeds had tilted (:func:`sinktilt.analysis.regime_map.onset_immersion`), a time that
 is itself the outcome.  Here s comes from the sinking predictor instead
-(:mod:`analysis.sink_predictor`): for each shape, fitted on the shape's
+(:mod:`sinktilt.analysis.sink_predictor`): for each shape, fitted on the shape's
 other Γ and run at this one, from the walls' ramp and Γ alone, added to
 the immersion the body had when the shaking started (the settled state, an
 input of the run, not its outcome)::
@@ -13,7 +13,7 @@ input of the run, not its outcome)::
 
 which is where the body would be had it sunk upright.  The same Γ's runs
 are never used for its own prediction.  A shape with fewer than
-:data:`analysis.sink_predictor` needs (3 Γ to fit, 1 held out) gets none.
+:data:`sinktilt.analysis.sink_predictor` needs (3 Γ to fit, 1 held out) gets none.
 """
 
 from collections import OrderedDict
@@ -61,7 +61,7 @@ def predicted_immersions(study, summary, shapes=None):
     -------
     OrderedDict
         The cell's seeds' mean of s(t = 0) plus the prediction's final depth
-        (its mean over the last :data:`analysis.sink_predictor.FINAL_CYCLES`
+        (its mean over the last :data:`sinktilt.analysis.sink_predictor.FINAL_CYCLES`
         cycles of the cell's longest record), the predictor fitted on the
         shape's other Γ.
     """

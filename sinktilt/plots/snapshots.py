@@ -138,7 +138,7 @@ def draw_snapshot(study, summary, store_dir, intruder):
     Returns
     -------
     matplotlib.figure.Figure
-        The figure, unsaved (``figures.make_figures`` saves it as
+        The figure, unsaved (``sinktilt.plots.make_figures`` saves it as
         :func:`figure_name` of ``intruder``); a notice of what is missing if
         it cannot be drawn.
     """

@@ -1,6 +1,6 @@
-"""This study's values beside the paper's (:mod:`figures.paper_values`).
+"""This study's values beside the paper's (:mod:`sinktilt.plots.paper_values`).
 
-Each entry of :data:`figures.paper_values.PAPER_VALUES` has a function here
+Each entry of :data:`sinktilt.plots.paper_values.PAPER_VALUES` has a function here
 that measures the same quantity in the study and summary.  A value that
 cannot be measured (the sweep does not reach the Γ, the analysis found no
 threshold) is reported as such with the reason, never guessed.

@@ -5,7 +5,7 @@ against time for each Γ (first seed).  Panel (b): its amplitude over the last
 cycles divided by the wall amplitude A, against Γ, with the sliding
 threshold ``gamma_slide`` of the analysis.  Near 0 the bed moves with the box;
 an elastic wobble of a soft bed gives a constant fraction; sliding makes the
-fraction grow (see :mod:`analysis.fluidization`).
+fraction grow (see :mod:`sinktilt.analysis.fluidization`).
 """
 
 import numpy as np
@@ -31,7 +31,7 @@ def draw_bed_slip(study, summary, store_dir):
     Returns
     -------
     matplotlib.figure.Figure
-        The figure, unsaved (``figures.make_figures`` saves it).
+        The figure, unsaved (``sinktilt.plots.make_figures`` saves it).
     """
     with style.style():
         fig, (ax_t, ax_g) = style.subplots(1, 2, figsize=(9.0, 4.0), layout="constrained")

@@ -2,7 +2,7 @@
 
 Eq. 13 with D and S replaced by D/cos θ(t) and S/cos θ(t), θ(t) rising from
 0 to θ_max over the Ring's measured tilt time, θ_max = 0 … π/3 in steps of
-π/15 (``analysis.model.tilt_family``).  a and b are the p = 0 fit of the
+π/15 (``sinktilt.analysis.model.tilt_family``).  a and b are the p = 0 fit of the
 run shown in Fig. 9 (from ``summary.nc``).  The paper's inset, the last three
 seconds (or the last half, if the model settles sooner), is a side panel here.  Where the study has a Ring run at the same Γ,
 Eq. 13 driven by that run's measured θ(t) is drawn too, with its measured
@@ -13,7 +13,7 @@ import matplotlib
 import numpy as np
 from matplotlib import cm, colors
 
-from analysis import model
+from sinktilt.analysis import model
 
 from . import data, style
 from .model_fits import choose_fit_run
@@ -73,7 +73,7 @@ def draw_tilt_model(study, summary, store_dir):
     Returns
     -------
     matplotlib.figure.Figure
-        The figure, unsaved (``figures.make_figures`` saves it), or a
+        The figure, unsaved (``sinktilt.plots.make_figures`` saves it), or a
         notice of what is missing if it cannot be drawn.
     """
     with style.style():

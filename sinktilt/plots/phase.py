@@ -8,7 +8,7 @@
     tilt threshold.
 
 The regime of each run is the summary's ``regime`` (the rule of
-:mod:`analysis.regime`, stated in its ``criterion`` attribute); a summary
+:mod:`sinktilt.analysis.regime`, stated in its ``criterion`` attribute); a summary
 made before it existed gets a figure that says so.
 """
 
@@ -17,14 +17,14 @@ import numpy as np
 from matplotlib import cm, colors
 from matplotlib.lines import Line2D
 
-from analysis.regime import TILT_DEG
+from sinktilt.analysis.regime import TILT_DEG
 
 from . import data, style
 
 NAME = "fig_phase_diagram"
 TITLE = "Phase diagram - sink or tilt regime of every run"
 
-#: Marker of each regime of :data:`analysis.regime.REGIMES`.
+#: Marker of each regime of :data:`sinktilt.analysis.regime.REGIMES`.
 REGIME_MARKERS = {"at rest": "o", "sinks upright": "v", "tilts": "^", "topples": "X"}
 #: Summary variables the figure needs.
 NEEDS = ("final_depth", "final_tilt_folded", "regime")
@@ -62,7 +62,7 @@ def draw_phase(study, summary, store_dir):
     Returns
     -------
     matplotlib.figure.Figure
-        The figure, unsaved (``figures.make_figures`` saves it), or a
+        The figure, unsaved (``sinktilt.plots.make_figures`` saves it), or a
         notice of what is missing if it cannot be drawn.
     """
     with style.style():

@@ -408,7 +408,7 @@ def paper_recipe(t, h, p_values=P_VALUES, g=G, variant="slope", freq=None,
 
     ``variant="slope"`` (default; the paper's route to Eq. 12)
         b = the initial slope of h (the same for all p; robust to the
-        oscillation, see :func:`analysis.cycles.initial_slope`) and
+        oscillation, see :func:`sinktilt.analysis.cycles.initial_slope`) and
         ``a(p) = b / h_eq**(p+1)``, h_eq the final depth.
     ``variant="interp"`` (the paper's route to the inset of Fig. 9)
         a and b from the fits of Eq. 10 (p = 0) and Eq. 11 (p = 1),

@@ -56,7 +56,7 @@ from yade_scripts import intruder_geometry
 PHI_GRID = np.round(np.arange(0.02, 1.0001, 0.01), 6)
 #: margins of :func:`predict_floating` scanned by :func:`fit` (1: the free-floating criterion itself)
 MARGIN_GRID = np.round(np.arange(1.0, 8.0001, 0.01), 6)
-#: the model's regimes (those of :mod:`analysis.regime`)
+#: the model's regimes (those of :mod:`sinktilt.analysis.regime`)
 AT_REST, UPRIGHT, TILTS, TOPPLES = "at rest", "sinks upright", "tilts", "topples"
 
 

@@ -14,7 +14,7 @@ summary made before the fits had an offset draws them from t = 0 with h0 = 0.
 import matplotlib
 import numpy as np
 
-from analysis import model
+from sinktilt.analysis import model
 
 from . import data, style
 
@@ -89,7 +89,7 @@ def draw_model_fits(study, summary, store_dir):
     Returns
     -------
     matplotlib.figure.Figure
-        The figure, unsaved (``figures.make_figures`` saves it), or a
+        The figure, unsaved (``sinktilt.plots.make_figures`` saves it), or a
         notice of what is missing if it cannot be drawn.
     """
     with style.style():

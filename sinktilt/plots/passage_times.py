@@ -14,7 +14,7 @@ import math
 import numpy as np
 from matplotlib.lines import Line2D
 
-from analysis import regime_map
+from sinktilt.analysis import regime_map
 
 from . import data, style
 from .regime_map import foundation_label, largest_parameter

@@ -35,7 +35,7 @@ def draw_times(study, summary, store_dir):
     Returns
     -------
     matplotlib.figure.Figure
-        The figure, unsaved (``figures.make_figures`` saves it).
+        The figure, unsaved (``sinktilt.plots.make_figures`` saves it).
     """
     with style.style():
         names = data.intruders(summary)

@@ -4,7 +4,7 @@ One panel per Γ, every completed run of both intruders drawn on it (the
 intruder's colour, one line a seed), as the rotation of its axis since the
 start of the shaking (:func:`results_schema.tilt.rotation_since_start`, the
 angle the regimes judge).  A dashed line marks the topple threshold and a
-dotted one the tilt threshold (:mod:`analysis.regime`); each panel's title
+dotted one the tilt threshold (:mod:`sinktilt.analysis.regime`); each panel's title
 counts the seeds that toppled out of those analysed, from ``summary.nc``'s
 ``regime``.  Fig. 6 averages the seeds, and a mean of one toppled seed and
 one upright one is a body at 45° that no run shows: this figure shows the
@@ -14,7 +14,7 @@ seeds themselves.
 import numpy as np
 from matplotlib.lines import Line2D
 
-from analysis.regime import TILT_DEG, TOPPLE_DEG, count
+from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG, count
 from results_schema.tilt import rotation_since_start
 
 from . import data, style

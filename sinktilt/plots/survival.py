@@ -2,7 +2,7 @@
 
 The fraction of runs still below a rotation threshold against time: a row
 for the tilt threshold (10°) and one for the topple threshold (45°) of
-:mod:`analysis.regime`, a column per Γ, a curve per intruder (and, in a
+:mod:`sinktilt.analysis.regime`, a column per Γ, a curve per intruder (and, in a
 study with variants, per variant: line styles).  A run that never reached
 the threshold is censored at its last record (a tick on its curve).  Each
 panel's title gives the log-rank p value stratified by seed (the runs of a
@@ -12,8 +12,8 @@ two, else of the Ring against the No-ring.
 
 import numpy as np
 
-from analysis import paired
-from analysis.regime import TILT_DEG, TOPPLE_DEG
+from sinktilt.analysis import paired
+from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG
 
 from . import data, style
 

@@ -1,6 +1,6 @@
 """Per-run values: final depth and tilt, sink and tilt times, the fast sink.
 
-Every quantity is taken from whole-cycle means (:func:`analysis.cycles.cycle_means`),
+Every quantity is taken from whole-cycle means (:func:`sinktilt.analysis.cycles.cycle_means`),
 so the oscillation at the shaking frequency neither biases a final value nor
 triggers a time criterion.  Units follow the input: depth in m, tilt in
 degree, time in s.
@@ -347,7 +347,7 @@ def cyclic_time(t, y, freq, rel_tol=REL_TOL, abs_tol=DEPTH_ABS_TOL,
 def initial_sink_velocity(t, h, freq):
     """Initial sink velocity dh/dt at the start of shaking (m/s).
 
-    See :func:`analysis.cycles.initial_slope` (cubic through the first three
+    See :func:`sinktilt.analysis.cycles.initial_slope` (cubic through the first three
     cycle means, h(0) = 0).
 
     Parameters

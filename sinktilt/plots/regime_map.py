@@ -1,11 +1,11 @@
 """The regime map: Γ against the aspect ratio H/W, one panel per foundation (docs/regime.md).
 
 Each cell of a panel is one shape and Γ: its colour the regime of the
-majority of its seeds (:func:`analysis.regime_map.cell_regime`, on the
-rule of :mod:`analysis.regime`), the number in it the
+majority of its seeds (:func:`sinktilt.analysis.regime_map.cell_regime`, on the
+rule of :mod:`sinktilt.analysis.regime`), the number in it the
 fraction of seeds that tilted (tilts or topples) with its 95 % Wilson
 interval beneath.  The symbols in its corners are the regimes the two
-models of :mod:`analysis.tilt_onset` predict from the cell's own immersion,
+models of :mod:`sinktilt.analysis.tilt_onset` predict from the cell's own immersion,
 each with its one parameter fitted on the H/W = 1 shapes and tested on the
 others (the legend gives the values, their intervals and the scores): the
 Coulomb-torque model on the right, the floating model on the left.  Lines
@@ -25,7 +25,7 @@ import textwrap
 import numpy as np
 from matplotlib.patches import Patch
 
-from analysis import regime_map, tilt_onset
+from sinktilt.analysis import regime_map, tilt_onset
 
 from . import data, style
 
@@ -73,10 +73,10 @@ def map_and_model(study, summary):
     Returns
     -------
     rows : list of dict
-        :func:`analysis.regime_map.regime_table`.
+        :func:`sinktilt.analysis.regime_map.regime_table`.
     models : dict
-        Per key of :data:`analysis.tilt_onset.MODELS` ("coulomb",
-        "floating"), :func:`analysis.regime_map.compare_with_model`, its
+        Per key of :data:`sinktilt.analysis.tilt_onset.MODELS` ("coulomb",
+        "floating"), :func:`sinktilt.analysis.regime_map.compare_with_model`, its
         parameter fitted on H/W = 1; empty without a sliding threshold
         ``gamma_slide`` or without a judged H/W = 1 shape to fit on.
     width, member : float
@@ -99,7 +99,7 @@ def model_text(model):
 
     The first interval holds the values as likely as the best, the
     bootstrap one the brackets refitted with each cell's seeds drawn again
-    (:func:`analysis.tilt_onset.bootstrap`), and how often a draw left the
+    (:func:`sinktilt.analysis.tilt_onset.bootstrap`), and how often a draw left the
     parameter unbounded (its bracket reached the grid's edge).
     """
     lo, hi, edge = model["bootstrap"]
@@ -225,7 +225,7 @@ def _draw_boundary(ax, predicted, side, line):
 
 
 def shares(score):
-    """'80 / 60 %': a score's shares right on tilted and on toppled (analysis.tilt_onset.score)."""
+    """'80 / 60 %': a score's shares right on tilted and on toppled (sinktilt.analysis.tilt_onset.score)."""
     return "%.0f / %.0f %%" % (100 * score[1], 100 * score[2])
 
 

@@ -2,7 +2,7 @@
 
 The paper's Eq. 1 sets how deep the bed is fluidized, ``h_f = alpha (Gamma
 - Gamma*)`` above the onset Gamma*.  The runs' own fits from the start of
-the shaking (:mod:`analysis.sink_fit`) show the final depth rising with
+the shaking (:mod:`sinktilt.analysis.sink_fit`) show the final depth rising with
 Gamma and then holding at a plateau, while the rate changes little.  Eq. 9
 does not give that: at p = 0 its equilibrium is the isostatic depth, which
 does not depend on Gamma and is about H here, not the plateau's 0.6 H.

@@ -12,7 +12,7 @@ H for an isodense body, if rho_sl is the bed's bulk density); at p = 1 it
 grows as the square root of the fluidized depth h_f, which Gamma sets
 (Eq. 1).  ``b = m g / (D gamma)`` measures the bed's fluidity, and ``lam``
 depends on h_f too where p > 0.  These fits do not assume either: they
-measure h_eq, lam and b per run, and :mod:`analysis.sink_predictor` asks
+measure h_eq, lam and b per run, and :mod:`sinktilt.analysis.sink_predictor` asks
 how they go with Gamma.
 
 The walls ramp their amplitude linearly over ``ramp_time``, so that
@@ -28,7 +28,7 @@ clock is ``lam t`` and the fits are Eq. 10 and 11 from t = 0 as the paper
 fits them, with ``h(0) = 0`` (the depth's own origin) and no free offset.
 
 The fits compare the model with whole-cycle means of the depth
-(:func:`analysis.cycles.cycle_means`), one value per cycle, each against
+(:func:`sinktilt.analysis.cycles.cycle_means`), one value per cycle, each against
 the model's own mean over the cycle (:func:`cycle_average`): the cycle
 mean cancels the walls' oscillation.  Successive cycle means are still
 correlated where the model misses the creep (a lag-1 autocorrelation of
@@ -315,7 +315,7 @@ def scan_p(t, depth, freq, ramp_time, p_values=P_VALUES, t_end=None, level=0.95)
         As :func:`fit_from_start`.
     p_values : array_like
         The exponents to try, within [0, 1] (default the paper's 0, 0.1, ..., 1:
-        :data:`analysis.model.P_VALUES`).
+        :data:`sinktilt.analysis.model.P_VALUES`).
     level : float
         The confidence of the interval.
 
