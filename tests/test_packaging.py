@@ -5,10 +5,14 @@ installed without dependencies into a prefix of its own (the venv's
 packages supply numpy, xarray, ...), and run from a folder outside the
 repository, so that nothing can come from the checkout: the console
 script lists the presets packaged with it and runs a real tiny YADE sweep
-with the YADE scripts packaged with it.
+with the YADE scripts packaged with it.  The wheel has four import roots
+(sinktilt, orchestrator, results_schema, yade_scripts), so that the API runs
+from a folder holding the user's own ``analysis.py`` and ``figures.py``
+(issue 28).
 """
 
 import glob
+import json
 import os
 import shutil
 import subprocess
@@ -111,3 +115,53 @@ def test_the_installed_console_script_runs_a_real_sweep_and_the_api_reads_it(ins
                          text=True, timeout=300)
     assert api.returncode == 0, api.stdout + api.stderr
     assert os.path.exists(out / "study.nc")
+
+
+#: a user's own modules, named as the generic packages the wheel once put at the top of site-packages
+USERS_OWN = ("analysis", "figures", "presets", "plots")
+
+#: run from the user's folder (its modules first on sys.path, as in any script or notebook there)
+API_BESIDE_USERS_OWN = """
+import json, os, sys
+import analysis, figures, presets, plots
+mine = [m.WHOSE for m in (analysis, figures, presets, plots)]
+import sinktilt
+summary = sinktilt.analyze(sys.argv[1])
+fig = sinktilt.figure("fig07_final_values", sys.argv[1])
+import sinktilt.analysis.pipeline, sinktilt.plots
+print(json.dumps(dict(
+    mine=mine, still_mine=[sys.modules[n].__file__ == os.path.abspath(n + ".py") for n in ("analysis", "figures")],
+    code=[m.__file__ for m in (sinktilt, sinktilt.analysis.pipeline, sinktilt.plots)],
+    api=[callable(sinktilt.figures), callable(sinktilt.presets), sorted(sinktilt.presets())],
+    summary=dict(summary.sizes), figure=type(fig).__name__, axes=len(fig.axes))))
+"""
+
+
+def test_the_wheel_has_one_import_root_and_the_api_runs_beside_a_users_analysis_py(installed, tmp_path):
+    """Issue 28: a folder holding the user's own analysis.py and figures.py shadows nothing of the wheel's."""
+    prefix, site, env, work = installed
+    # site-packages gains the four import roots and nothing generic
+    tops = sorted(n for n in os.listdir(site) if not n.endswith(".dist-info"))
+    assert tops == ["orchestrator", "results_schema", "sinktilt", "yade_scripts"], tops
+    record = glob.glob(os.path.join(site, "sinktilt-*.dist-info", "RECORD"))[0]
+    roots = set(line.split("/")[0] for line in open(record, encoding="utf-8") if not line.startswith(".."))
+    assert sorted(r for r in roots if not r.endswith(".dist-info")) == tops
+    assert os.path.exists(os.path.join(site, "sinktilt", "presets", "quick.toml"))
+    assert not os.path.exists(os.path.join(site, "sinktilt", "presets", "__init__.py"))
+    # a small archived study, analysed and drawn from a folder of the user's own modules
+    store = tmp_path / "study"
+    store.mkdir()
+    shutil.copy(os.path.join(REPO, "validation", "paper2d-ramp", "study.nc"), store / "study.nc")
+    users = tmp_path / "users-folder"
+    users.mkdir()
+    for name in USERS_OWN:
+        (users / (name + ".py")).write_text("WHOSE = 'mine'\n")
+    ran = subprocess.run([sys.executable, "-c", API_BESIDE_USERS_OWN, str(store)], cwd=str(users), env=env,
+                         capture_output=True, text=True, timeout=300)
+    assert ran.returncode == 0, ran.stdout + ran.stderr
+    got = json.loads(ran.stdout.strip().splitlines()[-1])
+    assert got["mine"] == ["mine"] * 4 and got["still_mine"] == [True, True]
+    assert all(path.startswith(site) for path in got["code"]), got["code"]
+    assert got["api"] == [True, True, ["paper2d", "paper3d", "quick", "regime", "smoke"]]
+    assert got["summary"]["gamma"] == 2 and got["figure"] == "Figure" and got["axes"] > 0
+    assert os.path.exists(store / "summary.nc")
