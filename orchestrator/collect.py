@@ -579,7 +579,7 @@ def build_snapshot(data, record):
                 groups[name] = dict((f, np.asarray(group[f][()])) for f in layout.SNAPSHOT_FIELDS)
                 times[name] = _float(_py(group.attrs.get("time", np.nan)))
         # the intruder's pose at the first and last record: a smooth intruder has no member sphere in the
-        # snapshot, so the figures draw its envelope there (figures/intruder_outline.py)
+        # snapshot, so the figures draw its envelope there (sinktilt/plots/intruder_outline.py)
         series = h5["series"]
         pose = np.array([np.asarray(series[name][()], dtype=float) for name in SNAPSHOT_POSE])
     count = max(len(g["radius"]) for g in groups.values())

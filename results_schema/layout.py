@@ -192,7 +192,7 @@ SNAPSHOTS = ("initial", "final")
 
 #: Arrays of a run file's ``frames`` group (``frame_interval`` > 0): every
 #: sphere's position at evenly spaced times of the shaking, for an animation
-#: (figures/animation.py).  The positions are float32: 0.02 µm at 0.3 m, far
+#: (sinktilt/plots/animation.py).  The positions are float32: 0.02 µm at 0.3 m, far
 #: below a grain, at half the bytes; the particles are the same in every
 #: frame, so their radii and membership are kept once.
 FRAME_FIELDS = OrderedDict([

@@ -169,7 +169,7 @@ PARAMETER_LIST = [
     _P("vtk_interval", 0.0, "s", "with vtk_dir: seconds of shaking between ParaView frames (0: only the start and "
        "the end)", minimum=0.0, in_id=False),
     _P("frame_interval", 0.0, "s", "seconds of shaking between the frames kept in the run file's 'frames' group "
-       "(every sphere's position, for the animation of figures/animation.py); 0: none", minimum=0.0, in_id=False),
+       "(every sphere's position, for the animation of sinktilt/plots/animation.py); 0: none", minimum=0.0, in_id=False),
 ]
 del _P
 

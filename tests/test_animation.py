@@ -56,7 +56,7 @@ def test_an_altered_frame_fails_validation(framed_run, tmp_path):
 
 def test_the_animation_is_a_gif_of_every_frame(framed_run, tmp_path):
     from PIL import Image
-    from figures import animation
+    from sinktilt.plots import animation
     path, params = framed_run
     store = tmp_path / "store"
     os.makedirs(store / "runs")
@@ -75,14 +75,14 @@ def test_the_animation_is_a_gif_of_every_frame(framed_run, tmp_path):
 
 
 def test_a_store_without_frames_lists_the_animation_as_not_drawn(tmp_path):
-    from figures import animation
+    from sinktilt.plots import animation
     os.makedirs(tmp_path / "runs")
     out, reason = animation.make_animation(str(tmp_path))
     assert out is None and reason == animation.NO_FRAMES
 
 
 def test_the_envelope_outline_is_the_shape_turned_by_its_tilt():
-    from figures.intruder_outline import envelope_boxes, outline
+    from sinktilt.plots.intruder_outline import envelope_boxes, outline
     params = dict(parameters.DEFAULTS, geometry="plane", intruder="noring", intruder_diameter=0.04,
                   intruder_height=0.02)
     (box,) = envelope_boxes(params)

@@ -1,9 +1,9 @@
-"""analysis.paired against textbook examples (issue 26: each test checked against a worked example)."""
+"""sinktilt.analysis.paired against textbook examples (issue 26: each test checked against a worked example)."""
 
 import numpy as np
 import pytest
 
-from analysis import paired
+from sinktilt.analysis import paired
 
 #: Darwin's Zea mays, as Fisher (The Design of Experiments, 1935) gave them: the height differences
 #: (eighths of an inch) of 15 pairs of cross- and self-fertilised plants grown in the same pots
@@ -92,7 +92,7 @@ def test_event_times_censor_at_the_end():
 
 def test_logrank_without_variance_is_nan():
     """Two groups with the same event times in every stratum: no variance, so NaN, not statsmodels' LinAlgError."""
-    from analysis import paired
+    from sinktilt.analysis import paired
     time = np.array([1.0, 2.0, 1.0, 2.0])
     chi2, p = paired.logrank(time, np.ones(4), np.array([0, 0, 1, 1]), strata=np.array([0, 1, 0, 1]))
     assert np.isnan(chi2) and np.isnan(p)

@@ -35,7 +35,7 @@ from statsmodels.stats.power import TTestPower
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
-from analysis.cycles import cycle_means  # noqa: E402
+from sinktilt.analysis.cycles import cycle_means  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 from results_schema.tilt import rotation_since_start  # noqa: E402
 
