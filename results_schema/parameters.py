@@ -32,7 +32,15 @@ from .errors import BadInput
 #:   every impact phase, docs/performance.md); deposition and settling at
 #:   PREPARATION_TIMESTEP_FRACTION (0.08) whatever the run's time step, the
 #:   settled intruder cached and shared by runs differing only in the shaking.
-PARAMETERS_VERSION = 3
+#: - 4: the intruder's faces smooth by default (``intruder_surface``
+#:   'smooth': exact boxes in the plane, convex polyhedra in 3D; was the
+#:   member spheres as large as the grains, 'rough', which stays a value),
+#:   and a smooth intruder's turning corners seen by the collider (trackers
+#:   at its corners; before, a box turning about its own centre could meet a
+#:   grain late: tests/yade_checks/check_smooth2d.py).  Issue 26's test 1
+#:   (validation/base-roughness) found no effect of the roughness on the
+#:   tilt; the smooth base is the better picture of the paper's printed one.
+PARAMETERS_VERSION = 4
 
 
 class Param(object):
@@ -137,9 +145,10 @@ PARAMETER_LIST = [
        minimum=0.0, maximum=1.0),
     _P("member_diameter_ratio", 1.0, "", "intruder member spheres' diameter / grain_diameter (a smooth "
        "intruder's feet keep the sizes in whole members this gives)", minimum=0.1, maximum=3.0),
-    _P("intruder_surface", "rough", "", "intruder's faces: 'rough', member spheres that grains nest between; "
-       "'smooth', the same envelope with exact flat faces (the plane: YADE Box members; 3d: convex YADE "
-       "Polyhedra, a prism on a polygon inscribed in the cylinder; not quasi2d)",
+    _P("intruder_surface", "smooth", "", "intruder's faces: 'smooth', the envelope with exact flat faces (the "
+       "plane: YADE Box members; 3d: convex YADE Polyhedra, a prism on a polygon inscribed in the cylinder; not "
+       "quasi2d, which needs 'rough'); 'rough', member spheres as large as the grains, which nest between them "
+       "(models 1-3)",
        choices=("rough", "smooth")),
     _P("density_ratio", 1.0, "", "intruder mass / (bed bulk density * envelope volume); 1 = isodense",
        minimum=0.0, strict_minimum=True),
@@ -352,8 +361,9 @@ def consistency_problems(record):
             # in the slab its faces would pass through the slab's, which are
             # a grain's width away
             problems.append(
-                "parameter 'intruder_surface' = 'smooth': built for geometries %s only (geometry %r: the "
-                "smooth members have no contact with the slab's walls)"
+                "parameter 'intruder_surface' = 'smooth' (the default since model 4): built for geometries %s "
+                "only (geometry %r: the smooth members have no contact with the slab's walls); set "
+                "intruder_surface = 'rough' for it"
                 % (" and ".join(repr(g) for g in SMOOTH_GEOMETRIES), record["geometry"]))
         members_across = width / (record["grain_diameter"] * record["member_diameter_ratio"])
         if members_across < 2.0:

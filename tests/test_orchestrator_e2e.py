@@ -84,7 +84,7 @@ def test_smoke_sweep_collected_validated_and_selected_by_label(smoke_run):
     with netCDF4.Dataset(path) as nc:
         assert nc["tilt"].units == "degree" and nc["time"].units == "s"
         assert nc.schema_version == layout.SCHEMA_VERSION == "3"
-        assert nc.model_version == P.PARAMETERS_VERSION == 3
+        assert nc.model_version == P.PARAMETERS_VERSION == 4
     with h5py.File(path, "r") as h5:
         assert h5["depth"].shape[-1] == h5["time"].shape[0]
     for run_id in IDS:

@@ -30,6 +30,7 @@ def reference_machine(monkeypatch):
 SMOKE_BASE = """
 [base]
 geometry = "quasi2d"
+intruder_surface = "rough"
 n_grains = 300
 grain_diameter = 0.004
 grain_spread = 0.01
@@ -43,13 +44,13 @@ intruder_height = 0.02
 def test_run_ids_are_pinned():
     # golden values: they change only when results_schema.parameters bumps PARAMETERS_VERSION
     # or a preset changes
-    assert run_id({}) == "4f26fdee6bdd3808"
+    assert run_id({}) == "c6f4efaf7eb704c1"
     smoke = load_preset("smoke")
     assert [(r.run_id, smoke.label(r)) for r in smoke.records] == [
-        ("913388d4cd6dba4d", "intruder=noring gamma=0.2 seed=1"),
-        ("ec37d4181ce8a21b", "intruder=noring gamma=1 seed=1"),
-        ("8d0dcea33fbc327d", "intruder=ring gamma=0.2 seed=1"),
-        ("a70d43f4109a9c8c", "intruder=ring gamma=1 seed=1"),
+        ("de9d388d3855c0e3", "intruder=noring gamma=0.2 seed=1"),
+        ("de60da8b7065c627", "intruder=noring gamma=1 seed=1"),
+        ("9196cf41667d0bb2", "intruder=ring gamma=0.2 seed=1"),
+        ("3286356b8cebeedf", "intruder=ring gamma=1 seed=1"),
     ]
 
 
@@ -122,11 +123,11 @@ gamma = 1.0
         load_sweep_file(path)
     text = str(info.value)
     problems = info.value.problems
-    assert "%s:10: [base] gama: unknown parameter 'gama' (did you mean 'gamma'?)" % path in text
-    assert "%s:11: [base] out: parameter 'out' is set by the orchestrator" % path in text
-    assert "%s:16: [product] seed: empty list" % path in text
-    assert "%s:14: [product] gamma: parameter 'gamma' = -1.0: must be >= 0" % path in text
-    assert "%s:15: [product] intruder: parameter 'intruder' = 'square': must be one of" % path in text
+    assert "%s:11: [base] gama: unknown parameter 'gama' (did you mean 'gamma'?)" % path in text
+    assert "%s:12: [base] out: parameter 'out' is set by the orchestrator" % path in text
+    assert "%s:17: [product] seed: empty list" % path in text
+    assert "%s:15: [product] gamma: parameter 'gamma' = -1.0: must be >= 0" % path in text
+    assert "%s:16: [product] intruder: parameter 'intruder' = 'square': must be one of" % path in text
     assert "is the same run as" in text  # gamma = 1 and 1.0 are one run
     assert len(problems) == 6, problems
 
@@ -136,7 +137,7 @@ def test_consistency_problems_name_the_field_and_the_runs(tmp_path):
     with pytest.raises(SweepError) as info:
         load_sweep_file(path)
     assert len(info.value.problems) == 1
-    assert "%s:7: [base] box_x: parameter 'box_x' = 0.05: the box must be at least 3 intruder widths" % path \
+    assert "%s:8: [base] box_x: parameter 'box_x' = 0.05: the box must be at least 3 intruder widths" % path \
         in info.value.problems[0]
     assert "in 2 runs" in info.value.problems[0]
 
@@ -185,7 +186,8 @@ def test_presets_load_and_are_sized():
 
 
 def test_cost_model():
-    record = make_record({"geometry": "quasi2d", "n_grains": 1000, "box_x": 0.2, "duration": 2.0})
+    record = make_record({"geometry": "quasi2d", "intruder_surface": "rough", "n_grains": 1000, "box_x": 0.2,
+                          "duration": 2.0})
     dt = P.DEFAULTS["contact_time"] * P.DEFAULTS["timestep_fraction"]
     prep_dt = P.DEFAULTS["contact_time"] * P.PREPARATION_TIMESTEP_FRACTION
     members = costs.intruder_members(record.params)
@@ -209,7 +211,7 @@ def test_cost_follows_the_measured_speedups():
     between = costs.throughput(dict(base, verlet_distance=0.15)) / costs.THROUGHPUT["3d"]
     assert 1.2 < between < 1.37
     assert costs.throughput(dict(base, verlet_distance=0.001)) == pytest.approx(0.84 * costs.THROUGHPUT["3d"])
-    slab = make_record({"geometry": "quasi2d", "n_grains": 1000, "box_x": 0.2, "verlet_distance": 0.1,
+    slab = make_record({"geometry": "quasi2d", "intruder_surface": "rough", "n_grains": 1000, "box_x": 0.2, "verlet_distance": 0.1,
                         "contact_time": 0.001}).params
     assert costs.throughput(slab) == costs.THROUGHPUT["quasi2d"]
     # stiffer contacts: faster per step in the slab (measured), unchanged in 3D (not measured)

@@ -10,12 +10,12 @@ def test_defaults_are_pinned():
     # PARAMETERS_VERSION (old runs used the old physics under the same names)
     # and update the pin.  Only added a parameter whose default keeps the old
     # behaviour: update the pin; run ids do not change.
-    assert P.defaults_fingerprint() == "13d9168572826e91"  # intruder_surface ('rough') and intruder_friction (-1) added
-    assert P.PARAMETERS_VERSION == 3
+    assert P.defaults_fingerprint() == "30465e6846e78868"  # model 4: intruder_surface 'smooth'
+    assert P.PARAMETERS_VERSION == 4
 
 
 def test_id_hashes_only_what_differs_from_the_defaults():
-    assert P.canonical_json(P.normalize({"gamma": 0.5, "seed": 2})) == '{"parameters_version":3,"seed":2}'
+    assert P.canonical_json(P.normalize({"gamma": 0.5, "seed": 2})) == '{"parameters_version":4,"seed":2}'
     assert P.run_id({"gamma": 0.5}) == P.run_id({})  # 0.5 is the default
     assert P.run_id({"gamma": 0.6}) != P.run_id({})
 

@@ -14,6 +14,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from results_schema import parameters as P
+
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 VALIDATION = os.path.join(REPO, "validation")
 
@@ -352,7 +354,11 @@ def test_a_campaign_resumes_from_its_committed_run_files(tmp_path):
     for path in runs:
         shutil.copy(path, tmp_path / "study" / "runs")
     done = run_py("sweep", "--preset", "quick", "--out", tmp_path / "study", "--dry-run")
-    assert done.returncode == 0 and "18 done, 0 to run" in done.output, done
+    # the archive is model 3; a run id hashes the model version, so under a later model its files are
+    # another model's runs, never taken for this one's (the model-3 sweep resumed from them, session 11)
+    archived = int(_open("quick", "study").attrs["model_version"])
+    expected = "18 done, 0 to run" if archived == P.PARAMETERS_VERSION else "0 done, 18 to run"
+    assert done.returncode == 0 and expected in done.output, done
 
 
 @pytest.fixture(scope="module")
@@ -781,7 +787,11 @@ def test_base_roughness_reuses_paper2ds_rough_runs_and_resumes():
     assert all(filecmp.cmp(ours[n], theirs[n], shallow=False) for n in shared)
     plan = run_py("sweep", "--sweep", os.path.join(VALIDATION, "base-roughness.toml"), "--out", BASE_ROUGHNESS,
                   "--dry-run")
-    assert plan.returncode == 0 and "%d done, %d to run" % (len(ours), 128 - len(ours)) in plan.output, plan
+    # a model-3 campaign: under model 3 a resume found its run files done; under a later model they are
+    # another model's runs (the ids hash the version), and nothing of them is taken for this one's
+    archived = int(xr.open_dataset(os.path.join(BASE_ROUGHNESS, "summary.nc")).attrs["model_version"])
+    done = len(ours) if archived == P.PARAMETERS_VERSION else 0
+    assert plan.returncode == 0 and "%d done, %d to run" % (done, 128 - done) in plan.output, plan
 
 
 def test_base_roughness_claims_come_from_its_summary():
