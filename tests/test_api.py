@@ -25,7 +25,9 @@ def test_the_api_runs_the_stages_and_returns_what_they_made(smoke_store, tmp_pat
     assert sorted(os.listdir(out)) == before, "drawing a figure saved something"
     paths = sinktilt.figures(out)
     from sinktilt.plots.style import read_not_drawn
-    assert len(paths) == 2 * (len(names) - len(read_not_drawn(out))) and all(os.path.exists(p) for p in paths)
+    # every figure drawn in PNG and PDF, and the animation of the frames the smoke runs keep
+    assert len(paths) == 2 * (len(names) - len(read_not_drawn(out))) + 1 and all(os.path.exists(p) for p in paths)
+    assert any(p.endswith("animation.gif") for p in paths)
     assert sinktilt.report(out).endswith("report.md")
 
 
