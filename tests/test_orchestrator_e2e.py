@@ -91,7 +91,11 @@ def test_smoke_sweep_collected_validated_and_selected_by_label(smoke_run):
         with xr.open_dataset(os.path.join(out, "snapshots", run_id + ".nc")) as snap:
             assert snap["position"].dims == ("snapshot", "particle", "xyz")
             assert snap.attrs["run_id"] == run_id and snap.attrs["geometry"] == "plane"
-            assert int(snap["is_intruder"].sel(snapshot="initial").sum()) > 0
+            # the smoke intruders are smooth (model 4): boxes, no sphere among the snapshot's particles, so the
+            # snapshot keeps the intruder's pose and parameters for the figures to draw its envelope
+            assert int(snap["is_intruder"].sel(snapshot="initial").sum()) == 0
+            assert json.loads(snap.attrs["parameters"])["intruder_surface"] == "smooth"
+            assert np.all(np.isfinite(snap.attrs["pose_initial"])) and snap.attrs["pose_names"].split()[0] == "center_x"
 
 
 def test_collect_again_is_a_no_op(smoke_store):

@@ -22,7 +22,8 @@ def test_a_run_writes_a_time_series_paraview_reads_and_runs_do_not_overwrite_eac
     vtk = tmp_path / "vtk"
     runs = {}
     for gamma in (0.5, 0.8):
-        params = dict(TINY_2D, intruder="ring", gamma=gamma, bed_cache=str(tmp_path / "beds"),
+        # rough: the ParaView frames hold spheres, and a rough intruder's members are spheres
+        params = dict(TINY_2D, intruder="ring", gamma=gamma, intruder_surface="rough", bed_cache=str(tmp_path / "beds"),
                       vtk_dir=str(vtk), vtk_interval=0.1, duration=0.2)
         out = tmp_path / ("g%g.h5" % gamma)
         proc = run_shake(params, out, tmp_path)
