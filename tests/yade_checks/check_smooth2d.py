@@ -29,7 +29,6 @@ face, its overlap and normal force at first contact.
 """
 
 import json
-import math
 import os
 import sys
 
