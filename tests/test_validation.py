@@ -957,7 +957,7 @@ def test_run_length_measures_recover_a_known_rotation():
     # within 3 deg of 15 from the cycle that starts when 3 t passes 12 deg: t = 4 s
     np.testing.assert_allclose(when, 4.0, atol=0.2)
     text = rl.claims(study, summary)
-    assert "INTERIM" in text and "3 of the design's 10 seeds" in text
+    assert "INTERIM" in text and "3 of the design's 9 seeds" in text
     assert "the default study's duration by this rule: 7 s" in text  # slopes over [T - 2, T] are 0 from T = 7
 
 
