@@ -983,3 +983,25 @@ def test_run_length_measures_see_a_rotation_that_keeps_growing():
     level, when = rl.plateau(runs)
     assert np.isinf(when).all()
     assert "none within 10 s: the rotations have not stopped" in rl.claims(study, summary)
+
+
+def test_the_readme_quotes_base_roughness_claims():
+    """The README's paragraph on issue 26's test 1 quotes validation/base-roughness/claims.txt (each number
+    beside the claims line it comes from)."""
+    with open(os.path.join(BASE_ROUGHNESS, "claims.txt"), encoding="utf-8") as f:
+        claims = f.read()
+    with open(os.path.join(REPO, "README.md"), encoding="utf-8") as f:
+        readme = " ".join(f.read().split("**The flat base's roughness is not why it tilts**", 1)[1]
+                          .split("`docs/validation.md` has each", 1)[0].split())
+    assert "8 of the design's 8 seeds complete" in claims and "8 seeds" in readme
+    pairs = [("p = 0.73, Holm 1 -> not shown; median -1.9 deg", ("−1.9°", "p = 0.73")),
+             ("upright on smooth only 2, on rough only 2, both 0, neither 28", ("upright in 2 of the 32",)),
+             ("Gamma 0.3  smooth: upright 2 of 8", ("upright in 2, 0 and 0 of 8 seeds",)),
+             ("Gamma 0.5  smooth: upright 0 of 8", ("upright in 2, 0 and 0 of 8 seeds",)),
+             ("Gamma 0.75 smooth: upright 0 of 8", ("upright in 2, 0 and 0 of 8 seeds",)),
+             ("p = 1.1e-05, Holm 6.6e-05 -> supported; Ring only 21, No-ring only 1", ("21 pairs against 1",
+                                                                                       "p = 1.1 × 10⁻⁵"))]
+    for source, quoted in pairs:
+        assert source in claims, source
+        for text in quoted:
+            assert text in readme, text
