@@ -1005,3 +1005,23 @@ def test_the_readme_quotes_base_roughness_claims():
         assert source in claims, source
         for text in quoted:
             assert text in readme, text
+
+
+def test_base_roughness_numbers_in_the_docs_are_the_claims():
+    """docs/validation.md 0.7 quotes validation/base-roughness/claims.txt (each number beside its source line)."""
+    with open(os.path.join(BASE_ROUGHNESS, "claims.txt"), encoding="utf-8") as f:
+        claims = f.read()
+    with open(os.path.join(REPO, "docs", "validation.md"), encoding="utf-8") as f:
+        docs = " ".join(f.read().split("### 0.7 ", 1)[1].split("### 0.8 ", 1)[0].split())
+    pairs = [("median -1.9 deg, Hodges-Lehmann -1.7 deg, n = 8", ("−1.9°", "−1.7°", "p = 0.73")),
+             ("Gamma 0.5 : median +10.6 deg", ("+10.6°",)), ("Gamma 1   : median -24.7 deg", ("24.7° more",)),
+             ("p = 0.0039, Holm 0.02 -> supported; median +30.1 deg, Hodges-Lehmann +28.7 deg",
+              ("30.1°", "28.7°", "p = 0.0039")),
+             ("Ring only 21, No-ring only 1, both 5, neither 5", ("21 (seed, Γ) pairs", "(both 5, neither 5)")),
+             ("H4 Ring R, rough - smooth, seed means (two-sided Wilcoxon): p = 0.38", ("p = 0.38",)),
+             ("median -0.36 mm", ("−0.36 mm",)), ("Gamma 0.3  smooth: upright 2 of 8", ("2, 0 and 0",)),
+             ("smooth: Ring vs No-ring, stratified by seed: events 26 vs 6 of 32, p = 5.6e-07", ("5.6 × 10⁻⁷",))]
+    for source, quoted in pairs:
+        assert source in claims, source
+        for text in quoted:
+            assert text in docs, text
