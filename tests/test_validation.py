@@ -700,7 +700,9 @@ def test_3d_wide_runs_are_valid_model_3_and_resume_from_the_archive():
                            os.path.join(VALIDATION, "3d-wide.toml"), "--out", os.path.join(VALIDATION, "3d-wide"),
                            "--dry-run"], capture_output=True, text=True, cwd=REPO, timeout=300)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    assert "%d done" % len(runs) in proc.stdout
+    # a model-3 archive: under a later model its files are another model's runs (the ids hash the version)
+    done = len(runs) if int(summary.attrs["model_version"]) == P.PARAMETERS_VERSION else 0
+    assert "%d done" % done in proc.stdout
 
 
 def _3d_wide_cell(summary, intruder, gamma):

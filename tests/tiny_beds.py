@@ -27,10 +27,13 @@ def base_toml(**overrides):
 
 
 #: The tiny 2D bed (300 grains, 5 x 5 member intruder): a few seconds a run.
-TINY_2D = dict(smoke_base(), duration=0.3)
+#: Its intruders are rough (models 1-3's member spheres): the tests on it check members, snapshots of them
+#: and bit-identity with model 3; a test of the smooth base (model 4's default) says "smooth".
+TINY_2D = dict(smoke_base(), duration=0.3, intruder_surface="rough")
 #: A tiny 3D bed (500 grains, 12 mm cylinder), with the smoke bed's fast contacts and short ramp.
 TINY_3D = {
     "geometry": "3d", "n_grains": 500, "box_x": 0.05, "box_y": 0.03,
     "intruder_diameter": 0.012, "intruder_height": 0.012, "duration": 0.2,
     "contact_time": 0.001, "ramp_cycles": 1.0,
+    "intruder_surface": "rough",
 }

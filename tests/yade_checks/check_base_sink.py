@@ -97,7 +97,7 @@ def sink_3d(record, spots):
 
 PAPER3D = {"geometry": "3d", "n_grains": 90000, "box_x": 0.30, "box_y": 0.15, "intruder_diameter": 0.044,
            "intruder_height": 0.044, "grain_spread": 0.2, "bed_cache": "none"}
-rough = parameters.normalize(dict(PAPER3D))
+rough = parameters.normalize(dict(PAPER3D, intruder_surface="rough"))
 member = rough["grain_diameter"] * rough["member_diameter_ratio"]
 # the base's lattice has a member on the axis and one every member diameter (44 mm = 11 members)
 result["rough3d"] = sink_3d(rough, [(0.0, 0.0), (member / 2.0, member / 2.0)])

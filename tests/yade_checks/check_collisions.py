@@ -170,8 +170,8 @@ def grain_intruder(record):
     return collide(overlap, speed, (member, g))
 
 
-record = parameters.normalize(dict({"geometry": "quasi2d", "n_grains": 2000, "box_x": 0.3,
-                                    "intruder_diameter": 0.04, "intruder_height": 0.04}, **overrides))
+record = parameters.normalize(dict({"geometry": "quasi2d", "intruder_surface": "rough", "n_grains": 2000,
+                                    "box_x": 0.3, "intruder_diameter": 0.04, "intruder_height": 0.04}, **overrides))
 result = {"unfixed": UNFIXED, "model1": MODEL1, "restitution_parameter": record["restitution"],
           "contact_time_parameter": record["contact_time"], "dt": None}
 for name, case in (("grain_grain", grain_grain), ("grain_wall", grain_wall), ("grain_intruder", grain_intruder)):

@@ -26,7 +26,8 @@ from intruder import Intruder  # noqa: E402
 out = sys.argv[1]
 cases = []
 for geometry, intruder in (("3d", "noring"), ("3d", "ring"), ("quasi2d", "noring"), ("quasi2d", "ring")):
-    extra = {"geometry": geometry, "intruder": intruder}
+    # rough: the members are spheres, whose tilt the check reads back (the slab has no smooth intruder)
+    extra = {"geometry": geometry, "intruder": intruder, "intruder_surface": "rough"}
     if geometry == "quasi2d":
         extra.update({"n_grains": 2000, "box_x": 0.3, "intruder_diameter": 0.04, "intruder_height": 0.04,
                       "ring_height_ratio": 0.2, "ring_thickness_ratio": 0.2})
