@@ -155,28 +155,31 @@ def _inspect(h5, path, expected_run_id, problems):
             problems.append("%s: time is not increasing" % path)
     if "snapshots" in h5:
         for snap in h5["snapshots"]:
-            group = h5["snapshots"][snap]
-            for field in layout.SNAPSHOT_FIELDS:
-                if field not in group:
-                    problems.append("%s: snapshot %r lacks %r" % (path, snap, field))
-                    continue
-                bad = _checksum_problem(path, "snapshot %r field %r" % (snap, field), group[field], required)
-                if bad:
-                    problems.append(bad)
+            problems.extend(_field_problems(path, h5["snapshots"][snap], layout.SNAPSHOT_FIELDS, required,
+                                            "snapshot %r lacks %%r" % snap, "snapshot %r field %%r" % snap))
     if "frames" in h5:
         group = h5["frames"]
-        for field in layout.FRAME_FIELDS:
-            if field not in group:
-                problems.append("%s: frames lack %r" % (path, field))
-                continue
-            bad = _checksum_problem(path, "frames field %r" % field, group[field], required)
-            if bad:
-                problems.append(bad)
+        problems.extend(_field_problems(path, group, layout.FRAME_FIELDS, required, "frames lack %r",
+                                        "frames field %r"))
         if all(field in group for field in ("time", "position", "radius")):
             n_frames, n_particles = group["time"].shape[0], group["radius"].shape[0]
             if group["position"].shape != (n_frames, n_particles, 3):
                 problems.append("%s: frames position has shape %s, not (%d frames, %d particles, 3)"
                                 % (path, group["position"].shape, n_frames, n_particles))
+
+
+def _field_problems(path, group, fields, required, lacks, where):
+    """What is wrong with the arrays ``fields`` of one HDF5 group: one missing (``lacks % field``) or not
+    matching its checksum (named ``where % field``)."""
+    out = []
+    for field in fields:
+        if field not in group:
+            out.append("%s: %s" % (path, lacks % field))
+            continue
+        bad = _checksum_problem(path, where % field, group[field], required)
+        if bad:
+            out.append(bad)
+    return out
 
 
 def _text(value):

@@ -29,15 +29,13 @@ import sys
 
 import numpy as np
 import xarray as xr
-from scipy import stats
 from statsmodels.stats.power import TTestPower
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
-from sinktilt.analysis.cycles import cycle_means  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
-from results_schema.tilt import rotation_since_start  # noqa: E402
+from run_length_claims import INTRUDERS, Runs  # noqa: E402  (validation/, beside this script)
 
 BASE_ROUGHNESS = Study(os.path.join(HERE, "base-roughness"))
 SMOOTH = "intruder_surface=smooth"
@@ -62,16 +60,6 @@ def chosen_gammas(summary):
     return gammas, contrast
 
 
-def late_slope(t, tilt, azimuth, freq, window=WINDOW):
-    """Theil-Sen slope (deg/s) of the rotation's cycle means whose cycle lies in ``window``; NaN if too few."""
-    rotation = rotation_since_start(tilt, azimuth)
-    centres, means, _ = cycle_means(t, rotation, freq)
-    keep = (centres > window[0]) & (centres < window[1]) & np.isfinite(means)
-    if keep.sum() < 3:
-        return float("nan")
-    return float(stats.theilslopes(means[keep], centres[keep])[0])
-
-
 def seeds_needed(effect, spread):
     """Seeds for a one-sided one-sample Wilcoxon test to find ``effect`` with spread ``spread``."""
     n_t = TTestPower().solve_power(effect_size=effect / spread, alpha=ALPHA, power=POWER, alternative="larger")
@@ -85,18 +73,14 @@ def main(argv=None):
     print("base-roughness, smooth base, seed-median R(Ring) - R(No-ring) [deg]: %s"
           % ", ".join("Gamma %g: %+.1f" % (g, c) for g, c in zip(contrast["gamma"].values, contrast.values)))
     print("chosen Gamma (the %d largest): %s" % (N_GAMMAS, ", ".join("%g" % g for g in gammas)))
-    t = study["time"].values
-    freq = 5.0  # validation/base-roughness.toml keeps the default shaking frequency
+    # the campaign's own measure (run_length_claims.Runs: the Theil-Sen slope of the rotation's cycle
+    # means), on base-roughness's smooth runs at the chosen Gamma
+    cells = dict(variant=SMOOTH, gamma=gammas)
+    runs = Runs(study.sel(**cells), summary.sel(**cells))
+    slopes = np.nanmean(runs.slopes(runs.rotation, WINDOW)[..., runs.complete], axis=1)
     needed = [MIN_SEEDS]
-    for intruder in ("noring", "ring"):
-        per_seed = []
-        for seed in study["seed"].values:
-            cells = [dict(intruder=intruder, gamma=gamma, seed=seed, variant=SMOOTH) for gamma in gammas]
-            if not all(int(summary["included"].sel(**cell)) == 1 for cell in cells):
-                continue
-            per_seed.append(np.mean([late_slope(t, study["tilt"].sel(**cell).values,
-                                                study["tilt_azimuth"].sel(**cell).values, freq) for cell in cells]))
-        per_seed = np.array(per_seed)
+    for i, intruder in enumerate(INTRUDERS):
+        per_seed = slopes[i]
         sd = per_seed.std(ddof=1)
         n_t, n_w = seeds_needed(EFFECT_DEG_PER_S, sd)
         needed.append(int(math.ceil(n_w)))

@@ -29,6 +29,14 @@ COMPRESSION = dict(compression="gzip", compression_opts=4, shuffle=True)
 FILE_FORMAT = ("v110", "v110")
 
 
+def _write_array(group, name, data, var):
+    """One array of a run file: compressed, with its units, long name and the checksum of its values."""
+    ds = group.create_dataset(name, data=data, **COMPRESSION)
+    ds.attrs["units"] = var.units
+    ds.attrs["long_name"] = var.long_name
+    ds.attrs[CHECKSUM_ATTR] = checksum(ds[()])
+
+
 def script_hash(script_dir):
     """SHA-256 over the YADE scripts and the parameter table, in name order."""
     digest = hashlib.sha256()
@@ -92,30 +100,21 @@ def write_run_file(out, record, result, script_dir, repo_dir, started):
                 h5.attrs[name] = value
             group = h5.create_group("series")
             for name, var in layout.RUN_SERIES.items():
-                data = np.asarray(result.series[name], dtype=var.dtype if var.dtype != "str" else None)
-                ds = group.create_dataset(name, data=data, **COMPRESSION)
-                ds.attrs["units"] = var.units
-                ds.attrs["long_name"] = var.long_name
-                ds.attrs[CHECKSUM_ATTR] = checksum(ds[()])
+                _write_array(group, name, np.asarray(result.series[name], dtype=var.dtype if var.dtype != "str"
+                                                     else None), var)
             if result.snapshots:
                 snaps = h5.create_group("snapshots")
                 for stage, snap in result.snapshots.items():
                     g = snaps.create_group(stage)
                     g.attrs["time"] = snap["time"]
                     for field, var in layout.SNAPSHOT_FIELDS.items():
-                        ds = g.create_dataset(field, data=snap[field], **COMPRESSION)
-                        ds.attrs["units"] = var.units
-                        ds.attrs["long_name"] = var.long_name
-                        ds.attrs[CHECKSUM_ATTR] = checksum(ds[()])
+                        _write_array(g, field, snap[field], var)
             if result.frames is not None and result.frames.times:
                 g = h5.create_group("frames")
                 fields = {"time": result.frames.times, "position": result.frames.positions,
                           "radius": result.frames.radius, "is_intruder": result.frames.is_intruder}
                 for field, var in layout.FRAME_FIELDS.items():
-                    ds = g.create_dataset(field, data=np.asarray(fields[field], dtype=var.dtype), **COMPRESSION)
-                    ds.attrs["units"] = var.units
-                    ds.attrs["long_name"] = var.long_name
-                    ds.attrs[CHECKSUM_ATTR] = checksum(ds[()])
+                    _write_array(g, field, np.asarray(fields[field], dtype=var.dtype), var)
         problems = validate_run_file(tmp, expected_run_id=rid)
         if problems:
             raise RuntimeError("run file does not validate: %s" % "; ".join(problems))

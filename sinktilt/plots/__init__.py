@@ -1,8 +1,9 @@
 """sinktilt figures, regenerated from a store alone.
 
-``make_figures(out_dir)`` reads only ``DIR/study.nc``, ``DIR/summary.nc``
-and ``DIR/snapshots/`` and writes every figure, PNG and PDF, into
-``DIR/figures/``; ``sinktilt.plots.report.write_report(out_dir)`` writes
+``make_figures(out_dir)`` reads only ``DIR/study.nc``, ``DIR/summary.nc``,
+``DIR/snapshots/`` and, for the animation, the frames of ``DIR/runs/``
+(:mod:`sinktilt.plots.animation`), and writes every figure, PNG and PDF,
+and the animation's GIF into ``DIR/figures/``; ``sinktilt.plots.report.write_report(out_dir)`` writes
 ``DIR/report.md`` and ``DIR/report.html``.
 
 One module per figure; each figure is a function ``(study, summary,

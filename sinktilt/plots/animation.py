@@ -76,12 +76,13 @@ def read_run(path):
     dict
         ``time``, ``position`` (frame, particle, xyz), ``radius``,
         ``is_intruder`` from the frames; ``series`` (time, center_x,
-        center_z, tilt, tilt_azimuth, wall_x); ``params``.
+        center_y, center_z, tilt, tilt_azimuth, wall_x); ``params``.
     """
     with h5py.File(path, "r") as h5:
         out = dict((field, np.asarray(h5["frames"][field][()])) for field in layout.FRAME_FIELDS)
         out["series"] = dict((name, np.asarray(h5["series"][name][()], dtype=float))
-                             for name in ("time", "center_x", "center_z", "tilt", "tilt_azimuth", "wall_x"))
+                             for name in ("time", "center_x", "center_y", "center_z", "tilt", "tilt_azimuth",
+                                          "wall_x"))
         out["params"] = json.loads(h5.attrs["parameters"])
     return out
 
@@ -102,19 +103,16 @@ def draw_animation(run, out_path):
     from matplotlib.collections import EllipseCollection, PolyCollection
     from matplotlib.figure import Figure
 
-    from .snapshots import BED_CMAP, INTRUDER_FILL
+    from .snapshots import BED_CMAP, INTRUDER_FILL, section
 
     params = run["params"]
     pos, radius = run["position"].astype(float), run["radius"]
     member = run["is_intruder"] > 0
     grains = ~member
     start = pos[0]
-    if params["geometry"] in ("plane", "quasi2d"):
-        shown = grains
-    else:
-        # the section through the intruder, as Figs. 4 and 5: grains within a grain diameter of its mid-plane
-        y_mid = float(np.mean(start[member, 1])) if member.any() else params["box_y"] / 2.0
-        shown = grains & (np.abs(start[:, 1] - y_mid) < 2.0 * float(np.median(radius[grains])))
+    # the section through the intruder, as Figs. 4 and 5 (the smooth one's plane from its recorded centre)
+    y_mid = float(np.mean(start[member, 1])) if member.any() else float(run["series"]["center_y"][0])
+    shown = section(start, radius, grains, params["geometry"], y_mid)
     top = np.percentile(start[grains, 2] + radius[grains], 98)
     depth0 = (top - start[:, 2]) * 1e3
     cmap = matplotlib.colormaps[BED_CMAP]

@@ -376,27 +376,24 @@ def _regime_map(whole, whole_summary):
 
 
 def _figures(out_dir):
+    from .animation import NAME as ANIMATION, PATH as MOVIE, TITLE as MOVIE_TITLE
     from .style import read_not_drawn
     lines = ["## Figures", ""]
     not_drawn = read_not_drawn(out_dir)
     for name, (title, _) in FIGURES.items():
         png, pdf = figure_files(name)
-        lines += ["### %s" % title, ""]
-        if name in not_drawn:
-            lines += ["Not drawn: %s." % not_drawn[name].rstrip("."), ""]
-        elif os.path.exists(os.path.join(out_dir, png)):
-            lines += ["![%s](%s)" % (title, png), "", "[PDF](%s)" % pdf, ""]
-        else:
-            lines += ["Not generated: `%s` is missing (run `python run.py figures --out DIR`)." % png, ""]
-    from .animation import NAME as ANIMATION, PATH as MOVIE, TITLE as MOVIE_TITLE
-    lines += ["### %s" % MOVIE_TITLE, ""]
-    if ANIMATION in not_drawn:
-        lines += ["Not drawn: %s." % not_drawn[ANIMATION].rstrip("."), ""]
-    elif os.path.exists(os.path.join(out_dir, MOVIE)):
-        lines += ["![%s](%s)" % (MOVIE_TITLE, MOVIE), ""]
-    else:
-        lines += ["Not generated: `%s` is missing (run `python run.py figures --out DIR`)." % MOVIE, ""]
-    return lines
+        lines += _shown(out_dir, not_drawn, name, title, png, ["[PDF](%s)" % pdf, ""])
+    return lines + _shown(out_dir, not_drawn, ANIMATION, MOVIE_TITLE, MOVIE, [])
+
+
+def _shown(out_dir, not_drawn, name, title, image, links):
+    """The report's lines of one figure or the animation: the image (and ``links``), or why it is not there."""
+    lines = ["### %s" % title, ""]
+    if name in not_drawn:
+        return lines + ["Not drawn: %s." % not_drawn[name].rstrip("."), ""]
+    if os.path.exists(os.path.join(out_dir, image)):
+        return lines + ["![%s](%s)" % (title, image), ""] + links
+    return lines + ["Not generated: `%s` is missing (run `python run.py figures --out DIR`)." % image, ""]
 
 
 def _failures(study, summary, runs):

@@ -98,12 +98,16 @@ def _section(snap, which):
     pos, rad, present, member = particles(snap, which)
     grains = present & ~member
     y_mid = float(np.mean(pos[member, 1])) if member.any() else _pose(snap, which).get("center_y", np.nan)
-    if str(snap.attrs.get("geometry", "3d")) in TWO_D_GEOMETRIES or not np.isfinite(y_mid):
-        shown = grains
-    else:
-        d = 2.0 * float(np.median(rad[grains])) if grains.any() else 0.0
-        shown = grains & (np.abs(pos[:, 1] - y_mid) < d)
-    return pos, rad, shown, member
+    return pos, rad, section(pos, rad, grains, str(snap.attrs.get("geometry", "3d")), y_mid), member
+
+
+def section(pos, rad, grains, geometry, y_mid):
+    """The grains shown in the x-z cross-section: all of a 2D bed's (or with no intruder plane to cut at,
+    ``y_mid`` NaN); of a 3D bed's, those within one grain diameter of the intruder's mid-plane ``y_mid``."""
+    if geometry in TWO_D_GEOMETRIES or not np.isfinite(y_mid):
+        return grains
+    d = 2.0 * float(np.median(rad[grains])) if grains.any() else 0.0
+    return grains & (np.abs(pos[:, 1] - y_mid) < d)
 
 
 def _draw(ax, snap, which, depth0, norm, cmap):
