@@ -73,27 +73,44 @@ class Param(object):
         self.in_id = in_id
 
 
+#: The geometries, each name spelled here once.  The bed periodic along y
+#: (issue 26) is the 3D box without its two walls normal to y: YADE's periodic
+#: cell repeats it along y every box_y (yade_scripts/scene.py builds it).
+PERIODIC_Y = "3d_periodic_y"
+#: The geometries of a 3D bed (a round intruder, volumes): the walled box and the bed periodic along y.
+THREE_D_GEOMETRIES = ("3d", PERIODIC_Y)
+#: The geometries one grain thick (the slab and the plane): square intruders, areas, psi6.
+TWO_D_GEOMETRIES = ("quasi2d", "plane")
+#: Every value of ``geometry``.
+GEOMETRIES = THREE_D_GEOMETRIES + TWO_D_GEOMETRIES
+#: In the bed periodic along y, how far (m) the floor reaches beyond each x wall.  YADE's cell is periodic
+#: along x and z too; the scene makes it so long and high there that nothing meets an image across them,
+#: and the walls' stroke must stay on the floor (:func:`consistency_problems`).
+PERIODIC_FLOOR_OVERHANG = 1.0
+
 _P = Param
 #: Every parameter, in a stable order.  The physics defaults are the best
 #: model known (PARAMETERS_VERSION); the sizes describe a small 3D bed.  The
 #: bare demo (``yade -n -x yade_scripts/shake.py``) is :data:`DEMO`.
 PARAMETER_LIST = [
     # --- bed ---
-    _P("geometry", "3d", "", "bed geometry: '3d' box, 'quasi2d' one-grain slab between two walls, or 'plane' "
-       "a true 2D bed (spheres held in the x-z plane by blockedDOFs, no slab walls)",
-       choices=("3d", "quasi2d", "plane")),
+    _P("geometry", "3d", "", "bed geometry: '3d' box, '%s' the same bed periodic along y (no walls normal to "
+       "y, the period box_y), 'quasi2d' one-grain slab between two walls, or 'plane' a true 2D bed (spheres held "
+       "in the x-z plane by blockedDOFs, no slab walls)" % PERIODIC_Y, choices=GEOMETRIES),
     _P("n_grains", 1000, "", "number of bed grains", minimum=10, maximum=10000000),
     _P("grain_diameter", 0.004, "m", "mean grain diameter", minimum=0.0, strict_minimum=True),
     _P("grain_spread", 0.2, "", "grain diameters uniform in d*(1-spread) .. d*(1+spread)",
        minimum=0.0, maximum=0.9),
     _P("box_x", 0.06, "m", "inner box length along the shaking direction x", minimum=0.0, strict_minimum=True),
-    _P("box_y", 0.03, "m", "inner box width along y (3d only; quasi2d uses slab_gap)",
+    _P("box_y", 0.03, "m", "inner box width along y (3d; the period along y in %s; quasi2d uses slab_gap)"
+       % PERIODIC_Y,
        minimum=0.0, strict_minimum=True),
     _P("slab_gap", 1.05, "", "quasi2d: wall-to-wall gap in units of the largest grain diameter",
        minimum=1.0, maximum=1.9),
     _P("y_wall_friction_factor", 1.0, "", "friction of the two walls normal to y (quasi2d: the slab's faces) "
        "as a multiple of the contact friction (a contact takes the smaller of its two frictions, so at most 1 "
-       "matters); 0 makes them frictionless", minimum=0.0, maximum=1.0),
+       "matters); 0 makes them frictionless; %s has no such walls (1 only)" % PERIODIC_Y,
+       minimum=0.0, maximum=1.0),
     _P("grain_density", 1050.0, "kg/m^3", "grain material density", minimum=0.0, strict_minimum=True),
     _P("friction", 0.3, "", "contact friction coefficient mu (grains, walls, and the intruder unless "
        "intruder_friction says otherwise)", minimum=0.0),
@@ -169,9 +186,6 @@ PARAMETER_LIST = [
        "the end)", minimum=0.0, in_id=False),
 ]
 del _P
-
-#: The geometries one grain thick (the slab and the plane): square intruders, areas, psi6.
-TWO_D_GEOMETRIES = ("quasi2d", "plane")
 
 #: The bare demo's parameters on top of the defaults: the tests' tiny 2D bed
 #: (300 grains in the plane, a 5 x 5 No-ring) shaken at Gamma = 0.5 for 1.2 s,
@@ -325,7 +339,7 @@ def consistency_problems(record):
             problems.append(
                 "parameter 'box_x' = %r: the box must be at least 3 intruder widths "
                 "(3 * intruder_diameter = %g m) along the shaking direction" % (record["box_x"], 3 * width))
-        if record["geometry"] == "3d" and record["box_y"] < width + 2 * record["grain_diameter"]:
+        if record["geometry"] in THREE_D_GEOMETRIES and record["box_y"] < width + 2 * record["grain_diameter"]:
             problems.append(
                 "parameter 'box_y' = %r: the box must be wider than the intruder plus two grains (%g m)"
                 % (record["box_y"], width + 2 * record["grain_diameter"]))
@@ -356,6 +370,31 @@ def consistency_problems(record):
                 % (width, 2 * record["grain_diameter"] * record["member_diameter_ratio"]))
     if record["box_x"] < 4 * record["grain_diameter"]:
         problems.append("parameter 'box_x' = %r: narrower than 4 grains" % record["box_x"])
+    if record["geometry"] == PERIODIC_Y:
+        problems.extend(_periodic_y_problems(record))
+    return problems
+
+
+def _periodic_y_problems(record):
+    """The problems peculiar to the bed periodic along y (list of str)."""
+    problems = []
+    if record["y_wall_friction_factor"] != 1.0:
+        problems.append("parameter 'y_wall_friction_factor' = %r: geometry %r has no walls normal to y"
+                        % (record["y_wall_friction_factor"], PERIODIC_Y))
+    # YADE's periodic collider gives a pair one image only: two grains whose bounds (the largest diameter
+    # plus the Verlet distance on either side) add up to more than the period would miss a contact
+    d, s = record["grain_diameter"], record["grain_spread"]
+    verlet = max(record["verlet_distance"], PREPARATION_VERLET_DISTANCE) * 0.5 * d * (1.0 - s)
+    bounds = d * (1.0 + s) + 2.0 * verlet
+    if record["box_y"] <= 2.0 * bounds:
+        problems.append("parameter 'box_y' = %r: the period along y must exceed twice a grain's collision "
+                        "bounds (%g m: the largest diameter plus twice the Verlet distance)"
+                        % (record["box_y"], 2.0 * bounds))
+    reach = shaking_amplitude(record["gamma"], record["freq"], record["gravity"]) + d * (1.0 + s)
+    if reach >= PERIODIC_FLOOR_OVERHANG:
+        problems.append("parameter 'gamma' = %r: at %g Hz the walls' amplitude (%g m) takes the bed off the "
+                        "periodic cell's floor, which reaches %g m beyond the walls"
+                        % (record["gamma"], record["freq"], reach - d * (1.0 + s), PERIODIC_FLOOR_OVERHANG))
     return problems
 
 

@@ -58,6 +58,31 @@ def test_consistency_checks_name_the_parameter():
     assert "'box_x'" in str(err.value) and "3 intruder widths" in str(err.value)
 
 
+def test_the_bed_periodic_along_y_is_the_3d_box_without_its_y_walls():
+    walled = P.normalize({})
+    periodic = P.normalize({"geometry": P.PERIODIC_Y})
+    assert P.GEOMETRIES == ("3d", P.PERIODIC_Y, "quasi2d", "plane")
+    assert P.PERIODIC_Y in P.THREE_D_GEOMETRIES and P.PERIODIC_Y not in P.TWO_D_GEOMETRIES
+    assert P.estimated_bed_height(periodic) == P.estimated_bed_height(walled)
+    # a bed of its own, and a run id of its own; the walled box's ids are unchanged by the new value
+    assert P.bed_key(periodic) != P.bed_key(walled)
+    assert P.run_id({"geometry": P.PERIODIC_Y}) != P.run_id({}) == P.run_id({"geometry": "3d"})
+
+
+@pytest.mark.parametrize("change, name, words, walled_ok", [
+    ({"y_wall_friction_factor": 0.5}, "y_wall_friction_factor", "no walls normal to y", True),
+    ({"box_y": 0.012, "intruder": "none"}, "box_y", "twice a grain's collision bounds", True),
+    ({"box_y": 0.018}, "box_y", "wider than the intruder plus two grains", False),  # as in the box
+    ({"gamma": 20.0, "freq": 1.0, "ramp_cycles": 0.0}, "gamma", "off the periodic cell's floor", True),
+])
+def test_the_bed_periodic_along_y_rejects_what_its_cell_cannot_hold(change, name, words, walled_ok):
+    with pytest.raises(P.ParameterError) as err:
+        P.normalize(dict(change, geometry=P.PERIODIC_Y))
+    assert len(err.value.problems) == 1 and "'%s'" % name in str(err.value) and words in str(err.value)
+    if walled_ok:
+        P.normalize(dict(change, geometry="3d"))
+
+
 def test_amplitude():
     assert P.shaking_amplitude(1.0, 5.0) == pytest.approx(9.94e-3, rel=1e-3)
 
