@@ -100,3 +100,15 @@ def test_every_executor_comes_from_the_one_registry():
     import pytest
     with pytest.raises(ValueError, match="unknown executor 'slurm' \\(choose from local, yade-batch, dask\\)"):
         make_executor("slurm")
+
+
+def test_the_periodic_geometry_is_spelled_only_in_the_parameter_table():
+    # every module says results_schema.parameters.PERIODIC_Y (docstrings quote the name in backticks)
+    found = []
+    for path in _library_files():
+        with open(os.path.join(REPO, path), encoding="utf-8") as f:
+            for number, line in enumerate(f, 1):
+                if re.search(r"[\"']3d_periodic_y[\"']", line) and path != os.path.join("results_schema",
+                                                                                           "parameters.py"):
+                    found.append("%s:%d: %s" % (path, number, line.strip()))
+    assert found == [], "\n".join(found)

@@ -31,9 +31,11 @@ The contact model is chosen here, in one place:
   steps per collision), so that runs differing in the time step share their
   prepared state.
 
-Geometries: ``3d`` (a box), ``quasi2d`` (the paper's slab, one grain thick
-between two walls normal to y) and ``plane`` (a true 2D bed: every sphere
-and the intruder held in the x-z plane by ``blockedDOFs``, no slab faces).
+Geometries: ``3d`` (a box), ``3d_periodic_y`` (the same bed periodic along
+y, no walls normal to y: :func:`make_periodic_box`), ``quasi2d`` (the
+paper's slab, one grain thick between two walls normal to y) and ``plane`` (a
+true 2D bed: every sphere and the intruder held in the x-z plane by
+``blockedDOFs``, no slab faces).
 
 Deposition and settling use NewtonIntegrator damping ``deposit_damping``
 to come to rest fast; "at rest" means YADE's unbalancedForce below
@@ -72,11 +74,17 @@ def is_two_dimensional(record):
     return record["geometry"] in TWO_D_GEOMETRIES
 
 
+def is_periodic_y(record):
+    """True for the bed periodic along y (no walls normal to y)."""
+    from results_schema.parameters import PERIODIC_Y
+    return record["geometry"] == PERIODIC_Y
+
+
 def box_width_y(record):
     """Width of the bed along y (m).
 
-    box_y in 3D; the slab gap in quasi2d; in the plane, where nothing moves
-    along y, the mean grain diameter: the thickness that turns areas into the
+    box_y in 3D (the period along y in the bed periodic along y); the slab
+    gap in quasi2d; in the plane, where nothing moves along y, the mean grain diameter: the thickness that turns areas into the
     volumes of the bulk density and of the intruder's envelope.
     """
     if record["geometry"] == "quasi2d":
@@ -168,6 +176,8 @@ def make_walls(record, material):
     tests/yade_checks/check_walls.py), so the factor can only lower the
     grain-wall friction below the grains' own: above 1 it changes nothing.
     """
+    if is_periodic_y(record):
+        return make_periodic_box(record, material)
     ly = box_width_y(record)
     y_material = material
     factor = record["y_wall_friction_factor"]
@@ -182,6 +192,76 @@ def make_walls(record, material):
     ids = O.bodies.append(walls)
     set_contact_masses(wall_ids=ids)
     return ids
+
+
+#: Half the extent (m) of the periodic bed's walls along the directions they span: "infinite" as a Wall is,
+#: but finite, since YADE's periodic collider cannot sort infinite bounds.  A grain would have to drift this
+#: far along y (its position is not wrapped) to walk off the floor.
+PERIODIC_WALL_REACH = 100.0
+#: Height (m) of the periodic cell: no grain comes near it, so none meets the floor's image from below.
+PERIODIC_CELL_HEIGHT = 10.0
+
+
+def make_periodic_box(record, material):
+    """The floor and the two x walls of the bed periodic along y, in YADE's periodic cell.
+
+    YADE's cell is periodic along all three axes; its y period is box_y, and
+    along x and z it is made so large that nothing wraps there: the cell is
+    box_x + 4 PERIODIC_FLOOR_OVERHANG long (the floor reaches one overhang
+    beyond each x wall, so a body's nearest x image is at least two
+    overhangs away) and PERIODIC_CELL_HEIGHT high.
+
+    The walls are flat YADE Boxes, not Walls: a Wall's infinite bounds hang
+    the periodic collider (tried: a tiny bed never finished its first
+    steps).  A Box that spans the period needs the collider's
+    ``allowBiggerThanPeriod`` (:func:`make_engines` sets it); its contacts
+    then take the grain's own, unwrapped position, so the boxes reach
+    PERIODIC_WALL_REACH along y and (the x walls) z.  The floor's x extent is
+    finite and inside the cell on purpose: the collider's first sort runs
+    along x, and a floor whose x bounds wrapped onto each other there would
+    miss every grain already lying on it (tried: a grain resting on such a
+    floor when the collider starts falls through it).
+
+    Returns
+    -------
+    list of int
+        The wall ids, the floor first (the recorder reads the walls' motion from it).
+    """
+    from results_schema.parameters import PERIODIC_FLOOR_OVERHANG
+    O.periodic = True
+    box_x, reach, overhang = record["box_x"], PERIODIC_WALL_REACH, PERIODIC_FLOOR_OVERHANG
+    O.cell.setBox(Vector3(box_x + 4.0 * overhang, record["box_y"], PERIODIC_CELL_HEIGHT))
+    thick = record["grain_diameter"]  # any thickness: a grain meets a Box's near face
+    walls = [utils.box(center=(0.5 * box_x, 0.0, -0.5 * thick), extents=(0.5 * box_x + overhang, reach, 0.5 * thick),
+                       fixed=True, material=material),
+             utils.box(center=(-0.5 * thick, 0.0, 0.0), extents=(0.5 * thick, reach, reach), fixed=True,
+                       material=material),
+             utils.box(center=(box_x + 0.5 * thick, 0.0, 0.0), extents=(0.5 * thick, reach, reach), fixed=True,
+                       material=material)]
+    ids = O.bodies.append(walls)
+    set_contact_masses(wall_ids=ids)
+    return ids
+
+
+def wall_ids():
+    """Ids of the walls (Wall bodies, or the periodic bed's Boxes; a smooth intruder's boxes are clump members)."""
+    from yade.wrapper import Box
+    return [b.id for b in O.bodies if isinstance(b.shape, Wall) or
+            (isinstance(b.shape, Box) and not b.isClumpMember)]
+
+
+def wrap_y(y):
+    """``y`` (m, a number or an array) wrapped into the periodic cell's [0, period); unchanged if not periodic.
+
+    YADE never wraps a body's position: a grain that crossed the periodic
+    boundary keeps counting y beyond it.
+    """
+    if not O.periodic:
+        return y
+    import numpy as np
+    period = O.cell.size[1]
+    wrapped = np.mod(y, period)
+    return float(wrapped) if np.ndim(wrapped) == 0 else wrapped
 
 
 def make_engines(record, damping, verlet_distance=None, timestep_fraction=None):
@@ -215,6 +295,9 @@ def make_engines(record, damping, verlet_distance=None, timestep_fraction=None):
         NewtonIntegrator(gravity=(0, 0, -record["gravity"]), damping=damping, label="newton"),
     ]
     O.dt = timestep_fraction * record["contact_time"]
+    if is_periodic_y(record):
+        # the periodic bed's walls span the y period (make_periodic_box)
+        engine("collider").allowBiggerThanPeriod = True
 
 
 def physics_functor():
@@ -403,12 +486,16 @@ def _sphere_slab_volume(r, z, z_lo, z_hi):
 
 
 def local_surface(ids, x, y, half_width, half_depth):
-    """Highest grain top (m) within the intruder's footprint around (x, y)."""
+    """Highest grain top (m) within the intruder's footprint around (x, y), across a periodic cell's y boundary."""
+    period = O.cell.size[1] if O.periodic else 0.0
     best = 0.0
     for i in ids:
         b = O.bodies[i]
         p, r = b.state.pos, b.shape.radius
-        if abs(p[0] - x) <= half_width + r and abs(p[1] - y) <= half_depth + r:
+        dy = p[1] - y
+        if period:  # the nearest image: a grain that crossed the boundary is still beside the intruder
+            dy -= period * round(dy / period)
+        if abs(p[0] - x) <= half_width + r and abs(dy) <= half_depth + r:
             best = max(best, p[2] + r)
     return best
 

@@ -70,8 +70,7 @@ def prepare_bed(record, out, result):
     from results_schema.parameters import bed_key, settle_key
     result.attrs["bed_key"] = bed_key(record)
     result.attrs["settle_key"] = settle_key(record)
-    walls = [b.id for b in O.bodies if isinstance(b.shape, scene.Wall)]
-    return walls
+    return scene.wall_ids()
 
 
 def place_intruder(record, bed):
@@ -160,14 +159,28 @@ def settle_intruder(record, intruder, grains):
 
 
 def snapshot(intruder):
-    """Positions, radii, velocities of every sphere, and which belong to the intruder."""
+    """Positions, radii, velocities of every sphere, and which belong to the intruder.
+
+    In a periodic cell the positions are those in the cell, as in a walled
+    box: each grain's y wrapped into [0, box_y) (YADE keeps counting y past
+    the boundary), the intruder kept whole, moved by the periods that wrap its
+    centre.
+    """
     members = set(intruder.member_ids) if intruder else set()
     rows = [b for b in O.bodies if isinstance(b.shape, scene.Sphere)]
+    position = np.array([[b.state.pos[0], b.state.pos[1], b.state.pos[2]] for b in rows])
+    is_intruder = np.array([1 if b.id in members else 0 for b in rows], dtype=np.int64)
+    if O.periodic and len(rows):
+        shift = 0.0
+        if intruder:
+            y = intruder.centre()[1]
+            shift = y - scene.wrap_y(y)
+        position[:, 1] = np.where(is_intruder == 1, position[:, 1] - shift, scene.wrap_y(position[:, 1]))
     return {
-        "position": np.array([[b.state.pos[0], b.state.pos[1], b.state.pos[2]] for b in rows]),
+        "position": position,
         "radius": np.array([b.shape.radius for b in rows]),
         "velocity": np.array([[b.state.vel[0], b.state.vel[1], b.state.vel[2]] for b in rows]),
-        "is_intruder": np.array([1 if b.id in members else 0 for b in rows], dtype=np.int64),
+        "is_intruder": is_intruder,
         "time": O.time,
     }
 
@@ -224,7 +237,7 @@ class Recorder(object):
         c = self.intruder.centre()
         tilt, azimuth = self.intruder.tilt()
         s["center_x"].append(c[0])
-        s["center_y"].append(c[1])
+        s["center_y"].append(scene.wrap_y(c[1]))  # in the cell, as the snapshots (unchanged in a walled box)
         s["center_z"].append(c[2])
         s["depth"].append(self.z0 - c[2])
         s["tilt"].append(tilt)
@@ -312,8 +325,12 @@ def shake(record, result, intruder, walls, frames=None):
     result.attrs["real_interactions"] = O.interactions.countReal()
 
 
-def run(record, out):
+def run(record, out, frames=None):
     """Run one experiment; return a :class:`Result`.
+
+    ``frames``: what is handed each snapshot of the shaking, an object with
+    ``due(t)`` and ``write(t, snapshot)`` (default: the record's ParaView
+    series, :func:`paraview_series`; tests/yade_checks reads the scene with it).
 
     Raises
     ------
@@ -350,7 +367,8 @@ def run(record, out):
     result.attrs["dt"] = O.dt
     if record["snapshots"]:
         result.snapshots["initial"] = snapshot(intruder)
-    frames = paraview_series(record)
+    if frames is None:
+        frames = paraview_series(record)
     shake(record, result, intruder, walls, frames)
     if record["snapshots"]:
         result.snapshots["final"] = snapshot(intruder)
