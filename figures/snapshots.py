@@ -2,8 +2,9 @@
 
 A cross-section in the x-z plane (x the shaking direction, z up) through the
 intruder: for a 3D bed the grains whose centre lies within one mean grain
-diameter of the intruder's mid-plane (|y − y_intruder| < d), for a quasi-2D
-slab all grains.  Grains are circles of their true radius, coloured by their
+diameter of the intruder's mid-plane (|y − y_intruder| < d, across the
+boundary of a bed periodic along y), for a quasi-2D slab all grains.
+Grains are circles of their true radius, coloured by their
 depth below the surface at the start of shaking -- the same colour in both
 panels, so the final panel shows how the bed was stirred -- and the
 intruder's member spheres are drawn on top in a solid colour.
@@ -19,7 +20,7 @@ import numpy as np
 from matplotlib import cm, colors
 from matplotlib.collections import EllipseCollection
 
-from results_schema.parameters import TWO_D_GEOMETRIES
+from results_schema.parameters import PERIODIC_Y, TWO_D_GEOMETRIES
 
 from . import data, style
 
@@ -102,7 +103,12 @@ def _section(snap, which):
     else:
         d = 2.0 * float(np.median(rad[grains])) if grains.any() else 0.0
         y_mid = float(np.mean(pos[member, 1]))
-        shown = grains & (np.abs(pos[:, 1] - y_mid) < d)
+        dy = pos[:, 1] - y_mid
+        period = float(snap.attrs.get("box_y", np.nan))
+        if str(snap.attrs.get("geometry")) == PERIODIC_Y and period > 0:
+            # the nearest image: grains just across the periodic boundary are beside the intruder
+            dy = dy - period * np.round(dy / period)
+        shown = grains & (np.abs(dy) < d)
     return pos, rad, shown, member
 
 

@@ -599,6 +599,7 @@ def build_snapshot(data, record):
         ("gamma", params["gamma"]), ("seed", params["seed"]),
         ("amplitude", P.shaking_amplitude(params["gamma"], params["freq"], params["gravity"])),
         ("geometry", params["geometry"]),
+        ("box_y", params["box_y"]),  # the period of a bed periodic along y (figures.snapshots)
         ("time_initial", times.get("initial", np.nan)), ("time_final", times.get("final", np.nan)),
     ])
     return xr.Dataset(variables, coords=coords, attrs=attrs)

@@ -170,6 +170,21 @@ def test_snapshot_section_keeps_a_slab_around_the_intruder(figure_store):
     assert shown.sum() + member.sum() == present.sum()
 
 
+def test_snapshot_section_of_a_bed_periodic_along_y_reaches_across_its_boundary():
+    from figures.snapshots import _section
+    from results_schema.parameters import PERIODIC_Y
+    # an intruder near y = 0 of a 25 mm period: grains just below the period's end are beside it
+    position = np.array([[[0.02, 0.0010, 0.01], [0.02, 0.0245, 0.01], [0.02, 0.0125, 0.01], [0.02, 0.0005, 0.03]]])
+    snap = xr.Dataset({"position": (("snapshot", "particle", "xyz"), position),
+                       "radius": (("particle",), np.full(4, 0.002)),
+                       "is_intruder": (("particle",), np.array([0, 0, 0, 1]))},
+                      {"snapshot": ["initial"]}, {"geometry": PERIODIC_Y, "box_y": 0.025})
+    _, _, shown, _ = _section(snap, "initial")
+    assert list(shown) == [True, True, False, False]
+    snap.attrs["geometry"] = "3d"  # a walled box: the far side is far
+    assert list(_section(snap, "initial")[2]) == [True, False, False, False]
+
+
 def test_with_the_synthetic_study_and_the_real_analysis(tmp_path):
     from analysis import pipeline
     from tests import synthetic

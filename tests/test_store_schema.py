@@ -153,6 +153,7 @@ def test_snapshots_are_collected_per_run(tmp_path, fake_run):
         assert snap.attrs["run_id"] == ids[1] and snap.attrs["intruder"] == "ring"
         assert snap.attrs["geometry"] == smoke_base()["geometry"] and np.isclose(snap.attrs["time_final"], 0.4)
         assert np.isclose(snap.attrs["amplitude"], shaking_amplitude(0.5, 5.0))
+        assert snap.attrs["box_y"] == sweep.records[1].params["box_y"]  # a periodic bed's period (figures)
 
 
 def test_collect_is_idempotent_and_notices_changes(tmp_path, fake_run):
