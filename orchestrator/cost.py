@@ -14,7 +14,8 @@ come from them hold on a faster laptop or a slower cluster node.
 
 import math
 
-from results_schema.parameters import PREPARATION_TIMESTEP_FRACTION, PREPARATION_VERLET_DISTANCE, TWO_D_GEOMETRIES
+from results_schema.parameters import (PERIODIC_Y, PREPARATION_TIMESTEP_FRACTION, PREPARATION_VERLET_DISTANCE,
+                                       THREE_D_GEOMETRIES, TWO_D_GEOMETRIES)
 
 #: particle-steps per core-second, by geometry, at 1 ms contacts and YADE's
 #: default Verlet distance (0.5): the median of shake_steps x particles /
@@ -29,6 +30,15 @@ from results_schema.parameters import PREPARATION_TIMESTEP_FRACTION, PREPARATION
 #: alone, bench/yade/profile_step.py measures 0.95e6 without an intruder),
 #: no contact-time correction.
 THROUGHPUT = {"3d": 0.5e6, "quasi2d": 0.7e6, "plane": 0.52e6}
+#: The bed periodic along y against the walled box, per particle-step: 0.82
+#: against 0.74 us of CPU (3 runs of each, alternating, 0.5 s at Gamma 0.4 on
+#: the 500-grain beds of validation/periodic-y-bare-bed, 0.25 ms contacts, a
+#: nearly idle machine; 0.69-0.77 and 0.79-0.88 us).  YADE's periodic collider
+#: wraps every bound and checks each overlap against the images, and the bed
+#: keeps 6 % more candidate pairs (contacts across the boundary where the box
+#: had walls).  Every 3D size and Verlet factor below applies to it as to the box.
+PERIODIC_Y_SPEED = 0.90
+THROUGHPUT[PERIODIC_Y] = PERIODIC_Y_SPEED * THROUGHPUT["3d"]
 #: In the plane the rate falls with the bed's size:
 #: rate = THROUGHPUT["plane"] x (particles / PLANE_REFERENCE_PARTICLES) ** PLANE_SIZE_EXPONENT.
 #: The exponent is the least-squares slope of log CPU throughput against log
@@ -136,7 +146,7 @@ def machine_factor():
 def throughput(params):
     """Particle-steps per core-second of the shaking of ``params`` (geometry, Verlet distance, contact time), here."""
     base = THROUGHPUT[params["geometry"]] * machine_factor()
-    if params["geometry"] == "3d":
+    if params["geometry"] in THREE_D_GEOMETRIES:
         return (base * _interpolate_log(VERLET_SPEEDUP_3D, params.get("verlet_distance", 0.5))
                 * _interpolate_log(SHAKE_SIZE_FACTOR_3D, particles(params)))
     if params["geometry"] == "plane":
@@ -153,7 +163,7 @@ def preparation_throughput(params, settling):
     settling at the shaking's.
     """
     base = THROUGHPUT[params["geometry"]] * machine_factor()
-    if params["geometry"] == "3d":
+    if params["geometry"] in THREE_D_GEOMETRIES:
         moved = particles(params) if settling else params["n_grains"]
         return (base * _interpolate_log(VERLET_SPEEDUP_3D, PREPARATION_VERLET_DISTANCE)
                 * _interpolate_log(PREPARATION_SIZE_FACTOR_3D, moved))
@@ -169,13 +179,13 @@ def settle_cost(params):
     """Core-seconds to settle the intruder of ``params`` once (0 for a bare bed)."""
     if params["intruder"] == "none":
         return 0.0
-    simulated = SETTLE_TIME_3D if params["geometry"] == "3d" else SETTLE_TIME
+    simulated = SETTLE_TIME_3D if params["geometry"] in THREE_D_GEOMETRIES else SETTLE_TIME
     return particles(params) * simulated / preparation_time_step(params) / preparation_throughput(params, True)
 
 
 def deposit_cost(params):
     """Core-seconds to deposit the bed of ``params`` once."""
-    simulated = DEPOSIT_TIME_3D if params["geometry"] == "3d" else DEPOSIT_TIME
+    simulated = DEPOSIT_TIME_3D if params["geometry"] in THREE_D_GEOMETRIES else DEPOSIT_TIME
     return params["n_grains"] * simulated / preparation_time_step(params) / preparation_throughput(params, False)
 
 

@@ -217,6 +217,18 @@ def test_cost_follows_the_measured_speedups():
     assert costs.throughput(dict(base, contact_time=0.25e-3)) == costs.THROUGHPUT["3d"]
 
 
+def test_the_bed_periodic_along_y_costs_as_the_box_at_its_measured_speed():
+    walled = make_record({"geometry": "3d"}).params
+    periodic = dict(walled, geometry=P.PERIODIC_Y)
+    for speed in (costs.throughput, lambda p: costs.preparation_throughput(p, False),
+                  lambda p: costs.preparation_throughput(p, True)):
+        # the 3D size and Verlet factors apply to both; only the per-step rate differs
+        assert speed(periodic) == pytest.approx(costs.PERIODIC_Y_SPEED * speed(walled))
+    assert costs.deposit_cost(periodic) == pytest.approx(costs.deposit_cost(walled) / costs.PERIODIC_Y_SPEED)
+    assert costs.settle_cost(periodic) == pytest.approx(costs.settle_cost(walled) / costs.PERIODIC_Y_SPEED)
+    assert costs.intruder_members(periodic) == costs.intruder_members(walled)  # a cylinder, as in the box
+
+
 def test_a_bare_bed_run_has_no_intruder_settling_to_pay_for():
     bare = make_record({"geometry": "quasi2d", "n_grains": 1000, "box_x": 0.2, "intruder": "none"}).params
     steps = bare["duration"] / costs.time_step(bare)
