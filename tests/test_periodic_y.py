@@ -89,3 +89,21 @@ def test_a_reloaded_bed_keeps_every_floor_contact_and_the_intruder(periodic):
     for row in read["rows"]:
         assert row["floor_overlaps_without_contact"] == 0, row
         assert row["floor_contacts"] > 10 and row["intruder_contacts"] > 0, row
+
+
+def test_the_archived_bare_bed_periodic_along_y_slides_before_the_walled_box():
+    """validation/periodic-y-bare-bed still says what docs/validation.md (section 7d) says (reads the archive)."""
+    import sys
+    sys.path.insert(0, os.path.join(REPO, "validation"))
+    import periodic_y_slip
+    data, _ = periodic_y_slip.curves()
+    walled, periodic = data["3d"], data[parameters.PERIODIC_Y]
+    assert walled["gamma_slide"] == pytest.approx(1.2) and periodic["gamma_slide"] == pytest.approx(1.0)
+    assert np.all(periodic["ratio"][2:] > walled["ratio"][2:])  # more slip at every Gamma from 0.2 on
+    with open(os.path.join(REPO, "docs", "validation.md"), encoding="utf-8") as f:
+        docs = f.read()
+    for c in (walled, periodic):
+        assert "Γ ≈ %.2f |" % c["crossing"] in docs
+        assert " | ".join("%.3f" % r for g, r in zip(c["gamma"], c["ratio"]) if g >= 0.2 and g != 0.25
+                          and g != 0.3) in docs
+    assert "%.3f against %.3f" % (periodic["packing"], walled["packing"]) in docs
