@@ -607,6 +607,7 @@ def build_snapshot(data, record):
         ("gamma", params["gamma"]), ("seed", params["seed"]),
         ("amplitude", P.shaking_amplitude(params["gamma"], params["freq"], params["gravity"])),
         ("geometry", params["geometry"]),
+        ("box_y", params["box_y"]),  # the period of a bed periodic along y (sinktilt.plots.snapshots)
         ("time_initial", times.get("initial", np.nan)), ("time_final", times.get("final", np.nan)),
         ("pose_names", " ".join(SNAPSHOT_POSE)),
         ("pose_initial", pose[:, 0] if pose.shape[1] else np.full(len(SNAPSHOT_POSE), np.nan)),

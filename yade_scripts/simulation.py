@@ -107,8 +107,7 @@ def prepare_bed(record, out, result):
     from results_schema.parameters import bed_key, settle_key
     result.attrs["bed_key"] = bed_key(record)
     result.attrs["settle_key"] = settle_key(record)
-    walls = [b.id for b in O.bodies if isinstance(b.shape, scene.Wall)]
-    return walls
+    return scene.wall_ids()
 
 
 def place_intruder(record, bed):
@@ -200,14 +199,28 @@ def settle_intruder(record, intruder, grains):
 
 
 def snapshot(intruder):
-    """Positions, radii, velocities of every sphere, and which belong to the intruder."""
+    """Positions, radii, velocities of every sphere, and which belong to the intruder.
+
+    In a periodic cell the positions are those in the cell, as in a walled
+    box: each grain's y wrapped into [0, box_y) (YADE keeps counting y past
+    the boundary), the intruder kept whole, moved by the periods that wrap its
+    centre.
+    """
     members = set(intruder.member_ids) if intruder else set()
     rows = [b for b in O.bodies if isinstance(b.shape, scene.Sphere)]
+    position = np.array([[b.state.pos[0], b.state.pos[1], b.state.pos[2]] for b in rows])
+    is_intruder = np.array([1 if b.id in members else 0 for b in rows], dtype=np.int64)
+    if O.periodic and len(rows):
+        shift = 0.0
+        if intruder:
+            y = intruder.centre()[1]
+            shift = y - scene.wrap_y(y)
+        position[:, 1] = np.where(is_intruder == 1, position[:, 1] - shift, scene.wrap_y(position[:, 1]))
     return {
-        "position": np.array([[b.state.pos[0], b.state.pos[1], b.state.pos[2]] for b in rows]),
+        "position": position,
         "radius": np.array([b.shape.radius for b in rows]),
         "velocity": np.array([[b.state.vel[0], b.state.vel[1], b.state.vel[2]] for b in rows]),
-        "is_intruder": np.array([1 if b.id in members else 0 for b in rows], dtype=np.int64),
+        "is_intruder": is_intruder,
         "time": O.time,
     }
 
@@ -264,7 +277,7 @@ class Recorder(object):
         c = self.intruder.centre()
         tilt, azimuth = self.intruder.tilt()
         s["center_x"].append(c[0])
-        s["center_y"].append(c[1])
+        s["center_y"].append(scene.wrap_y(c[1]))  # in the cell, as the snapshots (unchanged in a walled box)
         s["center_z"].append(c[2])
         s["depth"].append(self.z0 - c[2])
         s["tilt"].append(tilt)
@@ -367,8 +380,12 @@ def _feed(sinks, time, intruder, last):
             sink.write(time, frame)
 
 
-def run(record, out):
+def run(record, out, frames=()):
     """Run one experiment; return a :class:`Result`.
+
+    ``frames``: more sinks handed the shaking's snapshots beside the run's own
+    (its :class:`FrameStore` and ParaView series), each an object with ``due(t)``
+    and ``write(t, snapshot)``; tests/yade_checks reads the scene with one.
 
     Raises
     ------
@@ -407,7 +424,7 @@ def run(record, out):
         result.snapshots["initial"] = snapshot(intruder)
     if record["frame_interval"] > 0:
         result.frames = FrameStore(record["frame_interval"])
-    sinks = [sink for sink in (result.frames, paraview_series(record)) if sink is not None]
+    sinks = [sink for sink in (result.frames, paraview_series(record), *frames) if sink is not None]
     shake(record, result, intruder, walls, sinks)
     if record["snapshots"]:
         result.snapshots["final"] = snapshot(intruder)

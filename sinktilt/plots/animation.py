@@ -103,7 +103,7 @@ def draw_animation(run, out_path):
     from matplotlib.collections import EllipseCollection, PolyCollection
     from matplotlib.figure import Figure
 
-    from .snapshots import BED_CMAP, INTRUDER_FILL, section
+    from .snapshots import BED_CMAP, INTRUDER_FILL, section, y_period
 
     params = run["params"]
     pos, radius = run["position"].astype(float), run["radius"]
@@ -112,7 +112,7 @@ def draw_animation(run, out_path):
     start = pos[0]
     # the section through the intruder, as Figs. 4 and 5 (the smooth one's plane from its recorded centre)
     y_mid = float(np.mean(start[member, 1])) if member.any() else float(run["series"]["center_y"][0])
-    shown = section(start, radius, grains, params["geometry"], y_mid)
+    shown = section(start, radius, grains, params["geometry"], y_mid, y_period(params["geometry"], params["box_y"]))
     top = np.percentile(start[grains, 2] + radius[grains], 98)
     depth0 = (top - start[:, 2]) * 1e3
     cmap = matplotlib.colormaps[BED_CMAP]

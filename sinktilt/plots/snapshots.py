@@ -2,8 +2,9 @@
 
 A cross-section in the x-z plane (x the shaking direction, z up) through the
 intruder: for a 3D bed the grains whose centre lies within one mean grain
-diameter of the intruder's mid-plane (|y − y_intruder| < d), for a quasi-2D
-slab all grains.  Grains are circles of their true radius, coloured by their
+diameter of the intruder's mid-plane (|y − y_intruder| < d, across the
+boundary of a bed periodic along y), for a quasi-2D slab all grains.
+Grains are circles of their true radius, coloured by their
 depth below the surface at the start of shaking -- the same colour in both
 panels, so the final panel shows how the bed was stirred -- and the
 intruder's member spheres are drawn on top in a solid colour.
@@ -19,7 +20,7 @@ import numpy as np
 from matplotlib import cm, colors
 from matplotlib.collections import EllipseCollection, PolyCollection
 
-from results_schema.parameters import TWO_D_GEOMETRIES
+from results_schema.parameters import PERIODIC_Y, TWO_D_GEOMETRIES
 
 from . import data, intruder_outline, style
 
@@ -98,16 +99,28 @@ def _section(snap, which):
     pos, rad, present, member = particles(snap, which)
     grains = present & ~member
     y_mid = float(np.mean(pos[member, 1])) if member.any() else _pose(snap, which).get("center_y", np.nan)
-    return pos, rad, section(pos, rad, grains, str(snap.attrs.get("geometry", "3d")), y_mid), member
+    geometry = str(snap.attrs.get("geometry", "3d"))
+    shown = section(pos, rad, grains, geometry, y_mid, y_period(geometry, snap.attrs.get("box_y")))
+    return pos, rad, shown, member
 
 
-def section(pos, rad, grains, geometry, y_mid):
+def y_period(geometry, box_y):
+    """The bed's period along y (m): ``box_y`` for the bed periodic along y, else None."""
+    return float(box_y) if geometry == PERIODIC_Y and box_y is not None else None
+
+
+def section(pos, rad, grains, geometry, y_mid, period=None):
     """The grains shown in the x-z cross-section: all of a 2D bed's (or with no intruder plane to cut at,
-    ``y_mid`` NaN); of a 3D bed's, those within one grain diameter of the intruder's mid-plane ``y_mid``."""
+    ``y_mid`` NaN); of a 3D bed's, those within one grain diameter of the intruder's mid-plane ``y_mid``,
+    across the boundary too where the bed repeats along y every ``period`` (m)."""
     if geometry in TWO_D_GEOMETRIES or not np.isfinite(y_mid):
         return grains
     d = 2.0 * float(np.median(rad[grains])) if grains.any() else 0.0
-    return grains & (np.abs(pos[:, 1] - y_mid) < d)
+    dy = pos[:, 1] - y_mid
+    if period:
+        # the nearest image: grains just across the periodic boundary are beside the intruder
+        dy = dy - period * np.round(dy / period)
+    return grains & (np.abs(dy) < d)
 
 
 def _draw(ax, snap, which, depth0, norm, cmap):
