@@ -1027,3 +1027,31 @@ def test_base_roughness_numbers_in_the_docs_are_the_claims():
         assert source in claims, source
         for text in quoted:
             assert text in docs, text
+
+
+# ------------------------------------------------ side-walls: issue 26's test 3, pre-registered
+def test_side_walls_design_is_what_its_pre_registration_and_power_calculation_say():
+    """validation/side-walls: the sweep's arms and seeds, the hypotheses' numbers from side_walls_power.py."""
+    from orchestrator.sweep_spec import load_sweep_file
+    done = subprocess.run([sys.executable, os.path.join(VALIDATION, "side_walls_power.py")], capture_output=True,
+                          text=True, cwd=REPO)
+    assert done.returncode == 0, done.stderr
+    printed = done.stdout
+    with open(os.path.join(VALIDATION, "side-walls", "hypotheses.md"), encoding="utf-8") as f:
+        text = " ".join(f.read().split())
+    assert "seeds: 6 per arm" in printed and "**6 seeds per arm**" in text
+    assert "13.9, 15.1, 42.2; sd 16.0 deg" in printed and "13.9, 15.1 and 42.2° (sd 16.0°)" in text
+    assert "a reduction of 25 deg (d = 1.56): 6.1 seeds per arm for power 0.8 (Mann-Whitney); power with 6 " \
+           "seeds: 0.79" in printed and "power 0.79" in text
+    assert "periodic upright 4 of 6 against walled 0 of 6: one-sided Fisher p = 0.0303" in printed
+    records = [r.params for r in load_sweep_file(os.path.join(VALIDATION, "side-walls.toml")).records]
+    periodic = [r for r in records if r["geometry"] == P.PERIODIC_Y]
+    walled = [r for r in records if r["geometry"] == "3d"]
+    assert sorted({r["seed"] for r in periodic}) == [1, 2, 3, 4, 5, 6] and len(periodic) == 12
+    # the check (seed 1 at 0.6) and the seeds 3d-wide lacks: seed 4 at 0.3, seeds 5 and 6 at both
+    assert sorted((r["seed"], r["gamma"]) for r in walled) == [(1, 0.6), (4, 0.3), (5, 0.3), (5, 0.6),
+                                                               (6, 0.3), (6, 0.6)]
+    assert {r["intruder"] for r in records} == {"noring"} and {r["intruder_surface"] for r in records} == {"rough"}
+    # one change between the arms: the geometry
+    strip = ("geometry", "seed", "gamma")
+    assert len({tuple((k, v) for k, v in r.items() if k not in strip) for r in records}) == 1
