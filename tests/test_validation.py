@@ -1039,19 +1039,49 @@ def test_side_walls_design_is_what_its_pre_registration_and_power_calculation_sa
     printed = done.stdout
     with open(os.path.join(VALIDATION, "side-walls", "hypotheses.md"), encoding="utf-8") as f:
         text = " ".join(f.read().split())
-    assert "seeds: 6 per arm" in printed and "**6 seeds per arm**" in text
-    assert "13.9, 15.1, 42.2; sd 16.0 deg" in printed and "13.9, 15.1 and 42.2° (sd 16.0°)" in text
-    assert "a reduction of 25 deg (d = 1.56): 6.1 seeds per arm for power 0.8 (Mann-Whitney); power with 6 " \
-           "seeds: 0.79" in printed and "power 0.79" in text
-    assert "periodic upright 4 of 6 against walled 0 of 6: one-sided Fisher p = 0.0303" in printed
+    assert "seeds: 6 per arm" in printed and "**6 seeds per arm**, the issue's floor" in text
+    assert "8.0, 10.5, 36.9; sd 16.0 deg (95 % interval 8-101 from 3 seeds)" in printed
+    assert "8.0, 10.5 and 36.9° (sd 16.0°, whose 95 % interval from 3 seeds is 8–101°)" in text
+    assert "a reduction of 15 deg (d = 0.94): 15.5 seeds per arm for power 0.8 (Mann-Whitney); power with 6 " \
+           "seeds: 0.43" in printed and "power 0.43 for a reduction of 15°" in text
+    assert "upright (L < 10 deg) at Gamma 0.6: 1 of 4 seeds" in printed and "in 1 of 3d-wide's 4 seeds" in text
+    assert "walled 1 of 6 upright; periodic upright k of 6, one-sided Fisher p: 0: 1.0000, 1: 0.7727, 2: 0.5000, " \
+           "3: 0.2727, 4: 0.1212, 5: 0.0400, 6: 0.0076" in printed and "p = 0.040, 6 of 6 p = 0.0076" in text
+    assert "seed 2 14.9 (+8.0, -12.7)" in printed and "seed 4 42.8 (+32.7, -33.7)" in printed
+    assert "+8.0°, −12.7° and +32.7°, −33.7°" in text
     records = [r.params for r in load_sweep_file(os.path.join(VALIDATION, "side-walls.toml")).records]
-    periodic = [r for r in records if r["geometry"] == P.PERIODIC_Y]
+    periodic = [r for r in records if r["geometry"] == P.PERIODIC_Y and r["intruder"] == "noring"]
     walled = [r for r in records if r["geometry"] == "3d"]
     assert sorted({r["seed"] for r in periodic}) == [1, 2, 3, 4, 5, 6] and len(periodic) == 12
     # the check (seed 1 at 0.6) and the seeds 3d-wide lacks: seed 4 at 0.3, seeds 5 and 6 at both
     assert sorted((r["seed"], r["gamma"]) for r in walled) == [(1, 0.6), (4, 0.3), (5, 0.3), (5, 0.6),
                                                                (6, 0.3), (6, 0.6)]
-    assert {r["intruder"] for r in records} == {"noring"} and {r["intruder_surface"] for r in records} == {"rough"}
+    noring = [r for r in records if r["intruder"] == "noring"]
+    assert len(noring) == 18 and {r["intruder_surface"] for r in records} == {"rough"}
+    # the secondary Ring: periodic, Gamma 0.6, seeds 1-3
+    assert sorted((r["geometry"], r["gamma"], r["seed"]) for r in records if r["intruder"] == "ring") == [
+        (P.PERIODIC_Y, 0.6, s) for s in (1, 2, 3)]
     # one change between the arms: the geometry
     strip = ("geometry", "seed", "gamma")
+    records = noring
     assert len({tuple((k, v) for k, v in r.items() if k not in strip) for r in records}) == 1
+
+
+def test_side_walls_lean_cancels_a_symmetric_rocking():
+    """L of a body leaning 5 deg in the shaking plane while rocking +-15 deg each cycle is 5 deg, R 20."""
+    sys.path.insert(0, VALIDATION)
+    try:
+        import side_walls_power as sw
+    finally:
+        sys.path.remove(VALIDATION)
+    t = np.arange(0.0, 3.0 + 1e-9, 0.005)  # 3d-wide's record: 5 ms
+    phi = 5.0 + 15.0 * np.sin(2 * np.pi * sw.FREQ * t)  # the axis' angle in the x-z plane (deg)
+    tilt, azimuth = np.abs(phi), np.where(phi >= 0, 0.0, 180.0)
+    total, along_x, along_y = sw.last_cycle_lean(t, tilt, azimuth)
+    assert total == pytest.approx(5.0, abs=0.05) and along_x == pytest.approx(5.0, abs=0.05)
+    assert along_y == pytest.approx(0.0, abs=1e-9) and tilt.max() == pytest.approx(20.0, abs=0.05)
+    # leaning towards +y instead, growing by 2 deg/s: L_y carries it, the trend over 2-3 s is 2 deg/s
+    growing = 5.0 + 2.0 * t
+    total, along_x, along_y = sw.last_cycle_lean(t, growing, np.full_like(t, 90.0))
+    assert along_y == pytest.approx(total, rel=1e-6) and abs(along_x) < 1e-6
+    assert sw.lean_trend(t, growing, np.full_like(t, 90.0)) == pytest.approx(2.0, rel=0.01)

@@ -7,17 +7,26 @@ Prints the numbers ``validation/side-walls/hypotheses.md`` quotes::
 The campaign compares the rough No-ring of 3d-wide (D/d = 8) in the walled
 3D box with the same body in the bed periodic along y, at Gamma 0.3 and 0.6.
 Different geometries do not share a bed, so the arms are independent
-samples of seeds; a seed's value is its mean over the two Gamma of R (the
-largest rotation since the start, raw), and the test is a one-sided
-Mann-Whitney U over seeds.  The spread of that seed value in 3d-wide
-(seeds 1-3, the ones with both Gamma) stands in for both arms'.  The power is
-a one-sided two-sample t test's (statsmodels), inflated by the Mann-Whitney
-test's asymptotic relative efficiency 3 / pi, at the effects listed.
+samples of seeds; a seed's value is its mean over the two Gamma of L, and
+the test is a one-sided Mann-Whitney U over seeds.
 
-The binary criterion (upright, R < 10 deg, at Gamma 0.6, where the walled
-No-ring was upright in none of 3d-wide's 4 seeds) is a one-sided Fisher
-exact test on seeds (one run per seed at that Gamma): the table gives the
-smallest number of upright periodic seeds that is significant.
+**L, the lean** (:func:`last_cycle_lean`): the angle from vertical of the
+intruder's axis averaged over the last full cycle of the run (raw, not
+folded).  Not R, the largest rotation: in 3D the flat cylinder rocks in
+the shaking plane within every cycle by 10-20 deg at Gamma 0.6, so R stays
+above 10 deg even for a body that never leans (the campaign's referee,
+session 16).  The cycle mean of the axis cancels a symmetric rocking.
+
+The spread of the seed value in 3d-wide (seeds 1-3, the ones with both
+Gamma) stands in for both arms'; from 3 seeds it is loose (its 95 %
+interval is printed).  The power is a one-sided two-sample t test's
+(statsmodels), inflated by the Mann-Whitney test's asymptotic relative
+efficiency 3 / pi: an approximation, at the effects listed.
+
+The binary test (upright, L < 10 deg, at Gamma 0.6) is a one-sided Fisher
+exact test on seeds (one run per seed at that Gamma), conditional on the
+margins, so valid whatever the walled arm's new seeds give: the table gives
+p for each count of upright periodic seeds against each walled count.
 """
 
 import math
@@ -26,7 +35,7 @@ import sys
 
 import numpy as np
 import xarray as xr
-from scipy.stats import fisher_exact
+from scipy.stats import chi2, fisher_exact, theilslopes
 from statsmodels.stats.power import TTestIndPower
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -36,22 +45,85 @@ from results_schema.study_folder import Study  # noqa: E402
 
 WALLED = Study(os.path.join(HERE, "3d-wide"))
 GAMMAS = (0.3, 0.6)
-#: the Gamma of the binary criterion: the walled box's sliding onset, where its No-ring tilted in every seed
+#: the Gamma of the binary test: the walled box's sliding onset, where its No-ring leaned most
 CRITERION_GAMMA = 0.6
-#: R below this is upright (analysis/regime.py's tilt threshold), deg
+#: L below this is upright (analysis/regime.py's tilt threshold), deg
 UPRIGHT_DEG = 10.0
-#: the effects on the seed mean of R (deg) the power is printed for
-EFFECTS_DEG = (10.0, 15.0, 20.0, 25.0)
+#: the effects on the seed mean of L (deg) the power is printed for
+EFFECTS_DEG = (5.0, 10.0, 15.0)
 ALPHA, POWER = 0.05, 0.8
 #: the issue's floor for test 3, and what 3D runs cost here (docs/validation.md 7c)
 SEEDS = 6
+#: the shaking frequency of 3d-wide and of this campaign (Hz)
+FREQ = 5.0
+#: the window of the late trend of L (s): the last second, after ten cycles at full amplitude
+TREND_WINDOW = (2.0, 3.0)
+#: slack on the cycles' edges (s), far below the 5 ms record
+EDGE = 1e-9
 
 
-def walled_rotations():
-    """3d-wide's No-ring R per seed and Gamma (deg): an xarray (gamma, seed), NaN where not run."""
+def mean_axis(tilt_deg, azimuth_deg):
+    """The mean of the unit axes with these tilts and azimuths (deg): an array (x, y, z)."""
+    t, a = np.radians(tilt_deg), np.radians(azimuth_deg)
+    return np.array([np.mean(np.sin(t) * np.cos(a)), np.mean(np.sin(t) * np.sin(a)), np.mean(np.cos(t))])
+
+
+def lean(axis):
+    """(angle from vertical, its x component, its y component) of an axis, deg.
+
+    The components are the axis' angles from vertical projected on the x-z
+    plane (the shaking plane) and on the y-z plane (towards the y walls).
+    """
+    x, y, z = axis
+    return (math.degrees(math.atan2(math.hypot(x, y), z)), math.degrees(math.atan2(x, z)),
+            math.degrees(math.atan2(y, z)))
+
+
+def cycle_leans(time, tilt_deg, azimuth_deg, freq=FREQ):
+    """(cycle end times, leans) of every full cycle of a run's record: the :func:`lean` of each cycle's mean axis."""
+    ok = np.isfinite(time) & np.isfinite(tilt_deg) & np.isfinite(azimuth_deg)
+    time, tilt_deg, azimuth_deg = time[ok], tilt_deg[ok], azimuth_deg[ok]
+    if time.size == 0:
+        return np.array([]), []
+    period = 1.0 / freq
+    ends, leans = [], []
+    for k in range(1, int(math.floor((time[-1] + EDGE) / period)) + 1):
+        inside = (time > (k - 1) * period + EDGE) & (time <= k * period + EDGE)
+        if inside.sum() >= 2:
+            ends.append(k * period)
+            leans.append(lean(mean_axis(tilt_deg[inside], azimuth_deg[inside])))
+    return np.array(ends), leans
+
+
+def last_cycle_lean(time, tilt_deg, azimuth_deg, freq=FREQ):
+    """(L, L_x, L_y), deg: the lean of the axis averaged over the run's last full cycle."""
+    _, leans = cycle_leans(time, tilt_deg, azimuth_deg, freq)
+    return leans[-1] if leans else (np.nan, np.nan, np.nan)
+
+
+def lean_trend(time, tilt_deg, azimuth_deg, window=TREND_WINDOW, freq=FREQ):
+    """The Theil-Sen slope (deg/s) of the cycles' L whose cycle ends inside ``window`` (NaN below 3 cycles)."""
+    ends, leans = cycle_leans(time, tilt_deg, azimuth_deg, freq)
+    inside = (ends > window[0] + EDGE) & (ends <= window[1] + EDGE)
+    if inside.sum() < 3:
+        return np.nan
+    return float(theilslopes(np.array([v[0] for v in leans])[inside], ends[inside])[0])
+
+
+def walled_leans():
+    """3d-wide's No-ring per (gamma, seed) run: (L, L_x, L_y, trend of L) (deg, deg/s)."""
+    study = xr.open_dataset(WALLED.study_path)
     summary = xr.open_dataset(WALLED.summary_path)
-    r = summary["max_rotation"].where(summary["included"] == 1).sel(intruder="noring", gamma=list(GAMMAS))
-    return r.load()
+    out = {}
+    for g in GAMMAS:
+        for s in study["seed"].values:
+            if int(summary["included"].sel(intruder="noring", gamma=g, seed=s)) != 1:
+                continue
+            run = study.sel(intruder="noring", gamma=g, seed=s)
+            t, tilt, az = (run[v].values.astype(float) for v in ("time", "tilt", "tilt_azimuth"))
+            if np.isfinite(tilt).any():
+                out[(g, int(s))] = tuple(last_cycle_lean(t, tilt, az)) + (lean_trend(t, tilt, az),)
+    return out
 
 
 def mann_whitney_power(effect, spread, n):
@@ -61,32 +133,36 @@ def mann_whitney_power(effect, spread, n):
 
 
 def main(argv=None):
-    r = walled_rotations()
+    leans = walled_leans()
     for g in GAMMAS:
-        row = r.sel(gamma=g)
-        print("walled No-ring R at Gamma %g [deg]: %s" % (g, ", ".join(
-            "seed %d %.1f" % (int(s), v) for s, v in zip(row["seed"].values, row.values) if np.isfinite(v))))
-    seed_means = r.mean("gamma", skipna=False).dropna("seed")
+        seeds = sorted(s for (gg, s) in leans if gg == g)
+        print("walled No-ring at Gamma %g, L (L_x, L_y) [deg], trend of L over %g-%g s [deg/s]: %s" % (
+            g, TREND_WINDOW[0], TREND_WINDOW[1],
+            "; ".join("seed %d %.1f (%+.1f, %+.1f), %+.1f" % ((s,) + leans[(g, s)]) for s in seeds)))
+    both = sorted(s for s in {s for (_, s) in leans} if all((g, s) in leans for g in GAMMAS))
+    seed_means = np.array([np.mean([leans[(g, s)][0] for g in GAMMAS]) for s in both])
     sd = float(seed_means.std(ddof=1))
-    print("seed means over Gamma %s (seeds %s): %s; sd %.1f deg"
-          % ("/".join("%g" % g for g in GAMMAS), ",".join(str(int(s)) for s in seed_means["seed"].values),
-             ", ".join("%.1f" % v for v in seed_means.values), sd))
+    n = seed_means.size
+    lo, hi = (sd * math.sqrt((n - 1) / chi2.ppf(q, n - 1)) for q in (0.975, 0.025))
+    print("seed means of L over Gamma %s (seeds %s): %s; sd %.1f deg (95 %% interval %.0f-%.0f from %d seeds)"
+          % ("/".join("%g" % g for g in GAMMAS), ",".join(str(s) for s in both),
+             ", ".join("%.1f" % v for v in seed_means), sd, lo, hi, n))
     for effect in EFFECTS_DEG:
         n_t = TTestIndPower().solve_power(effect_size=effect / sd, alpha=ALPHA, power=POWER, alternative="larger")
         print("  a reduction of %g deg (d = %.2f): %.1f seeds per arm for power %g (Mann-Whitney); "
               "power with %d seeds: %.2f" % (effect, effect / sd, n_t / (3.0 / math.pi), POWER, SEEDS,
                                               mann_whitney_power(effect, sd, SEEDS)))
-    at = r.sel(gamma=CRITERION_GAMMA).dropna("seed")
-    upright = int((at < UPRIGHT_DEG).sum())
-    print("walled No-ring upright (R < %g deg) at Gamma %g: %d of %d seeds"
-          % (UPRIGHT_DEG, CRITERION_GAMMA, upright, at.size))
-    walled_n = SEEDS  # the walled arm at the campaign's end: 3d-wide's seeds and the new ones
-    for k in range(SEEDS + 1):
-        # the walled arm's upright fraction as 3d-wide's (0 of 4), carried to its 6 seeds
-        w_up = int(round(upright * walled_n / at.size))
-        p = fisher_exact([[k, SEEDS - k], [w_up, walled_n - w_up]], alternative="greater")[1]
-        print("  periodic upright %d of %d against walled %d of %d: one-sided Fisher p = %.4f"
-              % (k, SEEDS, w_up, walled_n, p))
+    at = [leans[(CRITERION_GAMMA, s)][0] for s in sorted(s for (g, s) in leans if g == CRITERION_GAMMA)]
+    upright = sum(v < UPRIGHT_DEG for v in at)
+    print("walled No-ring upright (L < %g deg) at Gamma %g: %d of %d seeds"
+          % (UPRIGHT_DEG, CRITERION_GAMMA, upright, len(at)))
+    for walled_up in range(upright, upright + 3):
+        row = ["%d: %.4f" % (k, fisher_exact([[k, SEEDS - k], [walled_up, SEEDS - walled_up]],
+                                             alternative="greater")[1]) for k in range(SEEDS + 1)]
+        print("  walled %d of %d upright; periodic upright k of %d, one-sided Fisher p: %s"
+              % (walled_up, SEEDS, SEEDS, ", ".join(row)))
+    print("Holm over the 2 primary tests: the smaller p must be below %.3f, the larger below %.3f"
+          % (ALPHA / 2, ALPHA))
     print("seeds: %d per arm (the issue's floor; 3D costs, docs/validation.md 7c)" % SEEDS)
     print("the smallest one-sided exact Mann-Whitney p with %d against %d seeds: 1/C(%d,%d) = %.5f"
           % (SEEDS, SEEDS, 2 * SEEDS, SEEDS, 1.0 / math.comb(2 * SEEDS, SEEDS)))
