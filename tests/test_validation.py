@@ -1027,3 +1027,104 @@ def test_base_roughness_numbers_in_the_docs_are_the_claims():
         assert source in claims, source
         for text in quoted:
             assert text in docs, text
+
+
+#: issue 26's tests 4 and 5, pre-registered with a power script each: (study, power script, the arms' control)
+PREREGISTERED = [("size-ratio", "size_ratio_power.py", dict(grain_diameter=0.004)),
+                 ("friction-yield", "friction_yield_power.py", dict(friction=0.3, intruder_friction=-1.0))]
+
+
+def _preregistered_sweep(name):
+    from orchestrator.sweep_spec import load_sweep_file
+    return load_sweep_file(os.path.join(VALIDATION, name + ".toml"))
+
+
+def _run_length_gammas():
+    import tomllib
+    with open(os.path.join(VALIDATION, "run-length.toml"), "rb") as f:
+        return sorted(float(g) for g in tomllib.load(f)["product"]["gamma"])
+
+
+@pytest.mark.parametrize("name, script, control", PREREGISTERED, ids=[p[0] for p in PREREGISTERED])
+def test_preregistered_seeds_are_the_power_calculations(name, script, control):
+    """hypotheses.md quotes every line its power script prints and fixes the seeds it chooses; the sweep file
+    runs every arm, intruder and Gamma at exactly seeds 1..N, at run-length's two Gamma and one duration."""
+    import re
+    out = subprocess.run([sys.executable, os.path.join(VALIDATION, script), "--no-monte-carlo"],
+                         capture_output=True, text=True, check=True, cwd=REPO).stdout
+    seeds = int(re.search(r"^seeds: (\d+) per arm", out, re.M).group(1))
+    with open(os.path.join(VALIDATION, name, "hypotheses.md"), encoding="utf-8") as f:
+        hypotheses = f.read()
+    for line in out.splitlines():
+        assert line in hypotheses, line
+    assert "**%d seeds** per arm" % seeds in hypotheses
+    assert "The design is fixed at %d seeds." % seeds in hypotheses
+    cells = {}
+    for record in _preregistered_sweep(name).records:
+        p = dict(record.params)
+        seed = p.pop("seed")
+        cells.setdefault(json.dumps(p, sort_keys=True), set()).add(seed)
+    assert all(s == set(range(1, seeds + 1)) for s in cells.values()), cells.values()
+    params = [json.loads(k) for k in cells]
+    assert sorted(set(p["gamma"] for p in params)) == _run_length_gammas()
+    assert set(p["intruder"] for p in params) == {"noring", "ring"}
+    assert len(set(p["duration"] for p in params)) == 1
+    arms = set(json.dumps(dict((k, v) for k, v in p.items() if k not in ("intruder", "gamma")), sort_keys=True)
+               for p in params)
+    assert len(cells) == len(arms) * 2 * 2
+
+
+@pytest.mark.parametrize("name, script, control", PREREGISTERED, ids=[p[0] for p in PREREGISTERED])
+def test_preregistered_arms_change_one_thing(name, script, control):
+    """Each arm differs from its control run (the same intruder, Gamma and seed) in its one change only: the
+    grains' size and number at the same estimated depth, with the same intruder body (size-ratio), or one
+    friction, the intruder's held where the bed's changes (friction-yield).  The control arm is one set of
+    runs for both campaigns, and at the placeholder's 10 s it holds run-length's runs."""
+    sys.path.insert(0, os.path.join(REPO, "yade_scripts"))
+    try:
+        import intruder_geometry as G
+    finally:
+        sys.path.remove(os.path.join(REPO, "yade_scripts"))
+    records = _preregistered_sweep(name).records
+
+    def is_control(p):
+        return all(p[k] == v for k, v in control.items())
+
+    controls = dict(((r.params["intruder"], r.params["gamma"], r.params["seed"]), r.params)
+                    for r in records if is_control(r.params))
+    assert len(controls) * 2 < len(records)
+
+    def body(p):
+        shape = G.square(p["intruder_diameter"], p["intruder_height"], p["grain_diameter"],
+                         p["grain_diameter"] * p["member_diameter_ratio"] / 2.0, ring=p["intruder"] == "ring",
+                         ring_height_ratio=p["ring_height_ratio"], ring_thickness_ratio=p["ring_thickness_ratio"],
+                         smooth=p["intruder_surface"] == "smooth")
+        return np.array([b for box in shape.boxes for b in box]), shape.bottom, shape.volume / p["grain_diameter"]
+
+    for r in records:
+        p = r.params
+        c = controls[(p["intruder"], p["gamma"], p["seed"])]
+        changed = set(k for k in p if p[k] != c[k])
+        if name == "size-ratio":
+            assert changed <= {"grain_diameter", "n_grains", "member_diameter_ratio"}, changed
+            assert P.estimated_bed_height(p) == pytest.approx(P.estimated_bed_height(c), rel=1e-12)
+            boxes, bottom, area = body(p)
+            boxes_c, bottom_c, area_c = body(c)
+            np.testing.assert_allclose(boxes, boxes_c, rtol=0, atol=1e-12)
+            assert bottom == pytest.approx(bottom_c, abs=1e-12) and area == pytest.approx(area_c, rel=1e-12)
+        else:
+            assert changed in (set(), {"intruder_friction"}, {"friction", "intruder_friction"}), changed
+            if "friction" in changed:  # the bed's friction: the intruder's contacts keep the control's
+                assert p["intruder_friction"] == c["friction"]
+    if name == "size-ratio":
+        ratios = sorted(set(round(r.params["intruder_diameter"] / r.params["grain_diameter"], 9) for r in records))
+        assert ratios == [10.0, 14.0, 20.0]
+    ids = dict((n, set(r.run_id for r in _preregistered_sweep(n).records
+                       if all(r.params[k] == v for k, v in c.items())))
+               for n, _, c in PREREGISTERED)
+    # the D/d = 10 arm and friction-yield's control: the same runs (the smaller seed list inside the larger)
+    shared = ids["size-ratio"] & ids["friction-yield"]
+    assert shared == min(ids.values(), key=len)
+    run_length = set(r.run_id for r in _preregistered_sweep("run-length").records)
+    if all(r.params["duration"] == 10.0 for r in records):
+        assert run_length <= shared
