@@ -7,7 +7,7 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 PRESET ?= quick
 OUT ?= results/$(PRESET)
 
-.PHONY: setup yade venv run test chaos bench clean
+.PHONY: setup yade venv run test chaos cluster-test bench clean
 
 setup: yade venv
 
@@ -39,6 +39,16 @@ test: setup
 # kill trials: a sweep killed at random and resumed ends as a clean one (tests/chaos.py)
 chaos: setup
 	$(PYTHON) tests/chaos.py --trials 12 --runs 40
+
+# the Dask executor on a real Slurm (tests/test_slurm_cluster.py): a one-node Slurm on 127.0.0.1
+# (cluster/slurm_local.sh, which apt-gets slurm-wlm and munge when absent), the tests, and the
+# Slurm stopped again whatever they did
+SLURM_STATE ?= /tmp/sinktilt-slurm
+cluster-test: setup
+	@$(PYTHON) -c 'import dask_jobqueue' 2>/dev/null || $(PYTHON) -m pip install -q -e '.[test,cluster]'
+	@export SINKTILT_SLURM_DIR=$(SLURM_STATE) SLURM_CONF=$(SLURM_STATE)/slurm.conf; \
+	trap 'cluster/slurm_local.sh down' EXIT; trap 'exit 130' INT TERM; \
+	cluster/slurm_local.sh up && $(PYTHON) -m pytest -q --durations=5 --slurm tests/test_slurm_cluster.py
 
 bench: setup
 	$(PYTHON) bench/run_all.py

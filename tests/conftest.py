@@ -5,6 +5,10 @@ YADE on the ``smoke`` preset (4 tiny quasi-2D runs, well under a minute on
 2 cores) and returns the study directory holding ``study.nc``.  Tests that
 change a store work on a copy (``store_copy``); the shared one stays as made.
 A machine without ``yade`` fails these tests: it is not a reason to skip.
+
+Tests marked ``slurm`` need the one-node Slurm that ``make cluster-test``
+starts (``cluster/slurm_local.sh``): without ``--slurm`` they are skipped,
+saying so; with it (as that target runs them) a missing Slurm fails them.
 """
 
 import json
@@ -31,6 +35,21 @@ class Completed(object):
 
     def __repr__(self):
         return "run.py %s -> %s in %.1f s\n%s" % (" ".join(self.argv), self.returncode, self.wall, self.output)
+
+
+def pytest_addoption(parser):
+    parser.addoption("--slurm", action="store_true", default=False,
+                     help="run the tests marked slurm, on the Slurm of cluster/slurm_local.sh (make cluster-test)")
+
+
+def pytest_collection_modifyitems(config, items):
+    if config.getoption("--slurm"):
+        return
+    # make test runs on machines without Slurm: those tests have a target of their own
+    skip = pytest.mark.skip(reason="needs the one-node Slurm: run by `make cluster-test` (pytest --slurm)")
+    for item in items:
+        if "slurm" in item.keywords:
+            item.add_marker(skip)
 
 
 def run_py(*argv, env=None, timeout=600, cwd=None):
