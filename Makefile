@@ -48,7 +48,7 @@ cluster-test: setup
 	@$(PYTHON) -c 'import dask_jobqueue' 2>/dev/null || $(PYTHON) -m pip install -q -e '.[test,cluster]'
 	@export SINKTILT_SLURM_DIR=$(SLURM_STATE) SLURM_CONF=$(SLURM_STATE)/slurm.conf; \
 	trap 'cluster/slurm_local.sh down' EXIT; trap 'exit 130' INT TERM; \
-	cluster/slurm_local.sh up && $(PYTHON) -m pytest -q --durations=5 --slurm tests/test_slurm_cluster.py
+	cluster/slurm_local.sh up && $(PYTHON) -m pytest -q -s --durations=5 --slurm tests/test_slurm_cluster.py
 
 bench: setup
 	$(PYTHON) bench/run_all.py

@@ -197,7 +197,7 @@ status() {
     if alive "$pidfile"; then say "$name runs (pid $(cat "$pidfile"))"; else say "$name does not run"; ok=1; fi
   done
   if [ $ok = 0 ]; then
-    SLURM_CONF=$CONF sinfo -N -o "%N %t %c CPUs %m MB" | sed 's/^/slurm_local: /'
+    SLURM_CONF=$CONF sinfo -h -N -o "node %N: %t, %c CPUs, %m MB" | sed 's/^/slurm_local: /'
     case "$(node_state)" in idle*|mix*|alloc*) ;; *) ok=1 ;; esac
   fi
   return $ok

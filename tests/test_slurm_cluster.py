@@ -77,7 +77,8 @@ def slurm_problem():
                 "eval \"$(cluster/slurm_local.sh env)\"" % os.environ.get("SLURM_CONF"))
     done = subprocess.run(["sinfo", "-h", "-o", "%t"], capture_output=True, text=True, timeout=60)
     states = done.stdout.split()
-    if done.returncode != 0 or not any(s.startswith(("idle", "mix", "alloc")) for s in states):
+    # 'comp': the jobs of an earlier test are still completing; the node takes new ones after
+    if done.returncode != 0 or not any(s.startswith(("idle", "mix", "alloc", "comp")) for s in states):
         return ("no Slurm node takes jobs (sinfo: %s %s): start it with cluster/slurm_local.sh up"
                 % (done.stdout.strip(), done.stderr.strip()))
     return ""
@@ -118,8 +119,11 @@ def slurm_cluster(tmp_path):
         yield cluster, client
     finally:
         client.close()
-        cluster.close()
-        # nothing of ours left in the queue (SLURMCluster.close scancels its jobs)
+        cluster.close()  # scancels its jobs
+        # their cores free again before the next test asks for jobs (KillWait is 5 s in slurm_local.sh)
+        deadline = time.time() + 60
+        while set(queued_jobs()) - before and time.time() < deadline:
+            time.sleep(1)
         mine = set(queued_jobs()) - before
         if mine:
             subprocess.run(["scancel"] + sorted(mine))

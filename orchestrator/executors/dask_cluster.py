@@ -6,6 +6,16 @@ system (the study directory and the repository) and have ``yade`` on PATH.
 Without an address a LocalCluster of ``jobs`` single-threaded worker
 processes is started.  Results are taken as each run finishes
 (``as_completed``), and workers report each start through a Dask event topic.
+
+A worker lost mid-run (its Slurm job cancelled, past its walltime,
+preempted) takes its YADE run down with it: Slurm signals the job's whole
+process tree, and ``setpriv --pdeathsig`` (:func:`orchestrator.runner.guarded`)
+covers a worker killed alone.  The scheduler gives the lost task to another
+worker, up to ``distributed.scheduler.allowed-failures`` times (3), after
+which its ``KilledWorker`` is recorded as a failed run.  The run's first
+start stays its ``start`` entry in the journal and the attempt that made its
+file is its ``end`` (whose ``start`` says when that attempt began), so each
+run still ends once (``tests/test_slurm_cluster.py`` cancels a job mid-run).
 """
 
 import socket
