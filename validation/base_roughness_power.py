@@ -22,12 +22,12 @@ import sys
 
 import numpy as np
 import xarray as xr
-from statsmodels.stats.power import TTestPower
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
 from results_schema.study_folder import Study  # noqa: E402
+from rank_power import seeds_paired  # noqa: E402  (validation/, beside this script)
 
 PAPER2D = Study(os.path.join(HERE, "paper2d")).summary_path
 #: the campaign's Gamma values (validation/base-roughness.toml)
@@ -47,9 +47,8 @@ def seed_means(summary, intruder):
 
 
 def seeds_needed(effect, spread):
-    """Seeds for a one-sided paired Wilcoxon test to find ``effect`` with the paired spread ``spread``."""
-    n_t = TTestPower().solve_power(effect_size=effect / spread, alpha=ALPHA, power=POWER, alternative="larger")
-    return n_t, n_t / (3.0 / math.pi)
+    """Seeds for a one-sided one-sample Wilcoxon test to find ``effect`` with spread ``spread`` (t, rank)."""
+    return seeds_paired(effect, spread, ALPHA, POWER)
 
 
 def main(argv=None):

@@ -47,11 +47,11 @@ import sys
 import numpy as np
 import xarray as xr
 from scipy import stats
-from statsmodels.stats.power import TTestIndPower, TTestPower
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
+import rank_power  # noqa: E402  (validation/, beside this script)
 from size_ratio_power import BASE_ROUGHNESS, SMOOTH, campaign_gammas, seed_values  # noqa: E402  (beside it)
 
 ROUGH = "intruder_surface=rough"
@@ -64,19 +64,16 @@ FAMILY = 2
 MIN_SEEDS = 5
 MC_REPS = 4000
 MC_SEED = 26
-ARE = 3.0 / math.pi
 
 
 def seeds_paired(effect, spread, alpha):
     """(t, rank) seeds of a one-sided paired test to find ``effect`` with a paired spread ``spread``."""
-    n_t = TTestPower().solve_power(effect_size=effect / spread, alpha=alpha, power=POWER, alternative="larger")
-    return n_t, n_t / ARE
+    return rank_power.seeds_paired(effect, spread, alpha, POWER)
 
 
 def seeds_unpaired(effect, spread, alpha):
     """(t, rank) seeds per arm of a one-sided two-sample test to find ``effect`` with an arm's spread ``spread``."""
-    n_t = TTestIndPower().solve_power(effect_size=effect / spread, alpha=alpha, power=POWER, alternative="larger")
-    return n_t, n_t / ARE
+    return rank_power.seeds_unpaired(effect, spread, alpha, POWER)
 
 
 def power_mc(n, paired_spread, arm_spread, effect, alpha, reps=MC_REPS, seed=MC_SEED):

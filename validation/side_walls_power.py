@@ -36,12 +36,12 @@ import sys
 import numpy as np
 import xarray as xr
 from scipy.stats import chi2, fisher_exact, theilslopes
-from statsmodels.stats.power import TTestIndPower
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
 from results_schema.study_folder import Study  # noqa: E402
+from rank_power import seeds_unpaired, unpaired_power  # noqa: E402  (validation/, beside this script)
 
 WALLED = Study(os.path.join(HERE, "3d-wide"))
 GAMMAS = (0.3, 0.6)
@@ -126,12 +126,6 @@ def walled_leans():
     return out
 
 
-def mann_whitney_power(effect, spread, n):
-    """Power of a one-sided Mann-Whitney U with ``n`` seeds per arm (the t test's at n x 3/pi)."""
-    return TTestIndPower().power(effect_size=effect / spread, nobs1=n * 3.0 / math.pi, alpha=ALPHA,
-                                 ratio=1.0, alternative="larger")
-
-
 def main(argv=None):
     leans = walled_leans()
     for g in GAMMAS:
@@ -148,10 +142,10 @@ def main(argv=None):
           % ("/".join("%g" % g for g in GAMMAS), ",".join(str(s) for s in both),
              ", ".join("%.1f" % v for v in seed_means), sd, lo, hi, n))
     for effect in EFFECTS_DEG:
-        n_t = TTestIndPower().solve_power(effect_size=effect / sd, alpha=ALPHA, power=POWER, alternative="larger")
+        _, n_rank = seeds_unpaired(effect, sd, ALPHA, POWER)
         print("  a reduction of %g deg (d = %.2f): %.1f seeds per arm for power %g (Mann-Whitney); "
-              "power with %d seeds: %.2f" % (effect, effect / sd, n_t / (3.0 / math.pi), POWER, SEEDS,
-                                              mann_whitney_power(effect, sd, SEEDS)))
+              "power with %d seeds: %.2f" % (effect, effect / sd, n_rank, POWER, SEEDS,
+                                              unpaired_power(effect, sd, SEEDS, ALPHA)))
     at = [leans[(CRITERION_GAMMA, s)][0] for s in sorted(s for (g, s) in leans if g == CRITERION_GAMMA)]
     upright = sum(v < UPRIGHT_DEG for v in at)
     print("walled No-ring upright (L < %g deg) at Gamma %g: %d of %d seeds"

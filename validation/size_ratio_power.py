@@ -42,12 +42,12 @@ import tomllib
 import numpy as np
 import xarray as xr
 from scipy import stats
-from statsmodels.stats.power import TTestIndPower, TTestPower
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
 from results_schema.study_folder import Study  # noqa: E402
+from rank_power import seeds_paired, seeds_unpaired  # noqa: E402  (validation/, beside this script)
 
 BASE_ROUGHNESS = Study(os.path.join(HERE, "base-roughness"))
 RUN_LENGTH_SWEEP = os.path.join(HERE, "run-length.toml")
@@ -113,16 +113,13 @@ def main(argv=None):
     print("  Ring    %s: median %.1f, sd %.2f" % (" ".join("%.1f" % v for v in ring), np.median(ring),
                                                   ring.std(ddof=1)))
     sd = noring.std(ddof=1)
-    n_t = TTestIndPower().solve_power(effect_size=EFFECT_DEG / sd, alpha=alpha, power=POWER, alternative="larger")
-    n_w = n_t / (3.0 / math.pi)
+    n_t, n_w = seeds_unpaired(EFFECT_DEG, sd, alpha, POWER)
     print("D1 (the No-ring's R falls with D/d, %g deg from D/d %d to %d, linear in ln D/d; unpaired arms, sd %.2f, "
           "d = %.2f):" % (EFFECT_DEG, SIZE_RATIOS[0], SIZE_RATIOS[-1], sd, EFFECT_DEG / sd))
     print("  one-sided alpha %g / %d = %.3g, power %g: two-sample t %.1f seeds per arm, rank trend (ARE 3/pi) %.1f"
           % (ALPHA, FAMILY, alpha, POWER, n_t, n_w))
     contrast = ring - noring
-    n_t2 = TTestPower().solve_power(effect_size=contrast.mean() / contrast.std(ddof=1), alpha=alpha, power=POWER,
-                                    alternative="larger")
-    n_w2 = n_t2 / (3.0 / math.pi)
+    n_t2, n_w2 = seeds_paired(contrast.mean(), contrast.std(ddof=1), alpha, POWER)
     print("D2 (Ring above No-ring at D/d %d, paired by seed; as on the smooth base at D/d %d: %.1f +- %.1f deg): "
           "paired t %.1f, Wilcoxon %.1f seeds" % (SIZE_RATIOS[-1], SIZE_RATIOS[0], contrast.mean(),
                                                   contrast.std(ddof=1), n_t2, n_w2))
