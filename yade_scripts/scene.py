@@ -269,10 +269,8 @@ def wrap_y(y):
     """
     if not O.periodic:
         return y
-    import numpy as np
-    period = O.cell.size[1]
-    wrapped = np.mod(y, period)
-    return float(wrapped) if np.ndim(wrapped) == 0 else wrapped
+    from results_schema.periodic import wrap
+    return wrap(y, O.cell.size[1])
 
 
 def make_engines(record, damping, verlet_distance=None, timestep_fraction=None):
@@ -517,14 +515,14 @@ def _sphere_slab_volume(r, z, z_lo, z_hi):
 
 def local_surface(ids, x, y, half_width, half_depth):
     """Highest grain top (m) within the intruder's footprint around (x, y), across a periodic cell's y boundary."""
+    from results_schema.periodic import nearest_image
     period = O.cell.size[1] if O.periodic else 0.0
     best = 0.0
     for i in ids:
         b = O.bodies[i]
         p, r = b.state.pos, b.shape.radius
-        dy = p[1] - y
-        if period:  # the nearest image: a grain that crossed the boundary is still beside the intruder
-            dy -= period * round(dy / period)
+        # the nearest image: a grain that crossed the boundary is still beside the intruder
+        dy = nearest_image(p[1] - y, period)
         if abs(p[0] - x) <= half_width + r and abs(dy) <= half_depth + r:
             best = max(best, p[2] + r)
     return best

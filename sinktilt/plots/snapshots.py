@@ -21,6 +21,7 @@ from matplotlib import cm, colors
 from matplotlib.collections import EllipseCollection, PolyCollection
 
 from results_schema.parameters import PERIODIC_Y, TWO_D_GEOMETRIES
+from results_schema.periodic import nearest_image
 
 from . import data, intruder_outline, style
 
@@ -116,10 +117,8 @@ def section(pos, rad, grains, geometry, y_mid, period=None):
     if geometry in TWO_D_GEOMETRIES or not np.isfinite(y_mid):
         return grains
     d = 2.0 * float(np.median(rad[grains])) if grains.any() else 0.0
-    dy = pos[:, 1] - y_mid
-    if period:
-        # the nearest image: grains just across the periodic boundary are beside the intruder
-        dy = dy - period * np.round(dy / period)
+    # the nearest image: grains just across the periodic boundary are beside the intruder
+    dy = nearest_image(pos[:, 1] - y_mid, period)
     return grains & (np.abs(dy) < d)
 
 
