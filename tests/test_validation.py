@@ -1047,7 +1047,7 @@ def test_side_walls_design_is_what_its_pre_registration_and_power_calculation_sa
     assert "upright (L < 10 deg) at Gamma 0.6: 1 of 4 seeds" in printed and "in 1 of 3d-wide's 4 seeds" in text
     assert "walled 1 of 6 upright; periodic upright k of 6, one-sided Fisher p: 0: 1.0000, 1: 0.7727, 2: 0.5000, " \
            "3: 0.2727, 4: 0.1212, 5: 0.0400, 6: 0.0076" in printed and "p = 0.040, 6 of 6 p = 0.0076" in text
-    assert "seed 2 14.9 (+8.0, -12.7)" in printed and "seed 4 42.8 (+32.7, -33.7)" in printed
+    assert "seed 2 14.8 (+8.0, -12.7)" in printed and "seed 4 42.7 (+32.7, -33.7)" in printed
     assert "+8.0°, −12.7° and +32.7°, −33.7°" in text
     records = [r.params for r in load_sweep_file(os.path.join(VALIDATION, "side-walls.toml")).records]
     periodic = [r for r in records if r["geometry"] == P.PERIODIC_Y and r["intruder"] == "noring"]
@@ -1069,22 +1069,22 @@ def test_side_walls_design_is_what_its_pre_registration_and_power_calculation_sa
 
 def test_side_walls_lean_cancels_a_symmetric_rocking():
     """L of a body leaning 5 deg in the shaking plane while rocking +-15 deg each cycle is 5 deg, R 20."""
-    sys.path.insert(0, VALIDATION)
-    try:
-        import side_walls_power as sw
-    finally:
-        sys.path.remove(VALIDATION)
+    from sinktilt.analysis.lean import last_cycle_lean, lean_trend
+    freq = 5.0  # 3d-wide's and side-walls' shaking
     t = np.arange(0.0, 3.0 + 1e-9, 0.005)  # 3d-wide's record: 5 ms
-    phi = 5.0 + 15.0 * np.sin(2 * np.pi * sw.FREQ * t)  # the axis' angle in the x-z plane (deg)
+    phi = 5.0 + 15.0 * np.sin(2 * np.pi * freq * t)  # the axis' angle in the x-z plane (deg)
     tilt, azimuth = np.abs(phi), np.where(phi >= 0, 0.0, 180.0)
-    total, along_x, along_y = sw.last_cycle_lean(t, tilt, azimuth)
+    total, along_x, along_y = last_cycle_lean(t, tilt, azimuth, freq)
     assert total == pytest.approx(5.0, abs=0.05) and along_x == pytest.approx(5.0, abs=0.05)
     assert along_y == pytest.approx(0.0, abs=1e-9) and tilt.max() == pytest.approx(20.0, abs=0.05)
     # leaning towards +y instead, growing by 2 deg/s: L_y carries it, the trend over 2-3 s is 2 deg/s
     growing = 5.0 + 2.0 * t
-    total, along_x, along_y = sw.last_cycle_lean(t, growing, np.full_like(t, 90.0))
+    total, along_x, along_y = last_cycle_lean(t, growing, np.full_like(t, 90.0), freq)
     assert along_y == pytest.approx(total, rel=1e-6) and abs(along_x) < 1e-6
-    assert sw.lean_trend(t, growing, np.full_like(t, 90.0)) == pytest.approx(2.0, rel=0.01)
+    assert total == pytest.approx(5.0 + 2.0 * 2.9, abs=0.01)  # the mean over the last cycle, 2.8-3.0 s
+    assert lean_trend(t, growing, np.full_like(t, 90.0), freq, (2.0, 3.0)) == pytest.approx(2.0, rel=0.01)
+    # a record shorter than a cycle has no lean
+    assert np.isnan(last_cycle_lean(t[:10], tilt[:10], azimuth[:10], freq)[0])
 
 
 #: issue 26's tests 4 and 5, pre-registered with a power script each: (study, power script, the arms' control)

@@ -10,7 +10,7 @@ Different geometries do not share a bed, so the arms are independent
 samples of seeds; a seed's value is its mean over the two Gamma of L, and
 the test is a one-sided Mann-Whitney U over seeds.
 
-**L, the lean** (:func:`last_cycle_lean`): the angle from vertical of the
+**L, the lean** (:func:`sinktilt.analysis.lean.last_cycle_lean`): the angle from vertical of the
 intruder's axis averaged over the last full cycle of the run (raw, not
 folded).  Not R, the largest rotation: in 3D the flat cylinder rocks in
 the shaking plane within every cycle by 10-20 deg at Gamma 0.6, so R stays
@@ -35,13 +35,14 @@ import sys
 
 import numpy as np
 import xarray as xr
-from scipy.stats import chi2, fisher_exact, theilslopes
+from scipy.stats import chi2, fisher_exact
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
 from results_schema.study_folder import Study  # noqa: E402
 from rank_power import seeds_unpaired, unpaired_power  # noqa: E402  (validation/, beside this script)
+from sinktilt.analysis.lean import last_cycle_lean, lean_trend  # noqa: E402
 
 WALLED = Study(os.path.join(HERE, "3d-wide"))
 GAMMAS = (0.3, 0.6)
@@ -58,56 +59,6 @@ SEEDS = 6
 FREQ = 5.0
 #: the window of the late trend of L (s): the last second, after ten cycles at full amplitude
 TREND_WINDOW = (2.0, 3.0)
-#: slack on the cycles' edges (s), far below the 5 ms record
-EDGE = 1e-9
-
-
-def mean_axis(tilt_deg, azimuth_deg):
-    """The mean of the unit axes with these tilts and azimuths (deg): an array (x, y, z)."""
-    t, a = np.radians(tilt_deg), np.radians(azimuth_deg)
-    return np.array([np.mean(np.sin(t) * np.cos(a)), np.mean(np.sin(t) * np.sin(a)), np.mean(np.cos(t))])
-
-
-def lean(axis):
-    """(angle from vertical, its x component, its y component) of an axis, deg.
-
-    The components are the axis' angles from vertical projected on the x-z
-    plane (the shaking plane) and on the y-z plane (towards the y walls).
-    """
-    x, y, z = axis
-    return (math.degrees(math.atan2(math.hypot(x, y), z)), math.degrees(math.atan2(x, z)),
-            math.degrees(math.atan2(y, z)))
-
-
-def cycle_leans(time, tilt_deg, azimuth_deg, freq=FREQ):
-    """(cycle end times, leans) of every full cycle of a run's record: the :func:`lean` of each cycle's mean axis."""
-    ok = np.isfinite(time) & np.isfinite(tilt_deg) & np.isfinite(azimuth_deg)
-    time, tilt_deg, azimuth_deg = time[ok], tilt_deg[ok], azimuth_deg[ok]
-    if time.size == 0:
-        return np.array([]), []
-    period = 1.0 / freq
-    ends, leans = [], []
-    for k in range(1, int(math.floor((time[-1] + EDGE) / period)) + 1):
-        inside = (time > (k - 1) * period + EDGE) & (time <= k * period + EDGE)
-        if inside.sum() >= 2:
-            ends.append(k * period)
-            leans.append(lean(mean_axis(tilt_deg[inside], azimuth_deg[inside])))
-    return np.array(ends), leans
-
-
-def last_cycle_lean(time, tilt_deg, azimuth_deg, freq=FREQ):
-    """(L, L_x, L_y), deg: the lean of the axis averaged over the run's last full cycle."""
-    _, leans = cycle_leans(time, tilt_deg, azimuth_deg, freq)
-    return leans[-1] if leans else (np.nan, np.nan, np.nan)
-
-
-def lean_trend(time, tilt_deg, azimuth_deg, window=TREND_WINDOW, freq=FREQ):
-    """The Theil-Sen slope (deg/s) of the cycles' L whose cycle ends inside ``window`` (NaN below 3 cycles)."""
-    ends, leans = cycle_leans(time, tilt_deg, azimuth_deg, freq)
-    inside = (ends > window[0] + EDGE) & (ends <= window[1] + EDGE)
-    if inside.sum() < 3:
-        return np.nan
-    return float(theilslopes(np.array([v[0] for v in leans])[inside], ends[inside])[0])
 
 
 def walled_leans():
@@ -122,7 +73,7 @@ def walled_leans():
             run = study.sel(intruder="noring", gamma=g, seed=s)
             t, tilt, az = (run[v].values.astype(float) for v in ("time", "tilt", "tilt_azimuth"))
             if np.isfinite(tilt).any():
-                out[(g, int(s))] = tuple(last_cycle_lean(t, tilt, az)) + (lean_trend(t, tilt, az),)
+                out[(g, int(s))] = tuple(last_cycle_lean(t, tilt, az, FREQ)) + (lean_trend(t, tilt, az, FREQ, TREND_WINDOW),)
     return out
 
 
