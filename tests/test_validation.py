@@ -929,6 +929,49 @@ def test_the_archive_matches_its_manifest():
     assert manifest.problems() == []
 
 
+def test_every_archived_store_file_carries_the_provenance_contract(tmp_path):
+    """Every validation/*/study.nc and summary.nc: history, source, the paper's own title, no machine path (issue 29).
+
+    validation/migrate_attrs.py brought the older archives there; its rewrite is checked on a copy to
+    touch only the global attributes, and to change nothing when run again.
+    """
+    import json
+    import netCDF4
+    import shutil
+    from results_schema import cf
+    sys.path.insert(0, VALIDATION)
+    import migrate_attrs
+    files = migrate_attrs.archived_files()
+    assert len(files) >= 50
+    for path in files:
+        with netCDF4.Dataset(path) as ds:
+            attrs = {k: ds.getncattr(k) for k in ds.ncattrs()}
+        assert attrs.get("history") and attrs.get("source") and attrs.get("references") == cf.REFERENCES, path
+        assert attrs.get("Conventions") == cf.CONVENTIONS, path
+        if "sweep" in attrs:
+            assert not os.path.isabs(json.loads(attrs["sweep"])["source"] or ""), path
+        assert migrate_attrs.wanted_attrs(attrs, "now") is None, path
+    # the rewrite itself, on a copy of a file that lacks everything: only the global attributes change
+    old = tmp_path / "study.nc"
+    shutil.copy(os.path.join(VALIDATION, "sensitivity", "study.nc"), old)
+    with netCDF4.Dataset(old, "a") as ds:
+        for key in ("history", "source", "references"):
+            ds.delncattr(key)
+        sweep = json.loads(ds.getncattr("sweep"))
+        ds.setncattr("sweep", json.dumps(dict(sweep, source="/home/someone/sinktilt/validation/sensitivity.toml")))
+    with xr.open_dataset(old) as ds:
+        before = ds.load()
+    assert migrate_attrs.migrate(str(old), "2026-01-01T00:00:00Z") is True
+    with xr.open_dataset(old) as ds:
+        after = ds.load()
+    assert set(after.variables) == set(before.variables)
+    for name in before.variables:
+        assert after[name].identical(before[name]), name
+    assert json.loads(after.attrs["sweep"])["source"] == "validation/sensitivity.toml"
+    assert after.attrs["history"].startswith("2026-01-01T00:00:00Z: validation/migrate_attrs.py")
+    assert migrate_attrs.migrate(str(old), "2026-01-02T00:00:00Z") is False
+
+
 def _synthetic_run_length_study(rotation_of_t, duration=10.0):
     """A study.nc/summary.nc pair shaped as run-length's, with ``rotation_of_t(t)`` (deg) as every run's tilt."""
     t = np.round(np.arange(0.0, duration + 1e-9, 0.005), 6)
