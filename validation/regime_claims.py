@@ -37,6 +37,7 @@ sys.path.insert(0, HERE)
 from convergence_table import interval  # noqa: E402
 
 from sinktilt.analysis import regime_map, tilt_onset  # noqa: E402
+from sinktilt.analysis.regime_prediction import BASELINES  # noqa: E402
 from sinktilt.analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
 from sinktilt.plots.regime_map import MODEL_NAMES, foundation_label, gamma_slide_of, map_and_model, shares  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
@@ -256,18 +257,6 @@ def print_model(rows, model, slide, width, member, variant_rows=None):
         print("    H/W %-4g %-26s Gamma %-5g DEM %-13s (%d/%d tilted, %d toppled)  model %s"
               % (r["aspect"], foundation_label(r["feet"]), r["gamma"], r["regime"], r["tilted"], r["seeds"],
                  r["toppled"], said))
-
-
-#: rules without a free parameter to score the model against, each (name, tilted?, toppled?) of
-#: (block, gamma, depth, gamma_s): the share of cells each gets right says what the model's one parameter buys
-BASELINES = (
-    ("nothing tilts", lambda b, g, d, s: False, lambda b, g, d, s: False),
-    ("every body tilts from Gamma_s on, none topples", lambda b, g, d, s: g >= s, lambda b, g, d, s: False),
-    ("a footed body tilts from Gamma_s on, a flat base never, none topples (the model's step 2 alone)",
-     lambda b, g, d, s: g >= s and b.footed, lambda b, g, d, s: False),
-    ("a body topples when it floats unstable at its immersion, at any Gamma (the floating diagnostic)",
-     lambda b, g, d, s: tilt_onset.floating_unstable(b, d), lambda b, g, d, s: tilt_onset.floating_unstable(b, d)),
-)
 
 
 def print_baselines(rows, models, width, member, slide):

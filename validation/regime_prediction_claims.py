@@ -33,8 +33,8 @@ sys.path.insert(0, os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 
 from sinktilt.analysis import predicted_immersion, regime_map  # noqa: E402
+from sinktilt.analysis.regime_prediction import BASELINES  # noqa: E402
 from sinktilt.plots.regime_map import MODEL_NAMES, gamma_slide_of, shares  # noqa: E402
-from regime_claims import BASELINES  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 
 STUDY = os.path.join(HERE, "regime")
