@@ -175,10 +175,17 @@ def fit(runs):
     if len(gammas) < 3:
         raise ValueError("fit: %d Gamma values among the runs; the predictor needs at least 3" % len(gammas))
     deepest = max(float(np.max(r.mean)) for r in runs)
+    # seeds of one Gamma whose records cover the same cycles (none toppled) share their prediction:
+    # computed once for them, by the very call each would make (so the fit is the same to the bit)
+    distinct = OrderedDict()
+    for r in runs:
+        distinct.setdefault((r.gamma, r.ramp_time, r.freq, r.mid.tobytes()), r)
+    keys = [(r.gamma, r.ramp_time, r.freq, r.mid.tobytes()) for r in runs]
 
     def residuals(x):
         k = _unpack(x)
-        return np.concatenate([predict_cycles(r, k) - r.mean for r in runs])
+        cycles = dict((key, predict_cycles(r, k)) for key, r in distinct.items())
+        return np.concatenate([cycles[key] - r.mean for key, r in zip(keys, runs)])
 
     # eight starts: the layer's onset and the ramp exponent trade off against each other, and the
     # cost has several minima (one start finds a wrong one in synthetic tests; six missed paper2d's
