@@ -43,9 +43,14 @@ FLOATING_DIAGNOSTIC = BASELINES[-1][0]
 DEPTH = "predicted_immersion"
 
 
+#: what a rule of :data:`BASELINES` says of a body it expects neither to tilt nor topple: the rules
+#: do not tell a body at rest from one that sinks upright
+NEITHER = "upright or at rest"
+
+
 def regime_of(tilted, toppled):
-    """The regime a rule's two answers name: topples, tilts, or sinks upright."""
-    return tilt_onset.TOPPLES if toppled else (tilt_onset.TILTS if tilted else tilt_onset.UPRIGHT)
+    """The regime a rule's two answers name: topples, tilts, or :data:`NEITHER`."""
+    return tilt_onset.TOPPLES if toppled else (tilt_onset.TILTS if tilted else NEITHER)
 
 
 def majority(row):

@@ -23,7 +23,7 @@ from results_schema import states
 from results_schema.atomic import write_text
 from results_schema.study_folder import Study
 
-from . import FIGURES, data, figure_files
+from . import FIGURES, data, figure_files, prediction_section
 from .aggregate import mean_and_spread
 from .compare import DASH, compare, fmt
 from .markdown_html import to_html
@@ -528,6 +528,7 @@ def render(out_dir):
     lines += _summary_table(study, summary)
     lines += _seed_table(summary)
     lines += _regime_map(whole, whole_summary)
+    lines += prediction_section.lines(whole, whole_summary, _table)
     lines += _figures(out_dir)
     lines += _failures(whole, whole_summary, runs)
     lines += _provenance(whole, runs)
