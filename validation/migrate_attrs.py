@@ -38,6 +38,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
 from results_schema import cf  # noqa: E402
+from results_schema.study_folder import STUDY_FILE, SUMMARY_FILE  # noqa: E402
 
 #: the folders a sweep file sat in, in the checkout that wrote the file (the checkout's own name may be anything)
 PROJECT_FOLDERS = ("presets", "validation")
@@ -47,7 +48,7 @@ WHAT = "validation/migrate_attrs.py: global attributes brought to the CF and pro
 
 def archived_files(root=HERE):
     """Every archived store file: ``validation/*/study.nc`` and ``summary.nc``, sorted."""
-    return sorted(glob.glob(os.path.join(root, "*", "study.nc")) + glob.glob(os.path.join(root, "*", "summary.nc")))
+    return sorted(glob.glob(os.path.join(root, "*", STUDY_FILE)) + glob.glob(os.path.join(root, "*", SUMMARY_FILE)))
 
 
 def checkout_relative(path):
