@@ -92,6 +92,7 @@ def test_the_wheel_holds_the_packages_presets_and_yade_scripts(installed):
     assert len(info) == 1
     text = open(info[0], encoding="utf-8").read()
     assert "License: MIT" in text and "Author: the sinktilt developers" in text
+    assert "Project-URL: Paper, https://arxiv.org/abs/1605.08024" in text
     dask = [line for line in text.splitlines() if line.startswith("Requires-Dist: dask")]
     assert dask and all("extra ==" in line for line in dask), dask  # Dask only in the extras (cluster, test)
 
