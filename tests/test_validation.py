@@ -972,33 +972,52 @@ def test_every_archived_store_file_carries_the_provenance_contract(tmp_path):
     assert migrate_attrs.migrate(str(old), "2026-01-02T00:00:00Z") is False
 
 
-def _synthetic_run_length_study(rotation_of_t, duration=10.0):
-    """A study.nc/summary.nc pair shaped as run-length's, with ``rotation_of_t(t)`` (deg) as every run's tilt."""
+def _synthetic_run_length_study(rotation_of_t, duration=10.0, n_seeds=3):
+    """A study.nc/summary.nc pair shaped as run-length's, every run turning in the plane by ``rotation_of_t``.
+
+    ``rotation_of_t(t)`` (deg), or ``rotation_of_t(t, intruder, seed)``: the signed angle of the axis from
+    vertical in the x-z plane, which may pass 180 (stored as the raw tilt 0-180 and the azimuth 0 or 180).
+    The centre sinks below the local surface at 1 mm/s; the lowest point's immersion too.
+    """
+    import inspect
     t = np.round(np.arange(0.0, duration + 1e-9, 0.005), 6)
-    coords = dict(intruder=["noring", "ring"], gamma=[0.5, 0.75], seed=[1, 2, 3], time=t)
-    shape = (2, 2, 3, t.size)
-    tilt = np.broadcast_to(rotation_of_t(t), shape).copy()
+    seeds = list(range(1, n_seeds + 1))
+    coords = dict(intruder=["noring", "ring"], gamma=[0.5, 0.75], seed=seeds, time=t)
+    shape = (2, 2, n_seeds, t.size)
+    per_run = len(inspect.signature(rotation_of_t).parameters) == 3
+    phi = np.empty(shape)
+    for i, intruder in enumerate(coords["intruder"]):
+        for k, seed in enumerate(seeds):
+            phi[i, :, k] = rotation_of_t(t, intruder, seed) if per_run else rotation_of_t(t)
+    x, z = np.sin(np.radians(phi)), np.cos(np.radians(phi))
+    tilt, azimuth = np.degrees(np.arccos(np.clip(z, -1, 1))), np.where(x >= 0, 0.0, 180.0)
     dims = ("intruder", "gamma", "seed", "time")
-    study = xr.Dataset(dict(tilt=(dims, tilt), tilt_azimuth=(dims, np.zeros(shape)),
-                            immersion=(dims, np.broadcast_to(0.001 * t, shape).copy())), coords=coords)
+    sinking = np.broadcast_to(0.001 * t, shape).copy()
+    study = xr.Dataset(dict(tilt=(dims, tilt), tilt_azimuth=(dims, azimuth), immersion=(dims, sinking),
+                            surface_z=(dims, np.full(shape, 0.1)), center_z=(dims, 0.1 - sinking)), coords=coords)
     del coords["time"]
     cell = ("intruder", "gamma", "seed")
-    rotation = rotation_of_t(t)
-    passage = dict((what, t[np.argmax(rotation > deg)] if (rotation > deg).any() else np.nan)
+    rotation = np.abs(phi - phi[..., :1])
+    passage = dict((what, np.where((rotation > deg).any(-1), t[np.argmax(rotation > deg, axis=-1)], np.nan))
                    for what, deg in (("tilt", 10.0), ("topple", 45.0)))
     summary = xr.Dataset(dict(included=(cell, np.ones(shape[:3], int)), record_end=(cell, np.full(shape[:3], duration)),
-                              tilt_passage_time=(cell, np.full(shape[:3], passage["tilt"])),
-                              topple_passage_time=(cell, np.full(shape[:3], passage["topple"]))), coords=coords)
+                              tilt_passage_time=(cell, passage["tilt"]),
+                              topple_passage_time=(cell, passage["topple"])), coords=coords)
     return study, summary
 
 
-def test_run_length_measures_recover_a_known_rotation():
-    """The run-length claims' slopes, plateau and largest rotations on a rotation of 3 deg/s up to 5 s, then flat."""
+def _run_length_claims():
     sys.path.insert(0, VALIDATION)
     try:
         import run_length_claims as rl
     finally:
         sys.path.remove(VALIDATION)
+    return rl
+
+
+def test_run_length_measures_recover_a_known_rotation():
+    """The run-length claims' slopes, plateau and largest rotations on a rotation of 3 deg/s up to 5 s, then flat."""
+    rl = _run_length_claims()
     study, summary = _synthetic_run_length_study(lambda t: np.minimum(3.0 * t, 15.0))
     runs = rl.Runs(study, summary)
     assert list(runs.complete) == [0, 1, 2]
@@ -1006,28 +1025,97 @@ def test_run_length_measures_recover_a_known_rotation():
     np.testing.assert_allclose(runs.r_five, 15.0)
     np.testing.assert_allclose(runs.slopes(runs.rotation, (1.0, 3.0)), 3.0, atol=1e-9)
     np.testing.assert_allclose(runs.slopes(runs.rotation, rl.LATE), 0.0, atol=1e-9)
-    np.testing.assert_allclose(runs.slopes(runs.immersion_mm, rl.LATE), 1.0, atol=1e-9)  # 1 mm/s
+    np.testing.assert_allclose(runs.slopes(runs.centre_depth_mm, rl.LATE), 1.0, atol=1e-9)  # 1 mm/s
     level, when = rl.plateau(runs)
     np.testing.assert_allclose(level, 15.0)
     # within 3 deg of 15 from the cycle that starts when 3 t passes 12 deg: t = 4 s
     np.testing.assert_allclose(when, 4.0, atol=0.2)
     text = rl.claims(study, summary)
     assert "INTERIM" in text and "3 of the design's 9 seeds" in text
-    assert "the default study's duration by this rule: 7 s" in text  # slopes over [T - 2, T] are 0 from T = 7
+    # 3 seeds cannot show a slope below 1 deg/s (the smallest one-sided exact p is 1/8): no duration yet
+    assert "the duration by this rule: none within 10 s" in text
+    # 9 seeds can: the slopes over [T - 2, T] are 0 from T = 7 on
+    text = rl.claims(*_synthetic_run_length_study(lambda t: np.minimum(3.0 * t, 15.0), n_seeds=9))
+    assert "INTERIM" not in text and "the duration by this rule: 7 s" in text
+    assert "L2n noring still sinking over 6-10 s: S_s > 0 (one-sided Wilcoxon): p = 0.002, Holm 0.012 -> " \
+           "supported; median +1.000 mm/s" in text
 
 
 def test_run_length_measures_see_a_rotation_that_keeps_growing():
     """A rotation growing 2 deg/s to the end is never called stopped, and never has a plateau time."""
-    sys.path.insert(0, VALIDATION)
-    try:
-        import run_length_claims as rl
-    finally:
-        sys.path.remove(VALIDATION)
-    study, summary = _synthetic_run_length_study(lambda t: 2.0 * t)
-    runs = rl.Runs(study, summary)
-    level, when = rl.plateau(runs)
+    rl = _run_length_claims()
+    study, summary = _synthetic_run_length_study(lambda t: 2.0 * t, n_seeds=9)
+    level, when = rl.plateau(rl.Runs(study, summary))
     assert np.isinf(when).all()
-    assert "none within 10 s: the rotations have not stopped" in rl.claims(study, summary)
+    text = rl.claims(study, summary)
+    assert "L1n noring still turning over 6-10 s: S_theta > 0 (one-sided Wilcoxon): p = 0.002, Holm 0.012 -> " \
+           "supported" in text
+    assert "the duration by this rule: none within 10 s (no T from which every later window is stopped); " \
+           "the later tests run 10 s" in text
+
+
+def test_run_length_a_falling_rotation_is_not_steady():
+    """Turning back at 2 deg/s over 3-10 s: not steady, not stopped at any T, no plateau (the referee's M2)."""
+    rl = _run_length_claims()
+    study, summary = _synthetic_run_length_study(lambda t: np.where(t < 3.0, 10.0 * t, 30.0 - 2.0 * (t - 3.0)),
+                                                 n_seeds=9)
+    level, when = rl.plateau(rl.Runs(study, summary))
+    assert np.isinf(when).all()
+    text = rl.claims(study, summary)
+    assert "not called steady (|S_theta| not shown below 1 deg/s" in text and "steady by 6 s" not in text
+    assert "-> stopped" not in text and "the duration by this rule: none within 10 s" in text
+
+
+def test_run_length_a_quiet_spell_does_not_set_the_duration():
+    """Flat over 2-5 s, then turning 3 deg/s: no T is chosen, though the 2-s windows up to 5 s are still (M3)."""
+    rl = _run_length_claims()
+    text = rl.claims(*_synthetic_run_length_study(
+        lambda t: np.where(t < 2.0, 5.0 * t, np.where(t < 5.0, 10.0, 10.0 + 3.0 * (t - 5.0))), n_seeds=9))
+    assert "T =  4 s (slope over 2-4 s)" in text and "-> stopped" in text.split("T =  4 s", 1)[1].split("\n")[0]
+    assert "the duration by this rule: none within 10 s" in text
+
+
+def test_run_length_a_last_cycle_outside_the_band_is_censored():
+    """A jump of 6 deg in the last cycle: the plateau is censored, not an IndexError (M1)."""
+    rl = _run_length_claims()
+    study, summary = _synthetic_run_length_study(lambda t: np.where(t < 9.8, 5.0, 11.0))
+    level, when = rl.plateau(rl.Runs(study, summary))
+    assert np.isinf(when).all()
+    rl.claims(study, summary)
+
+
+def test_run_length_l4_counts_only_the_ring_toppling_more():
+    """Only the No-ring topples: McNemar is significant, but L4 is refuted, not supported (M4); a body rolling
+    past 180 deg keeps counting (the rotation unwrapped in the plane)."""
+    rl = _run_length_claims()
+
+    def angle(t, intruder, seed):
+        return np.minimum(40.0 * t, 200.0) if intruder == "noring" else np.minimum(1.0 * t, 5.0)
+    study, summary = _synthetic_run_length_study(angle, n_seeds=9)
+    runs = rl.Runs(study, summary)
+    np.testing.assert_allclose(runs.r_end[0], 200.0)
+    text = rl.claims(study, summary)
+    l4 = [line for line in text.splitlines() if line.strip().startswith("L4 ")][0]
+    assert "not shown (the discordant pairs favour the No-ring: refuted)" in l4 and "No-ring only 18" in l4
+    assert "18 runs turned past 135 deg" in text
+
+
+def test_run_length_hypotheses_quote_its_power_script():
+    """validation/run-length/hypotheses.md's seeds and powers are what run_length_power.py prints."""
+    done = subprocess.run([sys.executable, os.path.join(VALIDATION, "run_length_power.py")], capture_output=True,
+                          text=True, cwd=REPO)
+    assert done.returncode == 0, done.stderr
+    printed = done.stdout
+    with open(os.path.join(VALIDATION, "run-length", "hypotheses.md"), encoding="utf-8") as f:
+        text = " ".join(f.read().split())
+    assert "Gamma 0.5: +36.1, Gamma 0.75: +35.7" in printed and "(+36.1° and +35.7°" in text
+    assert "median +0.66, sd 2.13 deg/s" in printed and "median +0.66°/s, sd 2.13°/s" in text
+    assert "Wilcoxon 9.0 seeds" in printed and "9.0 for the Wilcoxon" in text
+    assert "seeds: 9 (" in printed and "**9 seeds**" in text
+    for intruder, quoted in (("noring", "0.82 at alpha 0.05, 0.37 at Holm's first step alpha/6"),
+                             ("ring  ", "0.95 at alpha 0.05, 0.66 at Holm's first step alpha/6")):
+        assert [line for line in printed.splitlines() if line.startswith(intruder + " simulated") and quoted in line]
+    assert "L1n has power 0.82 at α = 0.05 and 0.37 at Holm's first step α/6; L1r 0.95 and 0.66" in text
 
 
 def test_the_readme_quotes_base_roughness_claims():

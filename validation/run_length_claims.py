@@ -7,12 +7,17 @@
 
 The first form prints every number of the pre-registration
 (``validation/run-length/hypotheses.md``) from the study's ``study.nc`` and
-``summary.nc``: the late slopes of the rotation and of the immersion, the
+``summary.nc``: the late slopes of the rotation and of the sinking, the
 tests L1-L4 (one family, Holm), the plateaus, what 5 s missed, the
-experiment's criterion, the default study's duration by the stated trend
-test, and the check that the first 5 s repeat base-roughness's smooth runs
-bit for bit.  A seed counts when all four of its runs are analysed; with
-fewer than the design's 9 seeds every line is headed INTERIM.
+experiment's criterion, the duration by the stated trend test, and the
+check of model 4 against base-roughness's smooth runs over their first 5 s
+(a Wilcoxon test on R(5 s), and the largest series differences).  A seed
+counts when all four of its runs are analysed; with fewer than the design's
+9 seeds every line is headed INTERIM.
+
+The rules for "stopped", the duration T, the plateau, L2's measure and L4's
+direction are those of the referee's amendment (session 17), made before
+any of the campaign's run files was read (hypotheses.md).
 
 The second form prints the run ids of a part (comma-separated, for
 ``run.py sweep --runs``): the runs of those seeds still to do.
@@ -31,9 +36,10 @@ sys.path.insert(0, REPO)
 
 from sinktilt.analysis import paired  # noqa: E402
 from sinktilt.analysis.cycles import cycle_means  # noqa: E402
+from sinktilt.analysis.lean import plane_rotation  # noqa: E402
 from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
-from results_schema.tilt import rotation_since_start  # noqa: E402
+from results_schema.tilt import rotation_since_start  # noqa: E402  (model 3's runs, the repeat check)
 
 SWEEP = os.path.join(HERE, "run-length.toml")
 STUDY = os.path.join(HERE, "run-length")
@@ -46,8 +52,12 @@ FREQ = 5.0  # the sweep keeps the default shaking frequency
 LATE = (6.0, 10.0)
 #: the window a trend at T looks back over (s), for the default study's duration
 TREND_WINDOW = 2.0
-#: a slope below this (deg/s) with p >= ALPHA reads as stopped
+#: stopped: the seeds' |slope| shown below this (deg/s), and each Gamma's seed median |slope| below it
 STOPPED_DEG_PER_S = 1.0
+#: the later tests' duration when no T qualifies (s): the campaign's own length
+FALLBACK_T = 10.0
+#: a late sinking slower than this (mm/s: 0.4 mm over the 4 s window, a tenth of a grain) is negligible
+SINK_NEGLIGIBLE_MM_PER_S = 0.1
 #: the plateau: the mean over the last PLATEAU_WINDOW s; the plateau time: within PLATEAU_BAND deg of it from then on
 PLATEAU_WINDOW = 2.0
 PLATEAU_BAND = 3.0
@@ -79,8 +89,15 @@ class Runs(object):
     gammas, seeds : list
     t_cycle : ndarray
         Mid times of the whole cycles (s).
-    rotation, immersion_mm : ndarray [intruder, gamma, seed, cycle]
-        Cycle means of the rotation since the start (deg) and of the immersion (mm).
+    rotation : ndarray [intruder, gamma, seed, cycle]
+        Cycle means of the rotation since the start (deg), unwrapped in the
+        shaking plane (:func:`sinktilt.analysis.lean.plane_rotation`).
+    centre_depth_mm : ndarray [intruder, gamma, seed, cycle]
+        Cycle means of the centre's depth below the current local surface,
+        ``surface_z - center_z`` (mm): L2's measure of sinking.
+    immersion_mm : ndarray [intruder, gamma, seed, cycle]
+        Cycle means of the lowest point's immersion (mm), which a tilt also
+        deepens: secondary.
     r_end, r_five : ndarray [intruder, gamma, seed]
         The largest rotation up to the end and up to 5 s (deg).
     complete : ndarray of int
@@ -93,24 +110,28 @@ class Runs(object):
         included = summary["included"].transpose("intruder", "gamma", "seed").sel(intruder=list(INTRUDERS)).values
         t = study["time"].values.astype(float)
         shape = (len(INTRUDERS), len(self.gammas), len(self.seeds))
-        rotations, immersions = [], []
+        rotations, immersions, centres = [], [], []
         self.r_end = np.full(shape, np.nan)
         self.r_five = np.full(shape, np.nan)
         for idx in np.ndindex(*shape):
             cell = dict(intruder=INTRUDERS[idx[0]], gamma=self.gammas[idx[1]], seed=self.seeds[idx[2]])
-            rotation = rotation_since_start(study["tilt"].sel(**cell).values, study["tilt_azimuth"].sel(**cell).values)
+            rotation = plane_rotation(study["tilt"].sel(**cell).values, study["tilt_azimuth"].sel(**cell).values)
             if included[idx] != 1:
                 rotation = np.full_like(rotation, np.nan)
             tc, mean, _ = cycle_means(t, rotation, FREQ)
             _, imm, _ = cycle_means(t, study["immersion"].sel(**cell).values * 1e3, FREQ)
+            centre = (study["surface_z"].sel(**cell).values - study["center_z"].sel(**cell).values) * 1e3
+            _, cen, _ = cycle_means(t, centre, FREQ)
             rotations.append(mean)
             immersions.append(np.where(np.isfinite(mean), imm, np.nan))
+            centres.append(np.where(np.isfinite(mean), cen, np.nan))
             if np.isfinite(rotation).any():
                 self.r_end[idx] = np.nanmax(rotation)
                 self.r_five[idx] = np.nanmax(np.where(t <= FIVE_S + 1e-9, rotation, np.nan))
         self.t_cycle = tc
         self.rotation = np.array(rotations).reshape(shape + (-1,))
         self.immersion_mm = np.array(immersions).reshape(shape + (-1,))
+        self.centre_depth_mm = np.array(centres).reshape(shape + (-1,))
         self.complete = np.where(np.isfinite(self.r_end).all(axis=(0, 1)))[0]
 
     def slopes(self, series, window):
@@ -126,15 +147,41 @@ class Runs(object):
         return out
 
 
+def stopped(abs_slopes):
+    """Whether one intruder's rotation is shown stopped: the rule of "steady" and of the duration T.
+
+    Parameters
+    ----------
+    abs_slopes : ndarray [gamma, seed]
+        Each run's |Theil-Sen slope| (deg/s) over the window, the complete seeds only.
+
+    Returns
+    -------
+    (bool, WilcoxonResult, ndarray)
+        Stopped if the seed values (mean over Gamma of |slope|) are shown
+        below :data:`STOPPED_DEG_PER_S` (one-sided exact Wilcoxon, p < ALPHA)
+        and each Gamma's seed median |slope| is below it; the test; the
+        medians per Gamma.  The absolute slope, so that a rotation falling
+        fast, or rising at one Gamma and falling at the other, is not
+        stopped.
+    """
+    values = np.mean(abs_slopes, axis=0)
+    test = paired.wilcoxon_seeds(values, np.full_like(values, STOPPED_DEG_PER_S), "less")
+    medians = np.median(abs_slopes, axis=1) if abs_slopes.size else np.full(abs_slopes.shape[0], np.nan)
+    shown = bool(np.isfinite(test.pvalue) and test.pvalue < ALPHA and np.all(medians < STOPPED_DEG_PER_S))
+    return shown, test, medians
+
+
 def plateau(runs):
     """(plateau level, plateau time) per run [intruder, gamma, seed].
 
     The level is θ's mean over the last :data:`PLATEAU_WINDOW` s; the time
     is the start of the first cycle from which θ's cycle means stay within
-    :data:`PLATEAU_BAND` of it.  A run still turning at the end (late slope
-    S_θ of :data:`STOPPED_DEG_PER_S` or more) has no plateau: its time is inf
-    (censored at the end), since a rotation that grows slowly enough stays
-    inside any band around its own recent mean.
+    :data:`PLATEAU_BAND` of it.  A run still moving at the end (late |S_θ|
+    of :data:`STOPPED_DEG_PER_S` or more, rising or falling), or whose last
+    cycle is outside the band, has no plateau: its time is inf (censored at
+    the end), since a rotation that moves slowly enough stays inside any band
+    around its own recent mean.
     """
     end = runs.t_cycle[-1] + 0.5 / FREQ
     last = runs.t_cycle > end - PLATEAU_WINDOW
@@ -145,12 +192,21 @@ def plateau(runs):
         if not np.isfinite(level[idx]):
             when[idx] = np.nan
             continue
-        if not late[idx] < STOPPED_DEG_PER_S:
+        if not abs(late[idx]) < STOPPED_DEG_PER_S:
             continue
         outside = np.where(np.abs(runs.rotation[idx] - level[idx]) > PLATEAU_BAND)[0]
         first = 0 if not outside.size else outside[-1] + 1
+        if first >= runs.t_cycle.size:
+            continue  # the last cycle itself is outside the band: censored
         when[idx] = runs.t_cycle[first] - 0.5 / FREQ
     return level, when
+
+
+def _median(values, fmt):
+    """The median of the finite values in ``fmt``, or 'n/a'."""
+    values = np.asarray(values, float)
+    values = values[np.isfinite(values)]
+    return fmt % np.median(values) if values.size else "n/a"
 
 
 def regime_class(r):
@@ -159,26 +215,49 @@ def regime_class(r):
 
 
 def duration_lines(runs, seeds):
-    """The default study's duration by the pre-registered trend test, as text."""
+    """The duration T by the pre-registered trend test (as amended before any read), as text.
+
+    T is the smallest T whose window and every later one, up to the record's
+    end, are :func:`stopped` for both intruders: a quiet spell followed by
+    more turning sets no T, and the last window (8-10 s) must be stopped too.
+
+    Parameters
+    ----------
+    runs : Runs
+    seeds : array of int
+        The complete seeds' indices.
+    """
     lines = []
-    chosen = None
     end = int(round(runs.t_cycle[-1] + 0.5 / FREQ))
+    verdicts = {}
     for T in range(3, end + 1):
         window = (T - TREND_WINDOW, float(T))
-        s = np.nanmean(runs.slopes(runs.rotation, window)[..., seeds], axis=1)
-        parts, stopped = [], True
+        magnitude = np.abs(runs.slopes(runs.rotation, window)[..., seeds])
+        parts, both = [], True
         for i, intruder in enumerate(INTRUDERS):
-            w = paired.wilcoxon_seeds(s[i], np.zeros_like(s[i]), "greater")
-            ok = (not np.isfinite(w.pvalue) or w.pvalue >= ALPHA) and w.median < STOPPED_DEG_PER_S
-            stopped = stopped and ok
-            parts.append("%s median %+.2f deg/s, p = %s" % (intruder, w.median, _p(w.pvalue)))
+            shown, test, medians = stopped(magnitude[i])
+            both = both and shown
+            seed_median = np.median(np.mean(magnitude[i], axis=0)) if magnitude[i].size else np.nan
+            parts.append("%s |slope| seed median %.2f deg/s (Gamma medians %s), below %g: p = %s"
+                         % (intruder, seed_median, "/".join("%.2f" % m for m in medians), STOPPED_DEG_PER_S,
+                            _p(test.pvalue)))
+        verdicts[T] = both
         lines.append("  T = %2d s (slope over %g-%g s): %s%s\n"
-                     % (T, window[0], window[1], "; ".join(parts), " -> stopped" if stopped else ""))
-        if stopped and chosen is None:
+                     % (T, window[0], window[1], "; ".join(parts), " -> stopped" if both else ""))
+    # the smallest T from which every later window is stopped too, and only if no rotation still grows at the end
+    chosen = None
+    for T in sorted(verdicts):
+        if all(verdicts[later] for later in verdicts if later >= T):
             chosen = T
-    lines.append("  the default study's duration by this rule: %s\n"
-                 % ("%d s" % chosen if chosen is not None else "none within %d s: the rotations have not stopped"
-                    % end))
+            break
+    if chosen is not None:
+        lines.append("  the duration by this rule: %d s (stopped at it and at every later T)\n" % chosen)
+    else:
+        late = np.abs(runs.slopes(runs.rotation, LATE)[..., seeds])
+        lines.append("  the duration by this rule: none within %d s (no T from which every later window is "
+                     "stopped); the later tests run %g s, labelled \"not stopped: late median |S_theta| %s deg/s\"\n"
+                     % (end, FALLBACK_T, ", ".join("%s %.2f" % (intruder, np.median(np.mean(late[i], axis=0)))
+                                                   for i, intruder in enumerate(INTRUDERS))))
     return "".join(lines)
 
 
@@ -243,7 +322,8 @@ def claims(study, summary):
         % (n, DESIGN_SEEDS, ", ".join(str(runs.seeds[s]) for s in seeds) or "none",
            ": INTERIM, the tests are confirmatory on all %d only" % DESIGN_SEEDS if interim else ""))
     slope = runs.slopes(runs.rotation, LATE)[..., seeds]
-    sink = runs.slopes(runs.immersion_mm, LATE)[..., seeds]
+    sink = runs.slopes(runs.centre_depth_mm, LATE)[..., seeds]
+    lowest = runs.slopes(runs.immersion_mm, LATE)[..., seeds]
     r_end, r_five = runs.r_end[..., seeds], runs.r_five[..., seeds]
     say("per run and seed (columns), Gamma %s:\n" % ", ".join("%g" % g for g in runs.gammas))
     for i, intruder in enumerate(INTRUDERS):
@@ -251,21 +331,30 @@ def claims(study, summary):
             say("  %-6s Gamma %-4g R(5 s)  %s\n" % (intruder, gamma, " ".join("%5.1f" % v for v in r_five[i, j])))
             say("  %-6s Gamma %-4g R(10 s) %s\n" % (intruder, gamma, " ".join("%5.1f" % v for v in r_end[i, j])))
             say("  %-6s Gamma %-4g S_theta %s deg/s\n" % (intruder, gamma, " ".join("%+5.1f" % v for v in slope[i, j])))
-            say("  %-6s Gamma %-4g S_s    %s mm/s\n" % (intruder, gamma, " ".join("%+5.2f" % v for v in sink[i, j])))
+            say("  %-6s Gamma %-4g S_s    %s mm/s (the centre below the local surface)\n"
+                % (intruder, gamma, " ".join("%+5.2f" % v for v in sink[i, j])))
+            say("  %-6s Gamma %-4g lowest %s mm/s (the lowest point's immersion, secondary)\n"
+                % (intruder, gamma, " ".join("%+5.2f" % v for v in lowest[i, j])))
+    passed = int(np.sum(r_end > 135.0))
+    if passed:
+        say("  %d runs turned past 135 deg (the rotation is unwrapped in the plane, so a rolling body keeps "
+            "counting)\n" % passed)
     seed_slope = np.nanmean(slope, axis=1) if n else np.zeros((len(INTRUDERS), 0))
     seed_sink = np.nanmean(sink, axis=1) if n else np.zeros((len(INTRUDERS), 0))
+    # (name, p, detail, kind): kind says what a Holm-significant p must also show to be "supported"
     tests = []
     for i, intruder in enumerate(INTRUDERS):
         w = paired.wilcoxon_seeds(seed_slope[i], np.zeros_like(seed_slope[i]), "greater")
         tests.append(("L1%s %s still turning over %g-%g s: S_theta > 0 (one-sided Wilcoxon)"
                       % (intruder[0], intruder, LATE[0], LATE[1]), w.pvalue,
                       "median %+.2f deg/s, Hodges-Lehmann %+.2f deg/s, n = %d" % (w.median, w.hodges_lehmann, w.n),
-                      w.median))
+                      ("turning", i, w.hodges_lehmann)))
     for i, intruder in enumerate(INTRUDERS):
         w = paired.wilcoxon_seeds(seed_sink[i], np.zeros_like(seed_sink[i]), "greater")
         tests.append(("L2%s %s still sinking over %g-%g s: S_s > 0 (one-sided Wilcoxon)"
                       % (intruder[0], intruder, LATE[0], LATE[1]), w.pvalue,
-                      "median %+.3f mm/s, Hodges-Lehmann %+.3f mm/s" % (w.median, w.hodges_lehmann), None))
+                      "median %+.3f mm/s, Hodges-Lehmann %+.3f mm/s" % (w.median, w.hodges_lehmann),
+                      ("sinking", w.hodges_lehmann)))
     mean_r = np.nanmean(r_end, axis=1) if n else np.zeros((len(INTRUDERS), 0))
     w = paired.wilcoxon_seeds(mean_r[1], mean_r[0], "greater")
     tests.append(("L3 R(10 s) Ring - No-ring, seed means (one-sided Wilcoxon)", w.pvalue,
@@ -274,41 +363,68 @@ def claims(study, summary):
     m = paired.mcnemar_pairs(toppled[1].ravel(), toppled[0].ravel())
     tests.append(("L4 toppled at 10 s (R > %g), Ring vs No-ring, (seed, Gamma) pairs (exact McNemar)" % TOPPLE_DEG,
                   m.pvalue, "Ring only %d, No-ring only %d, both %d, neither %d"
-                  % (m.first_only, m.second_only, m.both, m.neither), None))
-    adjusted = paired.holm([t[1] for t in tests])
-    say("\nThe family (Holm over %d tests, alpha %g)%s:\n" % (len(tests), ALPHA, tag))
-    for (name, p, detail, median), q in zip(tests, adjusted):
-        verdict = "n/a" if not np.isfinite(q) else ("supported" if q < ALPHA else "not shown")
-        if median is not None and np.isfinite(q) and q >= ALPHA:
-            verdict += ("; steady by %g s (median below %g deg/s)" % (LATE[0], STOPPED_DEG_PER_S)
-                        if median < STOPPED_DEG_PER_S else "; not called steady (median %+.2f deg/s)" % median)
+                  % (m.first_only, m.second_only, m.both, m.neither), ("ring more", m.first_only - m.second_only)))
+    # a test without a p (no discordant pair, no nonzero difference) is no evidence: p = 1, and the family stays six
+    adjusted = paired.holm([t[1] if np.isfinite(t[1]) else 1.0 for t in tests])
+    say("\nThe family (Holm over %d tests, alpha %g; a missing p counts as 1)%s:\n" % (len(tests), ALPHA, tag))
+    for (name, p, detail, kind), q in zip(tests, adjusted):
+        supported = bool(q < ALPHA)
+        if kind is not None and kind[0] == "ring more":
+            supported = supported and kind[1] > 0
+        if kind is not None and kind[0] == "sinking":
+            supported = supported and kind[1] >= SINK_NEGLIGIBLE_MM_PER_S
+        verdict = "supported" if supported else "not shown"
+        if kind is not None and kind[0] == "ring more" and q < ALPHA and not supported:
+            verdict += " (the discordant pairs favour the No-ring: refuted)"
+        if kind is not None and kind[0] == "sinking" and q < ALPHA and not supported:
+            verdict += " (Hodges-Lehmann below %g mm/s: negligible)" % SINK_NEGLIGIBLE_MM_PER_S
+        if kind is not None and kind[0] == "turning":
+            if supported and kind[2] < STOPPED_DEG_PER_S:
+                verdict += " (growing slower than %g deg/s)" % STOPPED_DEG_PER_S
+            if not supported:
+                shown, test, medians = stopped(np.abs(slope[kind[1]]))
+                why = "|S_theta| %s below %g deg/s: p = %s; Gamma medians %s" % (
+                    "shown" if shown else "not shown", STOPPED_DEG_PER_S, _p(test.pvalue),
+                    "/".join("%.2f" % v for v in medians))
+                verdict += ("; steady by %g s (%s)" % (LATE[0], why)) if shown else "; not called steady (%s)" % why
         say("  %s: p = %s, Holm %s -> %s; %s\n" % (name, _p(p), _p(q), verdict, detail))
+    per_seed = np.nansum(toppled[1], axis=0) - np.nansum(toppled[0], axis=0) if n else np.zeros(0)
+    w = paired.wilcoxon_seeds(per_seed, np.zeros_like(per_seed), "greater")
+    say("  secondary, L4 by seed: toppled Ring - No-ring per seed over the two Gamma %s; one-sided Wilcoxon "
+        "p = %s\n" % ("[" + " ".join("%+d" % v for v in per_seed) + "]", _p(w.pvalue)))
     level, when = plateau(runs)
-    say("\nWhere the rotation settles (plateau = mean over the last %g s; time = from when within %g deg of it)%s:\n"
-        % (PLATEAU_WINDOW, PLATEAU_BAND, tag))
+    say("\nWhere the rotation settles (plateau = mean over the last %g s; time = from when within %g deg of it; "
+        "a run still moving at the end has none)%s:\n" % (PLATEAU_WINDOW, PLATEAU_BAND, tag))
     for i, intruder in enumerate(INTRUDERS):
         for j, gamma in enumerate(runs.gammas):
             lv, wt = level[i, j, seeds], when[i, j, seeds]
-            say("  %-6s Gamma %-4g: plateau median %.1f deg (%.1f-%.1f); plateau time median %s s, %d of %d "
-                "not within the band by the end\n"
-                % (intruder, gamma, np.nanmedian(lv) if n else np.nan, np.nanmin(lv) if n else np.nan,
-                   np.nanmax(lv) if n else np.nan, "%.1f" % np.median(wt) if n else "n/a",
-                   int(np.sum(~np.isfinite(wt))), n))
-    say("\nWhat 5 s missed (secondary; class upright < %g, toppled > %g deg)%s:\n" % (TILT_DEG, TOPPLE_DEG, tag))
+            settled = np.isfinite(wt)
+            say("  %-6s Gamma %-4g: %d of %d settle, plateau median %s deg, time median %s s; the %d still moving "
+                "end at a median %s deg\n"
+                % (intruder, gamma, int(settled.sum()), n, _median(lv[settled], "%.1f"),
+                   _median(wt[settled], "%.1f"), int((~settled).sum()), _median(lv[~settled], "%.1f")))
+    say("\nWhat 5 s missed (secondary; class upright < %g, toppled > %g deg; R is a running maximum, so a run "
+        "only gains class)%s:\n" % (TILT_DEG, TOPPLE_DEG, tag))
     c5, c10 = regime_class(r_five), regime_class(r_end)
     for i, intruder in enumerate(INTRUDERS):
         changed = int(np.nansum(c5[i] != c10[i]))
-        m = paired.mcnemar_pairs((c10[i] == 2).ravel().astype(float), (c5[i] == 2).ravel().astype(float))
-        say("  %-6s: %d of %d runs change class between 5 and 10 s; toppled at 10 s only %d, at 5 s only %d "
-            "(exact McNemar p = %s)\n" % (intruder, changed, c5[i].size, m.first_only, m.second_only, _p(m.pvalue)))
-    say("\nThe experiment's criterion (No-ring upright, R(10 s) < %g, in >= 8 of 9 seeds at each Gamma):\n" % TILT_DEG)
+        say("  %-6s: %d of %d runs change class between 5 and 10 s: upright -> tilted %d, tilted -> toppled %d, "
+            "upright -> toppled %d\n" % (intruder, changed, c5[i].size, int(np.sum((c5[i] == 0) & (c10[i] == 1))),
+                                         int(np.sum((c5[i] == 1) & (c10[i] == 2))),
+                                         int(np.sum((c5[i] == 0) & (c10[i] == 2)))))
+    say("\nThe experiment's criterion (No-ring upright, R(10 s) < %g, in >= 8 of 9 seeds at each Gamma; refuted "
+        "if two or more seeds pass %g at either Gamma):\n" % (TILT_DEG, TILT_DEG))
+    refuted = False
     for j, gamma in enumerate(runs.gammas):
         values = r_end[0, j]
+        refuted = refuted or int(np.sum(values >= TILT_DEG)) >= 2
         say("  Gamma %-4g: upright %d of %d (below 5 deg: %d)\n"
             % (gamma, int(np.sum(values < TILT_DEG)), values.size, int(np.sum(values < 5.0))))
-    say("\nThe default study's duration (slope over [T - %g s, T], seed means over Gamma, one-sided Wilcoxon, "
-        "unadjusted; stopped = p >= %g and median < %g deg/s for both intruders)%s:\n"
-        % (TREND_WINDOW, ALPHA, STOPPED_DEG_PER_S, tag))
+    say("  -> %s%s\n" % ("refuted" if refuted else ("met" if n == DESIGN_SEEDS else "not refuted so far"), tag))
+    say("\nThe duration (|slope| over [T - %g s, T] per run, seed means over Gamma; stopped = shown below %g deg/s, "
+        "one-sided exact Wilcoxon, unadjusted, and each Gamma's seed median below it, for both intruders; T = the "
+        "smallest T stopped at every later T too; else %g s)%s:\n"
+        % (TREND_WINDOW, STOPPED_DEG_PER_S, FALLBACK_T, tag))
     say(duration_lines(runs, seeds))
     say("\nSecondary (labelled as such):\n")
     say(survival_lines(summary, seeds))

@@ -65,6 +65,21 @@ def seeds_needed(effect, spread):
     return seeds_paired(effect, spread, ALPHA, POWER)
 
 
+#: draws of the simulated power (the exact Wilcoxon at alpha and at Holm's first step alpha / FAMILY)
+DRAWS = 2000
+#: the tests of the Holm family (hypotheses.md: L1n, L1r, L2n, L2r, L3, L4)
+FAMILY = 6
+
+
+def simulated_power(effect, spread, n, alpha, draws=DRAWS, seed=0):
+    """The share of ``draws`` normal samples (mean ``effect``, sd ``spread``, ``n`` seeds) that a one-sided exact
+    Wilcoxon signed-rank test (scipy) rejects at ``alpha``: the power where the asymptotic formula is rough."""
+    from scipy.stats import wilcoxon
+    rng = np.random.default_rng(seed)
+    p = [wilcoxon(rng.normal(effect, spread, n), alternative="greater", method="exact").pvalue for _ in range(draws)]
+    return float(np.mean(np.array(p) < alpha))
+
+
 def main(argv=None):
     summary = xr.open_dataset(BASE_ROUGHNESS.summary_path)
     study = xr.open_dataset(BASE_ROUGHNESS.study_path)
@@ -78,6 +93,7 @@ def main(argv=None):
     runs = Runs(study.sel(**cells), summary.sel(**cells))
     slopes = np.nanmean(runs.slopes(runs.rotation, WINDOW)[..., runs.complete], axis=1)
     needed = [MIN_SEEDS]
+    powers = []
     for i, intruder in enumerate(INTRUDERS):
         per_seed = slopes[i]
         sd = per_seed.std(ddof=1)
@@ -88,9 +104,15 @@ def main(argv=None):
                  " ".join("%+.2f" % v for v in per_seed), np.median(per_seed), sd))
         print("       a growth of %g deg/s (d = %.2f), one-sided alpha %g, power %g: paired t %.1f seeds, "
               "Wilcoxon %.1f seeds" % (EFFECT_DEG_PER_S, EFFECT_DEG_PER_S / sd, ALPHA, POWER, n_t, n_w))
+        powers.append((intruder, EFFECT_DEG_PER_S / sd, sd))
     chosen = max(needed)
     print("seeds: %d (the larger of the issue's %d and the calculations')" % (chosen, MIN_SEEDS))
     print("the smallest one-sided exact Wilcoxon p with %d seeds: 1/2^%d = %.4f" % (chosen, chosen, 0.5 ** chosen))
+    for intruder, d, sd in powers:
+        print("%-6s simulated power of the exact Wilcoxon with %d seeds at d = %.2f (%d draws): %.2f at alpha %g, "
+              "%.2f at Holm's first step alpha/%d"
+              % (intruder, chosen, d, DRAWS, simulated_power(EFFECT_DEG_PER_S, sd, chosen, ALPHA), ALPHA,
+                 simulated_power(EFFECT_DEG_PER_S, sd, chosen, ALPHA / FAMILY), FAMILY))
     return 0
 
 

@@ -93,3 +93,34 @@ def lean_trend(time, tilt_deg, azimuth_deg, freq, window):
     if inside.sum() < 3:
         return np.nan
     return float(theilslopes(np.array([v[0] for v in leans])[inside], ends[inside])[0])
+
+
+def plane_rotation(tilt_deg, azimuth_deg):
+    """The rotation since the start (deg) of a body turning in the x-z plane, unwrapped: it may pass 180.
+
+    The axis' signed angle from vertical in the shaking plane,
+    atan2(sin(tilt) cos(azimuth), cos(tilt)), is unwrapped over the record,
+    so that a body rolling on past upside down keeps counting instead of
+    seeming to turn back (the angle between two axes,
+    :func:`results_schema.tilt.rotation_since_start`, stops at 180).
+
+    Parameters
+    ----------
+    tilt_deg, azimuth_deg : array_like
+        The axis' raw tilt from vertical (0-180) and its azimuth (0 or 180 in
+        the plane), deg; NaN samples stay NaN.
+
+    Returns
+    -------
+    numpy.ndarray
+        |phi(t) - phi(start)|, deg, from the first finite sample; all NaN
+        if none is finite.
+    """
+    x, _, z = unit_axis(tilt_deg, azimuth_deg)
+    phi = np.degrees(np.arctan2(x, z))
+    out = np.full(phi.shape, np.nan)
+    ok = np.isfinite(phi)
+    if ok.any():
+        unwrapped = np.unwrap(phi[ok], period=360.0)
+        out[ok] = np.abs(unwrapped - unwrapped[0])
+    return out

@@ -74,10 +74,12 @@ def wilcoxon_seeds(first, second, alternative="two-sided"):
     median = float(np.median(d)) if n else float("nan")
     if n < 2 or not np.any(d != 0):
         return WilcoxonResult(n, median, hodges_lehmann(d), float("nan"), float("nan"))
-    # exact over the 2^n sign patterns: the seeds are few; a zero or a tied |difference| has no exact
-    # null distribution in scipy, and takes the normal approximation
+    # exact over the 2^n sign patterns: the seeds are few.  scipy's "exact" table assumes no zero and no
+    # tied |difference|; with either, the permutation method enumerates every sign pattern (2^9 = 512 for
+    # 9 seeds, below its default 9999 resamples), where the normal approximation would be anti-conservative
+    # (a p below the exact minimum 1/2^n)
     ties_or_zeros = np.any(d == 0) or np.unique(np.abs(d)).size < n
-    res = stats.wilcoxon(d, alternative=alternative, method="approx" if ties_or_zeros else "exact")
+    res = stats.wilcoxon(d, alternative=alternative, method=stats.PermutationMethod() if ties_or_zeros else "exact")
     return WilcoxonResult(n, median, hodges_lehmann(d), float(res.statistic), float(res.pvalue))
 
 
