@@ -21,6 +21,16 @@ def test_wilcoxon_on_darwins_plants():
     assert res.n == 15 and res.median == 24.0
 
 
+def test_wilcoxon_with_ties_is_exact_over_every_sign_pattern():
+    """Tied |differences| (9 seeds, all alike, all one way): p = 1/2^9 exactly, where the normal approximation
+    gives a p below that floor; one of 9 against: 4/512 by counting the sign patterns with T+ >= 43."""
+    res = paired.wilcoxon_seeds(np.full(9, -1.0), np.zeros(9), alternative="less")
+    assert res.pvalue == pytest.approx(1.0 / 512, abs=1e-15)
+    d = np.array([1.0, 1.0, 2.0, 3.0, -1.0, 4.0, 5.0, 6.0, 7.0])
+    res = paired.wilcoxon_seeds(d, np.zeros(9), alternative="greater")
+    assert res.statistic == 43.0 and res.pvalue == pytest.approx(4.0 / 512, abs=1e-15)
+
+
 def test_wilcoxon_smallest_p_and_missing_pairs():
     # 8 seeds all one way: p = 1 / 2^8, the floor the pre-registration quotes
     res = paired.wilcoxon_seeds(np.arange(1.0, 9.0) + 10, np.full(8, 10.0) - 0.5, alternative="greater")
