@@ -166,6 +166,30 @@ def run_states(sweep, store, jobs=None, say=None):
     return states
 
 
+def other_model_runs(sweep, store):
+    """{model version: run files} of the run files in ``store`` that no record of ``sweep`` names, by the model
+    that wrote them, for the versions other than this code's (empty if every file is this model's or named).
+
+    A run id hashes the model version and the model's defaults, so an archive of an earlier model names
+    its runs by ids this code no longer computes from the same sweep: its files are there, but are not
+    this sweep's runs.
+    """
+    import glob
+    named = set(store.run_file(r.run_id) for r in sweep.records)
+    out = OrderedDict()
+    for path in sorted(glob.glob(os.path.join(store.runs_dir, "*.h5"))):
+        if path in named:
+            continue
+        try:
+            with h5py.File(path, "r") as h5:
+                version = int(h5.attrs.get("model_version", -1))
+        except (OSError, ValueError, TypeError):
+            continue
+        if version != P.PARAMETERS_VERSION:
+            out.setdefault(version, []).append(path)
+    return out
+
+
 def collected_run_ids(study):
     """The ids of the completed ('ok') runs of a collected study (a set)."""
     status = study["status"].values.ravel().astype(str)
@@ -515,6 +539,15 @@ def collect(store, sweep=None, say=print, force=False, jobs=None, warn=None):
             before = set()
         now = set(run_id for run_id, (status, _, _) in states.items() if status == OK)
         lost = sorted(before - now)
+        older = other_model_runs(sweep, store) if lost else {}
+        if lost and older:
+            raise CollectError(
+                "collect: the run files in %s were written by model %s (%s files); this code is model %d, whose "
+                "run ids for the same sweep differ, so it cannot collect them again. %s stays the record of "
+                "those runs, and their snapshots cannot be rebuilt by this code: check out a commit of that "
+                "model (`git log -S \"PARAMETERS_VERSION = %s\" -- results_schema/parameters.py`) to collect them"
+                % (store.runs_dir, "/".join("%d" % v for v in older), "/".join("%d" % len(f) for f in older.values()),
+                   P.PARAMETERS_VERSION, store.study_path, sorted(older)[-1]))
         if lost:
             raise CollectError(
                 "collect: %s holds %d completed runs that the run files no longer give (%s%s): it is kept as it "

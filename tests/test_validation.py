@@ -361,6 +361,25 @@ def test_a_campaign_resumes_from_its_committed_run_files(tmp_path):
     assert done.returncode == 0 and expected in done.output, done
 
 
+def test_collecting_an_archive_of_an_earlier_model_says_so(tmp_path):
+    """A model-3 archive's run files are not this model's runs: collect says which model wrote them and keeps
+    the archived study.nc, instead of calling its runs lost."""
+    import hashlib
+    import shutil
+    from tests.conftest import run_py
+    archived = int(_open("quick", "study").attrs["model_version"])
+    if archived == P.PARAMETERS_VERSION:
+        pytest.skip("the quick archive is this model's")
+    copy = tmp_path / "quick"
+    shutil.copytree(os.path.join(VALIDATION, "quick"), copy, ignore=shutil.ignore_patterns("figures", "report.*"))
+    before = hashlib.sha256((copy / "study.nc").read_bytes()).hexdigest()
+    done = run_py("collect", "--out", copy)
+    assert done.returncode != 0
+    assert "were written by model %d (18 files); this code is model %d" % (archived, P.PARAMETERS_VERSION) \
+        in done.output, done.output
+    assert hashlib.sha256((copy / "study.nc").read_bytes()).hexdigest() == before
+
+
 @pytest.fixture(scope="module")
 def paper2d():
     return _open("paper2d")
