@@ -991,6 +991,28 @@ def test_every_archived_store_file_carries_the_provenance_contract(tmp_path):
     assert migrate_attrs.migrate(str(old), "2026-01-02T00:00:00Z") is False
 
 
+def test_every_archived_store_file_is_in_the_present_encoding():
+    """validation/migrate_format.py brought every archived file to the store's encoding (issue 29): each study
+    and its summary merge, and the real CF checker finds no error in two of them."""
+    import warnings
+    sys.path.insert(0, VALIDATION)
+    import migrate_format
+    from tests.cf_checker import cfchecks
+    files = migrate_format.archived_files()
+    assert [p for p in files if migrate_format.migrate(p, "now", write=False)] == []
+    for study_path in [p for p in files if p.endswith("study.nc")]:
+        summary_path = os.path.join(os.path.dirname(study_path), "summary.nc")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FutureWarning)
+            with xr.open_dataset(study_path) as study, xr.open_dataset(summary_path) as summary:
+                xr.merge([study, summary], compat="no_conflicts", join="outer")
+    for name in ("quick", "sensitivity"):
+        for kind in ("study.nc", "summary.nc"):
+            errors, warned, _ = cfchecks(os.path.join(VALIDATION, name, kind))
+            assert errors == [], (name, kind, errors)
+            assert all("(5): Possible incorrect declaration of a coordinate variable" in w for w in warned), warned
+
+
 def _synthetic_run_length_study(rotation_of_t, duration=10.0, n_seeds=3):
     """A study.nc/summary.nc pair shaped as run-length's, every run turning in the plane by ``rotation_of_t``.
 
