@@ -18,6 +18,29 @@ class UnreadableStoreFile(BadInput, OSError):
     """A store file exists but is not a readable netCDF file."""
 
 
+def text_as_str(ds):
+    """``ds`` with its text variables as numpy str arrays instead of object arrays of str.
+
+    xarray decodes a UTF-8 char array (how the store writes text,
+    :mod:`results_schema.netcdf`) to an object array.  A 0-d object
+    variable then breaks ``Dataset.where`` (xarray 2026.9: "'str' object has
+    no attribute 'dtype'"), which a selection of one intruder and Γ makes of
+    every per-intruder text; a str array does not.
+    """
+    from .netcdf import is_text
+    text = [name for name, var in ds.variables.items() if var.dtype == object and is_text(var.values)]
+    if not text:
+        return ds
+    out = ds.copy()
+    for name in text:
+        converted = ds[name].astype(str)
+        if name in ds.coords:
+            out = out.assign_coords({name: converted})
+        else:
+            out[name] = converted
+    return out
+
+
 def load_dataset(path):
     """The dataset at ``path``, loaded into memory and the file closed.
 
@@ -35,7 +58,7 @@ def load_dataset(path):
         raise FileNotFoundError(path)
     try:
         with xr.open_dataset(path) as ds:
-            return ds.load()
+            return text_as_str(ds.load())
     except (OSError, ValueError, KeyError) as err:
         name = os.path.basename(path)
         how = REBUILD.get(name, "rebuild it with the stage that writes it").replace(

@@ -55,3 +55,23 @@ def test_code_version_takes_no_commit_from_someone_elses_repository(tmp_path):
     mine = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
     if mine.returncode == 0:
         assert cf.code_version() == cf.package_version() + "+" + mine.stdout.strip()
+
+
+def test_text_reads_back_as_str_and_survives_a_selection(tmp_path):
+    """The store's text (UTF-8 char arrays) comes back from results_schema.reading.load_dataset as str arrays,
+    so that a selection of one intruder still takes Dataset.where (a 0-d object variable does not, xarray 2026)."""
+    import numpy as np
+    import xarray as xr
+    from results_schema import netcdf
+    from results_schema.reading import load_dataset
+    ds = xr.Dataset(dict(reason=("intruder", np.array(["too shallow", ""], dtype=object)),
+                         included=(("intruder", "seed"), [[1, 0], [1, 1]])),
+                    coords=dict(intruder=np.array(["noring", "ring"], dtype=object), seed=[1, 2]))
+    path = str(tmp_path / "summary.nc")
+    netcdf.write_dataset(ds, path)
+    back = load_dataset(path)
+    assert back["reason"].dtype.kind == "U" and back["intruder"].dtype.kind == "U"
+    assert list(back["reason"].values) == ["too shallow", ""]
+    one = back.sel(intruder="noring")
+    kept = one.where(one["included"] == 1, drop=True)
+    assert kept.sizes["seed"] == 1 and kept["reason"].values.ravel().tolist() == ["too shallow"]

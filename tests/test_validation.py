@@ -21,8 +21,8 @@ VALIDATION = os.path.join(REPO, "validation")
 
 
 def _open(name, what="summary"):
-    with xr.open_dataset(os.path.join(VALIDATION, name, what + ".nc")) as ds:
-        return ds.load()
+    from results_schema.reading import load_dataset
+    return load_dataset(os.path.join(VALIDATION, name, what + ".nc"))
 
 
 def _slip_ratio(name):
@@ -1141,14 +1141,17 @@ def test_run_length_l4_counts_only_the_ring_toppling_more():
     assert "18 runs turned past 135 deg" in text
 
 
+def _printed_and_preregistered(script, study):
+    """(what validation/SCRIPT prints, validation/STUDY/hypotheses.md with its whitespace collapsed)."""
+    done = subprocess.run([sys.executable, os.path.join(VALIDATION, script)], capture_output=True, text=True, cwd=REPO)
+    assert done.returncode == 0, done.stderr
+    with open(os.path.join(VALIDATION, study, "hypotheses.md"), encoding="utf-8") as f:
+        return done.stdout, " ".join(f.read().split())
+
+
 def test_run_length_hypotheses_quote_its_power_script():
     """validation/run-length/hypotheses.md's seeds and powers are what run_length_power.py prints."""
-    done = subprocess.run([sys.executable, os.path.join(VALIDATION, "run_length_power.py")], capture_output=True,
-                          text=True, cwd=REPO)
-    assert done.returncode == 0, done.stderr
-    printed = done.stdout
-    with open(os.path.join(VALIDATION, "run-length", "hypotheses.md"), encoding="utf-8") as f:
-        text = " ".join(f.read().split())
+    printed, text = _printed_and_preregistered("run_length_power.py", "run-length")
     assert "Gamma 0.5: +36.1, Gamma 0.75: +35.7" in printed and "(+36.1° and +35.7°" in text
     assert "median +0.66, sd 2.13 deg/s" in printed and "median +0.66°/s, sd 2.13°/s" in text
     assert "Wilcoxon 9.0 seeds" in printed and "9.0 for the Wilcoxon" in text
@@ -1205,12 +1208,7 @@ def test_base_roughness_numbers_in_the_docs_are_the_claims():
 def test_side_walls_design_is_what_its_pre_registration_and_power_calculation_say():
     """validation/side-walls: the sweep's arms and seeds, the hypotheses' numbers from side_walls_power.py."""
     from orchestrator.sweep_spec import load_sweep_file
-    done = subprocess.run([sys.executable, os.path.join(VALIDATION, "side_walls_power.py")], capture_output=True,
-                          text=True, cwd=REPO)
-    assert done.returncode == 0, done.stderr
-    printed = done.stdout
-    with open(os.path.join(VALIDATION, "side-walls", "hypotheses.md"), encoding="utf-8") as f:
-        text = " ".join(f.read().split())
+    printed, text = _printed_and_preregistered("side_walls_power.py", "side-walls")
     assert "seeds: 6 per arm" in printed and "**6 seeds per arm**, the issue's floor" in text
     assert "8.0, 10.5, 36.9; sd 16.0 deg (95 % interval 8-101 from 3 seeds)" in printed
     assert "8.0, 10.5 and 36.9° (sd 16.0°, whose 95 % interval from 3 seeds is 8–101°)" in text
