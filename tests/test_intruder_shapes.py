@@ -9,16 +9,10 @@ smooth intruders (boxes in 2D, convex polyhedra in 3D) are the rough ones'
 envelope: the same volume, centre, inertia and lowest point.
 """
 
-import os
-import sys
-
 import numpy as np
 import pytest
 
-from .conftest import REPO
-
-sys.path.insert(0, os.path.join(REPO, "yade_scripts"))
-import intruder_geometry as G  # noqa: E402
+from results_schema import intruder_geometry as G
 
 D = 0.004            # member diameter (one grain)
 THICK = 0.004        # the plane's unit depth

@@ -1138,11 +1138,7 @@ def test_preregistered_arms_change_one_thing(name, script, control):
     grains' size and number at the same estimated depth, with the same intruder body (size-ratio), or one
     friction, the intruder's held where the bed's changes (friction-yield).  The control arm is one set of
     runs for both campaigns, and at the placeholder's 10 s it holds run-length's runs."""
-    sys.path.insert(0, os.path.join(REPO, "yade_scripts"))
-    try:
-        import intruder_geometry as G
-    finally:
-        sys.path.remove(os.path.join(REPO, "yade_scripts"))
+    from results_schema import intruder_geometry as G
     records = _preregistered_sweep(name).records
 
     def is_control(p):

@@ -8,7 +8,7 @@ follow the rotation since creation.
 
 Mass and inertia are set explicitly (isodense by default): mass =
 ``density_ratio`` x the bed's measured bulk density x the envelope volume,
-inertia that of the uniform envelope (:mod:`intruder_geometry`), expressed in
+inertia that of the uniform envelope (:mod:`results_schema.intruder_geometry`), expressed in
 the clump's principal frame.  The members (spheres, or the boxes or
 polyhedra of a smooth intruder) keep the grain material, so their contacts
 have the same stiffness as grain contacts.
@@ -30,7 +30,7 @@ from yade import O, utils
 from yade.minieigenHP import Quaternion, Vector3
 from yade.wrapper import Box, Sphere
 
-import intruder_geometry
+from results_schema import intruder_geometry
 
 try:
     from yade.wrapper import Polyhedra

@@ -50,7 +50,7 @@ import math
 
 import numpy as np
 
-from yade_scripts import intruder_geometry
+from results_schema import intruder_geometry
 
 #: φ values scanned by :func:`fit_phi`
 PHI_GRID = np.round(np.arange(0.02, 1.0001, 0.01), 6)

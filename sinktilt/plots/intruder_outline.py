@@ -2,7 +2,7 @@
 
 A snapshot holds every sphere; a smooth intruder's members are boxes, so it
 has no sphere to draw.  Its envelope, the same for both surfaces
-(:func:`yade_scripts.intruder_geometry.square` with ``smooth=True``: one box
+(:func:`results_schema.intruder_geometry.square` with ``smooth=True``: one box
 for the body, one per foot), is placed at the run's recorded geometric
 centre and turned by its recorded tilt.  For a 3D cylinder the same boxes
 are its section through the axis: a D x H rectangle, and the Ring's annulus
@@ -11,7 +11,7 @@ cut into two feet at the rims.
 
 import numpy as np
 
-from yade_scripts import intruder_geometry
+from results_schema import intruder_geometry
 
 #: the outline's member radius: the boxes' thickness along y, which the x-z outline does not show
 _ANY_RADIUS = 1e-3
