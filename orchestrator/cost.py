@@ -14,6 +14,7 @@ come from them hold on a faster laptop or a slower cluster node.
 
 import math
 
+from results_schema import shapes
 from results_schema.parameters import (PERIODIC_Y, PREPARATION_TIMESTEP_FRACTION, PREPARATION_VERLET_DISTANCE,
                                        THREE_D_GEOMETRIES, TWO_D_GEOMETRIES)
 
@@ -119,11 +120,16 @@ def preparation_time_step(params):
 
 
 def intruder_members(params):
-    """Rough number of members in the intruder clump (0 for 'none'; a smooth intruder's boxes)."""
-    if params["intruder"] == "none":
+    """Rough number of members in the intruder clump (0 for the bare bed; a smooth intruder's boxes).
+
+    A smooth shape counts its own ``smooth_members`` (:mod:`results_schema.shapes`: a box for the body
+    and one for each foot), a rough one the member spheres of its body, feet not counted.
+    """
+    shape = shapes.shape(params["intruder"])
+    if not shape.body:
         return 0
     if params["intruder_surface"] == "smooth":
-        return 3 if params["intruder"] == "ring" else 1  # a box for the body and one for each foot
+        return shape.smooth_members
     member = params["grain_diameter"] * params["member_diameter_ratio"]
     across = max(params["intruder_diameter"] / member, 1.0)
     up = max(params["intruder_height"] / member, 1.0)
@@ -177,7 +183,7 @@ def run_cost(params):
 
 def settle_cost(params):
     """Core-seconds to settle the intruder of ``params`` once (0 for a bare bed)."""
-    if params["intruder"] == "none":
+    if not shapes.has_body(params["intruder"]):
         return 0.0
     simulated = SETTLE_TIME_3D if params["geometry"] in THREE_D_GEOMETRIES else SETTLE_TIME
     return particles(params) * simulated / preparation_time_step(params) / preparation_throughput(params, True)

@@ -1,8 +1,13 @@
 """Intruder geometry: member-sphere positions, envelope volume and inertia.
 
-Pure Python + numpy (no YADE), so it can be checked on its own.  Coordinates
-are relative to the intruder's geometric centre (the centre of the cylinder
-or square, the ring not counted), with the intruder upright (axis along +z).
+Pure Python + numpy (no YADE), so it can be checked on its own, and imported
+by YADE's interpreter (``yade_scripts/intruder.py`` clumps it) and the
+virtual environment (the tilt-onset model, the figures' outlines) alike.
+Which builder and options a run's shape takes is
+:func:`results_schema.shapes.body`; the builders here know bodies, not
+shape names.  Coordinates are relative to the intruder's geometric centre
+(the centre of the cylinder or square, the ring not counted), with the
+intruder upright (axis along +z).
 
 Shapes
 ------
@@ -322,7 +327,7 @@ def square(width, height, thickness, member_radius, ring=False, ring_height_rati
     member_radius : float
         Member sphere radius (m).
     ring : bool
-        Add two feet under the bottom corners (the paper's "ring" in 2D).
+        Add two feet under the bottom corners (the paper's Ring in 2D).
     ring_height_ratio, ring_thickness_ratio : float
         Foot height / intruder height and foot width / intruder width, each
         rounded to whole members (at least one).

@@ -17,6 +17,7 @@ import json
 import math
 from collections import OrderedDict
 
+from . import shapes
 from .errors import BadInput
 
 #: The model version: bumped whenever a default or the meaning of a parameter
@@ -148,8 +149,8 @@ PARAMETER_LIST = [
        "collider runs (0.5 is YADE's default; bench/verlet_distance.py)", minimum=0.0, maximum=2.0,
        strict_minimum=True),
     # --- intruder ---
-    _P("intruder", "noring", "", "intruder shape: 'noring' flat cylinder, 'ring' with foundation ring, "
-       "'none' bare bed", choices=("noring", "ring", "none")),
+    # the shapes are results_schema.shapes' table: their names, and their clauses of this description
+    _P("intruder", shapes.NORING, "", shapes.parameter_doc(), choices=shapes.NAMES),
     _P("intruder_diameter", 0.016, "m", "cylinder diameter (quasi2d: square width)", minimum=0.0,
        strict_minimum=True),
     _P("intruder_height", 0.016, "m", "cylinder height, ring not counted", minimum=0.0, strict_minimum=True),
@@ -157,8 +158,8 @@ PARAMETER_LIST = [
        minimum=0.0, maximum=1.0, strict_minimum=True),
     _P("ring_thickness_ratio", 3.0 / 44.0, "", "ring wall thickness / intruder diameter (paper: 3/44)",
        minimum=0.0, maximum=0.5, strict_minimum=True),
-    _P("right_foot_ratio", 1.0, "", "2D 'ring' only: height of the right foot (+x) / the left one's, in whole "
-       "members; 1: the paper's symmetric feet, 0: one foot only (an asymmetric foundation)",
+    _P("right_foot_ratio", 1.0, "", "2D %r only: height of the right foot (+x) / the left one's, in whole "
+       "members; 1: the paper's symmetric feet, 0: one foot only (an asymmetric foundation)" % shapes.RING,
        minimum=0.0, maximum=1.0),
     _P("member_diameter_ratio", 1.0, "", "intruder member spheres' diameter / grain_diameter (a smooth "
        "intruder's feet keep the sizes in whole members this gives)", minimum=0.1, maximum=3.0),
@@ -360,7 +361,8 @@ def consistency_problems(record):
             "parameter 'ramp_cycles' = %r: the ramp (%g s at %g Hz) is longer than the duration (%g s), "
             "so the walls never reach the amplitude of gamma"
             % (record["ramp_cycles"], record["ramp_cycles"] / record["freq"], record["freq"], record["duration"]))
-    if record["intruder"] != "none":
+    shape = shapes.shape(record["intruder"])
+    if shape.body:
         width = record["intruder_diameter"]
         if record["box_x"] < 3.0 * width:
             problems.append(
@@ -375,11 +377,11 @@ def consistency_problems(record):
             problems.append(
                 "parameter 'n_grains' = %r: the bed (about %.4g m deep) is shallower than the intruder "
                 "(intruder_height = %g m)" % (record["n_grains"], height, record["intruder_height"]))
-        if record["right_foot_ratio"] != 1.0 and (record["intruder"] != "ring" or
-                                                  record["geometry"] not in TWO_D_GEOMETRIES):
+        if record["right_foot_ratio"] != 1.0 and (not shape.footed or record["geometry"] not in TWO_D_GEOMETRIES):
             problems.append(
-                "parameter 'right_foot_ratio' = %r: only the 2D 'ring' has two feet to make uneven "
-                "(intruder %r, geometry %r)" % (record["right_foot_ratio"], record["intruder"], record["geometry"]))
+                "parameter 'right_foot_ratio' = %r: only a 2D footed shape (%s) has two feet to make uneven "
+                "(intruder %r, geometry %r)" % (record["right_foot_ratio"], _footed_names(), record["intruder"],
+                                                record["geometry"]))
         if -1.0 < record["intruder_friction"] < 0.0:
             problems.append("parameter 'intruder_friction' = %r: a friction coefficient is >= 0 (-1: the contact "
                             "friction)" % record["intruder_friction"])
@@ -399,6 +401,11 @@ def consistency_problems(record):
     if record["geometry"] == PERIODIC_Y:
         problems.extend(_periodic_y_problems(record))
     return problems
+
+
+def _footed_names():
+    """The footed shapes' names, quoted, for a message."""
+    return ", ".join(repr(s.name) for s in shapes.SHAPE_LIST if s.footed)
 
 
 def _periodic_y_problems(record):
@@ -519,7 +526,7 @@ def settle_key(record):
 
     ``''`` for a bare bed (no intruder: the run shakes the bed itself).
     """
-    if record["intruder"] == "none":
+    if not shapes.has_body(record["intruder"]):
         return ""
     return _key(record, SETTLE_PARAMETERS)
 

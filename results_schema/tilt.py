@@ -22,14 +22,13 @@ is its raw tilt.
 
 import numpy as np
 
+from . import shapes
+
 #: Fold period (degree) of each intruder shape, None for a body without a
-#: rotational symmetry that puts another face down (no folding).  A new shape
-#: adds one line here.
-FOLD_PERIOD = {
-    "noring": 90.0,  # flat-bottomed: the square (2D), the H = D cylinder edge-on (3D)
-    "ring": None,    # the feet are on one face only
-    "none": None,    # bare bed: there is no body (its tilt is NaN)
-}
+#: rotational symmetry that puts another face down (no folding): read from
+#: the shape table (:data:`results_schema.shapes.SHAPES`), where a new shape
+#: states its own.
+FOLD_PERIOD = dict((s.name, s.fold_period) for s in shapes.SHAPE_LIST)
 
 
 #: A body's width and height are "equal" (the square's period) within this relative difference.
@@ -42,7 +41,7 @@ def fold_period(intruder, aspect=1.0):
     Parameters
     ----------
     intruder : str
-        The intruder label (``"noring"``, ``"ring"``, ...).
+        The intruder label (a name of :data:`results_schema.shapes.SHAPES`).
     aspect : float
         Its height over its width (``intruder_height / intruder_diameter``):
         a 90 degree period (:data:`FOLD_PERIOD`) only holds for 1; any other
@@ -54,15 +53,11 @@ def fold_period(intruder, aspect=1.0):
 
     Raises
     ------
-    KeyError
-        For a shape :data:`FOLD_PERIOD` does not list: its symmetry must be
-        stated, not guessed.
+    results_schema.shapes.UnknownShape
+        (a KeyError) For a shape :data:`FOLD_PERIOD` does not list: its
+        symmetry must be stated, not guessed.
     """
-    try:
-        period = FOLD_PERIOD[str(intruder)]
-    except KeyError:
-        raise KeyError("no fold period for intruder %r: add it to results_schema.tilt.FOLD_PERIOD"
-                       % (intruder,)) from None
+    period = FOLD_PERIOD[shapes.shape(intruder).name]
     if period == 90.0 and abs(float(aspect) - 1.0) > SQUARE_TOLERANCE:
         return 180.0
     return period

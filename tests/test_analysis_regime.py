@@ -27,7 +27,7 @@ def test_ring_is_not_folded_and_nan_stays_nan():
 
 
 def test_unknown_shape_must_be_declared():
-    with pytest.raises(KeyError, match="FOLD_PERIOD"):
+    with pytest.raises(KeyError, match="intruder = 'pyramid' is not an intruder shape .*SHAPES"):
         fold_period("pyramid")
 
 

@@ -30,7 +30,7 @@ if HERE not in sys.path:
 if REPO not in sys.path:
     sys.path.append(REPO)
 
-from results_schema import parameters  # noqa: E402
+from results_schema import parameters, shapes  # noqa: E402
 from results_schema.exit_status import EXIT_BAD_INPUT, EXIT_SIMULATION_FAILED  # noqa: E402
 
 #: records per drag
@@ -126,8 +126,8 @@ def main(argv):
         record = parameters.normalize(values, where=params_path)
     except (OSError, ValueError) as err:
         _fail(str(err), EXIT_BAD_INPUT)
-    if record["intruder"] == "none":
-        _fail("%s: a drag needs an intruder (intruder = 'none')" % params_path, EXIT_BAD_INPUT)
+    if not shapes.has_body(record["intruder"]):
+        _fail("%s: a drag needs an intruder (intruder = %r)" % (params_path, record["intruder"]), EXIT_BAD_INPUT)
     import simulation
     try:
         result = drag(record, out, speed, distance, load, skip)

@@ -30,7 +30,7 @@ from yade import O, utils
 from yade.minieigenHP import Quaternion, Vector3
 from yade.wrapper import Box, Sphere
 
-from results_schema import intruder_geometry
+from results_schema import intruder_geometry, shapes
 
 try:
     from yade.wrapper import Polyhedra
@@ -39,25 +39,9 @@ except ImportError:  # a YADE built without CGAL has no polyhedra: only a smooth
 
 
 def shape_for(record):
-    """The :class:`intruder_geometry.IntruderShape` of a parameter record."""
-    member_r = record["grain_diameter"] * record["member_diameter_ratio"] / 2.0
-    ring = record["intruder"] == "ring"
-    smooth = record["intruder_surface"] == "smooth"
-    from scene import box_width_y, is_two_dimensional
-    if is_two_dimensional(record):
-        return intruder_geometry.square(
-            record["intruder_diameter"], record["intruder_height"], box_width_y(record), member_r, ring=ring,
-            ring_height_ratio=record["ring_height_ratio"], ring_thickness_ratio=record["ring_thickness_ratio"],
-            right_foot_ratio=record["right_foot_ratio"], smooth=smooth)
-    sides = intruder_geometry.MIN_SIDES
-    if smooth:
-        smallest = record["grain_diameter"] * (1.0 - record["grain_spread"])
-        sides = intruder_geometry.polygon_sides(record["intruder_diameter"] / 2.0,
-                                                intruder_geometry.SINK_TOLERANCE * smallest)
-    return intruder_geometry.cylinder(
-        record["intruder_diameter"], record["intruder_height"], member_r, ring=ring,
-        ring_height_ratio=record["ring_height_ratio"], ring_thickness_ratio=record["ring_thickness_ratio"],
-        smooth=smooth, sides=sides)
+    """The :class:`results_schema.intruder_geometry.IntruderShape` of a parameter record (:func:`results_schema.shapes.body`)."""
+    from scene import box_width_y
+    return shapes.body(record, box_width_y(record))
 
 
 def _vec(a):

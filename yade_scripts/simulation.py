@@ -400,7 +400,8 @@ def run(record, out, frames=()):
                          "bed_packing_fraction": bed["packing_fraction"], "n_grains": len(grains),
                          "bed_density_layer_lo": bed["layer"][0], "bed_density_layer_hi": bed["layer"][1]})
     intruder = None
-    if record["intruder"] != "none":
+    from results_schema import shapes
+    if shapes.has_body(record["intruder"]):
         intruder = prepare_intruder(record, out, bed, grains, result)
         tilt, _ = intruder.tilt()
         result.attrs.update({

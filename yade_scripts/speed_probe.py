@@ -26,7 +26,7 @@ sys.path.append(REPO)
 
 from yade import O, utils  # noqa: E402
 
-from results_schema import parameters  # noqa: E402
+from results_schema import parameters, shapes  # noqa: E402
 import scene  # noqa: E402
 
 #: grains of the probe's bed, on a lattice COLUMNS wide
@@ -37,7 +37,7 @@ WARMUP, STEPS = 1500, 6000
 
 def build():
     """The probe's bed: the default record's material, walls and shaking engines, grains on a lattice."""
-    record = parameters.normalize(dict(intruder="none", geometry="plane", n_grains=GRAINS,
+    record = parameters.normalize(dict(intruder=shapes.NONE, geometry="plane", n_grains=GRAINS,
                                        box_x=COLUMNS * 0.0044 + 0.002))
     material = scene.make_material(record)
     scene.make_walls(record, material)

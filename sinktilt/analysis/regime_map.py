@@ -23,6 +23,8 @@ from collections import OrderedDict
 
 import numpy as np
 
+from results_schema import shapes
+
 from . import tilt_onset
 from .regime import TILTED
 
@@ -146,20 +148,19 @@ def onset_immersion(time, immersion, tilt_folded, final_immersion, final_tilt_fo
 
 def _member(params):
     """The diameter of the intruder's member spheres (m)."""
-    return float(params["grain_diameter"]) * float(params.get("member_diameter_ratio", 1.0))
+    return shapes.member_diameter(params)
 
 
 def shape_of(params):
-    """(H/W, (left, right) feet in members) of one run's parameters; None for a bare bed."""
-    if params.get("intruder") == "none":
+    """(H/W, (left, right) feet in members) of one run's parameters; None for a bare bed.
+
+    The feet are the shape table's (:func:`results_schema.shapes.feet_members`): a shape it does not
+    list is refused (:class:`results_schema.shapes.UnknownShape`), not counted as a flat block.
+    """
+    if not shapes.has_body(params["intruder"]):
         return None
     width, height = float(params["intruder_diameter"]), float(params["intruder_height"])
-    aspect = round(height / width, 6)
-    if params["intruder"] != "ring":
-        return aspect, (0, 0)
-    member = _member(params)
-    left = max(1, int(round(float(params["ring_height_ratio"]) * height / member)))
-    return aspect, (left, int(round(float(params.get("right_foot_ratio", 1.0)) * left)))
+    return round(height / width, 6), shapes.feet_members(params)
 
 
 def run_parameters(study):

@@ -50,7 +50,7 @@ import math
 
 import numpy as np
 
-from results_schema import intruder_geometry
+from results_schema import intruder_geometry, shapes
 
 #: φ values scanned by :func:`fit_phi`
 PHI_GRID = np.round(np.arange(0.02, 1.0001, 0.01), 6)
@@ -163,10 +163,10 @@ def floating_margin(block, depth):
     centre of buoyancy over its metacentric radius BM = W^2 / (12 s H_tot).
     In a small rotation θ the first gives the weight an overturning
     moment m g (z_G - z_B) θ, the second the buoyancy a righting one
-    m g BM θ.  Footed shapes are taken as their envelope's rectangle.
+    m g BM θ.  Footed shapes are taken as their envelope's rectangle
+    (:func:`results_schema.shapes.floating_margin` of a ``"rectangle"``).
     """
-    s = min(1.0, max(0.0, depth / block.total_height))
-    return 6.0 * s * (1.0 - s) * (block.total_height / block.width) ** 2
+    return shapes.floating_margin("rectangle", block.total_height, block.width, depth)
 
 
 def cylinder_floating_margin(height, diameter, depth):
@@ -177,9 +177,9 @@ def cylinder_floating_margin(height, diameter, depth):
     W^2 / (12 s H): at the same H / W a cylinder's margin is 4/3 a
     rectangle's (H = D, half immersed: 2 against 1.5).  It carries the map's
     margin M, fitted in the plane, to the 3D campaign (docs/validation.md 7c).
+    (:func:`results_schema.shapes.floating_margin` of a ``"disc"``.)
     """
-    s = min(1.0, max(0.0, depth / height))
-    return 8.0 * s * (1.0 - s) * (height / diameter) ** 2
+    return shapes.floating_margin("disc", height, diameter, depth)
 
 
 def predict_floating(block, gamma, depth, margin, gamma_slide, **_):

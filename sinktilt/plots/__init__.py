@@ -26,6 +26,8 @@ import os
 import traceback
 from collections import OrderedDict
 
+from results_schema.shapes import NORING, RING
+
 from . import data, style
 
 __all__ = ["make_figures", "draw_figure", "figure_names", "FIGURES", "figure_files"]
@@ -40,7 +42,7 @@ def _registry():
     from .regime_map import NAME as FR, TITLE as TR, draw_regime_map
     from .seed_rotations import NAME as FS, TITLE as TS, draw_seed_rotations
     from .sink_prediction import NAME as FH, TITLE as TH, draw_sink_prediction
-    from .snapshots import draw_snapshot, figure_name
+    from .snapshots import draw_snapshot, figure_name, figure_title
     from .survival import NAME as FK, TITLE as TK, draw_survival
     from .tilt_model import NAME as F10, TITLE as T10, draw_tilt_model
     from .timeseries import NAME as F6, TITLE as T6, draw_time_series
@@ -52,8 +54,8 @@ def _registry():
 
     # name -> (title, function), in the paper's order
     return OrderedDict([
-        (figure_name("noring"), ("Fig. 4 - initial and final configuration, No-ring", snapshot("noring"))),
-        (figure_name("ring"), ("Fig. 5 - initial and final configuration, Ring", snapshot("ring"))),
+        (figure_name(NORING), (figure_title(NORING), snapshot(NORING))),
+        (figure_name(RING), (figure_title(RING), snapshot(RING))),
         (F6, (T6, draw_time_series)),
         (FS, (TS, draw_seed_rotations)),
         (F7, (T7, draw_final_values)),

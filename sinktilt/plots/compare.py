@@ -8,6 +8,8 @@ threshold) is reported as such with the reason, never guessed.
 
 import numpy as np
 
+from results_schema.shapes import NORING, RING
+
 from . import data
 from .aggregate import mean_and_spread
 from .paper_values import PAPER_VALUES
@@ -98,18 +100,18 @@ def _value_row(entry, value, note=""):
 
 # ------------------------------------------------------------ the measures
 def _onset_noring(study, summary, entry):
-    value, reason = _threshold(summary, "gamma_onset", "noring")
+    value, reason = _threshold(summary, "gamma_onset", NORING)
     return _value_row(entry, value, reason)
 
 
 def _plateau_noring(study, summary, entry):
-    value, reason = _threshold(summary, "gamma_plateau", "noring")
+    value, reason = _threshold(summary, "gamma_plateau", NORING)
     return _value_row(entry, value, reason)
 
 
 def _plateau_ring(study, summary, entry):
-    value, reason = _threshold(summary, "gamma_plateau", "ring")
-    if "ring" not in data.intruders(summary):
+    value, reason = _threshold(summary, "gamma_plateau", RING)
+    if RING not in data.intruders(summary):
         return _row(entry, DASH, DASH, "no Ring runs")
     top = float(np.max(data.gammas(summary)))
     if np.isfinite(value):
@@ -121,17 +123,17 @@ def _plateau_ring(study, summary, entry):
 
 
 def _tilt_onset_ring(study, summary, entry):
-    value, reason = _threshold(summary, "gamma_tilt_onset", "ring")
+    value, reason = _threshold(summary, "gamma_tilt_onset", RING)
     return _value_row(entry, value, reason)
 
 
 def _tilt_plateau_ring(study, summary, entry):
-    value, reason = _threshold(summary, "gamma_tilt_plateau", "ring")
+    value, reason = _threshold(summary, "gamma_tilt_plateau", RING)
     return _value_row(entry, value, reason)
 
 
 def _tilt_noring_max(study, summary, entry):
-    tilt, kind = _tilt_means(summary, "noring")
+    tilt, kind = _tilt_means(summary, NORING)
     if tilt is None or not np.isfinite(tilt).any():
         return _value_row(entry, float("nan"), "no No-ring final tilt")
     idx = int(np.nanargmax(tilt))
@@ -139,7 +141,7 @@ def _tilt_noring_max(study, summary, entry):
 
 
 def _tilt_ring_top(study, summary, entry):
-    tilt, kind = _tilt_means(summary, "ring")
+    tilt, kind = _tilt_means(summary, RING)
     if tilt is None or not np.isfinite(tilt).any():
         return _value_row(entry, float("nan"), "no Ring final tilt")
     idx = int(np.where(np.isfinite(tilt))[0][-1])
@@ -147,21 +149,21 @@ def _tilt_ring_top(study, summary, entry):
 
 
 def _tilt_noring_125(study, summary, entry):
-    tilt, kind = _tilt_means(summary, "noring")
+    tilt, kind = _tilt_means(summary, NORING)
     _, value, note = _at_gamma(summary, tilt, 1.25)
     return _value_row(entry, value, _with(note, kind))
 
 
 def _ring_tilt_1s(study, summary, entry):
-    if "ring" not in data.intruders(study) or data.get(study, "tilt") is None:
+    if RING not in data.intruders(study) or data.get(study, "tilt") is None:
         return _value_row(entry, float("nan"), "no Ring tilt series")
-    ok = data.ok_runs(study).sel(intruder="ring")
+    ok = data.ok_runs(study).sel(intruder=RING)
     t = np.asarray(study["time"].values, dtype=float)
     if t.size == 0 or t.max() < 1.0 - 1e-9:
         return _value_row(entry, float("nan"), "the runs are shorter than 1 s")
     at = int(np.argmin(np.abs(t - 1.0)))
     # the tilt 1 s in, averaged over the completed seeds of each Γ
-    values = study["tilt"].sel(intruder="ring").isel(time=at).where(ok)
+    values = study["tilt"].sel(intruder=RING).isel(time=at).where(ok)
     counts = np.isfinite(values.values).sum(axis=-1)
     means = np.where(counts > 0, np.nansum(values.values, axis=-1) / np.maximum(counts, 1), np.nan)
     g_study = data.gammas(study)
@@ -177,8 +179,8 @@ def _ring_tilt_1s(study, summary, entry):
 
 
 def _noring_full_sink(study, summary, entry):
-    height = data.intruder_height(study, "noring")
-    depth = _means(summary, "final_depth", "noring")
+    height = data.intruder_height(study, NORING)
+    depth = _means(summary, "final_depth", NORING)
     if height is None or depth is None:
         return _value_row(entry, float("nan"), "no No-ring depth or intruder height")
     _, value, note = _at_gamma(summary, depth / height, 1.24)
@@ -186,14 +188,14 @@ def _noring_full_sink(study, summary, entry):
 
 
 def _ring_sinks_less(study, summary, entry):
-    if "ring" not in data.intruders(summary) or "noring" not in data.intruders(summary):
+    if RING not in data.intruders(summary) or NORING not in data.intruders(summary):
         return _row(entry, DASH, DASH, "needs both intruders")
-    ring, ring_s = mean_and_spread(summary, "final_depth", "ring")
-    noring, noring_s = mean_and_spread(summary, "final_depth", "noring")
+    ring, ring_s = mean_and_spread(summary, "final_depth", RING)
+    noring, noring_s = mean_and_spread(summary, "final_depth", NORING)
     if ring is None or noring is None:
         return _row(entry, DASH, DASH, "needs the final depth of both intruders")
     g = data.gammas(summary)
-    onset = np.nanmax([data.scalar(summary, "gamma_onset", n) for n in ("noring", "ring")] + [-np.inf])
+    onset = np.nanmax([data.scalar(summary, "gamma_onset", n) for n in (NORING, RING)] + [-np.inf])
     use = np.isfinite(ring) & np.isfinite(noring) & (g >= (onset if np.isfinite(onset) else -np.inf))
     if not use.any():
         return _row(entry, DASH, DASH, "no Γ above the onset with both intruders")
@@ -217,11 +219,11 @@ def _rank(values):
 
 
 def _sink_time_grows(study, summary, entry):
-    times = _means(summary, "sink_time", "noring")
+    times = _means(summary, "sink_time", NORING)
     if times is None:
         return _row(entry, DASH, DASH, "no No-ring sink time")
     g = data.gammas(summary)
-    onset = data.scalar(summary, "gamma_onset", "noring")
+    onset = data.scalar(summary, "gamma_onset", NORING)
     use = np.isfinite(times) & (g >= (onset if np.isfinite(onset) else -np.inf))
     if use.sum() < 3:
         return _row(entry, DASH, DASH, "fewer than 3 Γ with a sink time above the onset")
@@ -234,8 +236,8 @@ def _sink_time_grows(study, summary, entry):
 
 
 def _sink_over_tilt(study, summary, entry):
-    sink = data.run_values(summary, "sink_time", "ring")
-    tilt = data.run_values(summary, "tilt_time", "ring")
+    sink = data.run_values(summary, "sink_time", RING)
+    tilt = data.run_values(summary, "tilt_time", RING)
     if sink is None or tilt is None:
         return _value_row(entry, float("nan"), "no Ring sink or tilt time")
     s = np.asarray(sink.values, dtype=float).ravel()

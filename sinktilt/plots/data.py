@@ -17,15 +17,13 @@ import xarray as xr
 
 from results_schema.errors import BadInput
 from results_schema.layout import VARIANT
-from results_schema import states
+from results_schema import shapes, states
 from results_schema.study_extras import is_design_run
 from results_schema.study_folder import STUDY_FILE, SUMMARY_FILE, Study
 
 
-#: Display order of the intruders (others follow in study order).
-INTRUDER_ORDER = ("noring", "ring")
-#: Short names of the intruders for titles and legends.
-INTRUDER_NAMES = {"noring": "No-ring", "ring": "Ring", "none": "bare bed"}
+#: Display order of the intruders (others follow in study order): the shape table's bodies.
+INTRUDER_ORDER = shapes.BODIES
 
 #: Units shown on the axes instead of the stored SI units, with the factor.
 _DISPLAY_UNITS = {"m": ("mm", 1e3), "m/s": ("mm/s", 1e3)}
@@ -158,8 +156,8 @@ def intruders(ds):
 
 
 def intruder_name(intruder):
-    """Display name of an intruder label."""
-    return INTRUDER_NAMES.get(intruder, intruder)
+    """Display name of an intruder label (a label the shape table does not know is shown as it is)."""
+    return shapes.label(intruder)
 
 
 def ok_runs(study):

@@ -2,7 +2,7 @@
 
 A snapshot holds every sphere; a smooth intruder's members are boxes, so it
 has no sphere to draw.  Its envelope, the same for both surfaces
-(:func:`results_schema.intruder_geometry.square` with ``smooth=True``: one box
+(:func:`results_schema.shapes.square_body` with ``smooth=True``: one box
 for the body, one per foot), is placed at the run's recorded geometric
 centre and turned by its recorded tilt.  For a 3D cylinder the same boxes
 are its section through the axis: a D x H rectangle, and the Ring's annulus
@@ -11,7 +11,7 @@ cut into two feet at the rims.
 
 import numpy as np
 
-from results_schema import intruder_geometry
+from results_schema import shapes
 
 #: the outline's member radius: the boxes' thickness along y, which the x-z outline does not show
 _ANY_RADIUS = 1e-3
@@ -28,12 +28,7 @@ def envelope_boxes(params):
         ``member_diameter_ratio`` and ``grain_diameter`` (the feet are whole
         members, so their size depends on the member size).
     """
-    member_r = params["grain_diameter"] * params["member_diameter_ratio"] / 2.0
-    shape = intruder_geometry.square(params["intruder_diameter"], params["intruder_height"], _ANY_RADIUS,
-                                     member_r, ring=params["intruder"] == "ring",
-                                     ring_height_ratio=params["ring_height_ratio"],
-                                     ring_thickness_ratio=params["ring_thickness_ratio"],
-                                     right_foot_ratio=params["right_foot_ratio"], smooth=True)
+    shape = shapes.square_body(params, _ANY_RADIUS, smooth=True)
     return [((c[0], c[2]), (h[0], h[2])) for c, h in shape.boxes]
 
 
@@ -63,7 +58,7 @@ def outline(params, centre_xz, tilt_deg, azimuth_deg):
     if not np.all(np.isfinite([centre_xz[0], centre_xz[1], tilt_deg, azimuth_deg])):
         return []
     a = np.radians(in_plane_angle(tilt_deg, azimuth_deg))
-    # the rotation about +y that takes +z to the axis (as intruder_geometry.rotation_y), restricted to x-z
+    # the rotation about +y that takes +z to the axis (as results_schema.intruder_geometry.rotation_y), restricted to x-z
     rot = np.array([[np.cos(a), np.sin(a)], [-np.sin(a), np.cos(a)]])
     corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=float)
     out = []

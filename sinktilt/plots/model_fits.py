@@ -15,6 +15,7 @@ import matplotlib
 import numpy as np
 
 from sinktilt.analysis import model
+from results_schema.shapes import NORING
 
 from . import data, style
 
@@ -26,7 +27,7 @@ INSET_P = (0.0, 0.2, 0.4, 0.6, 0.8, 1.0)
 _FIT_VARS = ("fit_p0_a", "fit_p0_b", "fit_p1_a", "fit_p1_b")
 
 
-def choose_fit_run(study, summary, intruder="noring"):
+def choose_fit_run(study, summary, intruder=NORING):
     """The run shown with the model fits.
 
     Among the included runs of ``intruder`` with finite fits of both Eq. 10
@@ -99,7 +100,7 @@ def draw_model_fits(study, summary, store_dir):
                 TITLE, "no No-ring run with finite fits of Eq. 10 and Eq. 11 in summary.nc "
                 "(needs fit_p0_a, fit_p0_b, fit_p1_a, fit_p1_b)")
         t = np.asarray(study["time"].values, dtype=float)
-        depth = study["depth"].sel(intruder="noring", gamma=run["gamma"], seed=run["seed"])
+        depth = study["depth"].sel(intruder=NORING, gamma=run["gamma"], seed=run["seed"])
         h, units = data.display(depth.values, data.units_of(depth, "m"))
         fig, ax = style.subplots(figsize=(6.4, 5.0), layout="constrained")
         ax.plot(t, h, color="0.25", lw=0.9, label="DEM, No-ring, Γ = %g, seed %s" % (run["gamma"], run["seed"]))

@@ -12,6 +12,7 @@ topple, and the spread of those seeds.
 import numpy as np
 
 from sinktilt.analysis import sink_predictor
+from results_schema import shapes
 
 from . import data, style
 
@@ -42,7 +43,7 @@ def draw_sink_prediction(study, summary, store_dir):
         if needs:
             return style.notice_figure(TITLE, "the store lacks %s (rerun `python run.py collect` and `analyze`)"
                                        % ", ".join(needs))
-        intruders = [i for i in data.intruders(summary) if i != "none"]
+        intruders = [i for i in data.intruders(summary) if i != shapes.NONE]
         gammas = data.gammas(summary)
         if not intruders or len(gammas) < MIN_GAMMAS:
             return style.notice_figure(TITLE, "the predictor needs an intruder and at least %d Γ (this study: %d)"

@@ -22,18 +22,25 @@ from matplotlib.collections import EllipseCollection, PolyCollection
 
 from results_schema.parameters import PERIODIC_Y, TWO_D_GEOMETRIES
 from results_schema.periodic import nearest_image
+from results_schema.shapes import NONE, NORING, RING
 
 from . import data, intruder_outline, style
 
-#: Figure file names per intruder (the paper's Fig. 4 is No-ring, Fig. 5 Ring).
-NAMES = {"noring": "fig04_snapshot_noring", "ring": "fig05_snapshot_ring"}
+#: The paper's figure of each of its intruders (Fig. 4 is the No-ring, Fig. 5 the Ring): its number and file name.
+PAPER_FIGURES = {NORING: ("4", "fig04_snapshot_noring"), RING: ("5", "fig05_snapshot_ring")}
 INTRUDER_FILL = "#d62728"
 BED_CMAP = "YlGnBu"
 
 
 def figure_name(intruder):
     """File name (no extension) of the snapshot figure of an intruder."""
-    return NAMES.get(intruder, "fig04_snapshot_%s" % intruder)
+    return PAPER_FIGURES[intruder][1] if intruder in PAPER_FIGURES else "fig04_snapshot_%s" % intruder
+
+
+def figure_title(intruder):
+    """The snapshot figure's title: the paper's figure number (5 for a shape the paper did not show) and the label."""
+    number = PAPER_FIGURES[intruder][0] if intruder in PAPER_FIGURES else "5"
+    return "Fig. %s - initial and final configuration, %s" % (number, data.intruder_name(intruder))
 
 
 def choose_snapshot(store_dir, study, intruder):
@@ -162,7 +169,7 @@ def envelope(snap, which):
         params = json.loads(str(snap.attrs["parameters"]))
     except (KeyError, ValueError):
         return []
-    if not pose or params.get("intruder", "none") == "none":
+    if not pose or params.get("intruder", NONE) == NONE:
         return []
     return intruder_outline.outline(params, (pose["center_x"], pose["center_z"]), pose["tilt"],
                                     pose["tilt_azimuth"])
@@ -181,7 +188,7 @@ def draw_snapshot(study, summary, store_dir, intruder):
         The store directory; snapshots are read (only read) from
         ``store_dir/snapshots``.
     intruder : str
-        ``"noring"`` or ``"ring"``.
+        a body of :data:`results_schema.shapes.BODIES` (the paper's: ``shapes.NORING``, ``shapes.RING``).
 
     Returns
     -------
@@ -190,8 +197,7 @@ def draw_snapshot(study, summary, store_dir, intruder):
         :func:`figure_name` of ``intruder``); a notice of what is missing if
         it cannot be drawn.
     """
-    title = "Fig. %s - initial and final configuration, %s" % ("4" if intruder == "noring" else "5",
-                                                              data.intruder_name(intruder))
+    title = figure_title(intruder)
     with style.style():
         chosen = choose_snapshot(store_dir, study, intruder)
         if chosen is None:

@@ -22,12 +22,13 @@ import matplotlib
 from matplotlib.figure import Figure
 
 from results_schema.atomic import read_json_dict
+from results_schema import shapes
 from results_schema.study_folder import FAILED_FILE, FIGURE_DIR, NOT_DRAWN_FILE, Study  # noqa: F401  (FIGURE_DIR: the figures' folder)
 
-#: One colour per intruder, used by every figure so they read together.
-INTRUDER_COLORS = {"noring": "#1f77b4", "ring": "#d62728"}
-#: Marker per intruder.
-INTRUDER_MARKERS = {"noring": "o", "ring": "s"}
+#: One colour per intruder, used by every figure so they read together (the shape table's).
+INTRUDER_COLORS = dict((s.name, s.colour) for s in shapes.SHAPE_LIST if s.body)
+#: Marker per intruder (the shape table's).
+INTRUDER_MARKERS = dict((s.name, s.marker) for s in shapes.SHAPE_LIST if s.body)
 #: Colour map of the shaking strength Gamma.
 GAMMA_CMAP = "viridis"
 #: up to this many Γ values get a colour each and a stepped colour bar; more, a continuous one

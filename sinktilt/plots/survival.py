@@ -14,6 +14,7 @@ import numpy as np
 
 from sinktilt.analysis import paired
 from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG
+from results_schema import shapes
 
 from . import data, style
 
@@ -92,7 +93,7 @@ def draw_survival(study, summary, store_dir):
         if needs:
             return style.notice_figure(TITLE, "summary.nc lacks %s (rerun `python run.py analyze`)"
                                        % ", ".join(needs))
-        intruders = [i for i in data.intruders(full) if i != "none"]
+        intruders = [i for i in data.intruders(full) if i != shapes.NONE]
         if not intruders:
             return style.notice_figure(TITLE, "the study has no intruder runs")
         gammas = data.gammas(full)

@@ -14,6 +14,7 @@ import numpy as np
 from matplotlib import cm, colors
 
 from sinktilt.analysis import model
+from results_schema.shapes import RING
 
 from . import data, style
 from .model_fits import choose_fit_run
@@ -31,7 +32,7 @@ _THETA_CAP = np.radians(85.0)
 
 def ring_tilt_time(summary):
     """Median Ring tilt time (s) over included runs; NaN if there is none."""
-    tt = data.run_values(summary, "tilt_time", "ring")
+    tt = data.run_values(summary, "tilt_time", RING)
     if tt is None:
         return float("nan")
     values = np.asarray(tt.values, dtype=float)
@@ -41,14 +42,14 @@ def ring_tilt_time(summary):
 
 def _measured_ring(study, gamma, seed):
     """Time, depth and tilt (rad) of the Ring run at ``gamma`` (seed, else first ok seed)."""
-    if "ring" not in data.intruders(study) or gamma not in data.gammas(study):
+    if RING not in data.intruders(study) or gamma not in data.gammas(study):
         return None
-    ok = data.ok_runs(study).sel(intruder="ring", gamma=gamma)
+    ok = data.ok_runs(study).sel(intruder=RING, gamma=gamma)
     seeds = [s.item() for s in study["seed"].values if bool(ok.sel(seed=s))]
     if not seeds:
         return None
     s = seed if seed in seeds else seeds[0]
-    run = study.sel(intruder="ring", gamma=gamma, seed=s)
+    run = study.sel(intruder=RING, gamma=gamma, seed=s)
     t = np.asarray(study["time"].values, dtype=float)
     theta = np.asarray(run["tilt"].values, dtype=float)
     depth = np.asarray(run["depth"].values, dtype=float)

@@ -9,6 +9,8 @@ the analysis (onset of purely cyclic motion, ``*_cyclic``).
 
 import numpy as np
 
+from results_schema.shapes import NORING, RING
+
 from . import data, style
 from .aggregate import mean_and_spread
 
@@ -16,7 +18,7 @@ NAME = "fig08_times"
 TITLE = "Fig. 8 - sink and tilt times against Γ"
 
 #: (variable, axis text, the intruder the paper shows, panel tag)
-_PANELS = (("sink_time", "sink time", "noring", "(a)"), ("tilt_time", "tilt time", "ring", "(b)"))
+_PANELS = (("sink_time", "sink time", NORING, "(a)"), ("tilt_time", "tilt time", RING, "(b)"))
 
 
 def draw_times(study, summary, store_dir):
