@@ -112,3 +112,58 @@ def test_the_periodic_geometry_is_spelled_only_in_the_parameter_table():
                                                                                            "parameters.py"):
                     found.append("%s:%d: %s" % (path, number, line.strip()))
     assert found == [], "\n".join(found)
+
+
+def _string_literals(path):
+    """(line, value) of every plain string literal of a Python file (docstrings and f-strings included)."""
+    import ast
+    import tokenize
+    with open(os.path.join(REPO, path), encoding="utf-8") as f:
+        for tok in tokenize.generate_tokens(f.readline):
+            if tok.type == tokenize.STRING:
+                try:
+                    yield tok.start[0], ast.literal_eval(tok.string)
+                except (ValueError, SyntaxError):
+                    continue
+
+
+def test_every_shape_is_spelled_only_in_the_shape_table():
+    """A shape's name, label and colour are literals in results_schema/shapes.py alone (issue 28).
+
+    The bare bed's name, "none", is also matplotlib's "no line" and the bed cache's "never": a literal "none" is
+    a shape only on a line that speaks of an intruder.
+    """
+    from results_schema import shapes
+    owner = os.path.join("results_schema", "shapes.py")
+    spelled = set(shapes.NAMES) - {shapes.NONE}
+    for s in shapes.SHAPE_LIST:
+        spelled |= {s.label} | ({s.colour, s.marker} - {None, "o", "s"})  # "o" and "s" are any figure's markers
+    # the snapshots draw every intruder in one red ("intruder in red", their caption says): not a shape's colour
+    other = {os.path.join("sinktilt", "plots", "snapshots.py"): 'INTRUDER_FILL = "#d62728"'}
+    found = []
+    for path in _library_files():
+        if path == owner:
+            continue
+        with open(os.path.join(REPO, path), encoding="utf-8") as f:
+            lines = f.read().splitlines()
+        for number, value in _string_literals(path):
+            line = lines[number - 1]
+            if other.get(path) == line.strip():
+                continue
+            if value in spelled or (value == shapes.NONE and "intruder" in line):
+                found.append("%s:%d: %s" % (path, number, line.strip()))
+    assert found == [], "\n".join(found)
+
+
+def test_yade_scripts_and_the_analysis_do_not_build_shapes_themselves():
+    """The geometry lives in results_schema (pure numpy): the figures and the analysis do not import yade_scripts."""
+    found = []
+    for path in _library_files():
+        if path.startswith("yade_scripts"):
+            continue
+        with open(os.path.join(REPO, path), encoding="utf-8") as f:
+            for number, line in enumerate(f, 1):
+                if re.match(r"\s*(from yade_scripts|import yade_scripts|import intruder_geometry)", line):
+                    found.append("%s:%d: %s" % (path, number, line.strip()))
+    assert found == [], "\n".join(found)
+    assert not os.path.exists(os.path.join(REPO, "yade_scripts", "intruder_geometry.py"))
