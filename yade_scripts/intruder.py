@@ -8,8 +8,8 @@ follow the rotation since creation.
 
 Mass and inertia are set explicitly (isodense by default): mass =
 ``density_ratio`` x the bed's measured bulk density x the envelope volume,
-inertia that of the uniform envelope (:mod:`results_schema.intruder_geometry`), expressed in
-the clump's principal frame.  The members (spheres, or the boxes or
+inertia that of the uniform envelope (:mod:`results_schema.intruder_geometry`),
+expressed in the clump's principal frame.  The members (spheres, or the boxes or
 polyhedra of a smooth intruder) keep the grain material, so their contacts
 have the same stiffness as grain contacts.
 
@@ -39,7 +39,10 @@ except ImportError:  # a YADE built without CGAL has no polyhedra: only a smooth
 
 
 def shape_for(record):
-    """The :class:`results_schema.intruder_geometry.IntruderShape` of a parameter record (:func:`results_schema.shapes.body`)."""
+    """The :class:`~results_schema.intruder_geometry.IntruderShape` of a parameter record.
+
+    Its shape's envelope in the record's bed (:func:`results_schema.shapes.body`), as thick as the bed along y.
+    """
     from scene import box_width_y
     return shapes.body(record, box_width_y(record))
 
