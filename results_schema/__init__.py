@@ -1,8 +1,10 @@
 """The names, dimensions, units and checks of everything sinktilt stores.
 
-``parameters`` (run parameters and ids), ``layout`` (run file and study
-names) and ``run_file`` (run file validation) are plain Python and import in
-YADE's interpreter too; the xarray validation of studies and summaries lives
+``parameters`` (run parameters and ids), ``shapes`` (the intruder shapes),
+``layout`` (run file and study names) and ``run_file`` (run file validation)
+are plain Python and import in YADE's interpreter too, as do
+``intruder_geometry`` (the shapes' envelopes) and ``tilt`` (the folded tilt),
+which need only numpy; the xarray validation of studies and summaries lives
 in ``results_schema.validate`` (virtual environment only).
 """
 
