@@ -155,7 +155,7 @@ def test_every_shape_is_spelled_only_in_the_shape_table():
     assert found == [], "\n".join(found)
 
 
-def test_yade_scripts_and_the_analysis_do_not_build_shapes_themselves():
+def test_nothing_outside_yade_scripts_imports_it():
     """The geometry lives in results_schema (pure numpy): the figures and the analysis do not import yade_scripts."""
     found = []
     for path in _library_files():
