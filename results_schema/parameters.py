@@ -85,8 +85,10 @@ class Param(object):
 #: (issue 26) is the 3D box without its two walls normal to y: YADE's periodic
 #: cell repeats it along y every box_y (yade_scripts/scene.py builds it).
 PERIODIC_Y = "3d_periodic_y"
+#: The 3D box with walls on all four sides: the only geometry with walls normal to y at 0 and box_y.
+WALLED_3D = "3d"
 #: The geometries of a 3D bed (a round intruder, volumes): the walled box and the bed periodic along y.
-THREE_D_GEOMETRIES = ("3d", PERIODIC_Y)
+THREE_D_GEOMETRIES = (WALLED_3D, PERIODIC_Y)
 #: The geometries one grain thick (the slab and the plane): square intruders, areas, psi6.
 TWO_D_GEOMETRIES = ("quasi2d", "plane")
 #: Every value of ``geometry``.

@@ -37,6 +37,7 @@ from regime_claims import ASPECT_ON_RECORD  # noqa: E402
 
 from sinktilt.analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
 from sinktilt.analysis.final import final_value  # noqa: E402
+from results_schema.parameters import THREE_D_GEOMETRIES  # noqa: E402
 from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG, count as regime_count  # noqa: E402
 from sinktilt.analysis.regime_map import base_depth  # noqa: E402
 from sinktilt.plots.data import design_runs  # noqa: E402
@@ -153,7 +154,7 @@ def main(folder):
                                                                        sel["included"].values) if n == 1 and str(r)))
         print("  Gamma %-5g No-ring %-40s Ring %s" % (g, cells[0] or "–", cells[1] or "–"))
     base_middle_depths(study)
-    if str(study["geometry"].values) == "3d":
+    if str(study["geometry"].values) in THREE_D_GEOMETRIES:
         floating_cylinder(study)
     print("\n== the Ring's raw tilt at t = 1 s [deg]")
     t = study["time"].values

@@ -25,6 +25,8 @@ import math
 
 import numpy as np
 
+from results_schema import parameters
+
 #: kinetic energy bound, in units of the drive's energy (see the module docstring)
 ENERGY_FACTOR = 100.0
 
@@ -52,8 +54,8 @@ class Watchdog(object):
         self.ceiling = 2.0 * bed_surface_z + 4.0 * peak_speed ** 2 / (2.0 * record["gravity"])
         drive = 0.5 * bed_mass * peak_speed ** 2 + bed_mass * record["gravity"] * d
         self.energy_bound = ENERGY_FACTOR * drive
-        # the walls normal to y (3D): a smooth intruder must stay between them too
-        self.box_y = record["box_y"] if record["geometry"] == "3d" else None
+        # the walls normal to y (the walled 3D box): a smooth intruder must stay between them too
+        self.box_y = record["box_y"] if record["geometry"] == parameters.WALLED_3D else None
 
     def check(self, wall_x, grains_xz, intruder_xz, kinetic_energy, intruder_bounds=None):
         """The first reason to stop, or '' if the run looks sane.
