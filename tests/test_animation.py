@@ -44,6 +44,24 @@ def test_a_run_keeps_its_frames_and_they_are_its_own_spheres(framed_run):
     assert frames["is_intruder"].sum() == 0
 
 
+def test_a_run_files_groups_open_as_netcdf_on_named_dimensions(framed_run):
+    """Dimension scales name the layout's dimensions: xarray opens the frames, a snapshot and the series."""
+    import xarray as xr
+    path, _ = framed_run
+    with xr.open_dataset(path, group="frames", decode_timedelta=False) as frames:
+        assert frames["position"].dims == ("frame", "particle", "xyz")
+        assert frames["time"].dims == ("frame",) and frames["radius"].dims == ("particle",)
+        assert list(frames["xyz"].values) == ["x", "y", "z"] and frames.sizes["frame"] == 5
+        assert frames["position"].attrs["units"] == "m" and frames["time"].attrs["units"] == "s"
+        # the heights of the last frame, by label
+        assert frames["position"].sel(xyz="z").isel(frame=-1).shape == (frames.sizes["particle"],)
+    with xr.open_dataset(path, group="snapshots/final") as final:
+        assert final["velocity"].dims == ("particle", "xyz")
+    with xr.open_dataset(path, group="series", decode_timedelta=False) as series:
+        assert series["depth"].dims == ("time",) and "time" in series.coords
+        assert series["depth"].attrs["units"] == "m"
+
+
 def test_an_altered_frame_fails_validation(framed_run, tmp_path):
     path, _ = framed_run
     altered = str(tmp_path / "altered.h5")

@@ -37,6 +37,47 @@ def _write_array(group, name, data, var):
     ds.attrs[CHECKSUM_ATTR] = checksum(ds[()])
 
 
+#: the labels of the ``xyz`` dimension of positions and velocities
+XYZ_LABELS = ("x", "y", "z")
+
+
+def _name_dimensions(group, fields):
+    """Make a group's arrays self-describing to netCDF readers: each dimension of ``fields`` a dimension scale.
+
+    Without scales, netCDF-4 and xarray see ``phony_dim_0``...; with them a
+    run file's group opens as a dataset, ``xr.open_dataset(run_h5, group="frames")``,
+    its arrays on the layout's dimensions (``frame``, ``particle``, ``xyz``).
+    A dimension that is one of the arrays (the series' ``time``) is its own
+    coordinate; another gets an index (``xyz`` the labels x, y, z).
+
+    Parameters
+    ----------
+    group : h5py.Group
+        The group, its arrays written.
+    fields : mapping of name to layout.Var
+        Its arrays and their declared dimensions (``dims``; a series has none
+        declared and lies on ``time``).
+    """
+    dims_of = dict((name, var.dims or ("time",)) for name, var in fields.items())
+    scales = {}
+    for name, dims in dims_of.items():
+        for axis, dim in enumerate(dims):
+            if dim in scales:
+                continue
+            if dim not in group:
+                size = group[name].shape[axis]
+                labels = (np.array(XYZ_LABELS, dtype=object) if dim == "xyz" and size == len(XYZ_LABELS)
+                          else np.arange(size, dtype="int64"))
+                group.create_dataset(dim, data=labels, dtype=h5py.string_dtype() if labels.dtype == object else None)
+            group[dim].make_scale(dim)
+            scales[dim] = group[dim]
+    for name, dims in dims_of.items():
+        if name in scales:
+            continue
+        for axis, dim in enumerate(dims):
+            group[name].dims[axis].attach_scale(scales[dim])
+
+
 def script_hash(script_dir):
     """SHA-256 over the YADE scripts and the parameter table, in name order."""
     digest = hashlib.sha256()
@@ -102,6 +143,7 @@ def write_run_file(out, record, result, script_dir, repo_dir, started):
             for name, var in layout.RUN_SERIES.items():
                 _write_array(group, name, np.asarray(result.series[name], dtype=var.dtype if var.dtype != "str"
                                                      else None), var)
+            _name_dimensions(group, layout.RUN_SERIES)
             if result.snapshots:
                 snaps = h5.create_group("snapshots")
                 for stage, snap in result.snapshots.items():
@@ -109,12 +151,14 @@ def write_run_file(out, record, result, script_dir, repo_dir, started):
                     g.attrs["time"] = snap["time"]
                     for field, var in layout.SNAPSHOT_FIELDS.items():
                         _write_array(g, field, snap[field], var)
+                    _name_dimensions(g, layout.SNAPSHOT_FIELDS)
             if result.frames is not None and result.frames.times:
                 g = h5.create_group("frames")
                 fields = {"time": result.frames.times, "position": result.frames.positions,
                           "radius": result.frames.radius, "is_intruder": result.frames.is_intruder}
                 for field, var in layout.FRAME_FIELDS.items():
                     _write_array(g, field, np.asarray(fields[field], dtype=var.dtype), var)
+                _name_dimensions(g, layout.FRAME_FIELDS)
         problems = validate_run_file(tmp, expected_run_id=rid)
         if problems:
             raise RuntimeError("run file does not validate: %s" % "; ".join(problems))
