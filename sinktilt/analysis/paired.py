@@ -79,7 +79,9 @@ def wilcoxon_seeds(first, second, alternative="two-sided"):
     # 9 seeds, below its default 9999 resamples), where the normal approximation would be anti-conservative
     # (a p below the exact minimum 1/2^n)
     ties_or_zeros = np.any(d == 0) or np.unique(np.abs(d)).size < n
-    res = stats.wilcoxon(d, alternative=alternative, method=stats.PermutationMethod() if ties_or_zeros else "exact")
+    # (one batch of 2^10 evaluates every pattern of up to 10 seeds at once: the same p, a third of the time)
+    method = stats.PermutationMethod(batch=1024) if ties_or_zeros else "exact"
+    res = stats.wilcoxon(d, alternative=alternative, method=method)
     return WilcoxonResult(n, median, hodges_lehmann(d), float(res.statistic), float(res.pvalue))
 
 
