@@ -125,7 +125,8 @@ def tiled_bed(record, small):
         placed = sunk_intruder(record, bed, options.sink)
     else:
         placed = simulation.place_intruder(record, bed)
-    say("PROFILE", "tiled bed: %d x %d copies of the %d grains of %s (%.3f x %.3f m), %d grains in %.3f x %.3f m; "
+    grains = scene.grain_ids()  # without those the sunk intruder displaced
+    say("PROFILE", "tiled bed: %d x %d copies of the %d grains of %s (%.3f x %.3f m), %d grains left in %.3f x %.3f m; "
         "intruder not settled" % (nx, ny, len(spheres), small_path, small["box_x"], small["box_y"],
                                            len(grains), record["box_x"], record["box_y"]))
     return walls, grains, bed, placed
@@ -196,7 +197,7 @@ for e in O.engines:
         e.label or e.__class__.__name__, 100.0 * e.execTime / total_ns, 1e-3 * e.execTime / steps, e.execCount))
 O.timingEnabled = False
 n_inter, n_real = len(O.interactions), O.interactions.countReal()
-bodies = len(O.bodies)
+bodies = sum(1 for b in O.bodies if b is not None)  # the ids of erased grains are holes
 particles = len(grains) + (len(intruder.member_ids) if intruder else 0)
 say("PROFILE", "steps %d: cpu %.3f ms/step, wall %.3f ms/step, engines (timing) %.3f ms/step; collider ran %d times "
     "(every %.1f steps)" % (steps, 1e3 * cpu_step, 1e3 * wall_step, 1e-6 * total_ns / steps,
