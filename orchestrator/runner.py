@@ -69,9 +69,14 @@ class RunTask(object):
 
 
 def run_environment():
-    """Environment of a YADE run: single-threaded, no display."""
+    """Environment of a YADE run: single-threaded, no display, OpenMP threads that sleep when idle."""
     env = dict(os.environ)
     env["OMP_NUM_THREADS"] = "1"
+    # A YADE given more than one thread (yade -jN) spins them at every barrier by default (GNU OpenMP's
+    # active wait).  On cores shared with other runs the spinning threads take the core from the one doing
+    # the work: a tiny 3D run with -j2 took 20x the CPU and wall time of -j1, and with "passive" the same
+    # as -j1 (docs/performance.md section 12).  A single-threaded run has no threads to wait: unchanged.
+    env["OMP_WAIT_POLICY"] = "passive"
     env.pop("DISPLAY", None)
     # the venv's variables must not leak into YADE's own interpreter
     for name in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV"):
