@@ -5,8 +5,8 @@ bit for bit.  A threaded run gets the orchestrator's environment, whose
 OpenMP threads sleep when idle (``OMP_WAIT_POLICY=passive``: spinning ones
 cost a shared machine 20x the CPU, docs/performance.md section 12).  The physics is the same:
 the threads only sum each body's forces in another order, so the series of
-a short run agree to round-off, not bit for bit (two -j2 runs differ from
-each other as much).  No timing is checked here (bench/yade/profile_shake3d.py
+a short run agree to round-off, not bit for bit (on this rough bed, whose
+-j1 runs are bit-reproducible: 2e-12 m in depth after 0.15 s).  No timing is checked here (bench/yade/profile_shake3d.py
 measures the speed).
 """
 
