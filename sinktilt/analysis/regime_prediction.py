@@ -23,7 +23,7 @@ from collections import OrderedDict
 
 import numpy as np
 
-from . import predicted_immersion, regime_map, tilt_onset
+from . import regime_map, tilt_onset
 from .regime import TILTED
 
 #: Rules without a free parameter to score the models against, each (name, tilted?, toppled?) of
@@ -117,14 +117,3 @@ def score(cells, regimes):
         return float("nan"), float("nan"), 0
     return (sum(s[0] == t[0] for s, t in zip(said, truth)) / float(n),
             sum(s[1] == t[1] for s, t in zip(said, truth)) / float(n), n)
-
-
-def study_predictions(study, summary, gamma_slide, width, member):
-    """:func:`predict_cells` on a collected study: the map's rows, their predicted immersion, every rule.
-
-    Fits the sinking predictor once per shape and held-out Γ (a minute or
-    so for the 16 cells of ``validation/paper2d``).
-    """
-    rows = regime_map.regime_table(study, summary)
-    predicted_immersion.add_to_rows(rows, study, summary)
-    return (rows,) + predict_cells(rows, gamma_slide, width, member)
