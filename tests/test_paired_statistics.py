@@ -69,6 +69,15 @@ def test_holm_by_hand():
     assert np.isnan(adjusted[4])
 
 
+def test_holm_counts_a_missing_p_as_one_when_asked():
+    # with NaN as p = 1 the family is five: 0.005, 0.01, 0.03, 0.04, 1 times 5, 4, 3, 2, 1
+    adjusted = paired.holm([0.01, 0.04, 0.03, 0.005, np.nan], missing="one")
+    assert adjusted == pytest.approx([0.04, 0.09, 0.09, 0.025, 1.0])
+    assert paired.holm([0.01, np.nan], missing="one")[0] > paired.holm([0.01, np.nan])[0]
+    with pytest.raises(ValueError, match="missing"):
+        paired.holm([0.01], missing="zero")
+
+
 #: Freireich et al. (1963), the remission times (weeks) of leukaemia patients on 6-MP and on placebo,
 #: as in Kleinbaum & Klein, Survival Analysis (2012), ch. 2: a time with "+" is censored
 SIX_MP = [(6, 1), (6, 1), (6, 1), (7, 1), (10, 1), (13, 1), (16, 1), (22, 1), (23, 1), (6, 0), (9, 0), (10, 0),

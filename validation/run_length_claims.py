@@ -364,8 +364,8 @@ def claims(study, summary):
     tests.append(("L4 toppled at 10 s (R > %g), Ring vs No-ring, (seed, Gamma) pairs (exact McNemar)" % TOPPLE_DEG,
                   m.pvalue, "Ring only %d, No-ring only %d, both %d, neither %d"
                   % (m.first_only, m.second_only, m.both, m.neither), ("ring more", m.first_only - m.second_only)))
-    # a test without a p (no discordant pair, no nonzero difference) is no evidence: p = 1, and the family stays six
-    adjusted = paired.holm([t[1] if np.isfinite(t[1]) else 1.0 for t in tests])
+    # a test without a p is no evidence: p = 1, and the family stays six (the pre-registration)
+    adjusted = paired.holm([t[1] for t in tests], missing="one")
     say("\nThe family (Holm over %d tests, alpha %g; a missing p counts as 1)%s:\n" % (len(tests), ALPHA, tag))
     for (name, p, detail, kind), q in zip(tests, adjusted):
         supported = bool(q < ALPHA)

@@ -127,9 +127,30 @@ def mcnemar_pairs(first, second):
                          int(table[1, 1]), p)
 
 
-def holm(pvalues):
-    """Holm-adjusted p values of a family (NaN entries stay NaN and do not count)."""
+def holm(pvalues, missing="drop"):
+    """Holm-adjusted p values of a family.
+
+    Parameters
+    ----------
+    pvalues : array_like of float
+        The family's p values; NaN where a test gave none.
+    missing : {"drop", "one"}
+        What a NaN is: ``"drop"`` leaves it NaN and out of the family (it
+        does not count in the Holm factors); ``"one"`` counts it as p = 1,
+        so the family keeps its pre-registered size: a test without a p (no
+        discordant pair, no nonzero difference) is no evidence, and must
+        not make the others' correction milder.
+
+    Returns
+    -------
+    ndarray
+        The adjusted p values, the shape of ``pvalues``.
+    """
+    if missing not in ("drop", "one"):
+        raise ValueError("missing must be 'drop' or 'one', not %r" % (missing,))
     p = np.asarray(pvalues, float)
+    if missing == "one":
+        p = np.where(np.isfinite(p), p, 1.0)
     out = np.full(p.shape, np.nan)
     ok = np.isfinite(p)
     if ok.any():
