@@ -24,6 +24,8 @@ The second form prints the run ids of a part (comma-separated, for
 """
 
 import argparse
+import collections
+import functools
 import os
 import sys
 
@@ -134,6 +136,14 @@ class Runs(object):
         self.centre_depth_mm = np.array(centres).reshape(shape + (-1,))
         self.complete = np.where(np.isfinite(self.r_end).all(axis=(0, 1)))[0]
 
+    @functools.cached_property
+    def late_rotation_slope(self):
+        """The rotation's Theil-Sen slope over :data:`LATE` per run [intruder, gamma, seed] (deg/s): S_theta.
+
+        Computed once: the claims, the plateau and the duration's fallback all use it.
+        """
+        return self.slopes(self.rotation, LATE)
+
     def slopes(self, series, window):
         """Theil-Sen slope per run of ``series`` [.., cycle] over the cycles inside ``window``, [intruder, gamma, seed]."""
         keep = (self.t_cycle > window[0]) & (self.t_cycle < window[1])
@@ -186,7 +196,7 @@ def plateau(runs):
     end = runs.t_cycle[-1] + 0.5 / FREQ
     last = runs.t_cycle > end - PLATEAU_WINDOW
     level = np.nanmean(runs.rotation[..., last], axis=-1)
-    late = runs.slopes(runs.rotation, LATE)
+    late = runs.late_rotation_slope
     when = np.full(level.shape, np.inf)
     for idx in np.ndindex(*level.shape):
         if not np.isfinite(level[idx]):
@@ -200,6 +210,48 @@ def plateau(runs):
             continue  # the last cycle itself is outside the band: censored
         when[idx] = runs.t_cycle[first] - 0.5 / FREQ
     return level, when
+
+
+#: One test of the family; ``verdict(q)`` gives its verdict's text from the Holm-adjusted p, since each
+#: hypothesis says what a significant p must also show (a direction, a size) to be "supported".
+Test = collections.namedtuple("Test", "name pvalue detail verdict")
+
+
+def plain_verdict(q):
+    """Supported if the adjusted p is below :data:`ALPHA`."""
+    return "supported" if q < ALPHA else "not shown"
+
+
+def directed_verdict(shows, otherwise):
+    """A verdict for which a significant p must also show ``shows`` (bool); ``otherwise`` says why not."""
+    def verdict(q):
+        if q < ALPHA and not shows:
+            return "not shown" + otherwise
+        return plain_verdict(q)
+    return verdict
+
+
+def turning_verdict(hodges_lehmann, abs_slopes):
+    """L1's verdict: supported (said if slower than the stop), else whether the rotation is shown stopped.
+
+    Parameters
+    ----------
+    hodges_lehmann : float
+        The seed values' Hodges-Lehmann estimate of S_theta (deg/s).
+    abs_slopes : ndarray [gamma, seed]
+        The intruder's |S_theta| per run, for :func:`stopped`.
+    """
+    def verdict(q):
+        if q < ALPHA:
+            return "supported" + (" (growing slower than %g deg/s)" % STOPPED_DEG_PER_S
+                                  if hodges_lehmann < STOPPED_DEG_PER_S else "")
+        shown, test, medians = stopped(abs_slopes)
+        why = "|S_theta| %s below %g deg/s: p = %s; Gamma medians %s" % (
+            "shown" if shown else "not shown", STOPPED_DEG_PER_S, _p(test.pvalue),
+            "/".join("%.2f" % v for v in medians))
+        return "not shown" + (("; steady by %g s (%s)" % (LATE[0], why)) if shown
+                              else "; not called steady (%s)" % why)
+    return verdict
 
 
 def _median(values, fmt):
@@ -253,7 +305,7 @@ def duration_lines(runs, seeds):
     if chosen is not None:
         lines.append("  the duration by this rule: %d s (stopped at it and at every later T)\n" % chosen)
     else:
-        late = np.abs(runs.slopes(runs.rotation, LATE)[..., seeds])
+        late = np.abs(runs.late_rotation_slope[..., seeds])
         lines.append("  the duration by this rule: none within %d s (no T from which every later window is "
                      "stopped); the later tests run %g s, labelled \"not stopped: late median |S_theta| %s deg/s\"\n"
                      % (end, FALLBACK_T, ", ".join("%s %.2f" % (intruder, np.median(np.mean(late[i], axis=0)))
@@ -321,7 +373,7 @@ def claims(study, summary):
     say("run-length (issue 26, test 2): %d of the design's %d seeds complete (seeds %s)%s\n"
         % (n, DESIGN_SEEDS, ", ".join(str(runs.seeds[s]) for s in seeds) or "none",
            ": INTERIM, the tests are confirmatory on all %d only" % DESIGN_SEEDS if interim else ""))
-    slope = runs.slopes(runs.rotation, LATE)[..., seeds]
+    slope = runs.late_rotation_slope[..., seeds]
     sink = runs.slopes(runs.centre_depth_mm, LATE)[..., seeds]
     lowest = runs.slopes(runs.immersion_mm, LATE)[..., seeds]
     r_end, r_five = runs.r_end[..., seeds], runs.r_five[..., seeds]
@@ -341,53 +393,36 @@ def claims(study, summary):
             "counting)\n" % passed)
     seed_slope = np.nanmean(slope, axis=1) if n else np.zeros((len(INTRUDERS), 0))
     seed_sink = np.nanmean(sink, axis=1) if n else np.zeros((len(INTRUDERS), 0))
-    # (name, p, detail, kind): kind says what a Holm-significant p must also show to be "supported"
     tests = []
     for i, intruder in enumerate(INTRUDERS):
         w = paired.wilcoxon_seeds(seed_slope[i], np.zeros_like(seed_slope[i]), "greater")
-        tests.append(("L1%s %s still turning over %g-%g s: S_theta > 0 (one-sided Wilcoxon)"
+        tests.append(Test("L1%s %s still turning over %g-%g s: S_theta > 0 (one-sided Wilcoxon)"
                       % (intruder[0], intruder, LATE[0], LATE[1]), w.pvalue,
                       "median %+.2f deg/s, Hodges-Lehmann %+.2f deg/s, n = %d" % (w.median, w.hodges_lehmann, w.n),
-                      ("turning", i, w.hodges_lehmann)))
+                      turning_verdict(w.hodges_lehmann, np.abs(slope[i]))))
     for i, intruder in enumerate(INTRUDERS):
         w = paired.wilcoxon_seeds(seed_sink[i], np.zeros_like(seed_sink[i]), "greater")
-        tests.append(("L2%s %s still sinking over %g-%g s: S_s > 0 (one-sided Wilcoxon)"
+        tests.append(Test("L2%s %s still sinking over %g-%g s: S_s > 0 (one-sided Wilcoxon)"
                       % (intruder[0], intruder, LATE[0], LATE[1]), w.pvalue,
                       "median %+.3f mm/s, Hodges-Lehmann %+.3f mm/s" % (w.median, w.hodges_lehmann),
-                      ("sinking", w.hodges_lehmann)))
+                      directed_verdict(w.hodges_lehmann >= SINK_NEGLIGIBLE_MM_PER_S,
+                                       " (Hodges-Lehmann below %g mm/s: negligible)" % SINK_NEGLIGIBLE_MM_PER_S)))
     mean_r = np.nanmean(r_end, axis=1) if n else np.zeros((len(INTRUDERS), 0))
     w = paired.wilcoxon_seeds(mean_r[1], mean_r[0], "greater")
-    tests.append(("L3 R(10 s) Ring - No-ring, seed means (one-sided Wilcoxon)", w.pvalue,
-                  "median %+.1f deg, Hodges-Lehmann %+.1f deg" % (w.median, w.hodges_lehmann), None))
+    tests.append(Test("L3 R(10 s) Ring - No-ring, seed means (one-sided Wilcoxon)", w.pvalue,
+                      "median %+.1f deg, Hodges-Lehmann %+.1f deg" % (w.median, w.hodges_lehmann), plain_verdict))
     toppled = np.where(np.isfinite(r_end), r_end > TOPPLE_DEG, np.nan)
     m = paired.mcnemar_pairs(toppled[1].ravel(), toppled[0].ravel())
-    tests.append(("L4 toppled at 10 s (R > %g), Ring vs No-ring, (seed, Gamma) pairs (exact McNemar)" % TOPPLE_DEG,
-                  m.pvalue, "Ring only %d, No-ring only %d, both %d, neither %d"
-                  % (m.first_only, m.second_only, m.both, m.neither), ("ring more", m.first_only - m.second_only)))
+    tests.append(Test("L4 toppled at 10 s (R > %g), Ring vs No-ring, (seed, Gamma) pairs (exact McNemar)"
+                      % TOPPLE_DEG, m.pvalue, "Ring only %d, No-ring only %d, both %d, neither %d"
+                      % (m.first_only, m.second_only, m.both, m.neither),
+                      directed_verdict(m.first_only > m.second_only,
+                                       " (the discordant pairs favour the No-ring: refuted)")))
     # a test without a p is no evidence: p = 1, and the family stays six (the pre-registration)
-    adjusted = paired.holm([t[1] for t in tests], missing="one")
+    adjusted = paired.holm([t.pvalue for t in tests], missing="one")
     say("\nThe family (Holm over %d tests, alpha %g; a missing p counts as 1)%s:\n" % (len(tests), ALPHA, tag))
-    for (name, p, detail, kind), q in zip(tests, adjusted):
-        supported = bool(q < ALPHA)
-        if kind is not None and kind[0] == "ring more":
-            supported = supported and kind[1] > 0
-        if kind is not None and kind[0] == "sinking":
-            supported = supported and kind[1] >= SINK_NEGLIGIBLE_MM_PER_S
-        verdict = "supported" if supported else "not shown"
-        if kind is not None and kind[0] == "ring more" and q < ALPHA and not supported:
-            verdict += " (the discordant pairs favour the No-ring: refuted)"
-        if kind is not None and kind[0] == "sinking" and q < ALPHA and not supported:
-            verdict += " (Hodges-Lehmann below %g mm/s: negligible)" % SINK_NEGLIGIBLE_MM_PER_S
-        if kind is not None and kind[0] == "turning":
-            if supported and kind[2] < STOPPED_DEG_PER_S:
-                verdict += " (growing slower than %g deg/s)" % STOPPED_DEG_PER_S
-            if not supported:
-                shown, test, medians = stopped(np.abs(slope[kind[1]]))
-                why = "|S_theta| %s below %g deg/s: p = %s; Gamma medians %s" % (
-                    "shown" if shown else "not shown", STOPPED_DEG_PER_S, _p(test.pvalue),
-                    "/".join("%.2f" % v for v in medians))
-                verdict += ("; steady by %g s (%s)" % (LATE[0], why)) if shown else "; not called steady (%s)" % why
-        say("  %s: p = %s, Holm %s -> %s; %s\n" % (name, _p(p), _p(q), verdict, detail))
+    for test, q in zip(tests, adjusted):
+        say("  %s: p = %s, Holm %s -> %s; %s\n" % (test.name, _p(test.pvalue), _p(q), test.verdict(q), test.detail))
     per_seed = np.nansum(toppled[1], axis=0) - np.nansum(toppled[0], axis=0) if n else np.zeros(0)
     w = paired.wilcoxon_seeds(per_seed, np.zeros_like(per_seed), "greater")
     say("  secondary, L4 by seed: toppled Ring - No-ring per seed over the two Gamma %s; one-sided Wilcoxon "
