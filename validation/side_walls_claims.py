@@ -168,7 +168,11 @@ class Source(object):
         return at
 
     def measures(self, geometry, intruder, gamma, seed):
-        """Every measure of one analysed run as a dict (see :class:`Arm`), or None if no such run is analysed."""
+        """Every measure of one analysed run as a dict (see :class:`Arm`), or None if no such run is analysed.
+
+        ``immersion_m`` is the summary's own value (m), which the check compares bit for bit: a
+        product in mm could round two neighbouring values to one.
+        """
         where = self._where(self.summary, geometry, intruder, gamma, seed)
         if where is None or int(self.summary["included"].isel(**where)) != 1:
             return None
@@ -190,6 +194,7 @@ class Source(object):
         return dict(lean=lean[0], lean_x=lean[1], lean_y=lean[2],
                     trend=lean_trend(t, tilt, azimuth, freq, TREND_WINDOW),
                     max_rotation=float(cell["max_rotation"]), immersion_mm=float(cell["final_immersion"]) * 1e3,
+                    immersion_m=float(cell["final_immersion"]),
                     slip_ratio=float(cell["surface_slip_ratio"]),
                     tilt_passage=float(cell["tilt_passage_time"]), topple_passage=float(cell["topple_passage_time"]),
                     record_end=float(cell["record_end"]),
@@ -239,8 +244,8 @@ class Arm(object):
                 found = source.measures(geometry, intruder, gamma, seed)
                 if found is None:
                     continue
-                for field, value in found.items():
-                    getattr(self, field)[j, k] = value
+                for field in self.FIELDS:
+                    getattr(self, field)[j, k] = found[field]
                 self.source[j, k] = source.label
         return self
 
@@ -550,7 +555,7 @@ def compare_run_files(new_path, old_path):
 
 #: the summary's values the check compares, with L (computed from each study's series)
 CHECK_VALUES = (("R", "max_rotation"), ("L", "lean"), ("L_x", "lean_x"), ("L_y", "lean_y"),
-                ("immersion", "immersion_mm"), ("surface slip", "slip_ratio"))
+                ("immersion", "immersion_m"), ("surface slip", "slip_ratio"))
 
 
 def compare_measures(new, old):
