@@ -1257,6 +1257,279 @@ def test_side_walls_lean_cancels_a_symmetric_rocking():
     assert np.isnan(last_cycle_lean(t[:10], tilt[:10], azimuth[:10], freq)[0])
 
 
+def _side_walls_claims():
+    sys.path.insert(0, VALIDATION)
+    try:
+        import side_walls_claims as sw
+    finally:
+        sys.path.remove(VALIDATION)
+    return sw
+
+
+def _side_walls_datasets(lean, gammas, seeds, geometries, included, rocking=0.0):
+    """A study.nc/summary.nc pair shaped as side-walls' (``geometries`` on a variant) or 3d-wide's (one, scalar).
+
+    ``lean(geometry, intruder, gamma, seed)`` gives (L_x, L_y) in deg, held over the whole 3 s; the axis also
+    rocks by ``rocking`` deg in the shaking plane at the 5 Hz of the shaking, which whole-cycle means cancel.
+    ``included(geometry, intruder, gamma, seed)`` says whether the run is analysed.  R is the largest tilt, the
+    immersion 10 mm + L/10, the surface slip ratio 0.1 at Gamma 0.3 and 0.5 at 0.6.
+    """
+    freq = 5.0
+    t = np.round(np.arange(0.0, 3.0 + 1e-9, 0.005), 6)
+    intruders = ["noring", "ring"]
+    variant = len(geometries) > 1
+    shape = (2, len(gammas), len(seeds)) + ((len(geometries),) if variant else ())
+    series = dict((n, np.full(shape + (t.size,), np.nan)) for n in ("tilt", "tilt_azimuth", "immersion"))
+    run = dict((n, np.full(shape, np.nan)) for n in ("included", "max_rotation", "final_immersion",
+                                                      "surface_slip_ratio", "tilt_passage_time",
+                                                      "topple_passage_time", "record_end", "bed_packing_fraction",
+                                                      "intruder_mass"))
+    for idx in np.ndindex(*shape):
+        geometry = geometries[idx[3]] if variant else geometries[0]
+        cell = (geometry, intruders[idx[0]], gammas[idx[1]], seeds[idx[2]])
+        run["included"][idx] = int(included(*cell))
+        if not run["included"][idx]:
+            continue
+        lx, ly = lean(*cell)
+        phi_x = np.radians(lx + rocking * np.sin(2 * np.pi * freq * t))
+        axis = np.array([np.tan(phi_x), np.full(t.shape, np.tan(np.radians(ly))), np.ones(t.shape)])
+        axis /= np.linalg.norm(axis, axis=0)
+        tilt = np.degrees(np.arccos(axis[2]))
+        series["tilt"][idx] = tilt
+        series["tilt_azimuth"][idx] = np.degrees(np.arctan2(axis[1], axis[0]))
+        total = np.degrees(np.arctan(np.hypot(np.tan(np.radians(lx)), np.tan(np.radians(ly)))))
+        series["immersion"][idx] = (10.0 + total / 10.0) * 1e-3
+        run["max_rotation"][idx] = tilt.max()
+        run["final_immersion"][idx] = (10.0 + total / 10.0) * 1e-3
+        run["surface_slip_ratio"][idx] = 0.1 if cell[2] == 0.3 else 0.5
+        for name, deg in (("tilt_passage_time", 10.0), ("topple_passage_time", 45.0)):
+            run[name][idx] = t[np.argmax(tilt > deg)] if (tilt > deg).any() else np.nan
+        run["record_end"][idx] = t[-1]
+        run["bed_packing_fraction"][idx] = 0.556 if geometry == "3d" else 0.567
+        run["intruder_mass"][idx] = 0.015
+    dims = ("intruder", "gamma", "seed") + (("variant",) if variant else ())
+    coords = dict(intruder=intruders, gamma=list(gammas), seed=list(seeds), freq=freq)
+    if variant:
+        coords["variant"] = ["geometry=%s" % g for g in geometries]
+        coords["geometry"] = ("variant", list(geometries))
+    else:
+        coords["geometry"] = geometries[0]
+    study = xr.Dataset(dict([(n, (dims + ("time",), v)) for n, v in series.items()]
+                            + [(n, (dims, run[n])) for n in ("bed_packing_fraction", "intruder_mass")]),
+                       coords=dict(coords, time=t))
+    summary = xr.Dataset(dict((n, (dims, run[n].astype(int) if n == "included" else run[n]))
+                              for n in run if n not in ("bed_packing_fraction", "intruder_mass")), coords=coords)
+    return study, summary
+
+
+def _side_walls_sources(walled, periodic, periodic_gammas=(0.3, 0.6), rocking=0.0):
+    """(campaign, archive) Sources of a synthetic side-walls campaign and 3d-wide archive.
+
+    ``walled(seed)``, ``periodic(seed)``: the No-ring's (L_x, L_y) in deg at both Gamma; the Rings lean 60 deg.
+    The campaign has every run of side-walls.toml (the periodic No-ring only at ``periodic_gammas``), and the
+    check's; the archive 3d-wide's runs at Gamma 0.3 (seeds 1-3), 0.6 (seeds 1-4) and 1.2 (seeds 1-3).
+    """
+    sw = _side_walls_claims()
+
+    def lean(geometry, intruder, gamma, seed):
+        if intruder == "ring":
+            return (60.0, 0.0)
+        return walled(seed) if geometry == "3d" else periodic(seed)
+
+    def in_campaign(geometry, intruder, gamma, seed):
+        if geometry == P.PERIODIC_Y:
+            return gamma in periodic_gammas if intruder == "noring" else gamma == 0.6 and seed <= 3
+        return intruder == "noring" and ((gamma, seed) not in sw.ARCHIVE_CELLS or (gamma, seed) == (0.6, 1))
+
+    def in_archive(geometry, intruder, gamma, seed):
+        return (gamma, seed) in sw.ARCHIVE_CELLS or (gamma == 1.2 and seed <= 3)
+
+    campaign = _side_walls_datasets(lean, (0.3, 0.6), sw.SEEDS, ("3d", P.PERIODIC_Y), in_campaign, rocking)
+    archive = _side_walls_datasets(lean, (0.3, 0.6, 1.2), (1, 2, 3, 4), ("3d",), in_archive, rocking)
+    return sw.Source("synthetic side-walls", *campaign), sw.Source("synthetic 3d-wide", *archive)
+
+
+def _side_walls_line(text, start):
+    lines = [line for line in text.splitlines() if line.strip().startswith(start)]
+    assert len(lines) == 1, (start, lines)
+    return lines[0]
+
+
+def test_side_walls_claims_find_a_walled_lean_of_25_deg():
+    """The walled No-ring leaning 25 deg (split between x and y), the periodic upright at 3 deg, both rocking
+    +-15 deg in the shaking plane: L recovers each lean, W1 and W2 are both at their smallest p (1/C(12,6)),
+    Holm over two doubles it, both supported, the criterion met, nothing interim."""
+    sw = _side_walls_claims()
+    campaign, archive = _side_walls_sources(lambda s: (20.0 + 0.3 * s, 15.0), lambda s: (3.0 + 0.2 * s, 0.5),
+                                            rocking=15.0)
+    walled, periodic, ring, walled_ring = sw.build_arms(campaign, archive, sw.Check(sw.CHECK_PASSED, ["synthetic"]))
+    assert list(walled.complete) == list(periodic.complete) == list(range(6))
+    np.testing.assert_allclose(walled.lean_x, 20.0 + 0.3 * np.array(sw.SEEDS)[None, :] + 0 * walled.lean, atol=0.05)
+    np.testing.assert_allclose(walled.lean_y, 15.0, atol=0.05)
+    assert np.all((walled.lean > 24.0) & (walled.lean < 27.0)) and np.all(periodic.lean < 5.0)
+    # R counts the rocking, L does not: the upright periodic body passes 10 deg by R
+    assert np.all(periodic.max_rotation > 15.0)
+    # seeds 1-3 and 4 at 0.6 come from the archive when the check passed, the rest from the campaign
+    assert walled.source[0, 0] == "synthetic 3d-wide" and walled.source[0, 3] == "synthetic side-walls"
+    assert walled.source[1, 3] == "synthetic 3d-wide" and walled.source[1, 5] == "synthetic side-walls"
+    tests = sw.primary_tests(walled, periodic)
+    smallest = 1.0 / 924.0  # C(12, 6): every periodic seed below every walled one; 6 of 6 upright against 0 of 6
+    assert len(tests) == 2 and [t.pvalue for t in tests] == pytest.approx([smallest, smallest], rel=1e-9)
+    text = sw.claims(campaign, archive, sw.Check(sw.CHECK_PASSED, ["synthetic"]))
+    assert "INTERIM" not in text and "Holm over 2, alpha 0.05" in text
+    w1 = _side_walls_line(text, "W1 seed means of L")
+    assert "p = 0.0011, Holm 0.0022 -> supported" in w1 and "periodic 6 vs walled 6 seeds" in w1
+    shift = float(w1.split("Hodges-Lehmann shift ")[1].split()[0])
+    assert -23.5 < shift < -21.0
+    assert "p = 0.0011, Holm 0.0022 -> supported" in _side_walls_line(text, "W2 upright")
+    assert "upright: periodic 6 of 6, walled 0 of 6" in text
+    assert "Holm within the secondary family of 9" in text
+    assert "toppled: periodic 0 of 6, walled 0 of 6" in text
+    assert "-> met\n" in text and "W1 and the criterion hold" in text
+    assert "periodic Ring: L 60.0 60.0 60.0 deg" in text and "toppled 3 of 3 (seeds 1,2,3)" in text
+
+
+def test_side_walls_claims_the_null_is_not_shown():
+    """Both arms leaning 12-18 deg, interleaved seed by seed: W1 and W2 are refuted by the pre-registered rule
+    (not shown), and the decision is "W1 not shown"; the experiment's criterion is refuted."""
+    sw = _side_walls_claims()
+    campaign, archive = _side_walls_sources(lambda s: (12.0 + s, 0.0), lambda s: (12.5 + s, 0.0))
+    text = sw.claims(campaign, archive, sw.Check(sw.CHECK_PASSED, ["synthetic"]))
+    assert "INTERIM" not in text
+    for start in ("W1 seed means of L", "W2 upright"):
+        line = _side_walls_line(text, start)
+        assert "-> refuted by the pre-registered rule (Holm p >= 0.05): not shown" in line, line
+        assert float(line.split("p = ")[1].split(",")[0]) > 0.5
+    assert "upright: periodic 0 of 6, walled 0 of 6" in text
+    assert "-> refuted\n" in text and "W1 not shown: the side walls are not shown to matter" in text
+
+
+def test_side_walls_claims_holm_keeps_a_family_of_two():
+    """With the periodic arm done at Gamma 0.6 only, W1 has no p: it counts as 1, so W2's smallest p is still
+    doubled (0.0022), not left alone as in a family of one; the whole is interim."""
+    sw = _side_walls_claims()
+    campaign, archive = _side_walls_sources(lambda s: (25.0 + 0.3 * s, 0.0), lambda s: (3.0, 0.0),
+                                            periodic_gammas=(0.6,))
+    text = sw.claims(campaign, archive, sw.Check(sw.CHECK_PASSED, ["synthetic"]))
+    assert "periodic 0 of 6 (seeds none): INTERIM" in text
+    assert "p = n/a, Holm 1 -> INTERIM" in _side_walls_line(text, "W1 seed means of L")
+    assert "p = 0.0011, Holm 0.0022 -> INTERIM" in _side_walls_line(text, "W2 upright")
+    assert "Holm over 2" in text
+
+
+def test_side_walls_claims_say_when_an_arm_or_the_study_is_missing(tmp_path):
+    """No side-walls study yet: the claims say so, run on the walled arm alone (3d-wide's seeds 1-4, the
+    numbers hypotheses.md quotes), interim, without a traceback; a failed check drops 3d-wide's runs."""
+    sw = _side_walls_claims()
+    absent = str(tmp_path / "side-walls")
+    out = subprocess.run([sys.executable, os.path.join(VALIDATION, "side_walls_claims.py"), absent],
+                         capture_output=True, text=True, cwd=str(tmp_path))
+    assert out.returncode == 0 and out.stderr == "", out.stderr
+    text = out.stdout
+    assert "does not exist yet (no run of it has been made)" in text and "The bit-identity check (PENDING)" in text
+    assert "walled 3 of 6 (seeds 1,2,3), periodic 0 of 6 (seeds none): INTERIM" in text
+    assert "periodic No-ring: no runs; periodic Ring: no runs" in text
+    # 3d-wide's walled No-ring as side_walls_power.py and hypotheses.md give it
+    assert "walled   seed means of L over Gamma 0.3/0.6: seed 1 8.0, seed 2 10.5, seed 3 36.9" in text
+    assert "upright: periodic 0 of 0, walled 1 of 4" in text and "INTERIM: nothing decided" in text
+    # the campaign present but the check failed: the walled arm is the campaign's runs only
+    campaign, archive = _side_walls_sources(lambda s: (25.0, 0.0), lambda s: (3.0, 0.0))
+    walled = sw.build_arms(campaign, archive, sw.Check(sw.CHECK_FAILED, ["synthetic"]))[0]
+    assert set(walled.source.ravel()) <= {"synthetic side-walls", ""} and list(walled.complete) == [4, 5]
+    text = sw.claims(campaign, archive, sw.Check(sw.CHECK_FAILED, ["synthetic"]))
+    assert "the walled arm is rerun on model 4 for all 6 seeds; 3d-wide's numbers are not used" in text
+    assert "walled 2 of 6 (seeds 5,6)" in text and "INTERIM" in text
+
+
+def _side_walls_run_file(path, params, series, snapshots):
+    import h5py
+    with h5py.File(path, "w") as f:
+        f.attrs["parameters"] = json.dumps(params)
+        for name, values in series.items():
+            f["series/" + name] = values
+        for name, values in snapshots.items():
+            f["snapshots/" + name] = values
+
+
+def test_side_walls_bit_identity_check_sees_one_changed_series(tmp_path):
+    """The check passes on two run files equal in every shared series and snapshot (one series only in the
+    model-4 file is named, not failed) and in the summary's values; one ulp in one series, in a snapshot, in
+    R, or a parameter changed fails it, naming what differs; without the model-4 run it is pending."""
+    sw = _side_walls_claims()
+    record = sw.check_record()
+    rng = np.random.default_rng(3)
+    series = dict((n, rng.normal(size=601)) for n in sw.CHECK_REQUIRED_SERIES + ("kinetic_energy",))
+    snapshots = {"initial/position": rng.normal(size=(50, 3)), "final/position": rng.normal(size=(50, 3))}
+    old_params = dict((k, v) for k, v in record.params.items() if k not in sw.MODEL3_EQUIVALENT)
+    side, wide = tmp_path / "side-walls", tmp_path / "3d-wide"
+    (side / "runs").mkdir(parents=True)
+    (wide / "runs").mkdir(parents=True)
+    with open(wide / "sweep.json", "w") as f:
+        json.dump({"records": [{"run_id": "0123456789abcdef", "params": old_params}]}, f)
+    new_file, old_file = str(side / "runs" / (record.run_id + ".h5")), str(wide / "runs" / "0123456789abcdef.h5")
+    campaign, archive = _side_walls_sources(lambda s: (8.0, 4.0), lambda s: (3.0, 0.0))
+
+    def check(new_series=series, new_snapshots=snapshots, new_params=record.params, campaign=campaign):
+        _side_walls_run_file(new_file, new_params, new_series, new_snapshots)
+        return sw.run_check(str(side), str(wide), campaign, archive, record)
+
+    assert sw.run_check(str(side), str(wide), campaign, archive, record).state == sw.CHECK_PENDING
+    _side_walls_run_file(old_file, old_params, series, snapshots)
+    done = check(dict(series, corner_x=np.zeros(601)))
+    assert done.state == sw.CHECK_PASSED, done.lines
+    text = "\n".join(done.lines)
+    assert "compared bit for bit: 8 series, 2 snapshot arrays; all equal" in text
+    assert "left out: series/corner_x, only in the model-4 run file" in text
+    assert "model 4 adds intruder_friction = -1.0, intruder_surface = 'rough'" in text
+    changed = dict(series, tilt=series["tilt"].copy())
+    changed["tilt"][300] = np.nextafter(changed["tilt"][300], np.inf)
+    done = check(changed)
+    assert done.state == sw.CHECK_FAILED and "DIFFERENT: series/tilt" in "\n".join(done.lines)
+    moved = dict(snapshots, **{"final/position": snapshots["final/position"] + 1e-15})
+    done = check(new_snapshots=moved)
+    assert done.state == sw.CHECK_FAILED and "DIFFERENT: snapshots/final/position" in "\n".join(done.lines)
+    done = check(new_params=dict(record.params, friction=0.5))
+    assert done.state == sw.CHECK_FAILED and "friction 0.5 vs 0.3" in "\n".join(done.lines)
+    summary = campaign.summary.copy(deep=True)
+    at = dict(intruder="noring", gamma=0.6, seed=1, variant="geometry=3d")
+    summary["max_rotation"].loc[at] = np.nextafter(float(summary["max_rotation"].loc[at]), np.inf)
+    done = check(campaign=sw.Source("synthetic side-walls", campaign.study, summary))
+    assert done.state == sw.CHECK_FAILED and "summary values DIFFERENT (R)" in "\n".join(done.lines)
+    without = dict((k, v) for k, v in series.items() if k != "immersion")
+    done = check(without)
+    assert done.state == sw.CHECK_FAILED and "not in both files, so not compared: immersion" in "\n".join(done.lines)
+
+
+def test_side_walls_mann_whitney_interval_is_the_exact_one():
+    """The U distribution is scipy's exact one (every U of 6 against 6 seeds); the Hodges-Lehmann interval of
+    6 against 6 is the 6th smallest to the 6th largest difference (the textbook's two-sided 0.05 critical U of
+    n1 = n2 = 6 is 5), at confidence 1 - 2 * 19/924; with 2 against 3 seeds it is unbounded."""
+    sw = _side_walls_claims()
+    from scipy import stats
+    counts = sw.u_distribution(6, 6)
+    assert sum(counts) == 924 and list(counts[:6]) == [1, 1, 2, 3, 5, 7]
+    cdf = np.cumsum(counts) / 924.0
+    y = np.arange(6.0)
+    for u in range(0, 37, 5):
+        # x placed so that exactly u of the 36 pairs have x > y
+        x = np.array([min(6, max(0, u - 6 * i)) - 0.5 for i in range(6)])
+        assert stats.mannwhitneyu(x, y, alternative="less", method="exact").pvalue == pytest.approx(cdf[u])
+    first, second = np.arange(6.0) * 1.1, np.arange(6.0) + 10.0
+    res = sw.mann_whitney(first, second, "less")
+    differences = np.sort((first[:, None] - second[None, :]).ravel())
+    assert res.low == differences[5] and res.high == differences[-6]
+    assert res.confidence == pytest.approx(1.0 - 2.0 * 19.0 / 924.0)
+    assert res.shift == pytest.approx(np.median(differences))
+    assert np.isinf(sw.mann_whitney([1.0, 2.0], [3.0, 4.0, 5.0], "less").low)
+
+
+def test_side_walls_part_one_is_the_check_then_the_periodic_no_ring(tmp_path):
+    """--runs-for-seeds 1,2,3 --intruder noring lists the 7 runs of part 1, the check first."""
+    sw = _side_walls_claims()
+    ids = sw.part_run_ids([1, 2, 3], ("noring",), str(tmp_path))
+    assert len(ids) == 7 and ids[0] == sw.check_record().run_id
+
+
 #: issue 26's tests 4 and 5, pre-registered with a power script each: (study, power script, the arms' control)
 PREREGISTERED = [("size-ratio", "size_ratio_power.py", dict(grain_diameter=0.004)),
                  ("friction-yield", "friction_yield_power.py", dict(friction=0.3, intruder_friction=-1.0))]
