@@ -359,7 +359,7 @@ Test = collections.namedtuple("Test", "name pvalue detail")
 
 def _mw_detail(res, unit="deg"):
     interval = ("(%s, %s)" % (_f(res.low, "%+.1f"), _f(res.high, "%+.1f")) if np.isfinite(res.low)
-                else "unbounded with these seeds")
+                else "n/a" if not (res.n_first and res.n_second) else "unbounded with these seeds")
     return ("periodic %d vs walled %d seeds, U = %s, Hodges-Lehmann shift %s %s, two-sided 95 %% interval %s%s"
             % (res.n_first, res.n_second, _f(res.statistic, "%g"), _f(res.shift, "%+.1f"), unit, interval,
                " (attains %.3f)" % res.confidence if np.isfinite(res.low) else ""))
