@@ -87,7 +87,9 @@ NEW_WALLED_SEEDS = tuple(s for s in SEEDS if all((g, s) not in ARCHIVE_CELLS for
 CHECK_CELL = dict(geometry=WALLED, intruder="noring", gamma=0.6, seed=1)
 #: the id parameters model 3's run files lack, and the value of each that is model 3's physics: a run
 #: file of 3d-wide is "of the same parameters" only if every shared id parameter is equal and the
-#: model-4 run has these (``intruder_friction`` -1 is the contact friction; model 3 had only 'rough')
+#: model-4 run has these (``intruder_friction`` -1 is the contact friction; model 3 had only 'rough');
+#: not fixed by the pre-registration, which does not say how parameters added since model 3 count: any
+#: other difference fails the check
 MODEL3_EQUIVALENT = {"intruder_surface": "rough", "intruder_friction": -1.0}
 #: the series the measures come from: the check cannot pass without them in both files
 #: (not fixed by the pre-registration, which says "every series present in both"; without these a check
@@ -186,7 +188,8 @@ class Source(object):
         tilt, azimuth = run["tilt"].values.astype(float), run["tilt_azimuth"].values.astype(float)
         ends, leans = cycle_leans(t, tilt, azimuth, freq)
         # L is the lean over the last whole cycle of the run, 2.8-3.0 s: a record that stops before its
-        # last cycle has no L (not its last recorded cycle instead)
+        # last cycle has no L (not fixed by the pre-registration, which names both "the run's last full
+        # cycle" and 2.8-3.0 s: the stricter reading, an earlier cycle is never taken for it)
         whole = bool(leans) and abs(ends[-1] - DURATION) < 0.25 / freq
         lean = leans[-1] if whole else (np.nan, np.nan, np.nan)
         immersion = run["immersion"].values.astype(float)
@@ -378,6 +381,8 @@ def primary_tests(walled, periodic):
     periodic more often than walled, one-sided Fisher over seeds.
     """
     w1 = mann_whitney(periodic.seed_means(periodic.lean), walled.seed_means(walled.lean), "less")
+    # W2's seeds are those with a run at 0.6, complete or not (not fixed by the pre-registration, which
+    # says "over seeds (one run each)"; on all 6 seeds the two readings are the same)
     j = GAMMAS.index(CRITERION_GAMMA)
     w2 = fisher(_upright(periodic.lean[j]), _upright(walled.lean[j]), "greater")
     return [Test("W1 seed means of L, periodic < walled (one-sided exact Mann-Whitney)", w1.pvalue, _mw_detail(w1)),
@@ -464,7 +469,8 @@ def verdict(q, interim):
     if q < ALPHA:
         return "supported"
     # hypotheses.md calls this both "refuted" (each hypothesis) and "not shown" (a null result at this power,
-    # uninformative): both words are printed, neither read as evidence of no effect
+    # uninformative): not fixed by the pre-registration which word stands, so both are printed, neither
+    # read as evidence of no effect
     return "refuted by the pre-registered rule (Holm p >= %g): not shown, at a power that could find only the " \
            "whole effect" % ALPHA
 
@@ -630,7 +636,9 @@ def build_arms(campaign, archive, check):
     the check failed, and the campaign's walled runs elsewhere; if it
     failed, the campaign's walled runs only (3d-wide's numbers are not
     used).  While the check is pending, 3d-wide's runs stand in
-    (provisionally; every test is then INTERIM).
+    (provisionally; every test is then INTERIM: not fixed by the
+    pre-registration, which says nothing of the time before the check;
+    nothing read then is confirmatory).
     """
     walled = Arm("walled")
     if check.state == CHECK_FAILED:
@@ -641,8 +649,9 @@ def build_arms(campaign, archive, check):
         walled.fill(campaign, WALLED, "noring", others)
     periodic = Arm("periodic").fill(campaign, PERIODIC, "noring")
     ring = Arm("periodic", gammas=(CRITERION_GAMMA,), seeds=RING_SEEDS).fill(campaign, PERIODIC, "ring")
-    # beside it 3d-wide's walled Ring, named so, whatever the check (hypotheses.md: "beside 3d-wide's
-    # walled Ring"; if the check fails this is model 3's, labelled as such, and descriptive only)
+    # beside it 3d-wide's walled Ring, named so, whatever the check (not fixed by the pre-registration:
+    # it says "beside 3d-wide's walled Ring" and, for a failed check, "3d-wide's numbers are not used";
+    # the Ring is descriptive only, and labelled model 3's)
     walled_ring = Arm("walled", gammas=(CRITERION_GAMMA,), seeds=(1, 2, 3, 4)).fill(archive, WALLED, "ring")
     return walled, periodic, ring, walled_ring
 
@@ -684,6 +693,8 @@ def claims(campaign, archive, check):
     walled, periodic, ring, walled_ring = build_arms(campaign, archive, check)
     out = []
     say = out.append
+    # confirmatory only with all 6 seeds complete in both arms (not fixed by the pre-registration for a
+    # run that fails for good: it then stays INTERIM, as run-length's claims do, rather than test fewer)
     n_w, n_p = walled.complete.size, periodic.complete.size
     interim = n_w < DESIGN_SEEDS or n_p < DESIGN_SEEDS or check.state == CHECK_PENDING
     tag = " INTERIM" if interim else ""
@@ -830,7 +841,8 @@ def claims(campaign, archive, check):
     refuted, met = False, n_p == DESIGN_SEEDS
     for j, gamma in enumerate(GAMMAS):
         values = periodic.lean[j][np.isfinite(periodic.lean[j])]
-        # "pass 10 deg": L not below the threshold, the complement of upright
+        # "pass 10 deg": L not below the threshold, the complement of upright (not fixed by the
+        # pre-registration; L exactly 10 counts against the criterion, the stricter reading)
         refuted = refuted or int(np.sum(values >= UPRIGHT_DEG)) >= 2
         met = met and int(np.sum(values < UPRIGHT_DEG)) >= CRITERION_UPRIGHT
         say("  Gamma %-4g: upright %d of %d (below %g deg: %d)\n"
