@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from scipy import stats
 
 from sinktilt.analysis import paired
 
@@ -76,6 +77,35 @@ def test_holm_counts_a_missing_p_as_one_when_asked():
     assert paired.holm([0.01, np.nan], missing="one")[0] > paired.holm([0.01, np.nan])[0]
     with pytest.raises(ValueError, match="missing"):
         paired.holm([0.01], missing="zero")
+
+
+def test_mann_whitney_interval_is_the_exact_one():
+    """The U distribution is scipy's exact one (every U of 6 against 6 seeds); the Hodges-Lehmann interval of
+    6 against 6 is the 6th smallest to the 6th largest difference (the textbook's two-sided 0.05 critical U of
+    n1 = n2 = 6 is 5), at confidence 1 - 2 * 19/924; with 2 against 3 seeds it is unbounded."""
+    counts = paired.u_distribution(6, 6)
+    assert sum(counts) == 924 and list(counts[:6]) == [1, 1, 2, 3, 5, 7]
+    cdf = np.cumsum(counts) / 924.0
+    y = np.arange(6.0)
+    for u in range(0, 37, 5):
+        # x placed so that exactly u of the 36 pairs have x > y
+        x = np.array([min(6, max(0, u - 6 * i)) - 0.5 for i in range(6)])
+        assert stats.mannwhitneyu(x, y, alternative="less", method="exact").pvalue == pytest.approx(cdf[u])
+    first, second = np.arange(6.0) * 1.1, np.arange(6.0) + 10.0
+    res = paired.mann_whitney(first, second, "less")
+    differences = np.sort((first[:, None] - second[None, :]).ravel())
+    assert res.low == differences[5] and res.high == differences[-6]
+    assert res.confidence == pytest.approx(1.0 - 2.0 * 19.0 / 924.0)
+    assert res.shift == pytest.approx(np.median(differences))
+    assert np.isinf(paired.mann_whitney([1.0, 2.0], [3.0, 4.0, 5.0], "less").low)
+
+
+def test_fisher_leaves_unknown_outcomes_out():
+    # 3 of 4 known against 0 of 3 (one NaN left out): the one-sided exact p is C(4,3) C(3,0) / C(7,3) = 4/35
+    res = paired.fisher([1, 1, 1, 0, np.nan], [0, 0, 0], "greater")
+    assert (res.yes_first, res.n_first, res.yes_second, res.n_second) == (3, 4, 0, 3)
+    assert res.pvalue == pytest.approx(4.0 / 35.0)
+    assert np.isnan(paired.fisher([np.nan], [1, 0], "greater").pvalue)
 
 
 #: Freireich et al. (1963), the remission times (weeks) of leukaemia patients on 6-MP and on placebo,

@@ -1500,29 +1500,6 @@ def test_side_walls_bit_identity_check_sees_one_changed_series(tmp_path):
     assert done.state == sw.CHECK_FAILED and "not in both files, so not compared: immersion" in "\n".join(done.lines)
 
 
-def test_side_walls_mann_whitney_interval_is_the_exact_one():
-    """The U distribution is scipy's exact one (every U of 6 against 6 seeds); the Hodges-Lehmann interval of
-    6 against 6 is the 6th smallest to the 6th largest difference (the textbook's two-sided 0.05 critical U of
-    n1 = n2 = 6 is 5), at confidence 1 - 2 * 19/924; with 2 against 3 seeds it is unbounded."""
-    sw = _side_walls_claims()
-    from scipy import stats
-    counts = sw.u_distribution(6, 6)
-    assert sum(counts) == 924 and list(counts[:6]) == [1, 1, 2, 3, 5, 7]
-    cdf = np.cumsum(counts) / 924.0
-    y = np.arange(6.0)
-    for u in range(0, 37, 5):
-        # x placed so that exactly u of the 36 pairs have x > y
-        x = np.array([min(6, max(0, u - 6 * i)) - 0.5 for i in range(6)])
-        assert stats.mannwhitneyu(x, y, alternative="less", method="exact").pvalue == pytest.approx(cdf[u])
-    first, second = np.arange(6.0) * 1.1, np.arange(6.0) + 10.0
-    res = sw.mann_whitney(first, second, "less")
-    differences = np.sort((first[:, None] - second[None, :]).ravel())
-    assert res.low == differences[5] and res.high == differences[-6]
-    assert res.confidence == pytest.approx(1.0 - 2.0 * 19.0 / 924.0)
-    assert res.shift == pytest.approx(np.median(differences))
-    assert np.isinf(sw.mann_whitney([1.0, 2.0], [3.0, 4.0, 5.0], "less").low)
-
-
 def test_side_walls_part_one_is_the_check_then_the_periodic_no_ring(tmp_path):
     """--runs-for-seeds 1,2,3 --intruder noring lists the 7 runs of part 1, the check first."""
     sw = _side_walls_claims()

@@ -39,7 +39,6 @@ import os
 import sys
 
 import numpy as np
-from scipy import stats
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
@@ -272,90 +271,6 @@ class Arm(object):
 
 
 # ------------------------------------------------------------------------------------------------ the tests
-MannWhitney = collections.namedtuple("MannWhitney", "n_first n_second statistic pvalue shift low high confidence")
-
-
-def u_distribution(m, n):
-    """The exact null distribution of the Mann-Whitney U of samples of ``m`` and ``n`` without ties.
-
-    Returns
-    -------
-    ndarray of int
-        The number of the C(m + n, m) orderings giving each U = 0 .. m n
-        (by the recursion f(m, n; u) = f(m - 1, n; u - n) + f(m, n - 1; u)).
-    """
-    table = {}
-
-    def f(a, b):
-        if (a, b) not in table:
-            if a == 0 or b == 0:
-                table[(a, b)] = np.ones(1, dtype=object)
-            else:
-                out = np.zeros(a * b + 1, dtype=object)
-                drop_a, drop_b = f(a - 1, b), f(a, b - 1)
-                out[b:b + drop_a.size] += drop_a
-                out[:drop_b.size] += drop_b
-                table[(a, b)] = out
-        return table[(a, b)]
-    return np.array(f(m, n), dtype=object)
-
-
-def mann_whitney(first, second, alternative):
-    """The exact Mann-Whitney U test of ``first`` against ``second`` with the Hodges-Lehmann shift.
-
-    Parameters
-    ----------
-    first, second : array_like
-        One value per seed of each arm (NaN left out); independent samples.
-    alternative : {'less', 'greater', 'two-sided'}
-        'less': ``first`` tends to be smaller (``scipy.stats.mannwhitneyu``, method "exact").
-
-    Returns
-    -------
-    MannWhitney
-        The sample sizes, scipy's U of ``first`` and p (NaN if either arm
-        is empty); the Hodges-Lehmann shift, the median of every difference
-        first - second; and its two-sided 95 % interval from the exact U
-        distribution (Lehmann's: the k-th smallest and largest differences,
-        k the largest with P(U <= k - 1) <= 0.025; unbounded when even
-        k = 1 is not), with the confidence it attains.
-    """
-    a, b = (np.asarray(v, float) for v in (first, second))
-    a, b = a[np.isfinite(a)], b[np.isfinite(b)]
-    if not a.size or not b.size:
-        return MannWhitney(a.size, b.size, np.nan, np.nan, np.nan, np.nan, np.nan, np.nan)
-    res = stats.mannwhitneyu(a, b, alternative=alternative, method="exact")
-    differences = np.sort((a[:, None] - b[None, :]).ravel())
-    counts = u_distribution(a.size, b.size)
-    cdf = np.cumsum(counts) / float(sum(counts))
-    k = int(np.sum(cdf <= ALPHA / 2.0))  # P(U <= k - 1) <= alpha/2 for U = 0 .. k - 1
-    if k == 0:
-        low, high, confidence = -np.inf, np.inf, 1.0
-    else:
-        low, high, confidence = differences[k - 1], differences[-k], 1.0 - 2.0 * float(cdf[k - 1])
-    return MannWhitney(a.size, b.size, float(res.statistic), float(res.pvalue), float(np.median(differences)),
-                       float(low), float(high), confidence)
-
-
-Fisher = collections.namedtuple("Fisher", "yes_first n_first yes_second n_second pvalue")
-
-
-def fisher(first, second, alternative):
-    """Fisher's exact test of a yes/no outcome in two independent arms (NaN entries, unknown, left out).
-
-    ``alternative`` 'greater': the first arm has the outcome more often
-    (``scipy.stats.fisher_exact`` on [[yes, no] first, [yes, no] second]).
-    The p is NaN if either arm is empty.
-    """
-    a, b = (np.asarray(v, float) for v in (first, second))
-    a, b = a[np.isfinite(a)] > 0.5, b[np.isfinite(b)] > 0.5
-    p = np.nan
-    if a.size and b.size:
-        p = float(stats.fisher_exact([[a.sum(), a.size - a.sum()], [b.sum(), b.size - b.sum()]],
-                                     alternative=alternative)[1])
-    return Fisher(int(a.sum()), a.size, int(b.sum()), b.size, p)
-
-
 #: One test; ``detail`` says its numbers
 Test = collections.namedtuple("Test", "name pvalue detail")
 
@@ -380,11 +295,11 @@ def primary_tests(walled, periodic):
     one-sided exact Mann-Whitney.  W2: upright (L < 10 deg) at Gamma 0.6,
     periodic more often than walled, one-sided Fisher over seeds.
     """
-    w1 = mann_whitney(periodic.seed_means(periodic.lean), walled.seed_means(walled.lean), "less")
+    w1 = paired.mann_whitney(periodic.seed_means(periodic.lean), walled.seed_means(walled.lean), "less")
     # W2's seeds are those with a run at 0.6, complete or not (not fixed by the pre-registration, which
     # says "over seeds (one run each)"; on all 6 seeds the two readings are the same)
     j = GAMMAS.index(CRITERION_GAMMA)
-    w2 = fisher(_upright(periodic.lean[j]), _upright(walled.lean[j]), "greater")
+    w2 = paired.fisher(_upright(periodic.lean[j]), _upright(walled.lean[j]), "greater")
     return [Test("W1 seed means of L, periodic < walled (one-sided exact Mann-Whitney)", w1.pvalue, _mw_detail(w1)),
             Test("W2 upright (L < %g deg) at Gamma %g, periodic more often (one-sided Fisher)"
                  % (UPRIGHT_DEG, CRITERION_GAMMA), w2.pvalue, _fisher_detail(w2, "upright"))]
@@ -426,28 +341,28 @@ def secondary_tests(walled, periodic):
     W1), and the log-rank tests of the time to tilt and to topple at 0.6.
     """
     j = GAMMAS.index(CRITERION_GAMMA)
-    w3 = fisher(_toppled(periodic.max_rotation[j]), _toppled(walled.max_rotation[j]), "less")
+    w3 = paired.fisher(_toppled(periodic.max_rotation[j]), _toppled(walled.max_rotation[j]), "less")
     tests = [Test("W3 toppled (R > %g deg) at Gamma %g, periodic fewer (one-sided Fisher)"
                   % (TOPPLE_DEG, CRITERION_GAMMA), w3.pvalue, _fisher_detail(w3, "toppled"))]
     for i, gamma in enumerate(GAMMAS):
-        res = mann_whitney(periodic.lean[i], walled.lean[i], "less")
+        res = paired.mann_whitney(periodic.lean[i], walled.lean[i], "less")
         tests.append(Test("W1 at Gamma %g alone: L, periodic < walled (one-sided exact Mann-Whitney)" % gamma,
                           res.pvalue, _mw_detail(res)))
     # a seed's |L_y| is the mean over the two Gamma of each run's |L_y| (not fixed by the pre-registration,
     # "|L_y|, seed means": the lean towards the walls in either direction, so a seed leaning to +y at one
     # Gamma and -y at the other is not counted upright)
-    res = mann_whitney(periodic.seed_means(np.abs(periodic.lean_y)), walled.seed_means(np.abs(walled.lean_y)),
+    res = paired.mann_whitney(periodic.seed_means(np.abs(periodic.lean_y)), walled.seed_means(np.abs(walled.lean_y)),
                        "less")
     tests.append(Test("W4 seed means of |L_y|, periodic < walled (one-sided exact Mann-Whitney)", res.pvalue,
                       _mw_detail(res)))
-    res = mann_whitney(periodic.seed_means(periodic.trend), walled.seed_means(walled.trend), "two-sided")
+    res = paired.mann_whitney(periodic.seed_means(periodic.trend), walled.seed_means(walled.trend), "two-sided")
     tests.append(Test("late trend of L over %g-%g s, seed means, periodic vs walled (two-sided exact Mann-Whitney)"
                       % TREND_WINDOW, res.pvalue, _mw_detail(res, "deg/s")))
-    res = mann_whitney(periodic.seed_means(periodic.immersion_mm), walled.seed_means(walled.immersion_mm),
+    res = paired.mann_whitney(periodic.seed_means(periodic.immersion_mm), walled.seed_means(walled.immersion_mm),
                        "two-sided")
     tests.append(Test("immersion, seed means, periodic vs walled (two-sided exact Mann-Whitney)", res.pvalue,
                       _mw_detail(res, "mm")))
-    res = mann_whitney(periodic.seed_means(periodic.max_rotation), walled.seed_means(walled.max_rotation), "less")
+    res = paired.mann_whitney(periodic.seed_means(periodic.max_rotation), walled.seed_means(walled.max_rotation), "less")
     tests.append(Test("R seed means, periodic < walled (one-sided exact Mann-Whitney)", res.pvalue,
                       _mw_detail(res)))
     # the log-rank tests count in the family (not fixed by the pre-registration, which lists them among the
@@ -760,7 +675,7 @@ def claims(campaign, archive, check):
         # with 3d-wide's runs in the walled arm, the runs that prompted the question are in it: W1 on the
         # new walled seeds alone beside it (a failed check makes every walled seed new)
         fresh = [k for k in walled.complete if SEEDS[k] in NEW_WALLED_SEEDS]
-        res = mann_whitney(periodic.seed_means(periodic.lean), np.mean(walled.lean[:, fresh], axis=0), "less")
+        res = paired.mann_whitney(periodic.seed_means(periodic.lean), np.mean(walled.lean[:, fresh], axis=0), "less")
         say("  beside W1, descriptively: the new walled seeds alone (%s; %d complete) against the periodic: p = %s; "
             "%s\n" % (",".join(str(s) for s in NEW_WALLED_SEEDS), len(fresh), _p(res.pvalue), _mw_detail(res)))
     j = GAMMAS.index(CRITERION_GAMMA)

@@ -10,10 +10,16 @@ on the same beds compares the two arms seed by seed:
   (statsmodels' exact McNemar test: a binomial test on the discordant pairs);
 - :func:`kaplan_meier` and :func:`logrank`: times to tilt or topple,
   censored at the run's end (statsmodels; the log-rank stratified by seed);
+- :func:`mann_whitney` and :func:`fisher`: two arms that share no bed
+  (another geometry deposits its own), a measure's seed values (scipy's
+  exact U, with the Hodges-Lehmann shift and Lehmann's exact interval) and
+  a yes/no outcome (Fisher's exact test);
 - :func:`holm`: a family of p values adjusted together.
 
 Each is checked against a textbook example in tests/test_paired_statistics.py.
 """
+
+import collections
 
 import numpy as np
 from scipy import stats
@@ -125,6 +131,93 @@ def mcnemar_pairs(first, second):
     p = float(mcnemar(table, exact=True).pvalue) if discordant else float("nan")
     return McNemarResult(int(keep.sum()), int(table[0, 1]), int(table[1, 0]), int(table[0, 0]),
                          int(table[1, 1]), p)
+
+
+# ------------------------------------------------------------------------ two independent arms of seeds
+MannWhitney = collections.namedtuple("MannWhitney", "n_first n_second statistic pvalue shift low high confidence")
+
+
+def u_distribution(m, n):
+    """The exact null distribution of the Mann-Whitney U of samples of ``m`` and ``n`` without ties.
+
+    Returns
+    -------
+    ndarray of int
+        The number of the C(m + n, m) orderings giving each U = 0 .. m n
+        (by the recursion f(m, n; u) = f(m - 1, n; u - n) + f(m, n - 1; u)).
+    """
+    table = {}
+
+    def f(a, b):
+        if (a, b) not in table:
+            if a == 0 or b == 0:
+                table[(a, b)] = np.ones(1, dtype=object)
+            else:
+                out = np.zeros(a * b + 1, dtype=object)
+                drop_a, drop_b = f(a - 1, b), f(a, b - 1)
+                out[b:b + drop_a.size] += drop_a
+                out[:drop_b.size] += drop_b
+                table[(a, b)] = out
+        return table[(a, b)]
+    return np.array(f(m, n), dtype=object)
+
+
+def mann_whitney(first, second, alternative, level=0.95):
+    """The exact Mann-Whitney U test of ``first`` against ``second`` with the Hodges-Lehmann shift.
+
+    Parameters
+    ----------
+    first, second : array_like
+        One value per seed of each arm (NaN left out); independent samples.
+    alternative : {'less', 'greater', 'two-sided'}
+        'less': ``first`` tends to be smaller (``scipy.stats.mannwhitneyu``, method "exact").
+    level : float
+        The confidence the Hodges-Lehmann interval aims at (two-sided).
+
+    Returns
+    -------
+    MannWhitney
+        The sample sizes, scipy's U of ``first`` and p (NaN if either arm
+        is empty); the Hodges-Lehmann shift, the median of every difference
+        first - second; and its two-sided ``level`` interval from the exact U
+        distribution (Lehmann's: the k-th smallest and largest differences,
+        k the largest with P(U <= k - 1) <= (1 - level) / 2; unbounded when even
+        k = 1 is not), with the confidence it attains.
+    """
+    a, b = (np.asarray(v, float) for v in (first, second))
+    a, b = a[np.isfinite(a)], b[np.isfinite(b)]
+    if not a.size or not b.size:
+        return MannWhitney(a.size, b.size, np.nan, np.nan, np.nan, np.nan, np.nan, np.nan)
+    res = stats.mannwhitneyu(a, b, alternative=alternative, method="exact")
+    differences = np.sort((a[:, None] - b[None, :]).ravel())
+    counts = u_distribution(a.size, b.size)
+    cdf = np.cumsum(counts) / float(sum(counts))
+    k = int(np.sum(cdf <= (1.0 - level) / 2.0))  # P(U <= k - 1) <= alpha/2 for U = 0 .. k - 1
+    if k == 0:
+        low, high, confidence = -np.inf, np.inf, 1.0
+    else:
+        low, high, confidence = differences[k - 1], differences[-k], 1.0 - 2.0 * float(cdf[k - 1])
+    return MannWhitney(a.size, b.size, float(res.statistic), float(res.pvalue), float(np.median(differences)),
+                       float(low), float(high), confidence)
+
+
+Fisher = collections.namedtuple("Fisher", "yes_first n_first yes_second n_second pvalue")
+
+
+def fisher(first, second, alternative):
+    """Fisher's exact test of a yes/no outcome in two independent arms (NaN entries, unknown, left out).
+
+    ``alternative`` 'greater': the first arm has the outcome more often
+    (``scipy.stats.fisher_exact`` on [[yes, no] first, [yes, no] second]).
+    The p is NaN if either arm is empty.
+    """
+    a, b = (np.asarray(v, float) for v in (first, second))
+    a, b = a[np.isfinite(a)] > 0.5, b[np.isfinite(b)] > 0.5
+    p = np.nan
+    if a.size and b.size:
+        p = float(stats.fisher_exact([[a.sum(), a.size - a.sum()], [b.sum(), b.size - b.sum()]],
+                                     alternative=alternative)[1])
+    return Fisher(int(a.sum()), a.size, int(b.sum()), b.size, p)
 
 
 def holm(pvalues, missing="drop"):
