@@ -1,0 +1,128 @@
+"""Benchmark: how fast each archived run's shaking went, in the order the runs ran, against the cost model.
+
+    .venv/bin/python bench/rate_over_time.py [--factor F] [--runs] validation/NAME [validation/OTHER ...]
+
+For each study folder it joins the journal (``journal.jsonl``: when each
+run started and ended, and the sweep parts) with each run file's timing
+attributes (``shake_steps``, ``shake_cpu_time``, ``shake_wall_time``,
+``wall_time``, ``n_grains``, ``n_intruder_members``, ``bed_reused``,
+``settle_reused``, ``model_version``, ``parameters``).  It reads no series
+and no snapshot: nothing of what a campaign measures, so it may be run on a
+pre-registered campaign before it ends.
+
+Per sweep part (from one ``sweep_start`` to the next) it prints the runs,
+their models, the median and range of the shaking's particle-steps per CPU
+second (grains plus intruder members, as :mod:`orchestrator.cost` counts
+them), the median ratio of CPU to wall time (below 1: the run did not have
+a core to itself), and the runs' wall time summed against the cost model's
+estimate of the same runs (:func:`orchestrator.cost.run_cost`, plus the
+deposition and settling a run did itself) at the machine factor F
+(default: this boot's, as an estimate would use).  The last column is the
+probe speed that would have made the estimate exact: the machine factor the
+runs really had, times ``orchestrator.machine.REFERENCE_PROBE_SPEED``.
+``--runs`` prints every run too.  docs/performance.md section 13.
+"""
+
+import argparse
+import glob
+import json
+import os
+import sys
+
+import h5py
+import numpy as np
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, REPO)
+
+from orchestrator import cost, machine  # noqa: E402
+from results_schema import parameters  # noqa: E402
+
+#: the run-file attributes read (timing and counts only)
+ATTRS = ("shake_steps", "shake_cpu_time", "shake_wall_time", "wall_time", "n_grains", "n_intruder_members",
+         "bed_reused", "settle_reused", "model_version", "parameters")
+
+
+def run_record(attrs):
+    """The run's parameter record as the current code reads it (a model-3 record had no smooth default)."""
+    params = json.loads(attrs["parameters"])
+    if int(attrs["model_version"]) < 4:
+        params.setdefault("intruder_surface", "rough")  # the default until model 4
+    known = dict((k, v) for k, v in params.items() if k in parameters.PARAMETERS)
+    return parameters.normalize(known)
+
+
+def read_runs(folder):
+    """The study's runs, each a dict of its journal times and timing attributes, in the order they started."""
+    ends, parts = {}, []
+    with open(os.path.join(folder, "journal.jsonl")) as f:
+        for line in f:
+            try:
+                e = json.loads(line)
+            except ValueError:
+                continue
+            if e["event"] == "sweep_start":
+                parts.append(e["time"])
+            elif e["event"] == "end" and e.get("outcome", "ok") == "ok":
+                ends[e["run_id"]] = e
+    runs = []
+    for path in glob.glob(os.path.join(folder, "runs", "*.h5")):
+        with h5py.File(path, "r") as h5:
+            a = dict((k, h5.attrs[k]) for k in ATTRS if k in h5.attrs)
+        rid = os.path.basename(path)[:-3]
+        if rid not in ends or "shake_cpu_time" not in a:
+            continue
+        e = ends[rid]
+        start = e.get("start", e["time"])
+        part = sum(1 for p in parts if p <= start)
+        record = run_record(a)
+        particles = float(a["n_grains"]) + float(a["n_intruder_members"])
+        estimate = cost.run_cost(record)
+        if not int(a["bed_reused"]):
+            estimate += cost.deposit_cost(record)
+        if not int(a.get("settle_reused", 1)) and int(a["n_intruder_members"]):
+            estimate += cost.settle_cost(record)
+        runs.append(dict(id=rid, start=start, part=part, model=int(a["model_version"]), record=record,
+                         rate=float(a["shake_steps"]) * particles / float(a["shake_cpu_time"]),
+                         busy=float(a["shake_cpu_time"]) / float(a["shake_wall_time"]),
+                         wall=float(e.get("wall_time", a["wall_time"])), estimate=estimate))
+    return sorted(runs, key=lambda r: r["start"]), parts
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(prog="rate_over_time.py", description=__doc__.splitlines()[0])
+    parser.add_argument("folders", nargs="+")
+    parser.add_argument("--factor", type=float, help="the machine factor of the estimates (default: this boot's)")
+    parser.add_argument("--runs", action="store_true", help="print every run")
+    args = parser.parse_args(argv)
+    if args.factor:
+        os.environ[machine.FACTOR_ENV] = repr(args.factor)
+    factor, how = machine.speed_factor()
+    print("estimates at machine factor %.3g (%s), i.e. a probe speed of %.3g M particle-steps per CPU s"
+          % (factor, how, factor * machine.REFERENCE_PROBE_SPEED / 1e6))
+    print("%-16s %4s %-24s %5s %6s %-22s %6s %9s %9s %7s %10s" % (
+        "study", "part", "first start (UTC)", "runs", "model", "M p-steps/CPU s", "cpu/wl", "wall [s]", "est. [s]",
+        "wall/e", "probe fit"))
+    for folder in args.folders:
+        runs, parts = read_runs(folder)
+        name = os.path.basename(os.path.normpath(folder))
+        for part in sorted(set(r["part"] for r in runs)):
+            sel = [r for r in runs if r["part"] == part]
+            rates = np.array([r["rate"] for r in sel]) / 1e6
+            wall, est = sum(r["wall"] for r in sel), sum(r["estimate"] for r in sel)
+            models = "/".join(str(m) for m in sorted(set(r["model"] for r in sel)))
+            print("%-16s %4d %-24s %5d %6s %5.2f (%4.2f-%4.2f)     %6.2f %9.0f %9.0f %7.2f %8.2f M" % (
+                name, part, sel[0]["start"][:19], len(sel), models, np.median(rates), rates.min(), rates.max(),
+                np.median([r["busy"] for r in sel]), wall, est, wall / est,
+                factor * machine.REFERENCE_PROBE_SPEED * est / wall / 1e6))
+            if args.runs:
+                for r in sel:
+                    p = r["record"]
+                    print("    %s %s %-6s %-6s G=%-4g seed %-2d model %d  %.3f M/CPU s  cpu/wall %.2f  wall %.0f s  "
+                          "est. %.0f s" % (r["start"][:19], r["id"], p["intruder"], p["intruder_surface"], p["gamma"],
+                                            p["seed"], r["model"], r["rate"] / 1e6, r["busy"], r["wall"],
+                                            r["estimate"]))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
