@@ -48,6 +48,21 @@ THROUGHPUT[PERIODIC_Y] = PERIODIC_Y_SPEED * THROUGHPUT["3d"]
 #: -0.53 came from paper2d's first two runs, with tests on the cores.)
 PLANE_REFERENCE_PARTICLES = 1100
 PLANE_SIZE_EXPONENT = -0.34
+#: A smooth intruder in the plane (model 4: boxes and their corner trackers)
+#: against the rough one the plane's rates were measured with (models 1-3),
+#: per particle-step as :func:`particles` counts them.  A smooth intruder's
+#: scene gives every body's bounds the whole Verlet distance (the collider's
+#: targetInterv -1, yade_scripts/scene.py): 0.80 mm against the 0.42 mm YADE's
+#: adaptive bounds gave a shaken grain, so 3.35 interactions per grain against
+#: 2.61 (the same 1.46 real), in 2.7x fewer collider runs.  A step of the
+#: paper-size bed cost 1.02-1.09x the rough intruder's (median 1.08; five
+#: invocations of bench/yade/profile_plane.py, the configurations alternating
+#: every 100 steps in scenes of their own; docs/performance.md section 13),
+#: and the smooth intruder counts 1-3 particles where the rough one counts
+#: 100-108: at 0.87 the paper-size bed's estimate (2001 particles against
+#: 2100, with PLANE_SIZE_EXPONENT) is the measured 1.08x a step, and the
+#: default study's (1501 against 1600) 1.06x.
+SMOOTH_PLANE_SPEED = 0.87
 #: Speed-up against the Verlet distance in 3D (bench/verlet_distance.py, the
 #: same bed and Ring at Gamma 0.8, ratios from one invocation): fewer
 #: candidate pairs down to 0.1, more collider runs below it.  The quasi-2D
@@ -156,7 +171,8 @@ def throughput(params):
         return (base * _interpolate_log(VERLET_SPEEDUP_3D, params.get("verlet_distance", 0.5))
                 * _interpolate_log(SHAKE_SIZE_FACTOR_3D, particles(params)))
     if params["geometry"] == "plane":
-        return base * (particles(params) / float(PLANE_REFERENCE_PARTICLES)) ** PLANE_SIZE_EXPONENT
+        smooth = SMOOTH_PLANE_SPEED if intruder_members(params) and params["intruder_surface"] == "smooth" else 1.0
+        return smooth * base * (particles(params) / float(PLANE_REFERENCE_PARTICLES)) ** PLANE_SIZE_EXPONENT
     return base * _interpolate_log(CONTACT_SPEEDUP_QUASI2D, params["contact_time"])
 
 

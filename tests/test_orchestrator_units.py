@@ -523,14 +523,33 @@ def test_a_stage_without_its_input_is_refused_on_stderr_and_creates_nothing(tmp_
 
 
 def test_the_plane_gets_slower_per_particle_with_the_bed_size():
-    quick = load_preset("quick").records[0].params
-    paper = load_preset("paper2d").records[0].params
+    # the rough intruder the plane's rates were measured with (the smooth one's factor: the next test)
+    quick = dict(load_preset("quick").records[0].params, intruder_surface="rough")
+    paper = dict(load_preset("paper2d").records[0].params, intruder_surface="rough")
     reference = dict(quick, n_grains=costs.PLANE_REFERENCE_PARTICLES - costs.intruder_members(quick))
     assert costs.throughput(reference) == pytest.approx(costs.THROUGHPUT["plane"])
     ratio = costs.throughput(paper) / costs.throughput(reference)
     particles = paper["n_grains"] + costs.intruder_members(paper)
     assert ratio == pytest.approx((particles / 1100.0) ** costs.PLANE_SIZE_EXPONENT, rel=1e-9) and ratio < 0.85
     assert costs.throughput(quick) > costs.throughput(paper)
+
+
+def test_a_smooth_intruder_in_the_plane_costs_its_measured_step():
+    # docs/performance.md section 13: a step of the paper-size bed with model 4's smooth intruder cost 1.08x
+    # the rough one's (bench/yade/profile_plane.py), its scene's bounds the whole Verlet distance
+    smooth = make_record(dict(load_preset("paper2d").records[0].params, intruder_surface="smooth")).params
+    rough = dict(smooth, intruder_surface="rough")
+    bare = dict(smooth, intruder="none")
+    assert costs.throughput(bare) == pytest.approx(costs.THROUGHPUT["plane"] * (
+        smooth["n_grains"] / float(costs.PLANE_REFERENCE_PARTICLES)) ** costs.PLANE_SIZE_EXPONENT)
+    per_step = [(costs.run_cost(p) - costs.STARTUP) for p in (smooth, rough)]
+    assert per_step[0] / per_step[1] == pytest.approx(1.08, abs=0.015)
+    # the settling runs with the same collider, at the shaking's rate
+    assert costs.settle_cost(smooth) / costs.settle_cost(rough) == pytest.approx(per_step[0] / per_step[1])
+    assert costs.deposit_cost(smooth) == costs.deposit_cost(rough)  # a bare bed: no smooth members yet
+    # 3D keeps its own measured rates (3d-wide's), whatever the surface
+    walled = make_record({"geometry": "3d"}).params
+    assert costs.throughput(walled) == costs.throughput(dict(walled, intruder_surface="rough"))
 
 
 def test_a_run_killed_while_writing_leaves_no_half_written_file(tmp_path):
