@@ -17,7 +17,8 @@ them), the median ratio of CPU to wall time (below 1: the run did not have
 a core to itself), and the runs' wall time summed against the cost model's
 estimate of the same runs (:func:`orchestrator.cost.run_cost`, plus the
 deposition and settling a run did itself) at the machine factor F
-(default: this boot's, as an estimate would use).  The last column is the
+(default: the one the part's ``sweep_start`` entry recorded, which journals
+do from session 18 on, else this boot's, as an estimate now would use).  The last column is the
 probe speed that would have made the estimate exact: the machine factor the
 runs really had, times ``orchestrator.machine.REFERENCE_PROBE_SPEED``.
 ``--runs`` prints every run too.  docs/performance.md section 13.
@@ -62,7 +63,7 @@ def read_runs(folder):
             except ValueError:
                 continue
             if e["event"] == "sweep_start":
-                parts.append(e["time"])
+                parts.append((e["time"], e.get("machine_factor")))
             elif e["event"] == "end" and e.get("outcome", "ok") == "ok":
                 ends[e["run_id"]] = e
     runs = []
@@ -74,46 +75,64 @@ def read_runs(folder):
             continue
         e = ends[rid]
         start = e.get("start", e["time"])
-        part = sum(1 for p in parts if p <= start)
-        record = run_record(a)
+        part = sum(1 for p, _ in parts if p <= start)
         particles = float(a["n_grains"]) + float(a["n_intruder_members"])
-        estimate = cost.run_cost(record)
-        if not int(a["bed_reused"]):
-            estimate += cost.deposit_cost(record)
-        if not int(a.get("settle_reused", 1)) and int(a["n_intruder_members"]):
-            estimate += cost.settle_cost(record)
-        runs.append(dict(id=rid, start=start, part=part, model=int(a["model_version"]), record=record,
+        runs.append(dict(id=rid, start=start, part=part, model=int(a["model_version"]), record=run_record(a),
                          rate=float(a["shake_steps"]) * particles / float(a["shake_cpu_time"]),
                          busy=float(a["shake_cpu_time"]) / float(a["shake_wall_time"]),
-                         wall=float(e.get("wall_time", a["wall_time"])), estimate=estimate))
+                         wall=float(e.get("wall_time", a["wall_time"])), deposited=not int(a["bed_reused"]),
+                         settled=not int(a.get("settle_reused", 1)) and int(a["n_intruder_members"]) > 0))
     return sorted(runs, key=lambda r: r["start"]), parts
+
+
+def estimate(run, factor):
+    """The cost model's core seconds for one run at machine factor ``factor``, its own preparation included."""
+    os.environ[machine.FACTOR_ENV] = repr(factor)
+    record = run["record"]
+    kept = cost.SMOOTH_PLANE_SPEED
+    if run["model"] < 4:
+        cost.SMOOTH_PLANE_SPEED = 1.0  # a smooth intruder before model 4 had YADE's adaptive bounds
+    try:
+        seconds = cost.run_cost(record)
+        if run["deposited"]:
+            seconds += cost.deposit_cost(record)
+        if run["settled"]:
+            seconds += cost.settle_cost(record)
+    finally:
+        cost.SMOOTH_PLANE_SPEED = kept
+    return seconds
 
 
 def main(argv):
     parser = argparse.ArgumentParser(prog="rate_over_time.py", description=__doc__.splitlines()[0])
     parser.add_argument("folders", nargs="+")
-    parser.add_argument("--factor", type=float, help="the machine factor of the estimates (default: this boot's)")
+    parser.add_argument("--factor", type=float, help="the machine factor of the estimates (default: the one a "
+                        "part's journal entry recorded, else this boot's)")
     parser.add_argument("--runs", action="store_true", help="print every run")
     args = parser.parse_args(argv)
     if args.factor:
         os.environ[machine.FACTOR_ENV] = repr(args.factor)
-    factor, how = machine.speed_factor()
-    print("estimates at machine factor %.3g (%s), i.e. a probe speed of %.3g M particle-steps per CPU s"
-          % (factor, how, factor * machine.REFERENCE_PROBE_SPEED / 1e6))
-    print("%-16s %4s %-24s %5s %6s %-22s %6s %9s %9s %7s %10s" % (
-        "study", "part", "first start (UTC)", "runs", "model", "M p-steps/CPU s", "cpu/wl", "wall [s]", "est. [s]",
-        "wall/e", "probe fit"))
+    default, how = machine.speed_factor()
+    print("estimates at machine factor %.3g (%s; a probe speed of %.3g M particle-steps per CPU s) where a part's "
+          "journal did not record its own" % (default, how, default * machine.REFERENCE_PROBE_SPEED / 1e6))
+    print("%-16s %4s %-20s %4s %5s %-20s %6s %6s %8s %8s %6s %9s" % (
+        "study", "part", "first start (UTC)", "runs", "model", "M p-steps/CPU s", "cpu/wl", "factor", "wall [s]",
+        "est. [s]", "wall/e", "probe fit"))
     for folder in args.folders:
         runs, parts = read_runs(folder)
         name = os.path.basename(os.path.normpath(folder))
         for part in sorted(set(r["part"] for r in runs)):
             sel = [r for r in runs if r["part"] == part]
+            recorded = parts[part - 1][1] if part >= 1 else None
+            factor = args.factor or recorded or default
+            for r in sel:
+                r["estimate"] = estimate(r, factor)
             rates = np.array([r["rate"] for r in sel]) / 1e6
             wall, est = sum(r["wall"] for r in sel), sum(r["estimate"] for r in sel)
             models = "/".join(str(m) for m in sorted(set(r["model"] for r in sel)))
-            print("%-16s %4d %-24s %5d %6s %5.2f (%4.2f-%4.2f)     %6.2f %9.0f %9.0f %7.2f %8.2f M" % (
+            print("%-16s %4d %-20s %4d %5s %4.2f (%4.2f-%4.2f)   %6.2f %6.2f %8.0f %8.0f %6.2f %7.2f M" % (
                 name, part, sel[0]["start"][:19], len(sel), models, np.median(rates), rates.min(), rates.max(),
-                np.median([r["busy"] for r in sel]), wall, est, wall / est,
+                np.median([r["busy"] for r in sel]), factor, wall, est, wall / est,
                 factor * machine.REFERENCE_PROBE_SPEED * est / wall / 1e6))
             if args.runs:
                 for r in sel:

@@ -3,7 +3,9 @@
 One JSON object per line, appended and flushed as things happen, so the
 journal survives a crash of the orchestrator.  Events:
 
-``sweep_start``  a sweep begins (sweep name, runs, to run, executor, jobs)
+``sweep_start``  a sweep begins (sweep name, runs, to run, executor, jobs; the
+                 cost model's estimate in core and wall seconds and the
+                 machine factor it used, with where that came from)
 ``invalid``      a run file existed but did not validate (it is redone)
 ``start``        a run started (run_id, log, executor, host)
 ``end``          a run ended (run_id, outcome ok/failed/timeout, exit_status,

@@ -359,17 +359,21 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
         if problem:
             raise StoreUnwritable("%s; nothing was started. Make room (or make the folder writable) and rerun "
                                   "the same command" % problem)
+        estimate = cost.sweep_cost(records, cached=store)
+        factor, factor_source = machine.speed_factor()
+        # the estimate and the machine factor it used, so that an archive's journal can check the cost model
+        # against the times it records (bench/rate_over_time.py)
         journal.write("sweep_start", sweep=sweep.name, runs=result.total, to_run=len(tasks),
                       executor=executor.describe(), jobs=executor.jobs, pid=os.getpid(),
-                      host=socket.gethostname(), command=" ".join(sys.argv))
+                      host=socket.gethostname(), command=" ".join(sys.argv), machine_factor=factor,
+                      machine_factor_source=factor_source, estimate_core_seconds=estimate["core_seconds"],
+                      estimate_wall_seconds=cost.wall_estimate(estimate, executor.jobs))
         say("running %d runs with %s; %s" % (len(tasks), executor.describe(),
                                              describe_timeouts([t.timeout for t in tasks], timeout)))
-        estimate = cost.sweep_cost(records, cached=store)
         say("estimated %.2g core-hours (%d beds to deposit and %d intruders to settle; %d found cached), about %s "
             "of wall time at %d at a time (orchestrator/cost.py; %s)"
             % (estimate["core_seconds"] / 3600.0, estimate["beds"], estimate["settles"], estimate["cached"],
-               cost.format_seconds(cost.wall_estimate(estimate, executor.jobs)), executor.jobs,
-               machine.speed_factor()[1]))
+               cost.format_seconds(cost.wall_estimate(estimate, executor.jobs)), executor.jobs, factor_source))
         progress = Progress(len(tasks), progress_stream, bar)
         events = _Events(journal, progress, executor.name, result, store)
         try:

@@ -552,6 +552,28 @@ def test_a_smooth_intruder_in_the_plane_costs_its_measured_step():
     assert costs.throughput(walled) == costs.throughput(dict(walled, intruder_surface="rough"))
 
 
+def test_the_journal_keeps_the_estimate_and_the_machine_factor_it_used(tmp_path):
+    # what bench/rate_over_time.py needs to check the cost model against an archive's times
+    from orchestrator.executors.base import Executor
+    from orchestrator.store import Store
+    from orchestrator.sweep_runner import run_sweep
+
+    class Idle(Executor):
+        name = "idle"
+
+        def run(self, tasks, events, store):
+            pass
+
+    sweep = load_preset("smoke")
+    store = Store(str(tmp_path / "s"))
+    run_sweep(sweep, store, Idle(2), say=lambda *a: None)
+    start = [e for e in read_journal(store.journal_path) if e["event"] == "sweep_start"][0]
+    estimate = costs.sweep_cost(sweep.records)
+    assert start["machine_factor"] == 1.0 and "SINKTILT_MACHINE_FACTOR" in start["machine_factor_source"]
+    assert start["estimate_core_seconds"] == pytest.approx(estimate["core_seconds"])
+    assert start["estimate_wall_seconds"] == pytest.approx(costs.wall_estimate(estimate, 2))
+
+
 def test_a_run_killed_while_writing_leaves_no_half_written_file(tmp_path):
     # a stand-in for YADE that starts its run file and its bed, then is killed -9 (pid kept by setpriv's exec)
     import stat
