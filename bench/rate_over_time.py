@@ -1,6 +1,6 @@
 """Benchmark: how fast each archived run's shaking went, in the order the runs ran, against the cost model.
 
-    .venv/bin/python bench/rate_over_time.py [--factor F] [--runs] validation/NAME [validation/OTHER ...]
+    .venv/bin/python bench/rate_over_time.py [--factor F] [--runs] [validation/NAME ...]
 
 For each study folder it joins the journal (``journal.jsonl``: when each
 run started and ended, and the sweep parts) with each run file's timing
@@ -21,7 +21,8 @@ deposition and settling a run did itself) at the machine factor F
 do from session 18 on, else this boot's, as an estimate now would use).  The last column is the
 probe speed that would have made the estimate exact: the machine factor the
 runs really had, times ``orchestrator.machine.REFERENCE_PROBE_SPEED``.
-``--runs`` prints every run too.  docs/performance.md section 13.
+``--runs`` prints every run too.  Without folders it reads every study under
+validation/ that has a journal.  docs/performance.md section 13.
 """
 
 import argparse
@@ -76,8 +77,12 @@ def read_runs(folder):
         e = ends[rid]
         start = e.get("start", e["time"])
         part = sum(1 for p, _ in parts if p <= start)
+        try:
+            record = run_record(a)
+        except (parameters.ParameterError, KeyError, ValueError):
+            continue  # a record the current parameters no longer take (models 1-2)
         particles = float(a["n_grains"]) + float(a["n_intruder_members"])
-        runs.append(dict(id=rid, start=start, part=part, model=int(a["model_version"]), record=run_record(a),
+        runs.append(dict(id=rid, start=start, part=part, model=int(a["model_version"]), record=record,
                          rate=float(a["shake_steps"]) * particles / float(a["shake_cpu_time"]),
                          busy=float(a["shake_cpu_time"]) / float(a["shake_wall_time"]),
                          wall=float(e.get("wall_time", a["wall_time"])), deposited=not int(a["bed_reused"]),
@@ -105,11 +110,15 @@ def estimate(run, factor):
 
 def main(argv):
     parser = argparse.ArgumentParser(prog="rate_over_time.py", description=__doc__.splitlines()[0])
-    parser.add_argument("folders", nargs="+")
+    parser.add_argument("folders", nargs="*", help="study folders (default: every one under validation/ with a "
+                        "journal)")
     parser.add_argument("--factor", type=float, help="the machine factor of the estimates (default: the one a "
                         "part's journal entry recorded, else this boot's)")
     parser.add_argument("--runs", action="store_true", help="print every run")
     args = parser.parse_args(argv)
+    if not args.folders:
+        args.folders = sorted(os.path.dirname(p) for p in glob.glob(os.path.join(REPO, "validation", "*",
+                                                                               "journal.jsonl")))
     if args.factor:
         os.environ[machine.FACTOR_ENV] = repr(args.factor)
     default, how = machine.speed_factor()
