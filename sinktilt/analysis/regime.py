@@ -32,10 +32,16 @@ import numpy as np
 TILT_DEG = 10.0
 #: Rotation since the start (degree) beyond which the body has left its face: it toppled.
 TOPPLE_DEG = 45.0
+#: The regimes' names, as the summary's ``regime`` stores them: the only place they are spelled
+#: (tests/test_one_owner.py); every other module compares with these.
+AT_REST = "at rest"
+TOPPLES = "topples"
+TILTS = "tilts"
+SINKS_UPRIGHT = "sinks upright"
 #: The regimes, in the order of the rule.
-REGIMES = ("at rest", "topples", "tilts", "sinks upright")
+REGIMES = (AT_REST, TOPPLES, TILTS, SINKS_UPRIGHT)
 #: The regimes that count as tilted.
-TILTED = ("topples", "tilts")
+TILTED = (TOPPLES, TILTS)
 
 #: The rule as text, for the ``criterion`` attribute and the report.
 CRITERION = ("'at rest' if the immersion gained after the start-up (the centre's sinking after the start-up "
@@ -51,13 +57,16 @@ def count(regimes, included, which, axis=-1):
 
     A run is judged when it is included (``included == 1``) and has a
     regime (not ``""``); the fractions of seeds that tilt or topple, the
-    figures' counts and the claims all count through here.
+    regime map's cells, the figures' counts and the claims all count
+    through here.
 
     Parameters
     ----------
     regimes : array_like of str
-    included : array_like of int or bool
-        The summary's ``included``, the shape of ``regimes``.
+    included : array_like of int or bool, or None
+        The summary's ``included``, the shape of ``regimes``; None judges
+        every run that has a regime (the analysis leaves the regime of a run
+        it left out empty, so a list of a summary's regimes needs no mask).
     which : str or sequence of str
         A regime, or several (:data:`TILTED`).
     axis : int
@@ -68,7 +77,9 @@ def count(regimes, included, which, axis=-1):
     (k, n) : two ndarrays (ints for 1-D input)
     """
     regimes = np.asarray(regimes).astype(str)
-    judged = (np.asarray(included) == 1) & (regimes != "")
+    judged = regimes != ""
+    if included is not None:
+        judged &= np.asarray(included) == 1
     which = (which,) if isinstance(which, str) else tuple(which)
     return (judged & np.isin(regimes, which)).sum(axis=axis), judged.sum(axis=axis)
 
@@ -97,14 +108,14 @@ def regime(gain, depth_floor, max_rotation, final_rotation_folded):
     if not (np.isfinite(max_rotation) and np.isfinite(final_rotation_folded)):
         return ""
     if np.isfinite(gain) and gain < depth_floor and max_rotation < TILT_DEG:
-        return "at rest"
+        return AT_REST
     if max_rotation > TOPPLE_DEG:
-        return "topples"
+        return TOPPLES
     if final_rotation_folded > TILT_DEG:
-        return "tilts"
+        return TILTS
     if not np.isfinite(gain):
         return ""
-    return "sinks upright"
+    return SINKS_UPRIGHT
 
 
 def is_tilted(name):
