@@ -28,13 +28,13 @@ def test_the_floating_diagnostic_topples_where_the_body_would_float_unstable():
     cells, rules, fitted = regime_prediction.predict_cells(rows, 0.3, WIDTH, MEMBER, models=False)
     assert len(cells) == 3 and not fitted
     said = rules[regime_prediction.FLOATING_DIAGNOSTIC]
-    assert said == [regime_prediction.NEITHER, tilt_onset.TOPPLES, tilt_onset.TOPPLES]
+    assert said == [regime_prediction.NEITHER, "topples", "topples"]
     # right on tilted: all three; on toppled: all three (the H/W = 2 cell toppled in 2 of 3)
     assert regime_prediction.score(cells, said) == (1.0, 1.0, 3)
     # "nothing tilts" is right on the first cell only
     assert regime_prediction.score(cells, rules["nothing tilts"])[:2] == pytest.approx((1 / 3, 1 / 3))
     # every cell is above the sliding onset; without Gamma_s nothing is predicted
-    assert rules["every body tilts from Gamma_s on, none topples"] == [tilt_onset.TILTS] * 3
+    assert rules["every body tilts from Gamma_s on, none topples"] == ["tilts"] * 3
     assert regime_prediction.predict_cells(rows, float("nan"), WIDTH, MEMBER)[1] == {}
 
 

@@ -26,8 +26,8 @@ def test_a_dry_flat_square_topples_only_past_the_tipping_ratio_and_slides_first(
     flat = T.Block(W, W)
     # no immersion: lambda = 1, the classic W / 2 z_c = 1 for a square
     assert T.gamma_topple(flat, 0.0, 1.0, 0.2) == pytest.approx(1.0)
-    assert T.predict(flat, 1.2, 0.0, 1.0, 0.2) == T.UPRIGHT       # its base slides first (mu_b 0.3)
-    assert T.predict(flat, 0.1, 0.0, 1.0, 0.2) == T.AT_REST
+    assert T.predict(flat, 1.2, 0.0, 1.0, 0.2) == "sinks upright"       # its base slides first (mu_b 0.3)
+    assert T.predict(flat, 0.1, 0.0, 1.0, 0.2) == "at rest"
     # immersed, the fluid carries part of the weight and the threshold falls
     assert T.gamma_topple(flat, W / 2, 1.0, 0.2) < T.gamma_topple(flat, W / 4, 1.0, 0.2) < 1.0
 
@@ -36,11 +36,11 @@ def test_taller_bodies_topple_sooner_and_footed_ones_tilt_from_sliding_on():
     onsets = [T.gamma_topple(T.Block(W, a * W), a * W / 2, 1.0, 0.2) for a in (0.5, 1.0, 2.0)]
     assert onsets[0] > onsets[1] > onsets[2]
     feet = T.Block(W, W, feet=(2, 2))
-    assert T.predict(feet, 0.25, 0.01, 1.0, 0.2) == T.TILTS
-    assert T.predict(feet, 0.15, 0.01, 1.0, 0.2) == T.AT_REST
+    assert T.predict(feet, 0.25, 0.01, 1.0, 0.2) == "tilts"
+    assert T.predict(feet, 0.15, 0.01, 1.0, 0.2) == "at rest"
     tall = T.Block(W, 2 * W)
     assert T.gamma_topple(tall, W, 1.0, 0.2) == pytest.approx(0.30)   # H/W = 2, half immersed: = mu_b
-    assert T.predict(tall, 0.5, W, 1.0, 0.2) == T.TOPPLES
+    assert T.predict(tall, 0.5, W, 1.0, 0.2) == "topples"
 
 
 @pytest.mark.parametrize("aspect, feet, quarter, half", [
@@ -71,7 +71,7 @@ def test_the_fit_recovers_phi_from_a_map_the_model_made_and_scores_the_rest():
             depth = min(0.8, 0.3 + 0.3 * g) * b.total_height
             regime = T.predict(b, g, depth, truth, slide)
             n = 3
-            cases.append((b, g, depth, n, n if regime in (T.TILTS, T.TOPPLES) else 0, n if regime == T.TOPPLES else 0))
+            cases.append((b, g, depth, n, n if regime in ("tilts", "topples") else 0, n if regime == "topples" else 0))
     assert 0 < sum(c[5] for c in cases) < 3 * len(cases)        # some topple, some do not
     train = [c for c in cases if c[0].height == W]
     test = [c for c in cases if c[0].height != W]
@@ -93,10 +93,10 @@ def test_the_floating_margin_is_one_at_neutral_stability_and_the_floating_model_
     feet = T.Block(W, W, feet=(4, 4))
     assert T.floating_margin(feet, feet.total_height / 2) > T.floating_margin(square, W / 2)
     slide = 0.25
-    assert T.predict_floating(square, 0.2, W / 2, 1.2, slide) == T.AT_REST
-    assert T.predict_floating(square, 0.6, W / 2, 1.2, slide) == T.TOPPLES          # 1.5 > 1.2
-    assert T.predict_floating(square, 0.6, W / 2, 2.0, slide) == T.UPRIGHT          # 1.5 < 2
-    assert T.predict_floating(T.Block(W, W, feet=(2, 2)), 0.6, 0.2 * W, 2.0, slide) == T.TILTS
+    assert T.predict_floating(square, 0.2, W / 2, 1.2, slide) == "at rest"
+    assert T.predict_floating(square, 0.6, W / 2, 1.2, slide) == "topples"          # 1.5 > 1.2
+    assert T.predict_floating(square, 0.6, W / 2, 2.0, slide) == "sinks upright"          # 1.5 < 2
+    assert T.predict_floating(T.Block(W, W, feet=(2, 2)), 0.6, 0.2 * W, 2.0, slide) == "tilts"
 
 
 def test_an_upright_cylinders_floating_margin_is_four_thirds_the_rectangles():
@@ -117,7 +117,7 @@ def test_the_fit_recovers_the_floating_margin_from_a_map_the_floating_model_made
         for g, share in ((0.15, 0.2), (0.3, 0.4), (0.6, 0.55), (1.2, 0.7)):
             depth = share * b.total_height
             regime = T.predict_floating(b, g, depth, truth, slide)
-            cases.append((b, g, depth, n, n if regime in (T.TILTS, T.TOPPLES) else 0, n if regime == T.TOPPLES else 0))
+            cases.append((b, g, depth, n, n if regime in ("tilts", "topples") else 0, n if regime == "topples" else 0))
     assert 0 < sum(c[5] for c in cases) < n * len(cases)
     predictor, grid, symbol = T.MODELS["floating"]
     value, (lo, hi), _ = T.fit(cases, slide, grid=grid, predictor=predictor)

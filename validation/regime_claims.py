@@ -37,6 +37,7 @@ sys.path.insert(0, HERE)
 from convergence_table import interval  # noqa: E402
 
 from sinktilt.analysis import regime_map, tilt_onset  # noqa: E402
+from sinktilt.analysis.regime import AT_REST, SINKS_UPRIGHT, TILTS, TOPPLES, is_tilted  # noqa: E402
 from sinktilt.analysis.regime_prediction import BASELINES  # noqa: E402
 from sinktilt.analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
 from sinktilt.plots.regime_map import MODEL_NAMES, foundation_label, gamma_slide_of, map_and_model, shares  # noqa: E402
@@ -248,8 +249,8 @@ def print_model(rows, model, slide, width, member, variant_rows=None):
             continue
         judged += 1
         agree += said == r["regime"]
-        if ((said in ("tilts", "topples")) != (r["tilted"] > r["seeds"] / 2.0)
-                or (said == "topples") != (r["toppled"] > r["seeds"] / 2.0)):
+        if (is_tilted(said) != (r["tilted"] > r["seeds"] / 2.0)
+                or (said == TOPPLES) != (r["toppled"] > r["seeds"] / 2.0)):
             wrong.append((r, said))
     print("  its regime is the cell's (the majority of its seeds') in %d of %d cells; wrong on tilted or toppled in %d:"
           % (agree, judged, len(wrong)))
@@ -270,7 +271,7 @@ def print_baselines(rows, models, width, member, slide):
     for key, model in sorted(models.items()):
         said = [model["predicted"][(r["aspect"], r["feet"], r["gamma"])] for r in judged]
         guesses.append(("the %s (%s fitted on H/W = 1)" % (MODEL_NAMES[key], model["symbol"]),
-                        [s in ("tilts", "topples") for s in said], [s == "topples" for s in said]))
+                        [is_tilted(s) for s in said], [s == TOPPLES for s in said]))
     for name, tilts, topples in BASELINES:
         cells = [(b, r["gamma"], r[depth], slide) for b, r in zip(shapes_, judged)]
         guesses.append((name, [bool(tilts(*c)) for c in cells], [bool(topples(*c)) for c in cells]))
@@ -367,7 +368,7 @@ def print_unseen(models, width, member, slide):
     print("\n== predictions for shapes off the map (validation/regime-aspect.toml), at immersed fraction s of the "
           "envelope and Gamma %s" % ", ".join("%g" % g for g in UNSEEN_GAMMA))
     print("  %-34s %-34s %s" % ("shape", "model", "  ".join("s=%-4g" % f for f in UNSEEN_FRACTIONS)))
-    letter = {tilt_onset.UPRIGHT: "U", tilt_onset.TILTS: "T", tilt_onset.TOPPLES: "X", tilt_onset.AT_REST: "R"}
+    letter = {SINKS_UPRIGHT: "U", TILTS: "T", TOPPLES: "X", AT_REST: "R"}
     for aspect, feet in UNSEEN_SHAPES:
         block = tilt_onset.Block(width, aspect * width, feet=feet, member=member)
         for key in sorted(models):

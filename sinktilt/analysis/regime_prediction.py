@@ -24,7 +24,7 @@ from collections import OrderedDict
 import numpy as np
 
 from . import regime_map, tilt_onset
-from .regime import TILTED
+from .regime import TILTED, TILTS, TOPPLES
 
 #: Rules without a free parameter to score the models against, each (name, tilted?, toppled?) of
 #: (block, gamma, depth, gamma_slide): the share of cells each gets right says what a model's one
@@ -50,7 +50,7 @@ NEITHER = "upright or at rest"
 
 def regime_of(tilted, toppled):
     """The regime a rule's two answers name: topples, tilts, or :data:`NEITHER`."""
-    return tilt_onset.TOPPLES if toppled else (tilt_onset.TILTS if tilted else NEITHER)
+    return TOPPLES if toppled else (TILTS if tilted else NEITHER)
 
 
 def majority(row):
@@ -111,7 +111,7 @@ def predict_cells(rows, gamma_slide, width, member, models=True):
 def score(cells, regimes):
     """(right on tilted, right on toppled, cells) of one rule's regimes against the cells' seed majorities."""
     truth = [majority(r) for r in cells]
-    said = [(g in TILTED, g == tilt_onset.TOPPLES) for g in regimes]
+    said = [(g in TILTED, g == TOPPLES) for g in regimes]
     n = len(cells)
     if not n:
         return float("nan"), float("nan"), 0

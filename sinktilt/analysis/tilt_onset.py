@@ -52,12 +52,13 @@ import numpy as np
 
 from results_schema import intruder_geometry, shapes
 
+# the model predicts the regimes the DEM runs are judged by: one spelling, the regime module's
+from .regime import AT_REST, SINKS_UPRIGHT, TILTED, TILTS, TOPPLES
+
 #: φ values scanned by :func:`fit_phi`
 PHI_GRID = np.round(np.arange(0.02, 1.0001, 0.01), 6)
 #: margins of :func:`predict_floating` scanned by :func:`fit` (1: the free-floating criterion itself)
 MARGIN_GRID = np.round(np.arange(1.0, 8.0001, 0.01), 6)
-#: the model's regimes (those of :mod:`sinktilt.analysis.regime`)
-AT_REST, UPRIGHT, TILTS, TOPPLES = "at rest", "sinks upright", "tilts", "topples"
 
 
 class Block(object):
@@ -198,7 +199,7 @@ def predict_floating(block, gamma, depth, margin, gamma_slide, **_):
         return AT_REST
     if floating_margin(block, depth) > margin:
         return TOPPLES
-    return TILTS if block.footed else UPRIGHT
+    return TILTS if block.footed else SINKS_UPRIGHT
 
 
 def predict(block, gamma, depth, phi, gamma_slide, mu_base=0.3):
@@ -208,13 +209,13 @@ def predict(block, gamma, depth, phi, gamma_slide, mu_base=0.3):
     onset = gamma_topple(block, depth, phi, gamma_slide, gamma)
     if gamma >= onset and (block.footed or onset <= mu_base):
         return TOPPLES
-    return TILTS if block.footed else UPRIGHT
+    return TILTS if block.footed else SINKS_UPRIGHT
 
 
 def _probabilities(regime):
     """The model's (P tilted, P toppled) of a predicted regime, kept off 0 and 1 for the likelihood."""
     eps = 0.02
-    tilted = 1.0 - eps if regime in (TILTS, TOPPLES) else eps
+    tilted = 1.0 - eps if regime in TILTED else eps
     toppled = 1.0 - eps if regime == TOPPLES else eps
     return tilted, toppled
 
@@ -229,7 +230,7 @@ def case_loss(case, value, gamma_slide, predictor=None, **kw):
     regime = (predictor or predict)(block, gamma, depth, value, gamma_slide, **kw)
     logs = np.array(_log_probabilities(regime), dtype=float).reshape(4, 1, 1)
     loss = float(_losses(logs, np.array([n]), np.array([k_tilt]), np.array([k_top]))[0, 0])
-    return (loss, (regime in (TILTS, TOPPLES)) == (k_tilt > n / 2.0), (regime == TOPPLES) == (k_top > n / 2.0))
+    return (loss, (regime in TILTED) == (k_tilt > n / 2.0), (regime == TOPPLES) == (k_top > n / 2.0))
 
 
 def _log_probabilities(regime):
