@@ -26,7 +26,7 @@ import numpy as np
 from results_schema import shapes
 
 from . import tilt_onset
-from .regime import TILTED
+from .regime import AT_REST, REGIMES, SINKS_UPRIGHT, TILTED, TILTS, TOPPLES, count
 
 #: columns of a :func:`regime_table` row
 COLUMNS = ("aspect", "feet", "gamma", "seeds", "tilted", "toppled", "fraction_tilted", "fraction_tilted_lo",
@@ -57,15 +57,17 @@ def cell_regime(regimes):
     A tie of tilted against not counts as not, as in the models' scores;
     "" for a cell without a judged seed.
     """
-    judged = [r for r in regimes if r]
-    if not judged:
+    regimes = list(regimes)
+    n = count(regimes, None, REGIMES)[1]  # the judged seeds: those with a regime, whichever it is
+    if not n:
         return ""
-    n = len(judged)
-    if sum(r == "topples" for r in judged) > n / 2.0:
-        return "topples"
-    if sum(r in TILTED for r in judged) > n / 2.0:
-        return "tilts"
-    return "at rest" if judged.count("at rest") > judged.count("sinks upright") else "sinks upright"
+    toppled, tilted, at_rest, upright = (count(regimes, None, which)[0]
+                                         for which in (TOPPLES, TILTED, AT_REST, SINKS_UPRIGHT))
+    if toppled > n / 2.0:
+        return TOPPLES
+    if tilted > n / 2.0:
+        return TILTS
+    return AT_REST if at_rest > upright else SINKS_UPRIGHT
 
 
 def base_depth(immersion, tilt_folded, width):
@@ -230,8 +232,8 @@ def regime_table(study, summary, majority_only=False):
         clearance = of_judged("floor_clearance")
         rows.append(OrderedDict([
             ("aspect", shape[0]), ("feet", shape[1]), ("gamma", gamma), ("seeds", len(judged)),
-            ("tilted", sum(r in TILTED for r in judged)),
-            ("toppled", sum(r == "topples" for r in judged)),
+            ("tilted", int(count(judged, None, TILTED)[0])),
+            ("toppled", int(count(judged, None, TOPPLES)[0])),
             ("fraction_tilted", float(frac)),
             ("fraction_tilted_lo", float(summary["fraction_tilted_lo"].isel(pick))),
             ("fraction_tilted_hi", float(summary["fraction_tilted_hi"].isel(pick))),
