@@ -426,7 +426,7 @@ def _rotations(study, a):
 def _seed_fractions(regimes, included, seed_axis):
     """Fractions of the included seeds that tilt and that topple, with their Wilson intervals."""
     out = {}
-    for name, which in (("fraction_tilted", reg.TILTED), ("fraction_toppled", "topples")):
+    for name, which in (("fraction_tilted", reg.TILTED), ("fraction_toppled", reg.TOPPLES)):
         k, n = reg.count(regimes, included, which, axis=seed_axis)
         out[name], out[name + "_lo"], out[name + "_hi"] = thr.wilson_interval(k, n)
     return out

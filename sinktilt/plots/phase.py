@@ -17,7 +17,7 @@ import numpy as np
 from matplotlib import cm, colors
 from matplotlib.lines import Line2D
 
-from sinktilt.analysis.regime import TILT_DEG
+from sinktilt.analysis.regime import AT_REST, SINKS_UPRIGHT, TILT_DEG, TILTS, TOPPLES
 
 from . import data, style
 
@@ -25,7 +25,7 @@ NAME = "fig_phase_diagram"
 TITLE = "Phase diagram - sink or tilt regime of every run"
 
 #: Marker of each regime of :data:`sinktilt.analysis.regime.REGIMES`.
-REGIME_MARKERS = {"at rest": "o", "sinks upright": "v", "tilts": "^", "topples": "X"}
+REGIME_MARKERS = {AT_REST: "o", SINKS_UPRIGHT: "v", TILTS: "^", TOPPLES: "X"}
 #: Summary variables the figure needs.
 NEEDS = ("final_depth", "final_tilt_folded", "regime")
 

@@ -26,6 +26,7 @@ import numpy as np
 from matplotlib.patches import Patch
 
 from sinktilt.analysis import regime_map, tilt_onset
+from sinktilt.analysis.regime import AT_REST, SINKS_UPRIGHT, TILTS, TOPPLES, is_tilted
 
 from . import data, style
 
@@ -33,9 +34,9 @@ NAME = "fig_regime_map"
 TITLE = "Regime map - sink upright, tilt or topple over Γ, aspect ratio and foundation"
 
 #: the model's regime, written in a cell's corner
-MODEL_SYMBOLS = {"at rest": "o", "sinks upright": "|", "tilts": "/", "topples": "X"}
+MODEL_SYMBOLS = {AT_REST: "o", SINKS_UPRIGHT: "|", TILTS: "/", TOPPLES: "X"}
 #: colour of each regime
-REGIME_COLORS = {"at rest": "#d9d9d9", "sinks upright": "#9ecae1", "tilts": "#fd8d3c", "topples": "#a50f15",
+REGIME_COLORS = {AT_REST: "#d9d9d9", SINKS_UPRIGHT: "#9ecae1", TILTS: "#fd8d3c", TOPPLES: "#a50f15",
                  "": "white"}
 
 
@@ -142,7 +143,7 @@ def draw_regime_map(study, summary, store_dir):
                     colour = REGIME_COLORS.get(row["regime"] if row else "", "white")
                     ax.add_patch(_cell(i, j, colour, hatch=None if row else "//"))
                     if row and row["seeds"]:
-                        ink = "white" if row["regime"] == "topples" else "black"
+                        ink = "white" if row["regime"] == TOPPLES else "black"
                         ax.text(i, j + 0.08, "%.2g" % row["fraction_tilted"], ha="center", va="center", fontsize=8,
                                 color=ink)
                         ax.text(i, j - 0.25, "[%.2g, %.2g]" % (row["fraction_tilted_lo"], row["fraction_tilted_hi"]),
@@ -156,7 +157,7 @@ def draw_regime_map(study, summary, store_dir):
                         if said:
                             row = by_cell.get((f, a, g))
                             ax.text(i + corner, j + 0.4, MODEL_SYMBOLS[said], ha="center", va="top", fontsize=7,
-                                    fontweight="bold", color="white" if row and row["regime"] == "topples" else "black")
+                                    fontweight="bold", color="white" if row and row["regime"] == TOPPLES else "black")
             for name, side, line in BOUNDARIES:
                 if name in models:
                     _draw_boundary(ax, [[models[name]["predicted"].get((a, f, g)) for g in gammas] for a in aspects],
@@ -198,9 +199,9 @@ MODEL_NAMES = {"coulomb": "Coulomb-torque model", "floating": "floating model"}
 CORNERS = {"coulomb": 0.36, "floating": -0.36}
 #: the boundaries drawn: (model, which side of the boundary a regime is on, line style); later ones on top
 BOUNDARIES = (
-    ("coulomb", lambda regime: regime in ("tilts", "topples"), dict(color="black", lw=2.4, ls="-")),
-    ("coulomb", lambda regime: regime == "topples", dict(color="#ffd400", lw=2.0, ls=(0, (2.5, 1.5)))),
-    ("floating", lambda regime: regime == "topples", dict(color="#00c853", lw=2.6, ls=(0, (0.6, 1.2)))),
+    ("coulomb", is_tilted, dict(color="black", lw=2.4, ls="-")),
+    ("coulomb", lambda regime: regime == TOPPLES, dict(color="#ffd400", lw=2.0, ls=(0, (2.5, 1.5)))),
+    ("floating", lambda regime: regime == TOPPLES, dict(color="#00c853", lw=2.6, ls=(0, (0.6, 1.2)))),
 )
 
 

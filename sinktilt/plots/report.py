@@ -22,6 +22,7 @@ import numpy as np
 from results_schema import states
 from results_schema.atomic import write_text
 from results_schema.study_folder import Study
+from sinktilt.analysis import regime as reg
 
 from . import FIGURES, data, figure_files, prediction_section
 from .aggregate import mean_and_spread
@@ -287,7 +288,7 @@ def _fraction_text(frac, lo, hi):
 def _regime_counts(summary, intr, g):
     """The regimes of the seeds of one (intruder, Γ), as counts in the rule's order."""
     values = [str(v) for v in np.atleast_1d(summary["regime"].sel(intruder=intr, gamma=g).values)]
-    counts = ["%d %s" % (values.count(r), r) for r in REGIME_MARKERS if r in values]
+    counts = ["%d %s" % (reg.count(values, None, r)[0], r) for r in REGIME_MARKERS if r in values]
     return ", ".join(counts) or DASH
 
 

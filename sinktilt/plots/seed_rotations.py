@@ -14,7 +14,7 @@ seeds themselves.
 import numpy as np
 from matplotlib.lines import Line2D
 
-from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG, count
+from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG, TOPPLES, count
 from results_schema.tilt import rotation_since_start
 
 from . import data, style
@@ -35,7 +35,7 @@ def _toppled(summary, intruder, gamma):
     included = data.get(summary, "included")
     keep = np.ones(names.shape, int) if included is None else \
         np.atleast_1d(included.sel(intruder=intruder, gamma=gamma).values)
-    k, n = count(names, keep, "topples", axis=None)
+    k, n = count(names, keep, TOPPLES, axis=None)
     return int(k), int(n)
 
 
