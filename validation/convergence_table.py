@@ -36,6 +36,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 from results_schema.layout import ABSENT  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
+from sinktilt.analysis.regime import TILTED, count as regime_count  # noqa: E402
 
 #: the default contact time (s) and time step fraction of model 3
 CONTACT, FRACTION = 0.00025, 0.125
@@ -130,7 +131,7 @@ def print_ten_seeds(summary):
         if both.sum() < 2:
             continue
         regimes = [[str(r) for r in summary["regime"].sel(variant=v, **cell).values[both]] for v in (default, fine)]
-        tilted = [sum(r in ("tilts", "topples") for r in rs) for rs in regimes]
+        tilted = [int(regime_count(rs, None, TILTED)[0]) for rs in regimes]
         n = int(both.sum())
         p = stats.fisher_exact([[tilted[0], n - tilted[0]], [tilted[1], n - tilted[1]]])[1]
         cells = []
@@ -163,7 +164,7 @@ def main(folder):
                     values = k * summary[name].sel(variant=v, **cell).values
                     mean, half, n = interval(values)
                     regimes = [str(r) for r in summary["regime"].sel(variant=v, **cell).values if str(r)]
-                    tilted = sum(r in ("tilts", "topples") for r in regimes)
+                    tilted = int(regime_count(regimes, None, TILTED)[0])
                     if label.startswith("dt"):
                         family = steps[0] if steps else None
                     else:

@@ -38,13 +38,12 @@ from regime_claims import ASPECT_ON_RECORD  # noqa: E402
 from sinktilt.analysis.thresholds import count_table, stratified_exact_test, wilson_interval  # noqa: E402
 from sinktilt.analysis.final import final_value  # noqa: E402
 from results_schema.parameters import THREE_D_GEOMETRIES  # noqa: E402
-from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG, count as regime_count  # noqa: E402
+from sinktilt.analysis.regime import TILT_DEG, TILTED, TOPPLE_DEG, TOPPLES, count as regime_count  # noqa: E402
 from sinktilt.analysis.regime_map import base_depth  # noqa: E402
 from sinktilt.plots.data import design_runs  # noqa: E402
 from sinktilt.analysis.tilt_onset import cylinder_floating_margin  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 
-TILTED = ("tilts", "topples")
 #: the toppled counts are pooled from this Gamma on, where both intruders tilt in every seed
 POOLED_FROM = 0.4
 
@@ -128,19 +127,19 @@ def main(folder):
     for g in summary.gamma.values:
         nk, nn, nlo, nhi = fraction(summary, "noring", g, TILTED)
         rk, rn, rlo, rhi = fraction(summary, "ring", g, TILTED)
-        nt = fraction(summary, "noring", g, ("topples",))
-        rt = fraction(summary, "ring", g, ("topples",))
+        nt = fraction(summary, "noring", g, TOPPLES)
+        rt = fraction(summary, "ring", g, TOPPLES)
         p = stats.fisher_exact(count_table((rk, rn), (nk, nn)))[1] if nn and rn else np.nan
         q = stats.fisher_exact(count_table(rt[:2], nt[:2]))[1] if nn and rn else np.nan
         print("  Gamma %-5g No-ring tilted %d/%d [%.2f, %.2f] toppled %d/%d   Ring tilted %d/%d [%.2f, %.2f] "
               "toppled %d/%d   p = %.2f (tilted), %.2f (toppled)"
               % (g, nk, nn, nlo, nhi, nt[0], nt[1], rk, rn, rlo, rhi, rt[0], rt[1], p, q))
     strong = [g for g in summary.gamma.values if g >= POOLED_FROM]
-    counts = [[sum(fraction(summary, i, g, ("topples",))[j] for g in strong) for j in (0, 1)] for i in ("ring", "noring")]
+    counts = [[sum(fraction(summary, i, g, TOPPLES)[j] for g in strong) for j in (0, 1)] for i in ("ring", "noring")]
     print("  toppled, pooled over Gamma >= %g: Ring %d/%d, No-ring %d/%d, Fisher p = %.1e"
           % (POOLED_FROM, counts[0][0], counts[0][1], counts[1][0], counts[1][1],
              stats.fisher_exact(count_table(*counts))[1]))
-    for label, which in (("tilted", TILTED), ("toppled", ("topples",))):
+    for label, which in (("tilted", TILTED), ("toppled", TOPPLES)):
         tables = [count_table(fraction(summary, "ring", g, which)[:2], fraction(summary, "noring", g, which)[:2])
                   for g in strong]
         print("  %s within each Gamma >= %g (exact, stratified): Ring %d against %.1f expected, p = %.2g"

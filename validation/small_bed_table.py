@@ -35,10 +35,10 @@ sys.path.insert(0, HERE)
 
 from results_schema.study_folder import Study  # noqa: E402
 from convergence_table import analysed, difference, interval  # noqa: E402  (the validation scripts share their statistics)
+from sinktilt.analysis.regime import TILTED, count as regime_count  # noqa: E402
 
 #: the measures compared, their label and their display factor
 MEASURES = (("final_immersion", "immersion [mm]", 1e3), ("final_tilt_folded", "folded tilt [deg]", 1.0))
-TILTED = ("tilts", "topples")
 #: the fractions tilted differ when Fisher's exact two-sided p is below this
 ALPHA = 0.05
 
@@ -111,11 +111,11 @@ def main(folder):
     for intruder, gamma in cells:
         cell = dict(intruder=intruder, gamma=gamma)
         ref_reg = regimes(summary, ref, **cell)
-        ref_k = sum(r in TILTED for r in ref_reg)
+        ref_k = int(regime_count(ref_reg, None, TILTED)[0])
         print("  %s, Gamma = %g" % (intruder, gamma))
         for label, v in every:
             reg = regimes(summary, v, **cell)
-            kt = sum(r in TILTED for r in reg)
+            kt = int(regime_count(reg, None, TILTED)[0])
             common = Counter(reg).most_common(1)[0][0] if reg else ""
             line = "    %-38s tilted %d/%d  most common: %-13s" % (label, kt, len(reg), common)
             if v != ref and reg and ref_reg:
