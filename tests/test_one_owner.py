@@ -167,3 +167,81 @@ def test_nothing_outside_yade_scripts_imports_it():
                     found.append("%s:%d: %s" % (path, number, line.strip()))
     assert found == [], "\n".join(found)
     assert not os.path.exists(os.path.join(REPO, "yade_scripts", "intruder_geometry.py"))
+
+
+def _regime_scope():
+    """The library and the claims scripts: what must take the regimes from sinktilt.analysis.regime."""
+    scripts = sorted(os.path.join("validation", n) for n in os.listdir(os.path.join(REPO, "validation"))
+                     if n.endswith(".py"))
+    return list(_library_files()) + scripts
+
+
+#: the owner of the regimes' names and of their counting
+REGIME_OWNER = os.path.join("sinktilt", "analysis", "regime.py")
+_NAMES = r"(reg\.|regime\.)?(TILTED|TOPPLES|TILTS|AT_REST|SINKS_UPRIGHT)\b"
+#: counting by hand with the owner's names: sum(r in TILTED ...), regimes.count(TOPPLES), np.isin(r, TILTED);
+#: a sum of counts that regime.count made (the claims pool them over Gamma) is not one
+HAND_COUNT = re.compile(r"\bsum\(.*(\bin|==)\s+" + _NAMES + r"|\.count\(\s*" + _NAMES
+                        + r"|\bisin\([^)]*\b" + _NAMES)
+
+
+def _regime_literals(paths):
+    """file:line of every line with a string literal that is a regime's name, in ``paths`` (the owner left out).
+
+    A literal is one whose whole value is a name ("topples"); prose that
+    quotes a name inside a docstring, a label or the criterion's text is
+    a longer string and is not one.
+    """
+    from sinktilt.analysis.regime import REGIMES
+    found = []
+    for path in paths:
+        if path == REGIME_OWNER:
+            continue
+        with open(os.path.join(REPO, path), encoding="utf-8") as f:
+            lines = f.read().splitlines()
+        numbers = sorted(set(number for number, value in _string_literals(path) if value in REGIMES))
+        found += ["%s:%d: %s" % (path, number, lines[number - 1].strip()) for number in numbers]
+    return found
+
+
+def test_the_regimes_are_spelled_only_in_sinktilt_analysis_regime():
+    """Library and claims scripts compare and count with regime.AT_REST, TOPPLES, TILTS, SINKS_UPRIGHT (issue 28)."""
+    found = _regime_literals(_regime_scope())
+    assert found == [], "\n".join(found)
+
+
+def test_the_regimes_are_counted_only_through_regime_count():
+    found = []
+    for path in _regime_scope():
+        if path == REGIME_OWNER:
+            continue
+        with open(os.path.join(REPO, path), encoding="utf-8") as f:
+            for number, line in enumerate(f, 1):
+                if HAND_COUNT.search(line.split("#", 1)[0]):
+                    found.append("%s:%d: %s" % (path, number, line.strip()))
+    assert found == [], "\n".join(found)
+
+
+def test_the_regime_grep_finds_a_planted_literal(tmp_path):
+    """The two greps above can fail: a module that spells a regime, or counts one by hand, is named by file:line."""
+    planted = tmp_path / "planted.py"
+    planted.write_text('"""A docstring that says "topples" is prose."""\n'
+                       'TOPPLED = sum(r == "topples" for r in regimes)\n', encoding="utf-8")
+    # an absolute path: os.path.join(REPO, path) is then the path itself
+    assert _regime_literals([str(planted)]) == ['%s:2: TOPPLED = sum(r == "topples" for r in regimes)' % planted]
+    for by_hand in ("tilted = sum(r in TILTED for r in regimes)", "k = sum(r == reg.TOPPLES for r in judged)",
+                    "values.count(AT_REST)", "np.isin(regimes, reg.TILTED).sum()"):
+        assert HAND_COUNT.search(by_hand), by_hand
+    for through_count in ("k, n = count(regimes, included, TILTED)",
+                          "sum(fraction(summary, i, g, TOPPLES)[j] for g in strong)"):
+        assert not HAND_COUNT.search(through_count), through_count
+
+
+def test_the_regimes_named_constants_are_what_the_summary_stores():
+    from sinktilt.analysis import regime as reg
+    assert (reg.AT_REST, reg.TOPPLES, reg.TILTS, reg.SINKS_UPRIGHT) == ("at rest", "topples", "tilts", "sinks upright")
+    assert reg.REGIMES == ("at rest", "topples", "tilts", "sinks upright") and reg.TILTED == ("topples", "tilts")
+    k, n = reg.count(["tilts", "", "topples", "at rest"], None, reg.TILTED)
+    assert (k, n) == (2, 3)
+    k, n = reg.count(["tilts", "", "topples", "at rest"], [1, 1, 0, 1], reg.TILTED)
+    assert (k, n) == (1, 2)
