@@ -449,7 +449,7 @@ def parse_arguments(argv):
     p.add_argument("--warm", type=int, default=1600, help="steps before the timing (default 1600: the bed has lost and regained its contacts after the impulsive start)")
     p.add_argument("--steps", type=int, default=1600, help="timed steps (default 1600: the quarter cycle after the warm-up)")
     p.add_argument("--repeats", type=int, default=3)
-    p.add_argument("--profile", type=int, default=300, help="steps of YADE's engine profile after the first "
+    p.add_argument("--profile", type=int, default=400, help="steps of YADE's engine profile after the first "
                    "yade timing (0: none)")
     p.add_argument("--types", type=int, default=10, help="LIGGGHTS size classes (atom types) of the grains")
     p.add_argument("--variants", default=",".join(DEFAULT_VARIANTS),
