@@ -3,7 +3,12 @@
 The anchor of issue 27: the fastest peer's speed on the project's own bed.
 
     nice -n 10 .venv/bin/python bench/liggghts_same_bed.py [--grains 2000] [--box-x 0.056] [--box-y 0.04]
-        [--tiles 2x2] [--warm 500] [--steps 1000] [--repeats 3] [--variants yade,liggghts,...] [--beds DIR]
+        [--tiles 2x2] [--warm 1600] [--steps 1600] [--repeats 3] [--variants yade,liggghts,...] [--beds DIR]
+
+The defaults (docs/performance.md section 13's run) cost about 10 CPU
+minutes, YADE's timings nine tenths of it, plus the 2000-grain bed's
+deposition the first time (about 500 s on busy cores).  ``--tiles 1x1``
+is four times cheaper.
 
 LIGGGHTS is **not** a dependency of the project: it is installed for this
 benchmark only (Debian 12: ``apt-get install -y liggghts``, LIGGGHTS-PUBLIC
