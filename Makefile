@@ -33,8 +33,10 @@ $(VENV)/.installed: pyproject.toml
 run: setup
 	$(PYTHON) run.py all --preset $(PRESET) --out $(OUT)
 
+# one worker per core (pytest-xdist): most tests wait on one single-threaded YADE or numpy at a time;
+# a file's tests stay in one worker, so that its module fixtures (the real tiny runs) are made once
 test: setup
-	$(PYTHON) -m pytest -q --durations=12 tests
+	$(PYTHON) -m pytest -q -n auto --dist loadfile --durations=12 tests
 
 # kill trials: a sweep killed at random and resumed ends as a clean one (tests/chaos.py)
 chaos: setup

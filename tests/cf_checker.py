@@ -14,6 +14,7 @@ cfconventions.org.  The machine has the package registries only, so:
 which ``make setup`` installs).
 """
 
+import fcntl
 import glob
 import os
 import re
@@ -44,8 +45,19 @@ _EMPTY_REGIONS = """<?xml version="1.0"?>
 
 
 def ensure_tables():
-    """Put the three tables into :data:`TABLES` (downloading the standard names once)."""
+    """Put the three tables into :data:`TABLES` (downloading the standard names once).
+
+    Under a lock: the test suite runs in parallel workers (pytest-xdist), and
+    two of them must not download, unpack and remove the same wheel at once.
+    """
     os.makedirs(TABLES, exist_ok=True)
+    with open(os.path.join(TABLES, ".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        _write_tables()
+
+
+def _write_tables():
+    """The tables of :func:`ensure_tables` that are missing, each written whole (temporary name, then rename)."""
     if not os.path.exists(STANDARD_NAMES):
         subprocess.run([sys.executable, "-m", "pip", "download", "-q", "--no-deps", TABLE_WHEEL, "-d", TABLES],
                        check=True)
@@ -58,8 +70,9 @@ def ensure_tables():
         os.remove(wheel)
     for path, text in ((AREA_TYPES, _EMPTY_AREA_TYPES), (REGION_NAMES, _EMPTY_REGIONS)):
         if not os.path.exists(path):
-            with open(path, "w", encoding="utf-8") as f:
+            with open(path + ".tmp", "w", encoding="utf-8") as f:
                 f.write(text)
+            os.replace(path + ".tmp", path)
 
 
 def cfchecks(path):
