@@ -473,9 +473,12 @@ def inputs_fingerprint(sweep, states):
 def write_netcdf(ds, path, compress=True):
     """Write ``ds`` as a store file (:mod:`results_schema.netcdf`), atomically (temporary name, then rename).
 
-    ``compress=False`` for the per-run snapshots: particle positions hardly
-    compress (zlib saved 22 %) and compressing took half of the time of
-    collecting a 1000-run study (bench/collect_at_scale.py).
+    ``compress=False`` for the per-run snapshots.  They are a cache, never
+    archived (.gitignore: collect rebuilds them from the run files), so
+    their bytes never reach the pack, and zlib would cost each file 8-27 ms
+    more CPU (2000 to 8200 grains) to save 29-33 % of a local disk's bytes
+    (docs/performance.md §13; at the issue-15 target of collecting 1000
+    runs in a minute that is up to 27 s more).
     """
     with atomic_path(path) as tmp:
         netcdf.write_dataset(ds, tmp, compress=compress)
@@ -620,8 +623,8 @@ def build_snapshot(data, record):
     for field, var in layout.SNAPSHOT_FIELDS.items():
         integer = var.dtype.startswith("int")
         shape = (len(layout.SNAPSHOTS), count) + ((3,) if "xyz" in var.dims else ())
-        # -1 marks "no particle" where the two snapshots differ in size
-        array = np.full(shape, -1 if integer else np.nan, dtype="int64" if integer else "float64")
+        # -1 marks "no particle" where the two snapshots differ in size (a flag's int8 holds it)
+        array = np.full(shape, -1 if integer else np.nan, dtype=var.dtype if integer else "float64")
         for i, name in enumerate(layout.SNAPSHOTS):
             if name in groups:
                 values = groups[name][field]

@@ -80,14 +80,60 @@ class Var(object):
         (intruder, gamma, seed, and ``variant`` if the sweep varies other
         parameters; in a study collected before ``variant``, each other
         varied parameter).
+    cf : dict, optional
+        CF attributes beyond units and long_name (axis, standard_name).
+    storage : str, optional
+        A narrower integer type a netCDF file stores the variable in (a
+        0/1 flag in 'int8'), where ``dtype`` is what the code computes
+        with: :func:`results_schema.reading.load_dataset` widens it back,
+        so that no reader sums flags in 8 bits.  Default ``dtype``.
     """
 
-    def __init__(self, units, long_name, dtype="float64", dims=(), cf=None):
+    def __init__(self, units, long_name, dtype="float64", dims=(), cf=None, storage=None):
         self.units = units
         self.long_name = long_name
         self.dtype = dtype
         self.dims = tuple(dims)
         self.cf = dict(cf or {})
+        self.storage = storage or dtype
+
+    def stored(self, values, name="values"):
+        """``values`` as a numpy array of the storage type, refused if an integer does not fit it.
+
+        numpy's ``astype`` wraps an integer that does not fit (300 as int8
+        is 44); a file must never hold such a value, so this raises instead.
+
+        Parameters
+        ----------
+        values : array_like
+        name : str
+            The variable's name, for the message.
+
+        Returns
+        -------
+        numpy.ndarray
+            Text ('str') is returned as given.
+
+        Raises
+        ------
+        ValueError
+            If an integer value lies outside the storage type's range, or a
+            value to be stored as an integer is not a whole number.
+        """
+        import numpy as np
+        values = np.asarray(values)
+        if self.storage == "str":
+            return values
+        dtype = np.dtype(self.storage)
+        if dtype.kind in "iu" and values.size:
+            if values.dtype.kind not in "biu" and not np.array_equal(values, np.round(values)):
+                raise ValueError("%s: not whole numbers, cannot be stored as %s" % (name, dtype))
+            info = np.iinfo(dtype)
+            low, high = values.min(), values.max()
+            if low < info.min or high > info.max:
+                raise ValueError("%s: values from %s to %s do not fit its storage type %s (%d to %d; "
+                                 "results_schema/layout.py)" % (name, low, high, dtype, info.min, info.max))
+        return values.astype(dtype, copy=False)
 
     def attrs(self):
         """The netCDF attributes of the variable: units, long_name and any CF ones (axis, standard_name).
@@ -186,7 +232,8 @@ SNAPSHOT_FIELDS = OrderedDict([
     ("position", Var("m", "particle centre", "float64", ("particle", "xyz"))),
     ("radius", Var("m", "particle radius", "float64", ("particle",))),
     ("velocity", Var("m/s", "particle velocity", "float64", ("particle", "xyz"))),
-    ("is_intruder", Var("1", "1 for a member of the intruder clump", "int64", ("particle",))),
+    # a flag: int8, as in the frames (it was int64 before the archive's diet; a reader gets either)
+    ("is_intruder", Var("1", "1 for a member of the intruder clump", "int8", ("particle",))),
 ])
 SNAPSHOTS = ("initial", "final")
 

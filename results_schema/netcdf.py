@@ -9,8 +9,19 @@ written here, and its rules decide the encoding:
   ``string<N>`` dimension and reads it back as text.
 - **A coordinate has no fill value** (§2.5.1: missing values are not
   allowed in a coordinate variable).
-- **A float variable fills with NaN**, and is compressed unless the
-  caller says not to (the snapshots: particle positions hardly compress).
+- **A float variable fills with NaN.**
+
+Every array of at least :data:`COMPRESS_MIN_BYTES` is compressed (zlib
+level 4 after the byte shuffle), whatever it holds: floats, integers and
+text alike (the ``provenance`` JSON of a 225-run study, 1.07 MB, takes 0.06 MB).  A
+smaller one is stored contiguous and uncompressed, because netCDF-C keeps a
+compressed variable's chunks in a version-1 B-tree whose first node alone
+takes 2.6-3.6 kB, more than zlib can save on a few hundred bytes (docs/
+performance.md §13 has the numbers: a 4-run summary took 464 kB with its
+floats compressed and takes 198 kB so).  An integer that the layout
+declares a narrower ``storage`` type for (:class:`results_schema.layout.Var`:
+the summary's 0/1 flags in int8) is written in it, after a check that every
+value fits.
 
 """
 
@@ -37,36 +48,77 @@ def is_text(array):
     return False
 
 
-def encoding(ds, compress=True):
+#: An array smaller than this (bytes as stored) is written contiguous and uncompressed: see the module's
+#: docstring.  Measured on the smoke study and six archives (docs/performance.md §13): 4 kB gave the smallest
+#: files of the thresholds 2, 4, 8, 16 and 64 kB, or within 0.1 % of the smallest.
+COMPRESS_MIN_BYTES = 4096
+#: How an array of at least COMPRESS_MIN_BYTES is compressed: zlib after the byte shuffle, as the run files
+#: (yade_scripts/output.py COMPRESSION)
+ZLIB = dict(zlib=True, complevel=4, shuffle=True)
+
+
+def stored_bytes(values, dtype=None):
+    """The bytes an array takes in the file before compression: text as a char array of its longest UTF-8 string.
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+    dtype : numpy.dtype or str, optional
+        The type it is stored in (default its own).
+    """
+    values = np.asarray(values)
+    if is_text(values):
+        longest = max([len(str(v).encode("utf-8")) for v in values.ravel() if not _missing(v)] + [1])
+        return values.size * longest
+    return values.size * np.dtype(dtype or values.dtype).itemsize
+
+
+def encoding(ds, compress=True, declared=None):
     """The ``encoding`` argument of ``Dataset.to_netcdf`` for a store file.
 
     Parameters
     ----------
     ds : xarray.Dataset
     compress : bool
-        zlib level 4 on float data variables.
+        zlib (:data:`ZLIB`) on every array of at least
+        :data:`COMPRESS_MIN_BYTES`; ``False`` compresses nothing (the
+        snapshots, which are not archived: orchestrator.collect.write_netcdf).
+    declared : mapping of name to results_schema.layout.Var, optional
+        The layout's declarations: an integer variable declared with a
+        narrower ``storage`` type is written in it.
 
     Returns
     -------
     dict
         Variable name to its encoding.
+
+    Raises
+    ------
+    ValueError
+        If a value does not fit its declared storage type (:meth:`results_schema.layout.Var.stored`).
     """
     out = {}
     for name, var in ds.variables.items():
         enc = {}
         if name in ds.coords:
             enc["_FillValue"] = None
+        dtype = None
         if is_text(var.values):
             enc.update(dtype="S1", _FillValue=None)
         elif var.dtype.kind == "f" and name not in ds.coords:
             enc["_FillValue"] = np.nan
-            if compress:
-                enc.update(zlib=True, complevel=4)
+        elif var.dtype.kind in "iu" and declared is not None and name in declared \
+                and declared[name].storage != declared[name].dtype:
+            # the check that every value fits: numpy would wrap one that does not
+            dtype = declared[name].stored(var.values, name).dtype
+            enc["dtype"] = dtype
+        if compress and var.ndim and stored_bytes(var.values, dtype) >= COMPRESS_MIN_BYTES:
+            enc.update(ZLIB)
         out[name] = enc
     return out
 
 
-def write_dataset(ds, path, compress=True):
+def write_dataset(ds, path, compress=True, declared=None):
     """Write ``ds`` to ``path`` (netCDF-4) with :func:`encoding`.
 
     The callers write to a temporary name and rename it
@@ -77,11 +129,11 @@ def write_dataset(ds, path, compress=True):
     ----------
     ds : xarray.Dataset
     path : str
-    compress : bool
+    compress, declared
         See :func:`encoding`.
     """
     ds = _missing_text_as_empty(ds)
-    ds.to_netcdf(path, engine="netcdf4", format="NETCDF4", encoding=encoding(ds, compress))
+    ds.to_netcdf(path, engine="netcdf4", format="NETCDF4", encoding=encoding(ds, compress, declared))
 
 
 def _missing_text_as_empty(ds):

@@ -41,6 +41,28 @@ def text_as_str(ds):
     return out
 
 
+def integers_widened(ds):
+    """``ds`` with every integer variable stored narrower than int64 (a summary's flags in int8) as int64.
+
+    The code computes with int64 (:class:`results_schema.layout.Var`
+    ``dtype``); a file may store a flag or a count in fewer bytes
+    (``storage``).  Widened on reading, a sum or a difference of flags
+    cannot wrap around as int8 arithmetic would, and every reader gets the
+    values and types it had before the files were narrowed.
+    """
+    narrow = [name for name, var in ds.variables.items() if var.dtype.kind in "iu" and var.dtype.itemsize < 8]
+    if not narrow:
+        return ds
+    out = ds.copy()
+    for name in narrow:
+        wide = ds[name].astype("int64")
+        if name in ds.coords:
+            out = out.assign_coords({name: wide})
+        else:
+            out[name] = wide
+    return out
+
+
 def load_dataset(path):
     """The dataset at ``path``, loaded into memory and the file closed.
 
@@ -58,7 +80,7 @@ def load_dataset(path):
         raise FileNotFoundError(path)
     try:
         with xr.open_dataset(path) as ds:
-            return text_as_str(ds.load())
+            return integers_widened(text_as_str(ds.load()))
     except (OSError, ValueError, KeyError) as err:
         name = os.path.basename(path)
         how = REBUILD.get(name, "rebuild it with the stage that writes it").replace(

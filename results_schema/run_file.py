@@ -142,9 +142,10 @@ def _inspect(h5, path, expected_run_id, problems):
         if _text(data.attrs.get("units", "")) != var.units:
             problems.append("%s: series %r units %r, expected %r"
                             % (path, name, _text(data.attrs.get("units", "")), var.units))
-        bad = _checksum_problem(path, "series %r" % name, data, required)
-        if bad:
-            problems.append(bad)
+        for bad in (_type_problem(path, "series %r" % name, data, var),
+                    _checksum_problem(path, "series %r" % name, data, required)):
+            if bad:
+                problems.append(bad)
     if len(lengths) > 1:
         problems.append("%s: series have different lengths %s" % (path, sorted(lengths)))
     if "time" in stored and series["time"].ndim == 1:
@@ -172,14 +173,28 @@ def _field_problems(path, group, fields, required, lacks, where):
     """What is wrong with the arrays ``fields`` of one HDF5 group: one missing (``lacks % field``) or not
     matching its checksum (named ``where % field``)."""
     out = []
-    for field in fields:
+    for field, var in fields.items():
         if field not in group:
             out.append("%s: %s" % (path, lacks % field))
             continue
-        bad = _checksum_problem(path, where % field, group[field], required)
-        if bad:
-            out.append(bad)
+        for bad in (_type_problem(path, where % field, group[field], var),
+                    _checksum_problem(path, where % field, group[field], required)):
+            if bad:
+                out.append(bad)
     return out
+
+
+def _type_problem(path, where, dataset, var):
+    """A problem if ``dataset`` is not of the kind ``var`` declares (integer or float; '' if it is).
+
+    The kind, not the width: a run file written before the archive's diet
+    stores ``is_intruder`` as int64 where the layout now says int8, and
+    means the same.
+    """
+    kinds = "biu" if var.dtype.startswith(("int", "uint", "bool")) else "f" if var.dtype.startswith("float") else ""
+    if kinds and dataset.dtype.kind not in kinds:
+        return "%s: %s is stored as %s, where the layout declares %s" % (path, where, dataset.dtype, var.dtype)
+    return ""
 
 
 def _text(value):

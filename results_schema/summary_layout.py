@@ -33,12 +33,17 @@ PER_INTRUDER = ("intruder",)
 SUMMARY_COORDS = OrderedDict((name, v) for name, v in STUDY_COORDS.items() if name != "time")
 
 
-def _run(units, long_name, dtype="float64"):
-    return Var(units, long_name, dtype, (RUN,))
+def _run(units, long_name, dtype="float64", storage=None):
+    return Var(units, long_name, dtype, (RUN,), storage=storage)
 
 
-def _gam(units, long_name, dtype="float64"):
-    return Var(units, long_name, dtype, PER_GAMMA)
+def _gam(units, long_name, dtype="float64", storage=None):
+    return Var(units, long_name, dtype, PER_GAMMA, storage=storage)
+
+
+#: How summary.nc stores the 0/1 flags and the counts (the analysis computes them as int64; reading widens
+#: them back, results_schema.reading): a flag in one byte, a count of cycles or seeds in two (32767 at most)
+FLAG, COUNT = "int8", "int16"
 
 
 def _intr(units, long_name, dtype="float64"):
@@ -50,7 +55,7 @@ SUMMARY_VARS = OrderedDict([
     ("run_id", _run("", "stable id of the run's parameter record", "str")),
     ("status", _run("", "run status in the study ('ok', 'failed', 'missing'; 'absent': a cell not in the design)",
                     "str")),
-    ("included", _run("1", "1 = analysed, 0 = left out", "int64")),
+    ("included", _run("1", "1 = analysed, 0 = left out", "int64", FLAG)),
     ("exclusion_reason", _run("", "why the run was left out ('' if analysed)", "str")),
     ("final_depth", _run("m", "final penetration depth (mean over the last whole cycles)")),
     ("final_depth_std", _run("m", "spread of the final depth (std of the averaged cycle means)")),
@@ -76,13 +81,15 @@ SUMMARY_VARS = OrderedDict([
     ("floor_clearance", _run("m", "lowest height of the intruder's lowest point above the container's floor")),
     ("regime", _run("", "regime of the run: 'at rest', 'topples', 'tilts' or 'sinks upright' ('' if left out)",
                     "str")),
-    ("final_cycles", _run("1", "number of whole cycles averaged for the final values", "int64")),
+    ("final_cycles", _run("1", "number of whole cycles averaged for the final values", "int64", COUNT)),
     ("sink_time", _run("s", "sink time: cycle-mean depth stays within a band of the final depth")),
     ("tilt_time", _run("s", "tilt time: cycle-mean tilt stays within a band of the final tilt")),
     ("sink_time_cyclic", _run("s", "sink time, paper's criterion: onset of purely cyclic depth")),
     ("tilt_time_cyclic", _run("s", "tilt time, paper's criterion: onset of purely cyclic tilt")),
-    ("depth_settled", _run("1", "1 if the depth is purely cyclic by the end of the record, else 0", "int64")),
-    ("tilt_settled", _run("1", "1 if the tilt is purely cyclic by the end of the record, else 0", "int64")),
+    ("depth_settled", _run("1", "1 if the depth is purely cyclic by the end of the record, else 0", "int64",
+                          FLAG)),
+    ("tilt_settled", _run("1", "1 if the tilt is purely cyclic by the end of the record, else 0", "int64",
+                         FLAG)),
     ("initial_sink_velocity", _run("m/s", "initial sink velocity dh/dt at the start of shaking")),
     ("fast_sink_time", _run("s", "end of the fast-sink stage")),
     ("fast_sink_depth", _run("m", "depth at the end of the fast-sink stage")),
@@ -111,7 +118,7 @@ SUMMARY_VARS = OrderedDict([
     ("surface_slip_ratio", _run("1", "surface_slip_amplitude over the wall amplitude A = Gamma g / (2 pi f)^2")),
     ("best_p_sq_residual", _run("m^2", "sum of squared residuals of Eq. 12 at best_p")),
     # ------------------------------------------------- per (intruder, gamma)
-    ("n_seeds", _gam("1", "number of analysed seeds", "int64")),
+    ("n_seeds", _gam("1", "number of analysed seeds", "int64", COUNT)),
     ("final_depth_mean", _gam("m", "final depth, mean over seeds")),
     ("final_depth_spread", _gam("m", "final depth, standard deviation over seeds")),
     ("final_depth_ci95", _gam("m", "final depth, 95 % confidence half-width of the mean")),

@@ -168,10 +168,11 @@ def open_study(out):
     import os
     import xarray as xr
     from results_schema.study_folder import Study
+    from results_schema.reading import integers_widened
     path = Study(out).study_path
     if not os.path.exists(path):
         raise BadInput("no study in %s: run sinktilt.sweep and sinktilt.collect first" % out)
-    return xr.load_dataset(path)
+    return integers_widened(xr.load_dataset(path))
 
 
 def open_summary(out):
@@ -179,7 +180,9 @@ def open_summary(out):
     import os
     import xarray as xr
     from results_schema.study_folder import Study
+    from results_schema.reading import integers_widened
     path = Study(out).summary_path
     if not os.path.exists(path):
         raise BadInput("no summary in %s: run sinktilt.analyze first" % out)
-    return xr.load_dataset(path)
+    # the flags and counts as int64, as the analysis made them (summary.nc stores them in int8 and int16)
+    return integers_widened(xr.load_dataset(path))

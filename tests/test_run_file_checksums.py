@@ -11,7 +11,7 @@ from orchestrator.records import make_record
 from orchestrator.store import Store
 from orchestrator.sweep_spec import Sweep
 from results_schema import layout
-from results_schema.run_file import CHECKSUM_ATTR, validate_run_file
+from results_schema.run_file import CHECKSUM_ATTR, checksum, validate_run_file
 from tests.tiny_beds import TINY_2D
 from tests.yade_run import run_shake
 
@@ -53,6 +53,37 @@ def test_every_series_and_snapshot_array_carries_its_checksum(run_file):
         for stage in h5["snapshots"]:
             for field in layout.SNAPSHOT_FIELDS:
                 assert len(h5["snapshots"][stage][field].attrs[CHECKSUM_ATTR]) == 64
+
+
+def test_every_array_of_a_run_file_is_compressed_and_a_flag_takes_one_byte(run_file):
+    """The archive's diet (issue 29): the dimension scales' indices are compressed as the data are (uncompressed,
+    a 2000-grain snapshot's particle index took a tenth of its run file), and is_intruder is int8."""
+    path, _ = run_file
+    with h5py.File(path, "r") as h5:
+        arrays = []
+        h5.visititems(lambda name, obj: arrays.append(name) if isinstance(obj, h5py.Dataset) else None)
+        # the xyz labels are variable-length strings: HDF5 would compress only their pointers
+        for name in [a for a in arrays if not a.endswith("/xyz")]:
+            assert h5[name].compression == "gzip" and h5[name].shuffle, name
+        assert "snapshots/final/particle" in arrays
+        for stage in h5["snapshots"]:
+            assert h5["snapshots"][stage]["is_intruder"].dtype == "int8"
+
+
+def test_an_array_of_another_kind_than_declared_is_invalid(run_file, tmp_path):
+    """The kind is checked, not the width: an archived int64 is_intruder stays valid beside the present int8."""
+    path, _ = run_file
+    copy = str(tmp_path / "retyped.h5")
+    shutil.copyfile(path, copy)
+    with h5py.File(copy, "r+") as h5:
+        for dtype, stage in (("float64", "initial"), ("int64", "final")):
+            group = h5["snapshots"][stage]
+            values = group["is_intruder"][()].astype(dtype)
+            del group["is_intruder"]
+            group.create_dataset("is_intruder", data=values).attrs[CHECKSUM_ATTR] = checksum(values)
+    problems = validate_run_file(copy)
+    assert [p for p in problems if "stored as" in p] == [
+        "%s: snapshot 'initial' field 'is_intruder' is stored as float64, where the layout declares int8" % copy]
 
 
 @pytest.mark.parametrize("dataset", ["series/depth", "series/tilt", "series/time"])

@@ -15,11 +15,13 @@ from results_schema import layout, parameters
 from results_schema import states
 from results_schema.run_file import CHECKSUM_ATTR, checksum, validate_run_file
 
-#: How every array of a run file is stored: gzip level 4 after the byte
-#: shuffle, which groups the slowly varying high bytes of neighbouring floats
-#: (a series shrinks to 0.59 of its bytes, against 0.69 with gzip alone;
-#: measured on base-roughness's run files).  Lossless: the checksums are of
-#: the values.
+#: How every array of a run file is stored, the dimension scales' indices
+#: too: gzip level 4 after the byte shuffle, which groups the slowly varying
+#: high bytes of neighbouring floats (a series shrinks to 0.59 of its bytes,
+#: against 0.69 with gzip alone; measured on base-roughness's run files).
+#: Lossless: the checksums are of the values.  Left out: the three ``xyz``
+#: labels (48 bytes; HDF5 would compress only the pointers of variable-length
+#: strings) and the attributes (HDF5 filters no attribute).
 COMPRESSION = dict(compression="gzip", compression_opts=4, shuffle=True)
 #: The HDF5 file format of a run file: 1.10's compact object headers and
 #: chunk indices (a run file of base-roughness shrinks to 0.82 of its bytes
@@ -30,8 +32,15 @@ FILE_FORMAT = ("v110", "v110")
 
 
 def _write_array(group, name, data, var):
-    """One array of a run file: compressed, with its units, long name and the checksum of its values."""
-    ds = group.create_dataset(name, data=data, **COMPRESSION)
+    """One array of a run file: in its declared type, compressed, with its units, long name and the checksum of its
+    values.
+
+    Raises
+    ------
+    ValueError
+        If an integer does not fit the declared type (``layout.Var.stored``: a flag stored as int8).
+    """
+    ds = group.create_dataset(name, data=var.stored(data, "%s/%s" % (group.name, name)), **COMPRESSION)
     ds.attrs["units"] = var.units
     ds.attrs["long_name"] = var.long_name
     ds.attrs[CHECKSUM_ATTR] = checksum(ds[()])
@@ -66,9 +75,12 @@ def _name_dimensions(group, fields):
                 continue
             if dim not in group:
                 size = group[name].shape[axis]
-                labels = (np.array(XYZ_LABELS, dtype=object) if dim == "xyz" and size == len(XYZ_LABELS)
-                          else np.arange(size, dtype="int64"))
-                group.create_dataset(dim, data=labels, dtype=h5py.string_dtype() if labels.dtype == object else None)
+                if dim == "xyz" and size == len(XYZ_LABELS):
+                    group.create_dataset(dim, data=np.array(XYZ_LABELS, dtype=object), dtype=h5py.string_dtype())
+                else:
+                    # uncompressed, the particle index of a 2000-grain bed's snapshots took 32 kB, a tenth of
+                    # its run file (docs/performance.md §13)
+                    group.create_dataset(dim, data=np.arange(size, dtype="int64"), **COMPRESSION)
             group[dim].make_scale(dim)
             scales[dim] = group[dim]
     for name, dims in dims_of.items():
@@ -141,8 +153,7 @@ def write_run_file(out, record, result, script_dir, repo_dir, started):
                 h5.attrs[name] = value
             group = h5.create_group("series")
             for name, var in layout.RUN_SERIES.items():
-                _write_array(group, name, np.asarray(result.series[name], dtype=var.dtype if var.dtype != "str"
-                                                     else None), var)
+                _write_array(group, name, result.series[name], var)
             _name_dimensions(group, layout.RUN_SERIES)
             if result.snapshots:
                 snaps = h5.create_group("snapshots")
@@ -157,7 +168,7 @@ def write_run_file(out, record, result, script_dir, repo_dir, started):
                 fields = {"time": result.frames.times, "position": result.frames.positions,
                           "radius": result.frames.radius, "is_intruder": result.frames.is_intruder}
                 for field, var in layout.FRAME_FIELDS.items():
-                    _write_array(g, field, np.asarray(fields[field], dtype=var.dtype), var)
+                    _write_array(g, field, fields[field], var)
                 _name_dimensions(g, layout.FRAME_FIELDS)
         problems = validate_run_file(tmp, expected_run_id=rid)
         if problems:

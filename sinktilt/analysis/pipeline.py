@@ -774,7 +774,8 @@ def write_summary(summary, out_dir):
     folder = Study(out_dir)
     nc_path, csv_path = folder.summary_path, folder.summary_csv_path
     with atomic_path(nc_path) as tmp:
-        netcdf.write_dataset(summary, tmp)
+        # the flags and counts in their narrow storage types (results_schema.summary_layout FLAG, COUNT)
+        netcdf.write_dataset(summary, tmp, declared=summary_layout.SUMMARY_VARS)
     # Broadcast scalars and per-level variables onto the run rows.
     run_dims = summary["final_depth"].dims
     table = summary.drop_vars([c for c in summary.coords if summary[c].dims == ()])
