@@ -22,6 +22,7 @@ variant).  Every recorded series of the layout is copied; the folded tilt
 
 import hashlib
 import json
+import logging
 import os
 import shutil
 from collections import OrderedDict
@@ -48,6 +49,9 @@ from .sweep_runner import stored_sweep
 #: bump when collection changes what it writes from the same inputs
 #: (3: the ``variant`` dimension, 'absent' cells, every parameter a coordinate)
 COLLECTOR_VERSION = 4
+
+#: debug messages (``run.py -v``) say what was read, set aside and written, and why
+LOG = logging.getLogger("sinktilt")
 
 #: Every per-run variable of a study: the layout's, then those read from run attributes.
 RUN_VARS = OrderedDict(list(layout.STUDY_RUN_VARS.items()) + list(study_extras.STUDY_RUN_ATTR_VARS.items()))
@@ -89,7 +93,9 @@ def sweep_from_files(store):
             if not name.endswith(".h5"):
                 continue
             path = os.path.join(store.runs_dir, name)
-            if validate_run_file(path):
+            problems = validate_run_file(path)
+            if problems:
+                LOG.debug("collect: %s: not a valid run file, not collected: %s", path, "; ".join(problems[:3]))
                 continue
             with h5py.File(path, "r") as h5:
                 params = json.loads(_py(h5.attrs["parameters"]))
@@ -163,7 +169,21 @@ def run_states(sweep, store, jobs=None, say=None):
                     % (record.run_id, os.path.basename(path), "; ".join(problems[:3])))
         status = study_status(data is not None, end.get("outcome") if end else None)
         states[record.run_id] = (status, data, end)
+        LOG.debug("collect: run %s (%s): %s", record.run_id, sweep.label(record),
+                  _how_read(store.run_file(record.run_id), status, data, end, problems))
     return states
+
+
+def _how_read(path, status, data, end, problems):
+    """What collection made of one run's file, for the debug log: read (its records), set aside, or absent and why."""
+    if data is not None:
+        time = data.series["time"]
+        return "%s: read %s (%d records to t = %.4g s)" % (status, path, time.size, time[-1] if time.size else np.nan)
+    if problems:
+        return "%s: %s set aside, %d problems" % (status, path, len(problems))
+    last = ("its last attempt in the journal ended %s (%s)" % (end.get("outcome"), end.get("end"))) if end \
+        else "never started, by the journal"
+    return "%s: no %s; %s" % (status, path, last)
 
 
 def other_model_runs(sweep, store):
@@ -528,12 +548,18 @@ def collect(store, sweep=None, say=print, force=False, jobs=None, warn=None):
             % (store.sweep_path, len(sweep.records), store.runs_dir))
     if not sweep.records:
         raise CollectError("nothing to collect in %s: no sweep and no valid run files" % store.root)
+    LOG.debug("collect: %d runs of the %s %r (%s), from %s", len(sweep.records), sweep.kind, sweep.name,
+              sweep.source or "no file", store.runs_dir)
     states = run_states(sweep, store, jobs, warn or say)
     snapshots = write_snapshots(sweep, states, store, jobs)
     fingerprint = inputs_fingerprint(sweep, states)
+    LOG.debug("collect: inputs %s (sweep, run files' sizes and times, journal)%s", fingerprint[:12],
+              "; --force: rebuilding whatever study.nc holds" if force else "")
     if not force and os.path.exists(store.study_path):
         try:
             with xr.open_dataset(store.study_path, engine="netcdf4") as old:
+                LOG.debug("collect: %s was built from inputs %s", store.study_path,
+                          str(old.attrs.get("inputs_sha256", "unrecorded"))[:12])
                 if old.attrs.get("inputs_sha256") == fingerprint:
                     say("collect: %s is up to date (%d runs)" % (store.study_path, len(states)))
                     return store.study_path
@@ -591,6 +617,8 @@ def write_snapshots(sweep, states, store, jobs=None):
     if todo:
         os.makedirs(store.snapshots_dir, exist_ok=True)
         _map(_write_snapshot, todo, jobs)
+    LOG.debug("collect: snapshots of %d runs: %d written to %s, %d kept (newer than their run files)", count,
+              len(todo), store.snapshots_dir, count - len(todo))
     return count
 
 

@@ -18,6 +18,7 @@ file is its ``end`` (whose ``start`` says when that attempt began), so each
 run still ends once (``tests/test_slurm_cluster.py`` cancels a job mid-run).
 """
 
+import logging
 import socket
 import uuid
 
@@ -26,6 +27,8 @@ from results_schema import states
 from ..journal import now_iso
 from ..runner import log_tail, run_one
 from .base import Executor, find_program
+
+LOG = logging.getLogger("sinktilt")
 
 #: Seconds to wait for a scheduler before calling it unreachable.
 CONNECT_TIMEOUT = 5
@@ -129,6 +132,9 @@ class DaskExecutor(Executor):
         for task in tasks:
             # unique keys: a rerun of the same run must not reuse a cached result
             key = "sinktilt-%s-%s" % (task.run_id, uuid.uuid4().hex[:8])
+            # the worker's own log of the start goes to the worker, not here
+            LOG.debug("dask: submitting run %s as %s: %s (cwd %s, log %s)", task.run_id, key, " ".join(task.command()),
+                      task.cwd, task.log_path)
             futures[self.client.submit(run_on_worker, task, key=key, pure=False)] = task
         try:
             for future in distributed.as_completed(list(futures), loop=self.client.loop):

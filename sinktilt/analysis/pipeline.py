@@ -30,6 +30,7 @@ rerunning gives the same file.
 """
 
 import json
+import logging
 import os
 
 import numpy as np
@@ -46,6 +47,9 @@ from . import fluidization
 from . import model
 from . import regime as reg
 from . import thresholds as thr
+
+#: debug messages (``run.py -v``): the options, the runs left out, the floors and thresholds found
+LOG = logging.getLogger("sinktilt")
 
 #: Analysis options and their defaults (stored in the summary as JSON).
 DEFAULT_OPTIONS = dict(
@@ -462,7 +466,15 @@ def analyze_study(study, options=None):
     if unknown:
         raise ValueError("unknown analysis options: %s" % ", ".join(unknown))
     a = _inputs(study)
+    LOG.debug("analyze: %d runs on %s, %d time points to t = %.4g s; options: %s", int(np.prod(a.shape)),
+              " x ".join("%d %s" % (n, d) for n, d in zip(a.shape, a.run_dims)), a.t.size,
+              a.t[-1] if a.t.size else np.nan,
+              ", ".join("%s=%s%s" % (k, v, "" if v == DEFAULT_OPTIONS[k] else " (default %s)" % DEFAULT_OPTIONS[k])
+                        for k, v in sorted(o.items())))
     r = _analyze_runs(study, a, o)
+    for entry in r.excluded:
+        LOG.debug("analyze: run %s (%s): left out: %s", entry["run_id"],
+                  " ".join("%s=%s" % (d, entry[d]) for d in a.run_dims), entry["reason"])
     out = _summary_frame(study, a)
     floors, noise, last = _floors(a, r, o)
     regimes = _regimes(a, r, floors)
@@ -477,7 +489,28 @@ def analyze_study(study, options=None):
     _across_seeds(out, a, r, regimes)
     _across_gamma(out, a, r, floors, noise, last, o)
     _attributes(out, study, o, r.excluded)
+    if LOG.isEnabledFor(logging.DEBUG):
+        _debug_thresholds(out, a.intr_dims)
     return out
+
+
+#: the per-intruder values the debug log reports, with their units
+_DEBUG_THRESHOLDS = (("depth_floor", "m"), ("tilt_floor", "deg"), ("gamma_onset", ""), ("gamma_tilt_onset", ""),
+                     ("gamma_plateau", ""), ("gamma_slide", ""))
+
+
+def _debug_thresholds(out, dims):
+    """Log each intruder's (and variant's) floors and thresholds, with why one was not found."""
+    for idx in np.ndindex(*tuple(out.sizes[d] for d in dims)):
+        where = dict(zip(dims, idx))
+        parts = []
+        for name, units in _DEBUG_THRESHOLDS:
+            value = float(out[name].isel(where))
+            reason = str(out[name + "_reason"].isel(where).values) if name + "_reason" in out else ""
+            parts.append("%s %.4g%s%s" % (name, value, " " + units if units else "",
+                                           " (%s)" % reason if reason and not np.isfinite(value) else ""))
+        label = " ".join("%s=%s" % (d, out[d].values[i]) for d, i in where.items())
+        LOG.debug("analyze: %s: %s", label, "; ".join(parts))
 
 
 class _Inputs(object):
@@ -806,4 +839,5 @@ def analyze_store(out_dir, options=None):
     if not os.path.exists(folder.study_path):
         raise FileNotFoundError("no study at %s (run `python run.py collect --out %s` first)"
                                 % (folder.study_path, out_dir))
+    LOG.debug("analyze: reading %s", folder.study_path)
     return write_summary(analyze_study(folder.open_study(), options), out_dir)

@@ -22,6 +22,7 @@ backend: the figures are plain :class:`matplotlib.figure.Figure` objects,
 which ``Figure.savefig`` writes with the canvas of the file's format.
 """
 
+import logging
 import os
 import traceback
 from collections import OrderedDict
@@ -31,6 +32,9 @@ from results_schema.shapes import NORING, RING
 from . import data, style
 
 __all__ = ["make_figures", "draw_figure", "figure_names", "FIGURES", "figure_files"]
+
+#: debug messages (``run.py -v``): each figure drawn, not drawn and why, or failed
+LOG = logging.getLogger("sinktilt")
 
 
 def _registry():
@@ -151,6 +155,7 @@ def make_figures(out_dir, strict=False):
         If ``study.nc`` or ``summary.nc`` is absent (the message names it).
     """
     study, summary = data.load_store(out_dir)
+    LOG.debug("figures: %d figures and the animation from %s", len(FIGURES), out_dir)
     paths, not_drawn, failed = [], OrderedDict(), OrderedDict()
     for name, (title, func) in FIGURES.items():
         try:
@@ -159,12 +164,16 @@ def make_figures(out_dir, strict=False):
             if reason:
                 # nothing to show: listed, not saved as a placeholder; an older drawing of it is stale
                 not_drawn[name] = reason
-                for stale in figure_files(name):
-                    if os.path.exists(os.path.join(out_dir, stale)):
-                        os.remove(os.path.join(out_dir, stale))
+                stale = [f for f in figure_files(name) if os.path.exists(os.path.join(out_dir, f))]
+                for old in stale:
+                    os.remove(os.path.join(out_dir, old))
+                LOG.debug("figures: %s: not drawn: %s%s", name, reason,
+                          "; removed the older %s" % ", ".join(stale) if stale else "")
                 continue
             # saving renders the artists: an error there is the drawing's too
             paths += style.save(fig, out_dir, name)
+            notes = getattr(fig, style.NOTES_ATTR, [])
+            LOG.debug("figures: %s: drawn%s", name, " (panels missing data: %s)" % "; ".join(notes) if notes else "")
         except Exception as err:  # noqa: BLE001 -- one broken figure must not stop the others
             if strict:
                 raise
@@ -172,18 +181,22 @@ def make_figures(out_dir, strict=False):
             last = traceback.extract_tb(err.__traceback__)[-1]
             failed[name] = "could not draw this figure: %s: %s (%s line %d)" % (
                 type(err).__name__, err, last.filename.rsplit("/", 1)[-1], last.lineno)
+            LOG.debug("figures: %s: failed: %s", name, failed[name])
             paths += style.missing_figure(out_dir, name, title, failed[name])
     from .animation import NAME as ANIMATION, make_animation
     try:
         movie, reason = make_animation(out_dir)
         if movie:
             paths.append(movie)
+            LOG.debug("figures: %s: drawn, %s", ANIMATION, movie)
         else:
             not_drawn[ANIMATION] = reason
+            LOG.debug("figures: %s: not drawn: %s", ANIMATION, reason)
     except Exception as err:  # noqa: BLE001 -- as a figure: the stage goes on
         if strict:
             raise
         failed[ANIMATION] = "could not draw the animation: %s: %s" % (type(err).__name__, err)
+        LOG.debug("figures: %s: failed: %s", ANIMATION, failed[ANIMATION])
     from results_schema.atomic import write_json
     style.figure_dir(out_dir)
     write_json(style.not_drawn_path(out_dir), not_drawn)
