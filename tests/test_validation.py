@@ -948,6 +948,24 @@ def test_the_archive_matches_its_manifest():
     assert manifest.problems() == []
 
 
+def test_the_archive_tracks_only_what_an_archive_keeps():
+    """Future archives must not grow the pack by more than their run files and summaries (issue 29): git tracks
+    under validation/ only run files, the study and its summary, the sweep and its journal, claims text, PNGs,
+    reports, sweep files, scripts and the manifest (validation/manifest.py ARCHIVABLE); never snapshots/, PDFs,
+    GIFs, beds, logs or parameter files, which `collect` and `figures` rebuild."""
+    sys.path.insert(0, VALIDATION)
+    import manifest
+    tracked = subprocess.run(["git", "-C", VALIDATION, "ls-files", "-z", "--", "."], capture_output=True,
+                             check=True).stdout.decode("utf-8").split("\0")
+    assert manifest.unexpected([n for n in tracked if n]) == []
+    # the rule can fail: each of what is rebuilt is refused, also one folder down
+    rebuilt = ["quick/snapshots/0378f53fc28485d6.nc", "quick/figures/fig07_final_values.pdf",
+               "quick/figures/animation.gif", "quick/beds/bed-0123.yade.bz2", "quick/logs/0378f53fc28485d6.log",
+               "quick/runs/0378f53fc28485d6.json", "quick/runs/0378f53fc28485d6.h5.invalid", "quick/stages.json",
+               "quick/jobs.table", "quick/extra/runs/0378f53fc28485d6.h5", "figure.pdf"]
+    assert manifest.unexpected(rebuilt + ["quick/runs/0378f53fc28485d6.h5", "quick/study.nc"]) == rebuilt
+
+
 def test_every_archived_store_file_carries_the_provenance_contract(tmp_path):
     """Every validation/*/study.nc and summary.nc: history, source, the paper's own title, no machine path (issue 29).
 

@@ -19,11 +19,52 @@ files beside a commit does not put their unfinished bytes in the manifest.
 import argparse
 import hashlib
 import os
+import re
 import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 MANIFEST = os.path.join(HERE, "MANIFEST.sha256")
+sys.path.insert(0, os.path.dirname(HERE))
+
+from results_schema.study_folder import ARCHIVED, FAILED_FILE, FIGURE_DIR, NOT_DRAWN_FILE  # noqa: E402
+
+
+def _campaign_files():
+    """The patterns of what a campaign's folder keeps: the study folder's archived files, its run files, its
+    figures' PNGs and lists, and the text its claims scripts write."""
+    out = []
+    for item in ARCHIVED:
+        if item == FIGURE_DIR:
+            # the PNGs only: the PDFs and the GIF are rebuilt by `run.py figures` (.gitignore)
+            out += ["%s/*.png" % item, "%s/%s" % (item, NOT_DRAWN_FILE), "%s/%s" % (item, FAILED_FILE)]
+        else:
+            out.append(item)
+    out += ["runs/*.h5",  # never runs/*.json, logs/, beds/ or snapshots/: rebuilt from these
+            "claims.txt", "table.txt",  # what the campaign's claims and table scripts print
+            "hypotheses.md", "README.md",
+            "drag-*.json"]  # base_friction.py's measurements: the drag experiment's run files
+    return ["*/" + p for p in out]
+
+
+#: What may be committed under validation/ (paths relative to it; ``*`` stands for any name, not across a
+#: ``/``).  Issue 29: "Commit run files, study.nc, summary.nc, claims and PNG figures; never snapshots/ or
+#: PDFs": so that a future archive grows the pack by its run files and summaries (and their small text and
+#: figures), not by what `collect` and `figures` rebuild.  Beside the campaigns' folders: the claims scripts,
+#: the sweep files, the figures of several campaigns and this manifest.
+ARCHIVABLE = ("*.py", "*.toml", "*.png", "README.md", os.path.basename(MANIFEST)) + tuple(_campaign_files())
+
+
+def _pattern(glob):
+    return re.compile("".join("[^/]*" if c == "*" else re.escape(c) for c in glob) + r"\Z")
+
+
+_ARCHIVABLE_RE = [_pattern(p) for p in ARCHIVABLE]
+
+
+def unexpected(names):
+    """The names (relative to validation/) that are no kind of file an archive keeps (:data:`ARCHIVABLE`)."""
+    return [n for n in names if not any(p.match(n) for p in _ARCHIVABLE_RE)]
 
 
 def tracked_files():
@@ -114,7 +155,10 @@ def main(argv=None):
     for line in found:
         print(line)
     print("%s: %s" % (MANIFEST, "%d problems" % len(found) if found else "every file matches"))
-    return 1 if found else 0
+    extra = unexpected(tracked_files())
+    for name in extra:
+        print("%s: committed, but no kind of file an archive keeps (manifest.ARCHIVABLE)" % name)
+    return 1 if found or extra else 0
 
 
 if __name__ == "__main__":
