@@ -948,6 +948,15 @@ def test_the_archive_matches_its_manifest():
     assert manifest.problems() == []
 
 
+def test_no_archived_figure_is_a_placeholder():
+    """Older archives committed one-panel notices ("no snapshot of a Ring run ...") as figures (issue 29); the
+    present code lists such a figure in figures/not_drawn.json instead. validation/drop_placeholders.py removed the
+    19 of them; a figure that says in its PNG that it misses data is one the present code still draws so."""
+    sys.path.insert(0, VALIDATION)
+    import drop_placeholders
+    assert drop_placeholders.main(["--check"]) == 0
+
+
 def test_the_archive_tracks_only_what_an_archive_keeps():
     """Future archives must not grow the pack by more than their run files and summaries (issue 29): git tracks
     under validation/ only run files, the study and its summary, the sweep and its journal, claims text, PNGs,
