@@ -13,12 +13,12 @@ written here, and its rules decide the encoding:
 
 Every array of at least :data:`COMPRESS_MIN_BYTES` is compressed (zlib
 level 4 after the byte shuffle), whatever it holds: floats, integers and
-text alike (the ``provenance`` JSON of a 225-run study, 1.07 MB, takes 0.06 MB).  A
-smaller one is stored contiguous and uncompressed, because netCDF-C keeps a
-compressed variable's chunks in a version-1 B-tree whose first node alone
-takes 2.6-3.6 kB, more than zlib can save on a few hundred bytes (docs/
-performance.md §13 has the numbers: a 4-run summary took 464 kB with its
-floats compressed and takes 198 kB so).  An integer that the layout
+text alike (the ``provenance`` JSON of a 225-run study, 1.07 MB, takes
+0.06 MB).  A smaller one is stored contiguous and uncompressed, because
+netCDF-C keeps a compressed variable's chunks in a version-1 B-tree whose
+first node alone takes 2.6-3.6 kB, more than zlib can save on a few hundred
+bytes (docs/performance.md §13 has the numbers: the smoke study's summary
+took 462 kB with its floats compressed, and takes 194 kB).  An integer that the layout
 declares a narrower ``storage`` type for (:class:`results_schema.layout.Var`:
 the summary's 0/1 flags in int8) is written in it, after a check that every
 value fits.
@@ -49,8 +49,8 @@ def is_text(array):
 
 
 #: An array smaller than this (bytes as stored) is written contiguous and uncompressed: see the module's
-#: docstring.  Measured on the smoke study and six archives (docs/performance.md §13): 4 kB gave the smallest
-#: files of the thresholds 2, 4, 8, 16 and 64 kB, or within 0.1 % of the smallest.
+#: docstring.  Measured on the smoke study's two files and six archived ones (docs/performance.md §13): of the
+#: thresholds 2, 4, 8, 16 and 64 kB, 4 kB gave each file's smallest size, or one within 1 kB of it.
 COMPRESS_MIN_BYTES = 4096
 #: How an array of at least COMPRESS_MIN_BYTES is compressed: zlib after the byte shuffle, as the run files
 #: (yade_scripts/output.py COMPRESSION)
