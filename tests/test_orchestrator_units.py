@@ -700,23 +700,23 @@ def test_verbose_adds_the_plan_of_every_run_and_quiet_none(tmp_path):
 
 def test_verbose_says_what_collect_analyze_and_figures_read_and_why(tmp_path, fake_run):
     """-v adds debug lines to the stages after the sweep too (issue 29): each run file read or left out, the
-    analysis's inputs, options and thresholds, each figure drawn or not and why; the default and -q print none."""
+    analysis's inputs, options and thresholds; the default and -q print none (the figures': test_stage_stamps)."""
     store = tmp_path / "store"
     ids = [fake_run(str(store / "runs"), dict(intruder=i, gamma=g), duration=1.0)[0]
            for i in ("noring", "ring") for g in (0.2, 0.6)]
     (store / "runs" / "0123456789abcdef.h5").write_bytes(b"not an HDF5 file")
     debug = ("collect: run ", "not a valid run file", "collect: inputs ", "analyze: reading ", " options: ",
-             "analyze: intruder=", "figures: fig")
+             "analyze: intruder=")
     plain = [run_py("collect", "--out", store), run_py("collect", "--out", store, "-q", "--force"),
              run_py("analyze", "--out", store)]
-    loud = [run_py("collect", "--out", store, "-v", "--force"), run_py("analyze", "--out", store, "-v", "--redo"),
-            # drawn once, with -v: the figures are the slow stage, and its default output is the file list
-            run_py("figures", "--out", store, "-v")]
+    # the figures stage's -v lines are checked where a test draws them anyway (test_stage_stamps.py): drawing
+    # every figure here again would double the cost of this test
+    loud = [run_py("collect", "--out", store, "-v", "--force"), run_py("analyze", "--out", store, "-v", "--redo")]
     assert all(p.returncode == 0 for p in plain + loud), plain + loud
     assert plain[1].output == ""
     for p in plain:
         assert not any(d in p.output for d in debug), p.output
-    collected, analysed, drawn = (p.output for p in loud)
+    collected, analysed = (p.output for p in loud)
     for rid in ids:
         assert "collect: run %s (intruder=" % rid in collected
     assert collected.count(": ok: read ") == 4 and "collect: inputs " in collected
@@ -724,5 +724,3 @@ def test_verbose_says_what_collect_analyze_and_figures_read_and_why(tmp_path, fa
     assert "analyze: reading " in analysed and "analyze: 4 runs on 2 intruder x 2 gamma x 1 seed" in analysed
     assert " options: " in analysed and "final_cycles=" in analysed
     assert "analyze: intruder=noring: depth_floor " in analysed
-    assert "figures: fig07_final_values: drawn" in drawn
-    assert "figures: fig_variants: not drawn: this study sweeps nothing beyond" in drawn
