@@ -18,8 +18,12 @@ def test_analyze_figures_and_report_skip_unchanged_inputs_and_redo_changed_ones(
     out = str(tmp_path / "store")
     shutil.copytree(smoke_store, out, ignore=shutil.ignore_patterns(".lock"))
     for stage in ("analyze", "figures", "report"):
-        first = run_py(stage, "--out", out)
+        # the figures with -v: each one drawn or not, and why (issue 29), said here where they are drawn anyway
+        first = run_py(stage, "--out", out, *(["-v"] if stage == "figures" else []))
         assert first.returncode == 0 and "up to date" not in first.output, first
+        if stage == "figures":
+            assert "figures: fig07_final_values: drawn" in first.output, first
+            assert "figures: fig_variants: not drawn: " in first.output, first
     before = _mtimes(out)
     time.sleep(0.05)
     for stage in ("analyze", "figures", "report"):
