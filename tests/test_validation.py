@@ -1074,13 +1074,18 @@ def _synthetic_run_length_study(rotation_of_t, duration=10.0, n_seeds=3):
     return study, summary
 
 
-def _run_length_claims():
+def _validation_script(name):
+    """The module ``validation/NAME.py``, imported with validation/ on the path only while importing."""
+    import importlib
     sys.path.insert(0, VALIDATION)
     try:
-        import run_length_claims as rl
+        return importlib.import_module(name)
     finally:
         sys.path.remove(VALIDATION)
-    return rl
+
+
+def _run_length_claims():
+    return _validation_script("run_length_claims")
 
 
 def test_run_length_measures_recover_a_known_rotation():
@@ -1285,12 +1290,7 @@ def test_side_walls_lean_cancels_a_symmetric_rocking():
 
 
 def _side_walls_claims():
-    sys.path.insert(0, VALIDATION)
-    try:
-        import side_walls_claims as sw
-    finally:
-        sys.path.remove(VALIDATION)
-    return sw
+    return _validation_script("side_walls_claims")
 
 
 def _side_walls_datasets(lean, gammas, seeds, geometries, included, rocking=0.0):
