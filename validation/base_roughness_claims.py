@@ -72,8 +72,7 @@ def complete_seeds(summary):
     return np.where(np.isfinite(r).all(axis=(0, 1, 2)))[0]
 
 
-def _p(p):
-    return "n/a" if not np.isfinite(p) else ("%.2g" % p if p >= 1e-3 else "%.1e" % p)
+_p = paired.format_p
 
 
 def claims(summary):

@@ -79,8 +79,7 @@ def load(study):
     return xr.load_dataset(folder.study_path), xr.load_dataset(folder.summary_path)
 
 
-def _p(p):
-    return "n/a" if not np.isfinite(p) else ("%.2g" % p if p >= 1e-3 else "%.1e" % p)
+_p = paired.format_p
 
 
 class Runs(object):

@@ -123,8 +123,7 @@ def _rel(path):
     return os.path.relpath(path, REPO) if path.startswith(REPO + os.sep) else path
 
 
-def _p(p):
-    return "n/a" if not np.isfinite(p) else ("%.2g" % p if p >= 1e-3 else "%.1e" % p)
+_p = paired.format_p
 
 
 def _f(value, fmt="%.1f"):

@@ -220,6 +220,11 @@ def fisher(first, second, alternative):
     return Fisher(int(a.sum()), a.size, int(b.sum()), b.size, p)
 
 
+def format_p(p):
+    """A p value as the claims print it: two significant figures, exponent form below 0.001, 'n/a' for NaN."""
+    return "n/a" if not np.isfinite(p) else ("%.2g" % p if p >= 1e-3 else "%.1e" % p)
+
+
 def holm(pvalues, missing="drop"):
     """Holm-adjusted p values of a family.
 
