@@ -211,6 +211,36 @@ def deposit_cost(params):
     return params["n_grains"] * simulated / preparation_time_step(params) / preparation_throughput(params, False)
 
 
+def _preparations(record):
+    """The keys of what ``record``'s run needs prepared: its bed, and its settled intruder if it has one."""
+    return [("bed", record.bed_key)] + ([("settled", record.settle_key)] if record.settle_key else [])
+
+
+def _preparation_costs(records, cached=None):
+    """Core-seconds of each bed and settled state the records need, 0 for those in the cache.
+
+    Returns
+    -------
+    prepared : dict
+        ``("bed", key)`` or ``("settled", key)`` -> core-seconds, in the
+        order the records first need them.
+    found : set
+        The keys found in the cache.
+    """
+    make = {"bed": deposit_cost, "settled": settle_cost}
+    has = {"bed": "has_bed", "settled": "has_settled"}
+    prepared, found = {}, set()
+    for record in records:
+        for key in _preparations(record):
+            if key in prepared:
+                continue
+            have = cached is not None and getattr(cached, has[key[0]])(key[1])
+            prepared[key] = 0.0 if have else make[key[0]](record.params)
+            if have:
+                found.add(key)
+    return prepared, found
+
+
 def sweep_cost(records, cached=None):
     """Estimated cost of a list of :class:`~orchestrator.records.RunRecord`.
 
@@ -235,28 +265,45 @@ def sweep_cost(records, cached=None):
         deposition and settling included: the least wall time any number of
         cores can reach).
     """
-    beds, settles = {}, {}
-    total = 0.0
-    longest = 0.0
-    found = set()
+    prepared, found = _preparation_costs(records, cached)
+    runs = [run_cost(record.params) for record in records]
+    longest = max([cost + sum(prepared[k] for k in _preparations(record)) for record, cost in zip(records, runs)]
+                  or [0.0])
+    kinds = [kind for kind, _ in prepared]
+    found_kinds = [kind for kind, _ in found]
+    return {"runs": len(records), "beds": kinds.count("bed") - found_kinds.count("bed"),
+            "settles": kinds.count("settled") - found_kinds.count("settled"), "cached": len(found),
+            "core_seconds": sum(runs) + sum(prepared.values()), "longest_run": longest}
+
+
+def run_shares(records, cached=None):
+    """Each record's share of :func:`sweep_cost`'s core-seconds: its run, and its part of what it prepares.
+
+    A bed (or a settled intruder) is made once for all the records that
+    use it, so each of them carries an equal part of its cost; the shares
+    add up to ``sweep_cost(records, cached)["core_seconds"]``.  The
+    progress's ETA scales them by the runs' measured wall times
+    (:class:`orchestrator.progress.Progress`), so that a sweep's estimate
+    corrects itself as its runs end.
+
+    Parameters
+    ----------
+    records : list of RunRecord
+    cached : object with ``has_bed(key)`` and ``has_settled(key)``, optional
+        As for :func:`sweep_cost`.
+
+    Returns
+    -------
+    list of float
+        Core-seconds, in the order of ``records``.
+    """
+    prepared, _ = _preparation_costs(records, cached)
+    users = {}
     for record in records:
-        cost = run_cost(record.params)
-        total += cost
-        if record.bed_key not in beds:
-            have = cached is not None and cached.has_bed(record.bed_key)
-            beds[record.bed_key] = 0.0 if have else deposit_cost(record.params)
-            if have:
-                found.add(("bed", record.bed_key))
-        if record.settle_key and record.settle_key not in settles:
-            have = cached is not None and cached.has_settled(record.settle_key)
-            settles[record.settle_key] = 0.0 if have else settle_cost(record.params)
-            if have:
-                found.add(("settled", record.settle_key))
-        longest = max(longest, cost + beds[record.bed_key] + settles.get(record.settle_key, 0.0))
-    total += sum(beds.values()) + sum(settles.values())
-    return {"runs": len(records), "beds": len(beds) - sum(1 for kind, _ in found if kind == "bed"),
-            "settles": len(settles) - sum(1 for kind, _ in found if kind == "settled"), "cached": len(found),
-            "core_seconds": total, "longest_run": longest}
+        for key in _preparations(record):
+            users[key] = users.get(key, 0) + 1
+    return [run_cost(record.params) + sum(prepared[k] / users[k] for k in _preparations(record))
+            for record in records]
 
 
 #: A run's default timeout: this many times its estimate (deposition and

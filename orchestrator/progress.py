@@ -19,14 +19,23 @@ class Progress(object):
         Where to write (default: standard error).
     bar : bool, optional
         Use a tqdm bar; default: if ``stream`` is a terminal.
+    estimates : dict, optional
+        Each run's estimated core-seconds by its label
+        (:func:`orchestrator.cost.run_shares`).  With them the ETA is the
+        estimate of the runs left scaled by how the runs ended so far
+        compared with theirs, and the lines say that ratio; without them,
+        the mean run's wall time.
     """
 
-    def __init__(self, total, stream=None, bar=None):
+    def __init__(self, total, stream=None, bar=None, estimates=None):
         self.total = total
         self.stream = stream or sys.stderr
         self.ok = self.failed = self.running = 0
-        # for the ETA: the wall times of the runs ended, and the most runs seen at once
+        # for the ETA: the wall times of the runs ended (with their estimates), and the most runs seen at once
         self._walls = []
+        self._estimates = dict(estimates) if estimates and len(estimates) == total else None
+        # (wall time, estimate) of the runs that ended ok: a failed run's estimate assumed it would finish
+        self._measured = []
         self._peak = 0
         self._lock = threading.Lock()
         self._t0 = time.time()
@@ -59,6 +68,10 @@ class Progress(object):
             done = self.ok + self.failed
             if wall_time is not None:
                 self._walls.append(wall_time)
+            if self._estimates is not None:
+                estimate = self._estimates.pop(label, None)
+                if wall_time is not None and estimate is not None and outcome == states.OK:
+                    self._measured.append((wall_time, estimate))
             if self._bar is not None:
                 self._bar.update(1)
                 self._refresh()
@@ -76,20 +89,40 @@ class Progress(object):
             self._bar = None
 
     def _refresh(self):
-        self._bar.set_postfix_str("ok %d, failed %d, running %d" % (self.ok, self.failed, self.running),
-                                  refresh=True)
+        text = "ok %d, failed %d, running %d" % (self.ok, self.failed, self.running)
+        ratio = self._ratio()
+        if ratio is not None:
+            text += ", runs at %.2fx their estimate" % ratio
+        self._bar.set_postfix_str(text, refresh=True)
+
+    def _ratio(self):
+        """The ended runs' wall time over their estimate (None before a run with one has ended ok)."""
+        if self._estimates is None or not self._measured:
+            return None
+        return sum(w for w, _ in self._measured) / max(sum(e for _, e in self._measured), 1e-9)
 
     def _eta(self, done):
-        """The time left: the mean run's wall time x the runs left / the runs at once.
+        """The time left, and how the runs compare with their estimates.
 
-        Elapsed / done would overstate it by up to the number of runs at
-        once, since the first runs started together end together.
+        With every run's estimate: the estimates of the runs left x the
+        ratio of the ended runs' wall times to their estimates / the runs
+        at once, so that a machine slower or faster than the cost model
+        thought, or a sweep whose runs differ in cost, is caught up with
+        after its first runs.  Without: the mean run's wall time x the
+        runs left / the runs at once.  Elapsed / done would overstate it by
+        up to the number of runs at once, since the first runs started
+        together end together.
         """
         if not done or done >= self.total:
             return ""
         left = self.total - done
+        at_once = max(1, min(self._peak, left))
+        ratio = self._ratio()
+        if ratio is not None:
+            remaining = ratio * sum(self._estimates.values()) / at_once
+            return " (ETA %s; the runs so far took %.2fx their estimate)" % (clock(remaining), ratio)
         if len(self._walls) == done:
-            remaining = sum(self._walls) / done * left / max(1, min(self._peak, left))
+            remaining = sum(self._walls) / done * left / at_once
         else:
             remaining = (time.time() - self._t0) / done * left
         return " (ETA %s)" % clock(remaining)

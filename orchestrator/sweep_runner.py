@@ -374,7 +374,9 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
             "of wall time at %d at a time (orchestrator/cost.py; %s)"
             % (estimate["core_seconds"] / 3600.0, estimate["beds"], estimate["settles"], estimate["cached"],
                cost.format_seconds(cost.wall_estimate(estimate, executor.jobs)), executor.jobs, factor_source))
-        progress = Progress(len(tasks), progress_stream, bar)
+        shares = cost.run_shares(records, cached=store)
+        progress = Progress(len(tasks), progress_stream, bar,
+                            estimates={task.label: share for task, share in zip(tasks, shares)})
         events = _Events(journal, progress, executor.name, result, store)
         try:
             executor.run(tasks, events, store)

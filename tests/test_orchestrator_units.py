@@ -356,6 +356,48 @@ def test_progress_eta_counts_the_runs_at_once():
     assert stream.getvalue().splitlines()[-1].endswith("(ETA 1:20)")
 
 
+def test_the_eta_corrects_the_estimates_by_the_runs_ended():
+    """One at a time: a 100 s estimate that took 200 s doubles the 400 s estimated for the rest; a failed run
+    (which ended early, not as estimated) changes the ratio not at all."""
+    stream = io.StringIO()
+    progress = Progress(3, stream=stream, bar=False, estimates={"a": 100.0, "b": 100.0, "c": 300.0})
+    progress.started("a")
+    progress.finished("a", "ok", 200.0)
+    assert stream.getvalue().splitlines()[-1].endswith("(ETA 13:20; the runs so far took 2.00x their estimate)")
+    progress.started("b")
+    progress.finished("b", "failed", 10.0)
+    assert stream.getvalue().splitlines()[-1].endswith("(ETA 10:00; the runs so far took 2.00x their estimate)")
+    stream = io.StringIO()
+    progress = Progress(2, stream=stream, bar=True, estimates={"a": 100.0, "b": 100.0})
+    progress.started("a")
+    progress.finished("a", "ok", 50.0)
+    progress.close()
+    assert "runs at 0.50x their estimate" in stream.getvalue()
+
+
+def test_without_every_estimate_the_eta_is_the_mean_run():
+    """Labels that collide (or estimates missing) leave the ETA to the mean wall time, not to a wrong ratio."""
+    stream = io.StringIO()
+    progress = Progress(3, stream=stream, bar=False, estimates={"a": 100.0})
+    progress.started("a")
+    progress.finished("a", "ok", 200.0)
+    assert stream.getvalue().splitlines()[-1].endswith("(ETA 6:40)")
+
+
+def test_the_runs_share_what_they_prepare():
+    """Two runs on one bed carry half its deposit each; the shares add up to the sweep's estimate."""
+    record = make_record({"geometry": "plane", "n_grains": 1000, "duration": 2.0})
+    other = make_record(dict(record.params, gamma=0.9))
+    apart = make_record(dict(record.params, seed=record.params["seed"] + 1))
+    shares = costs.run_shares([record, other, apart])
+    assert shares[0] == pytest.approx(shares[1])
+    deposit, settle = costs.deposit_cost(record.params), costs.settle_cost(record.params)
+    assert shares[0] == pytest.approx(costs.run_cost(record.params) + deposit / 2 + settle / 2)
+    assert shares[2] == pytest.approx(costs.run_cost(apart.params) + costs.deposit_cost(apart.params)
+                                      + costs.settle_cost(apart.params))
+    assert sum(shares) == pytest.approx(costs.sweep_cost([record, other, apart])["core_seconds"])
+
+
 def test_the_eta_reads_as_a_clock():
     from orchestrator.progress import clock
     assert [clock(s) for s in (0, 59.6, 200, 3600, 7509, 36000 + 61)] == \
