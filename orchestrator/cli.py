@@ -185,6 +185,8 @@ def rerun_command(args):
             words += ["--scheduler", args.scheduler]
         if args.timeout is not None:
             words += ["--timeout", "%g" % args.timeout]
+        if args.threads_when_idle:
+            words += ["--threads-when-idle"]
         words += ["--runs", ",".join(run_ids)]
         return " ".join(shlex.quote(w) for w in words)
     return command
@@ -214,8 +216,9 @@ def check_arguments(args):
             not os.path.exists(Store(args.out).study_path):
         problems.append("stage %r needs a collected study: no study.nc in --out %s (run `run.py sweep` and "
                         "`run.py collect` first)" % (args.stage, args.out))
-    if args.dry_run and args.stage not in ("all", "sweep"):
-        problems.append("--dry-run: only for the stages sweep and all (got %r)" % args.stage)
+    for flag, given in (("--dry-run", args.dry_run), ("--threads-when-idle", args.threads_when_idle)):
+        if given and args.stage not in ("all", "sweep"):
+            problems.append("%s: only for the stages sweep and all (got %r)" % (flag, args.stage))
     return problems
 
 
@@ -416,7 +419,7 @@ def execute(args):
     executor = None
     if args.stage in ("all", "sweep"):
         try:
-            executor = make_executor(args.executor, args.jobs, args.scheduler, args.timeout)
+            executor = make_executor(args.executor, args.jobs, args.scheduler, args.timeout, args.threads_when_idle)
         except ValueError as err:
             raise InputProblems([str(err)])
         problems.extend(executor.preflight(store))

@@ -7,9 +7,12 @@ journal survives a crash of the orchestrator.  Events:
                  cost model's estimate in core and wall seconds and the
                  machine factor it used, with where that came from)
 ``invalid``      a run file existed but did not validate (it is redone)
-``start``        a run started (run_id, log, executor, host)
+``start``        a run started (run_id, log, executor, host, threads: its
+                 OpenMP threads, 1 unless ``--threads-when-idle`` gave it more;
+                 journals from before it was recorded have none: 1)
 ``end``          a run ended (run_id, outcome ok/failed/timeout, exit_status,
-                 wall_time, log, message; failures also log_tail, params)
+                 wall_time, log, message, threads; failures also log_tail,
+                 params)
 ``sweep_end``    the sweep finished (counts, wall time)
 """
 

@@ -58,8 +58,14 @@ def _options():
                "local: a pool of processes on this machine (default); yade-batch: YADE's batch runner on "
                "DIR/jobs.table; dask: a Dask cluster (--scheduler) or a LocalCluster",
                choices=EXECUTORS, default="local"),
-        Option("jobs", "--jobs", int, "runs at a time, each single-threaded (default: the %d cores here)"
-               % default_jobs(), "N"),
+        Option("jobs", "--jobs", int, "runs at a time, each single-threaded unless --threads-when-idle (default: "
+                                      "the %d cores here)" % default_jobs(), "N"),
+        Option("threads_when_idle", "--threads-when-idle", bool,
+               "sweep, all (local executor): when fewer runs are left than cores are free, give the starting run "
+               "the idle cores as OpenMP threads (yade -jN, N = free cores // runs left: on 2 cores a sweep's last "
+               "run gets 2). Off by default: a threaded run is not bit-identical to a single-threaded one, so a "
+               "resumed sweep would not equal a clean one (docs/performance.md 12.3); each run file records its "
+               "'threads'", default=False),
         Option("scheduler", "--scheduler", str,
                "with --executor dask: address of a running Dask scheduler, e.g. tcp://head:8786 (default: start "
                "a LocalCluster of --jobs workers)", "ADDR"),

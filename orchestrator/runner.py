@@ -47,10 +47,15 @@ class RunTask(object):
         The ``yade`` executable.
     params : dict
         The parameter record (for failure records).
+    threads : int
+        OpenMP threads of the YADE process (``yade -jN``).  1, the default,
+        for every run but those the local executor gives idle cores
+        (``--threads-when-idle``): a threaded run is not the single-threaded
+        run bit for bit (docs/performance.md section 12.3).
     """
 
     def __init__(self, run_id, label, params_path, out_path, log_path, script, cwd, timeout=None,
-                 yade="yade", params=None):
+                 yade="yade", params=None, threads=1):
         self.run_id = run_id
         self.label = label
         self.params_path = params_path
@@ -61,17 +66,29 @@ class RunTask(object):
         self.timeout = timeout
         self.yade = yade
         self.params = dict(params or {})
+        self.threads = int(threads)
 
     def command(self):
-        """The YADE command line (list of str)."""
-        return [self.yade, "-n", "-j1", "-x", self.script, "--params", self.params_path,
+        """The YADE command line (list of str): ``-j1`` unless the run was given threads."""
+        return [self.yade, "-n", "-j%d" % self.threads, "-x", self.script, "--params", self.params_path,
                 "--out", self.out_path]
 
 
-def run_environment():
-    """Environment of a YADE run: single-threaded, no display, OpenMP threads that sleep when idle."""
+def run_environment(threads=1):
+    """Environment of a YADE run: ``threads`` OpenMP threads (1: single-threaded), no display, idle threads asleep.
+
+    Parameters
+    ----------
+    threads : int, optional
+        The run's ``yade -jN``; OMP_NUM_THREADS says the same, so that
+        nothing in the process starts more threads than the run was given.
+
+    Returns
+    -------
+    dict
+    """
     env = dict(os.environ)
-    env["OMP_NUM_THREADS"] = "1"
+    env["OMP_NUM_THREADS"] = str(int(threads))
     # A YADE given more than one thread (yade -jN) spins them at every barrier by default (GNU OpenMP's
     # active wait).  On cores shared with other runs the spinning threads take the core from the one doing
     # the work: a tiny 3D run with -j2 took 20x the CPU and wall time of -j1, and with "passive" the same
@@ -137,7 +154,7 @@ def run_one(task, on_spawn=None, on_exit=None):
         try:
             # own session: a timeout kills YADE and anything it started
             proc = subprocess.Popen(guarded(task.command()), stdout=log, stderr=subprocess.STDOUT,
-                                    stdin=subprocess.DEVNULL, cwd=task.cwd, env=run_environment(),
+                                    stdin=subprocess.DEVNULL, cwd=task.cwd, env=run_environment(task.threads),
                                     start_new_session=True)
         except OSError as err:
             log.write("# could not start %s: %s\n" % (task.yade, err))

@@ -231,7 +231,8 @@ class _Events(object):
                 return
             self.started_ids.add(task.run_id)
         self.journal.write("start", run_id=task.run_id, label=task.label, log=task.log_path,
-                           executor=self.executor, host=host or socket.gethostname(), time=time)
+                           executor=self.executor, host=host or socket.gethostname(), threads=task.threads,
+                           time=time)
         self.progress.started(task.label)
 
     def finished(self, task, outcome):
@@ -249,6 +250,7 @@ class _Events(object):
         fields = dict(outcome)
         fields.pop("run_id", None)
         fields["label"] = task.label
+        fields["threads"] = task.threads
         if outcome.get("outcome") != OK:
             fields["params"] = task.params
         self.journal.write("end", run_id=task.run_id, **fields)  # StoreUnwritable if it cannot

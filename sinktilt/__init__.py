@@ -59,7 +59,10 @@ def sweep(out, **options):
     **options
         ``preset``, ``sweep_file`` or ``table`` (the runs); ``executor``
         ('local', 'yade-batch', 'dask'), ``jobs``, ``scheduler``,
-        ``timeout`` (s; 0: none), ``runs`` (list of ids), ``dry_run``.
+        ``timeout`` (s; 0: none), ``runs`` (list of ids), ``dry_run``,
+        ``threads_when_idle`` (the local executor gives idle cores to the
+        last runs as threads; off: every run single-threaded, bit-identical
+        on a resume).
 
     Returns
     -------

@@ -4,8 +4,9 @@ An executor is a subclass of :class:`Executor` named in :data:`REGISTRY`
 (name -> module and class, imported only when picked: Dask's distributed
 is an extra).  It says what it needs from the options
 (:meth:`Executor.from_options`), whether it can run here at all
-(:meth:`Executor.check_available`), and whether it runs a yade-batch
-table (:attr:`Executor.needs_table`).  Adding one is a module with its
+(:meth:`Executor.check_available`), whether it runs a yade-batch
+table (:attr:`Executor.needs_table`) and whether it can give runs idle
+cores as threads (:attr:`Executor.gives_idle_threads`).  Adding one is a module with its
 class and one line in :data:`REGISTRY`.
 """
 
@@ -21,12 +22,16 @@ class Executor(object):
     Parameters
     ----------
     jobs : int
-        Runs at the same time (each YADE run is single-threaded).
+        Runs at the same time (each YADE run is single-threaded, unless the
+        executor gives idle cores to runs: ``--threads-when-idle``).
     """
 
     name = "base"
     #: whether the runs go through a yade-batch table (DIR/jobs.table), whose paths and cells are checked first
     needs_table = False
+    #: whether ``--threads-when-idle`` is honoured (the local executor's
+    #: :func:`~orchestrator.executors.local.idle_threads`); the others run every run single-threaded and refuse it
+    gives_idle_threads = False
 
     def __init__(self, jobs=None):
         self.jobs = int(jobs or default_jobs())
@@ -36,8 +41,9 @@ class Executor(object):
         """Raise :class:`results_schema.errors.BadInput` if this executor cannot run in this install."""
 
     @classmethod
-    def from_options(cls, jobs=None, scheduler=None, timeout=None):
-        """The executor from the command line's ``--jobs``, ``--scheduler`` and ``--timeout`` (each takes what it uses)."""
+    def from_options(cls, jobs=None, scheduler=None, timeout=None, threads_when_idle=False):
+        """The executor from the command line's ``--jobs``, ``--scheduler``, ``--timeout`` and
+        ``--threads-when-idle`` (each takes what it uses)."""
         return cls(jobs)
 
     def preflight(self, store):
@@ -102,8 +108,18 @@ def executor_class(name):
     return getattr(importlib.import_module(module), cls)
 
 
-def make_executor(name, jobs=None, scheduler=None, timeout=None):
-    """Build the executor registered as ``name`` from the command line's options."""
+def make_executor(name, jobs=None, scheduler=None, timeout=None, threads_when_idle=False):
+    """Build the executor registered as ``name`` from the command line's options.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, or ``threads_when_idle`` with an executor that
+        does not give runs threads (the message names the option).
+    """
     cls = executor_class(name)
+    if threads_when_idle and not cls.gives_idle_threads:
+        raise ValueError("--threads-when-idle: only the local executor gives runs idle cores as threads; "
+                         "--executor %s runs every run single-threaded (leave the option out)" % name)
     cls.check_available()
-    return cls.from_options(jobs=jobs, scheduler=scheduler, timeout=timeout)
+    return cls.from_options(jobs=jobs, scheduler=scheduler, timeout=timeout, threads_when_idle=threads_when_idle)

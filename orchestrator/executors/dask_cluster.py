@@ -67,7 +67,7 @@ class DaskExecutor(Executor):
                            "pip install 'sinktilt[cluster]' (or dask[distributed])") from None
 
     @classmethod
-    def from_options(cls, jobs=None, scheduler=None, timeout=None):
+    def from_options(cls, jobs=None, scheduler=None, timeout=None, threads_when_idle=False):
         return cls(jobs, scheduler=scheduler)
 
     def __init__(self, jobs=None, scheduler=None, connect_timeout=CONNECT_TIMEOUT):

@@ -43,7 +43,7 @@ class YadeBatchExecutor(Executor):
     needs_table = True
 
     @classmethod
-    def from_options(cls, jobs=None, scheduler=None, timeout=None):
+    def from_options(cls, jobs=None, scheduler=None, timeout=None, threads_when_idle=False):
         return cls(jobs, timeout=timeout)
 
     def __init__(self, jobs=None, timeout=None):
