@@ -225,6 +225,10 @@ RUN_COST_ATTRS = OrderedDict([
                            "bare bed; written since PARAMETERS_VERSION 3)", "str")),
     ("settle_reused", Var("1", "1 if the settled state came from the cache (then settle_time is that of the "
                                "run that settled it)", "int64")),
+    # absent from the run files before `run.py sweep --threads-when-idle` existed: those ran single-threaded
+    ("threads", Var("1", "OpenMP threads YADE ran with (O.numThreads, yade -jN); a run on more than one thread "
+                         "is not bit-reproducible, its forces summed in another order (docs/performance.md 12.3)",
+                    "int64")),
 ])
 
 #: Per-particle arrays of a snapshot group.

@@ -12,13 +12,15 @@ measures the speed).
 So a sweep gives a run threads only when the user asks, ``run.py sweep
 --threads-when-idle``: the local executor then gives a run that starts with
 fewer runs left than free cores the cores no queued run will take
-(:func:`orchestrator.executors.local.idle_threads`), and the journal records its
-``threads``.  Without the option the YADE command and its
+(:func:`orchestrator.executors.local.idle_threads`), and the run file and the
+journal record its ``threads``.  Without the option the YADE command and its
 environment are those of every sweep before it.
 """
 
+import glob
 import json
 import os
+import shutil
 import subprocess
 
 import h5py
@@ -28,8 +30,9 @@ import pytest
 from orchestrator.executors.base import make_executor
 from orchestrator.executors.local import LocalExecutor, idle_threads
 from orchestrator.runner import RunTask, run_environment
-from tests.conftest import run_py
-from tests.tiny_beds import TINY_3D
+from results_schema.run_file import validate_run_file
+from tests.conftest import journal, run_py
+from tests.tiny_beds import TINY_3D, base_toml
 from tests.yade_run import REPO, SHAKE, run_shake, yade_executable
 
 
@@ -68,6 +71,8 @@ def test_a_threaded_run_keeps_the_physics_to_round_off(pair):
             x, y = a["series"][name][()], b["series"][name][()]
             assert x.shape == y.shape and len(x) > 10, name
             assert np.nanmax(np.abs(x - y)) < tolerance, (name, np.nanmax(np.abs(x - y)))
+        # each file says what YADE ran with (O.numThreads)
+        assert a.attrs["threads"] == 1 and b.attrs["threads"] == 2
 
 
 @pytest.mark.parametrize("jobs, busy, left, threads", [
@@ -140,3 +145,45 @@ def test_only_the_local_executor_takes_the_option_and_says_so(tmp_path):
         assert "Traceback" not in done.output and not os.path.exists(tmp_path / name)
     done = run_py("collect", "--out", tmp_path, "--threads-when-idle")
     assert done.returncode == 2 and "--threads-when-idle: only for the stages sweep and all" in done.output, done
+
+
+@pytest.fixture(scope="module")
+def one_run_sweeps(tmp_path_factory):
+    """A one-run sweep on the tiny 2D bed with --jobs 2, with --threads-when-idle and then, in a second study
+    that has the first's bed and settled intruder, without it."""
+    tmp = tmp_path_factory.mktemp("idle")
+    sweep = tmp / "one.toml"
+    sweep.write_text(base_toml(intruder="ring", gamma=0.5, duration=0.2))
+    threaded, single = tmp / "threaded", tmp / "single"
+    done = run_py("sweep", "--sweep", sweep, "--out", threaded, "--jobs", "2", "--threads-when-idle")
+    assert done.returncode == 0, done
+    shutil.copytree(threaded / "beds", single / "beds")
+    again = run_py("sweep", "--sweep", sweep, "--out", single, "--jobs", "2")
+    assert again.returncode == 0, again
+    return {"threaded": (threaded, done), "single": (single, again)}
+
+
+@pytest.mark.parametrize("study, threads", [("threaded", 2), ("single", 1)])
+def test_a_sweeps_last_run_gets_the_idle_core_only_with_the_option(one_run_sweeps, study, threads):
+    out, done = one_run_sweeps[study]
+    assert ("local (2 jobs, threads when idle)" in done.output) == (threads > 1), done
+    entries = [e for e in journal(out) if e["event"] in ("start", "end")]
+    assert [(e["event"], e["threads"]) for e in entries] == [("start", threads), ("end", threads)]
+    run_id = entries[0]["run_id"]
+    path = str(out / "runs" / (run_id + ".h5"))
+    assert validate_run_file(path, expected_run_id=run_id) == []
+    with h5py.File(path, "r") as h5:
+        assert h5.attrs["threads"] == threads and h5.attrs["threads"].dtype == np.int64
+    with open(entries[0]["log"]) as f:
+        assert " -j%d -x " % threads in f.read()
+
+
+def test_run_files_from_before_the_threads_were_recorded_stay_valid():
+    # optional (results_schema.layout.RUN_COST_ATTRS): the archived campaigns ran single-threaded, and a resume
+    # must not rerun them for want of the attribute
+    archived = sorted(glob.glob(os.path.join(REPO, "validation", "3d-wide", "runs", "*.h5")))[:2]
+    assert archived
+    for path in archived:
+        with h5py.File(path, "r") as h5:
+            assert "threads" not in h5.attrs
+        assert validate_run_file(path) == []

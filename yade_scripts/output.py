@@ -136,12 +136,15 @@ def write_run_file(out, record, result, script_dir, repo_dir, started):
         ``time.time()`` when the run started.
     """
     import yade.config
+    from yade import O
     ended = time.time()
     rid = parameters.run_id(record)
     attrs = dict(result.attrs)
     attrs.update({
         "schema_version": layout.SCHEMA_VERSION, "model_version": parameters.PARAMETERS_VERSION, "run_id": rid, "status": str(states.OK), "exit_status": 0,
         "yade_version": str(yade.config.version), "script_sha256": script_hash(script_dir),
+        # what the process ran with, not what was asked for (results_schema.layout.RUN_COST_ATTRS)
+        "threads": int(O.numThreads),
         "git_commit": git_commit(repo_dir), "host": socket.gethostname(),
         "start_time": _iso(started), "end_time": _iso(ended), "wall_time": ended - started,
         "parameters": json.dumps(record),
