@@ -187,3 +187,10 @@ def test_run_files_from_before_the_threads_were_recorded_stay_valid():
         with h5py.File(path, "r") as h5:
             assert "threads" not in h5.attrs
         assert validate_run_file(path) == []
+
+
+def test_the_command_that_reruns_failed_runs_keeps_the_option():
+    from orchestrator.cli import build_parser, rerun_command
+    for words, kept in ((["--threads-when-idle"], True), ([], False)):
+        args = build_parser().parse_args(["sweep", "--preset", "smoke", "--out", "d"] + words)
+        assert ("--threads-when-idle" in rerun_command(args)(["abc"])) == kept

@@ -1,6 +1,7 @@
 """Inside YADE: where a 3D shaking step's time goes, and what each lever saves, in one invocation.
 
     yade -j1 -n -x bench/yade/profile_shake3d.py PARAMS.json [STEPS] [REPEATS] [LEVERS] [--tile SMALL.json [--sink M]]
+        [--warm S] [--no-profile]
 
 PARAMS.json is a run record (e.g. 3d-wide's Gamma = 0.6 No-ring, with
 ``bed_cache`` set); its bed and settled intruder are deposited and settled
@@ -12,9 +13,9 @@ unsettled, or ``--sink M`` into it (docs/performance.md section 12).
 The script then
 
 1. shakes the state at full amplitude (no ramp) for :data:`WARM_TIME`
-   simulated seconds, so the profile is of a shaken bed, and keeps that
-   state in memory (``O.saveTmp``);
-2. profiles STEPS steps (default 1000) of the run's own engines with
+   simulated seconds (``--warm S``), so the profile is of a shaken bed, and
+   keeps that state in memory (``O.saveTmp``);
+2. (not with ``--no-profile``) profiles STEPS steps (default 1000) of the run's own engines with
    ``O.timingEnabled`` (YADE's table: wall time): each engine's share, how
    often the collider ran, the interactions by the two bodies' shapes
    (candidate-only and real), the CPU time per step and per interaction,
@@ -75,6 +76,11 @@ def parse_arguments(argv):
                         help="with --tile: put the intruder in the bed with its base M metres below the bed's "
                              "surface (the grains it would overlap removed), as far as the runs sink it, so the "
                              "profile counts the contacts of a sunk intruder")
+    parser.add_argument("--warm", type=float, default=WARM_TIME, metavar="S",
+                        help="simulated seconds of full-amplitude shaking before anything is timed (default %g)"
+                             % WARM_TIME)
+    parser.add_argument("--no-profile", action="store_true",
+                        help="skip the profile (2.): time the levers only (bench/idle_threads.py)")
     return parser.parse_args(argv)
 
 
@@ -156,8 +162,8 @@ result.attrs["bed_surface_z"] = bed["surface_z"]
 scene.make_shaking_engines(record)
 amplitude = scene.start_shaking(record, walls)  # full amplitude: the profile is of the strong part of a run
 t_warm = time.time()
-scene.advance(int(round(WARM_TIME / O.dt)))
-say("PROFILE", "warm-up %.3f s simulated in %.0f s wall" % (WARM_TIME, time.time() - t_warm))
+scene.advance(int(round(options.warm / O.dt)))
+say("PROFILE", "warm-up %.3f s simulated in %.0f s wall" % (options.warm, time.time() - t_warm))
 O.saveTmp("warm")
 
 
@@ -179,58 +185,66 @@ def interaction_census():
 
 
 # --- 2. the profile ---------------------------------------------------------
-reload_warm()
-scene.advance(SETTLE_STEPS)
-collider = scene.engine("collider")
-runs0 = collider.numAction
-O.timingEnabled = True
-for e in O.engines:
-    e.execTime, e.execCount = 0, 0
-c0, w0 = time.process_time(), time.time()
-scene.advance(steps)
-cpu_step = (time.process_time() - c0) / steps
-wall_step = (time.time() - w0) / steps
-timing.stats()
-total_ns = sum(e.execTime for e in O.engines)
-for e in O.engines:
-    say("PROFILE", "engine %-32s %6.2f %%  %9.1f us/step  ran %d times" % (
-        e.label or e.__class__.__name__, 100.0 * e.execTime / total_ns, 1e-3 * e.execTime / steps, e.execCount))
-O.timingEnabled = False
-n_inter, n_real = len(O.interactions), O.interactions.countReal()
-bodies = sum(1 for b in O.bodies if b is not None)  # the ids of erased grains are holes
-particles = len(grains) + (len(intruder.member_ids) if intruder else 0)
-say("PROFILE", "steps %d: cpu %.3f ms/step, wall %.3f ms/step, engines (timing) %.3f ms/step; collider ran %d times "
-    "(every %.1f steps)" % (steps, 1e3 * cpu_step, 1e3 * wall_step, 1e-6 * total_ns / steps,
-                            collider.numAction - runs0, steps / max(1, collider.numAction - runs0)))
-say("PROFILE", "bodies %d (grains %d, intruder members %d), interactions %d (real %d): %.2f per grain, %.2f real "
-    "per grain; %.3f us per interaction a step; %.3f M particle-steps per CPU second"
-    % (bodies, len(grains), particles - len(grains), n_inter, n_real, n_inter / float(len(grains)),
-       n_real / float(len(grains)), 1e6 * cpu_step / n_inter, particles / cpu_step / 1e6))
-for key, (cand, real) in sorted(interaction_census().items()):
-    say("PROFILE", "pairs %-22s candidate-only %7d real %7d" % (key, cand, real))
+def profile():
+    """2.: each engine's share of STEPS steps of the run's own engines, the interactions, the recorder, the
+    watchdog."""
+    reload_warm()
+    scene.advance(SETTLE_STEPS)
+    collider = scene.engine("collider")
+    runs0 = collider.numAction
+    O.timingEnabled = True
+    for e in O.engines:
+        e.execTime, e.execCount = 0, 0
+    c0, w0 = time.process_time(), time.time()
+    scene.advance(steps)
+    cpu_step = (time.process_time() - c0) / steps
+    wall_step = (time.time() - w0) / steps
+    timing.stats()
+    total_ns = sum(e.execTime for e in O.engines)
+    for e in O.engines:
+        say("PROFILE", "engine %-32s %6.2f %%  %9.1f us/step  ran %d times" % (
+            e.label or e.__class__.__name__, 100.0 * e.execTime / total_ns, 1e-3 * e.execTime / steps, e.execCount))
+    O.timingEnabled = False
+    n_inter, n_real = len(O.interactions), O.interactions.countReal()
+    bodies = sum(1 for b in O.bodies if b is not None)  # the ids of erased grains are holes
+    particles = len(grains) + (len(intruder.member_ids) if intruder else 0)
+    say("PROFILE", "steps %d: cpu %.3f ms/step, wall %.3f ms/step, engines (timing) %.3f ms/step; collider ran %d "
+        "times (every %.1f steps)" % (steps, 1e3 * cpu_step, 1e3 * wall_step, 1e-6 * total_ns / steps,
+                                collider.numAction - runs0, steps / max(1, collider.numAction - runs0)))
+    say("PROFILE", "bodies %d (grains %d, intruder members %d), interactions %d (real %d): %.2f per grain, %.2f real "
+        "per grain; %.3f us per interaction a step; %.3f M particle-steps per CPU second"
+        % (bodies, len(grains), particles - len(grains), n_inter, n_real, n_inter / float(len(grains)),
+           n_real / float(len(grains)), 1e6 * cpu_step / n_inter, particles / cpu_step / 1e6))
+    for key, (cand, real) in sorted(interaction_census().items()):
+        say("PROFILE", "pairs %-22s candidate-only %7d real %7d" % (key, cand, real))
 
-# the recorder and the watchdog, as simulation.shake calls them after every record interval
-result.series = dict((name, []) for name in result.series)
-result.attrs["bed_surface_z"] = bed["surface_z"]
-recorder = simulation.Recorder(result, intruder, walls[0], O.time, intruder.centre()[2] if intruder else 0.0,
-                               simulation.surface_grains(record, result), record)
-bed_mass = sum(O.bodies[i].state.mass for i in recorder.grains)
-guard = watchdog.Watchdog(record, bed["surface_z"], bed_mass, amplitude)
-every = simulation.record_interval_steps(record)
-n_records = 20
-c0 = time.process_time()
-for _ in range(n_records):
-    recorder.record()
-cpu_record = (time.process_time() - c0) / n_records
-c0 = time.process_time()
-for _ in range(n_records):
-    s = result.series
-    guard.check(s["wall_x"][-1], recorder.grains_xz, (s["center_x"][-1], s["center_z"][-1]) if intruder else None,
-                s["kinetic_energy"][-1], intruder_bounds=intruder.bounds() if intruder and not intruder.meets_walls()
-                else None)
-cpu_guard = (time.process_time() - c0) / n_records
-say("PROFILE", "record every %d steps: recorder %.2f ms, watchdog %.2f ms per record = %.2f %% of the steps between "
-    "records" % (every, 1e3 * cpu_record, 1e3 * cpu_guard, 100.0 * (cpu_record + cpu_guard) / (every * cpu_step)))
+    # the recorder and the watchdog, as simulation.shake calls them after every record interval
+    result.series = dict((name, []) for name in result.series)
+    result.attrs["bed_surface_z"] = bed["surface_z"]
+    recorder = simulation.Recorder(result, intruder, walls[0], O.time, intruder.centre()[2] if intruder else 0.0,
+                                   simulation.surface_grains(record, result), record)
+    bed_mass = sum(O.bodies[i].state.mass for i in recorder.grains)
+    guard = watchdog.Watchdog(record, bed["surface_z"], bed_mass, amplitude)
+    every = simulation.record_interval_steps(record)
+    n_records = 20
+    c0 = time.process_time()
+    for _ in range(n_records):
+        recorder.record()
+    cpu_record = (time.process_time() - c0) / n_records
+    c0 = time.process_time()
+    for _ in range(n_records):
+        s = result.series
+        guard.check(s["wall_x"][-1], recorder.grains_xz,
+                    (s["center_x"][-1], s["center_z"][-1]) if intruder else None, s["kinetic_energy"][-1],
+                    intruder_bounds=intruder.bounds() if intruder and not intruder.meets_walls() else None)
+    cpu_guard = (time.process_time() - c0) / n_records
+    say("PROFILE", "record every %d steps: recorder %.2f ms, watchdog %.2f ms per record = %.2f %% of the steps "
+        "between records" % (every, 1e3 * cpu_record, 1e3 * cpu_guard,
+                             100.0 * (cpu_record + cpu_guard) / (every * cpu_step)))
+
+
+if not options.no_profile:
+    profile()
 
 
 # --- 3. the levers ----------------------------------------------------------
