@@ -19,7 +19,8 @@ whole process: both threads count), and each repeat the ratios.
     .venv/bin/python bench/idle_threads.py [--steps 200] [--repeats 3] [--tiles 3] [--warm 0.02]
         [--sweep validation/3d-wide.toml] [--beds DIR]
 
-The defaults take about 5 minutes on 2 idle cores.  The figures mean
+The defaults should take 4-5 minutes on 2 idle cores (estimated; a check
+with 5 steps took 84 s on busy ones).  The figures mean
 something on idle cores only: where other processes keep the cores busy,
 the two threads get less than a core between them (docs/performance.md
 12.3); the load average before and after is printed.  Exits 69 when
