@@ -6,8 +6,8 @@ is an extra).  It says what it needs from the options
 (:meth:`Executor.from_options`), whether it can run here at all
 (:meth:`Executor.check_available`), whether it runs a yade-batch
 table (:attr:`Executor.needs_table`) and whether it can give runs idle
-cores as threads (:attr:`Executor.gives_idle_threads`).  Adding one is a module with its
-class and one line in :data:`REGISTRY`.
+cores as threads (:attr:`Executor.gives_idle_threads`).  Adding one is a
+module with its class and one line in :data:`REGISTRY`.
 """
 
 import importlib
