@@ -332,6 +332,29 @@ def _logrank(walled, periodic, passage):
     return paired.logrank(t, o, g)[1], t, o, g
 
 
+def survival_data(walled, periodic, passage):
+    """Each arm's runs of the log-rank test of ``passage``, as the Kaplan-Meier curves take them.
+
+    Parameters
+    ----------
+    walled, periodic : Arm
+        The two No-ring arms.
+    passage : str
+        "tilt_passage" or "topple_passage": the :class:`Arm` field of the event.
+
+    Returns
+    -------
+    dict
+        {"walled": (time, observed), "periodic": (time, observed)}: the
+        runs at Gamma 0.6 with an L, each event at its passage time and each
+        run without it censored at its last record (:func:`_logrank`'s own
+        arrays, so the curves, the text and the test count the same runs).
+    """
+    _, t, o, g = _logrank(walled, periodic, passage)
+    # _logrank's group codes: periodic 0, walled 1
+    return dict((name, (t[g == code], o[g == code])) for code, name in ((1, "walled"), (0, "periodic")))
+
+
 def secondary_tests(walled, periodic):
     """The secondary family (hypotheses.md), unadjusted: a list of :class:`Test`.
 
@@ -570,6 +593,22 @@ def build_arms(campaign, archive, check):
     return walled, periodic, ring, walled_ring
 
 
+def interim_reasons(walled, periodic, check):
+    """Why the results are INTERIM, as a list of phrases; empty when they are confirmatory.
+
+    Confirmatory only with all 6 seeds complete in both arms and the check
+    done (not fixed by the pre-registration for a run that fails for good:
+    it then stays INTERIM, as run-length's claims do, rather than test
+    fewer).
+    """
+    why = []
+    if walled.complete.size < DESIGN_SEEDS or periodic.complete.size < DESIGN_SEEDS:
+        why.append("fewer than the design's %d complete seeds" % DESIGN_SEEDS)
+    if check.state == CHECK_PENDING:
+        why.append("the check not done, so 3d-wide's runs stand in for the walled seeds 1-4 provisionally")
+    return why
+
+
 def gamma_slide(arm):
     """An arm's Gamma_s: where the seed median of the slip ratio crosses 0.5, on the line through Gamma 0.3, 0.6.
 
@@ -586,6 +625,17 @@ def gamma_slide(arm):
         return np.nan, tuple(m)
     g0, g1 = GAMMAS
     return float(g0 + (SLIP_RATIO - m[0]) * (g1 - g0) / (m[1] - m[0])), tuple(m)
+
+
+def lean_medians(arm):
+    """The seed median of L at each of :data:`GAMMAS`, over the arm's complete seeds (NaN without one).
+
+    The complete seeds only, as :func:`gamma_slide` takes them, so the
+    medians and Gamma_s that place them on one axis come from one set of
+    beds.
+    """
+    return [float(np.median(arm.lean[j][arm.complete])) if arm.complete.size else np.nan
+            for j in range(len(GAMMAS))]
 
 
 def _row(values, fmt):
@@ -607,16 +657,10 @@ def claims(campaign, archive, check):
     walled, periodic, ring, walled_ring = build_arms(campaign, archive, check)
     out = []
     say = out.append
-    # confirmatory only with all 6 seeds complete in both arms (not fixed by the pre-registration for a
-    # run that fails for good: it then stays INTERIM, as run-length's claims do, rather than test fewer)
     n_w, n_p = walled.complete.size, periodic.complete.size
-    interim = n_w < DESIGN_SEEDS or n_p < DESIGN_SEEDS or check.state == CHECK_PENDING
+    why = interim_reasons(walled, periodic, check)
+    interim = bool(why)
     tag = " INTERIM" if interim else ""
-    why = []
-    if n_w < DESIGN_SEEDS or n_p < DESIGN_SEEDS:
-        why.append("fewer than the design's %d complete seeds" % DESIGN_SEEDS)
-    if check.state == CHECK_PENDING:
-        why.append("the check not done, so 3d-wide's runs stand in for the walled seeds 1-4 provisionally")
     say("side-walls (issue 26, test 3): complete seeds (L at Gamma %s) walled %d of %d (seeds %s), periodic %d of %d "
         "(seeds %s)%s\n" % (" and ".join("%g" % g for g in GAMMAS), n_w, DESIGN_SEEDS,
                             ",".join(str(SEEDS[k]) for k in walled.complete) or "none", n_p, DESIGN_SEEDS,
@@ -700,15 +744,13 @@ def claims(campaign, archive, check):
                trend.size))
     say("  Kaplan-Meier at Gamma %g (survival just after each event, censored at the run's end):\n" % CRITERION_GAMMA)
     for passage, what in (("tilt_passage", "tilt"), ("topple_passage", "topple")):
-        _, t, o, g = _logrank(walled, periodic, passage)
-        for code, name in ((1, "walled"), (0, "periodic")):
-            mine = g == code
-            if not mine.any() or not o[mine].any():
-                say("    %-6s %-8s: no event in %d runs\n" % (what, name, mine.sum()))
+        for name, (t, o) in survival_data(walled, periodic, passage).items():
+            if not o.any():
+                say("    %-6s %-8s: no event in %d runs\n" % (what, name, t.size))
                 continue
-            times, surv = paired.kaplan_meier(t[mine], o[mine])
+            times, surv = paired.kaplan_meier(t, o)
             say("    %-6s %-8s: %s (%d runs)\n" % (what, name, ", ".join("%.2f at %.2f s" % (s, x) for x, s in
-                                                                         zip(times, surv)), mine.sum()))
+                                                                         zip(times, surv)), t.size))
 
     say("\nThe periodic Ring at Gamma %g (secondary, descriptive), beside 3d-wide's walled Ring (model 3)%s:\n"
         % (CRITERION_GAMMA, tag))
@@ -733,8 +775,7 @@ def claims(campaign, archive, check):
     for arm in (walled, periodic):
         gs, medians = gamma_slide(arm)
         slide[arm.name] = gs
-        medians_l = [np.median(arm.lean[j][arm.complete]) if arm.complete.size else np.nan
-                     for j in range(len(GAMMAS))]
+        medians_l = lean_medians(arm)
         say("  %-8s slip medians %s; Gamma_s %s; L seed medians %s at Gamma/Gamma_s %s\n"
             % (arm.name, "/".join(_f(m, "%.2f") for m in medians), _f(gs, "%.3f"),
                "/".join(_f(m) for m in medians_l), "/".join(_f(g / gs, "%.2f") for g in GAMMAS)))
@@ -800,6 +841,20 @@ def part_run_ids(seeds, intruders=("noring", "ring"), study=STUDY, sweep_path=SW
     return [r.run_id for r in records]
 
 
+def load_sources(study_folder=STUDY, walled_folder=WALLED_ARCHIVE):
+    """(campaign, archive, check): the two studies as :class:`Source` s and the bit-identity check's result.
+
+    A study folder not there yet gives a Source without a study, which says why.
+    """
+    sources = []
+    for folder in (study_folder, walled_folder):
+        study, summary, why = load(folder)
+        sources.append(Source(why or "%s (model %s)" % (_rel(folder), summary.attrs.get("model_version", "?")),
+                              study, summary))
+    campaign, archive = sources
+    return campaign, archive, run_check(study_folder, walled_folder, campaign, archive)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("study", nargs="?", default=STUDY)
@@ -813,13 +868,7 @@ def main(argv=None):
         intruders = (args.intruder,) if args.intruder else ("noring", "ring")
         print(",".join(part_run_ids(seeds, intruders, args.study)))
         return 0
-    study, summary, why = load(args.study)
-    campaign = Source(why or "%s (model %s)" % (_rel(args.study), summary.attrs.get("model_version", "?")),
-                      study, summary)
-    study, summary, why = load(args.walled_archive)
-    archive = Source(why or "%s (model %s)" % (_rel(args.walled_archive), summary.attrs.get("model_version", "?")),
-                     study, summary)
-    check = run_check(args.study, args.walled_archive, campaign, archive)
+    campaign, archive, check = load_sources(args.study, args.walled_archive)
     sys.stdout.write(claims(campaign, archive, check))
     return 0
 
