@@ -94,6 +94,9 @@ MODEL3_EQUIVALENT = {"intruder_surface": "rough", "intruder_friction": -1.0}
 #: (not fixed by the pre-registration, which says "every series present in both"; without these a check
 #: on the remaining series could pass on files that do not hold the measures at all)
 CHECK_REQUIRED_SERIES = ("time", "tilt", "tilt_azimuth", "immersion", "surface_slip", "surface_z", "base_z")
+#: the events of the log-rank tests and the Kaplan-Meier curves: (the :class:`Arm` field of the passage time,
+#: its name, R's threshold in deg)
+EVENTS = (("tilt_passage", "tilt", TILT_DEG), ("topple_passage", "topple", TOPPLE_DEG))
 
 
 def load(folder):
@@ -390,7 +393,7 @@ def secondary_tests(walled, periodic):
     # the log-rank tests count in the family (not fixed by the pre-registration, which lists them among the
     # secondary items with "Holm within the secondary family": counted, the correction of the others is
     # the stricter)
-    for passage, what, deg in (("tilt_passage", "tilt", TILT_DEG), ("topple_passage", "topple", TOPPLE_DEG)):
+    for passage, what, deg in EVENTS:
         p, t, o, g = _logrank(walled, periodic, passage)
         tests.append(Test("time to %s (R past %g deg) at Gamma %g, periodic vs walled (log-rank, censored at the "
                           "run's end)" % (what, deg, CRITERION_GAMMA), p,
@@ -743,7 +746,7 @@ def claims(campaign, archive, check):
                _f(trend.min() if trend.size else np.nan, "%+.1f"), _f(trend.max() if trend.size else np.nan, "%+.1f"),
                trend.size))
     say("  Kaplan-Meier at Gamma %g (survival just after each event, censored at the run's end):\n" % CRITERION_GAMMA)
-    for passage, what in (("tilt_passage", "tilt"), ("topple_passage", "topple")):
+    for passage, what, _ in EVENTS:
         for name, (t, o) in survival_data(walled, periodic, passage).items():
             if not o.any():
                 say("    %-6s %-8s: no event in %d runs\n" % (what, name, t.size))
@@ -825,6 +828,264 @@ def claims(campaign, archive, check):
     return "".join(out)
 
 
+# ------------------------------------------------------------------------------------------------ the figures
+#: the two figures hypotheses.md asks for, which ``--figures DIR`` writes (PNG only)
+SURVIVAL_FIGURE, LEAN_FIGURE = "fig_side_walls_survival.png", "fig_side_walls_lean.png"
+SURVIVAL_TITLE = ("the No-ring at Γ = %g: time to tilt and to topple per arm (Kaplan-Meier, censored at the run's end)"
+                  % CRITERION_GAMMA)
+LEAN_TITLE = "the No-ring: the lean L against Γ/Γ$_s$ per arm (points: runs; lines: seed medians)"
+#: the titles' lines, in characters: the narrower figure's width at the title's size
+TITLE_WIDTH = 100
+#: one colour and marker per arm: the two ends of ColorBrewer's RdBu, apart in grey and to colour-blind readers
+ARM_STYLE = {"walled": ("#b2182b", "s"), "periodic": ("#2166ac", "o")}
+
+
+def survival_steps(time, observed, end=DURATION):
+    """The Kaplan-Meier step function of one arm as the survival figure draws it, with its censoring ticks.
+
+    The step function is :func:`sinktilt.plots.survival.step_curve`'s, the
+    one of the normal study's figure (statsmodels' estimate).  It runs to
+    :data:`DURATION`: every run in the curves has an L, so its record
+    reaches the last cycle's end, 3.0 s.
+
+    Parameters
+    ----------
+    time, observed : array_like
+        One arm's runs from :func:`survival_data`.
+    end : float
+        Where the curve stops (s).
+
+    Returns
+    -------
+    x, y : ndarray
+        The curve from (0, 1) to ``end``, for ``step(where="post")``: S is
+        ``y[i]`` from ``x[i]`` on.
+    censored_x, censored_y : ndarray
+        The censored runs' times and the survival there, where their ticks sit.
+    """
+    from sinktilt.plots.survival import step_curve
+    time, observed = np.asarray(time, float), np.asarray(observed, int)
+    x, y = step_curve(time, observed, end)
+    censored = time[observed == 0]
+    # a tick sits on the curve: the survival after every event up to and at its time
+    return x, y, censored, y[np.searchsorted(x, censored, side="right") - 1]
+
+
+def _title(what, why):
+    """A figure's title: ``what``, headed INTERIM with :func:`interim_reasons`' ``why`` while it has any."""
+    import textwrap
+    what = textwrap.fill(what, TITLE_WIDTH)
+    if not why:
+        return what
+    return "INTERIM: %s\n%s" % (what, textwrap.fill("(%s)" % "; ".join(why), TITLE_WIDTH))
+
+
+def _provenance(walled, periodic):
+    """The figure's last line: where each arm's runs come from (3d-wide's stand in while the check is pending)."""
+    return "walled No-ring: %s; periodic No-ring: %s" % (walled.sources(), periodic.sources())
+
+
+def _ramp_end(*sources):
+    """The shaking's ramp (s), ramp_cycles / freq, from the first of ``sources`` that records it; None if none."""
+    for source in sources:
+        ds = source.study
+        if ds is not None and "ramp_cycles" in ds.coords and "freq" in ds.coords:
+            ramp = np.unique((ds["ramp_cycles"] / ds["freq"]).values)
+            if ramp.size == 1:
+                return float(ramp[0])
+    return None
+
+
+def draw_survival(walled, periodic, title, ramp_end=None):
+    """The Kaplan-Meier curves of the time to tilt and to topple at Gamma 0.6, one per arm, beside each other.
+
+    The runs, events and censoring are the log-rank tests' (:func:`survival_data`);
+    each panel gives its log-rank p, unadjusted and Holm-adjusted in the
+    secondary family, as the text prints them.
+
+    Parameters
+    ----------
+    walled, periodic : Arm
+        The two No-ring arms.
+    title : str
+        The figure's title (:func:`_title`).
+    ramp_end : float or None
+        The end of the shaking's ramp (s), shaded: Gamma is still rising
+        before it, and a referee reads an early tilt against it.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    from sinktilt.plots import data, style
+    secondary = secondary_tests(walled, periodic)
+    adjusted = dict(zip([t.name for t in secondary], paired.holm([t.pvalue for t in secondary], missing="one")))
+    with style.style():
+        fig, axes = style.subplots(1, len(EVENTS), figsize=(8.4, 4.8), sharey=True, layout="constrained")
+        fig.get_layout_engine().set(wspace=0.05)  # the panels' 3.0 and 0.0 ticks apart
+        for ax, (passage, what, deg) in zip(axes, EVENTS):
+            if ramp_end:
+                ax.axvspan(0.0, ramp_end, color="0.92", lw=0)
+            runs = survival_data(walled, periodic, passage)
+            for name, (t, o) in runs.items():
+                if not t.size:
+                    continue  # no curve: step_curve would draw S = 1 throughout for an arm without a run
+                colour, _ = ARM_STYLE[name]
+                x, y, cx, cy = survival_steps(t, o)
+                ax.step(x, y, where="post", color=colour, lw=1.6)
+                if cx.size:
+                    # unclipped, for a tick at the panel's edge; an empty unclipped line would stretch the
+                    # layout's bounding box to the figure's corner
+                    ax.plot(cx, cy, "|", color=colour, ms=10, mew=1.6, clip_on=False)
+            test = [t for t in secondary if t.name.startswith("time to %s " % what)][0]
+            # the counts in the title, not a legend in the panel: a curve can pass anywhere in it
+            ax.set_title("time to %s: R past %g°\npast it: %s\n%s"
+                         % (what, deg, ", ".join("%s %d of %d" % (name, o.sum(), t.size)
+                                                 for name, (t, o) in runs.items()),
+                            "log-rank p = %s, Holm in the secondary family %s" % (_p(test.pvalue),
+                                                                                  _p(adjusted[test.name]))
+                            if np.isfinite(test.pvalue) else "log-rank: no p (an arm has no run, or no event)"))
+            ax.set_xlim(0.0, DURATION * 1.02)
+            ax.set_ylim(-0.03, 1.03)
+            ax.set_xlabel(data.axis_label("time since the shaking started", "s"))
+        # two short lines: a label longer than the panel would widen the layout's margins above and below it
+        axes[0].set_ylabel(data.axis_label("S(t): fraction of runs not yet\npast R's threshold", "1"))
+        seeds = dict((name, t.size) for name, (t, _) in survival_data(walled, periodic, EVENTS[0][0]).items())
+        handles = [Line2D([], [], color=ARM_STYLE[name][0], lw=1.6,
+                          label="%s: %d seeds at Γ %g%s" % (name, n, CRITERION_GAMMA, "" if n else ", no run yet"))
+                   for name, n in seeds.items()]
+        handles.append(Line2D([], [], color="0.3", marker="|", ls="none", ms=10, mew=1.6,
+                              label="a run censored at its last record"))
+        if ramp_end:
+            handles.append(Patch(color="0.92", label="the ramp: Γ rising to %g over %g s" % (CRITERION_GAMMA,
+                                                                                            ramp_end)))
+        fig.legend(handles=handles, loc="outside lower center", ncol=2, fontsize=7.5,
+                   title=_provenance(walled, periodic), title_fontsize=7)
+        fig.suptitle(title, fontsize=9.5)
+    return fig
+
+
+def _no_gamma_slide(arm):
+    """Why :func:`gamma_slide` gives ``arm`` no Gamma_s, in words."""
+    if not arm.complete.size:
+        return "no seed has a run at both Γ yet"
+    if not np.all(np.isfinite(gamma_slide(arm)[1])):
+        return "a slip median is missing"
+    return "its two slip medians are equal"
+
+
+def draw_lean(walled, periodic, title):
+    """The lean L against Gamma/Gamma_s: each run a point, the seed medians of each arm a line.
+
+    Each arm on its own Gamma_s (:func:`gamma_slide`); an arm without one
+    is not placed, and its legend entry says why.  The medians are
+    :func:`lean_medians`' (the complete seeds); a run of a seed without a
+    run at the other Gamma is drawn open: it is in no median.  The
+    thresholds of upright (10 deg; the experiment's 5 deg) and Gamma_s itself
+    are drawn, the lines a referee reads the points against (not fixed by
+    the pre-registration, which asks for the medians only).
+
+    Parameters
+    ----------
+    walled, periodic : Arm
+        The two No-ring arms.
+    title : str
+        The figure's title (:func:`_title`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from sinktilt.plots import data, style
+    with style.style():
+        fig, ax = style.subplots(figsize=(7.2, 5.0), layout="constrained")
+        ax.axhline(UPRIGHT_DEG, ls="--", color="0.4", lw=0.9, label="upright: L < %g°" % UPRIGHT_DEG)
+        ax.axhline(EXPERIMENT_UPRIGHT_DEG, ls=":", color="0.4", lw=0.9,
+                   label="the experiment's upright: L < %g°" % EXPERIMENT_UPRIGHT_DEG)
+        ax.axvline(1.0, ls="-.", color="0.6", lw=0.9, label="Γ = Γ$_s$, the bed's sliding onset")
+        placed, spans = 0, [1.0]
+        for arm in (walled, periodic):
+            colour, marker = ARM_STYLE[arm.name]
+            runs = np.isfinite(arm.lean)
+            with_l = [s for k, s in enumerate(arm.seeds) if runs[:, k].any()]
+            gs, _ = gamma_slide(arm)
+            if not np.isfinite(gs):
+                ax.plot([], [], marker, color=colour, mfc="none",
+                        label="%s: %s; Γ$_s$ unknown (%s): not placed"
+                              % (arm.name, "%d runs of %d seeds with an L" % (runs.sum(), len(with_l)) if with_l
+                                 else "no run with an L yet", _no_gamma_slide(arm)))
+                continue
+            x = np.asarray(arm.gammas) / gs
+            spans.extend(x)
+            complete = np.isin(np.arange(len(arm.seeds)), arm.complete)
+            for j, k in zip(*np.nonzero(runs)):
+                ax.plot(x[j], arm.lean[j, k], marker, color=colour, ms=6, mfc=colour if complete[k] else "none")
+                ax.annotate(str(arm.seeds[k]), (x[j], arm.lean[j, k]), xytext=(5, 0), textcoords="offset points",
+                            fontsize=6, color=colour, va="center")
+            for j, gamma in enumerate(arm.gammas):
+                ax.annotate("Γ %g" % gamma, (x[j], 0.0), xycoords=ax.get_xaxis_transform(),
+                            xytext=(0, 3 + 9 * placed), textcoords="offset points", ha="center", fontsize=6.5,
+                            color=colour)
+            open_runs = int(np.sum(runs[:, ~complete]))
+            ax.plot([], [], marker, color=colour, ls="none",
+                    label="%s runs: %d seeds%s" % (arm.name, len(with_l), "" if not open_runs else
+                                                   " (open: %d run%s of a seed not run at both Γ, in no median)"
+                                                   % (open_runs, "s" if open_runs > 1 else "")))
+            crossing = "" if min(GAMMAS) <= gs <= max(GAMMAS) else ", extrapolated"
+            ax.plot(x, lean_medians(arm), "-", color=colour, lw=1.6,
+                    label="%s seed median over %d complete seeds; Γ$_s$ = %.3f%s"
+                          % (arm.name, arm.complete.size, gs, crossing))
+            placed += 1
+        # room for the seed labels, and Gamma_s always in view
+        pad = 0.12 * max(max(spans) - min(spans), 0.5)
+        ax.set_xlim(min(spans) - pad, max(spans) + pad)
+        ax.set_ylim(bottom=0.0)
+        ax.set_xlabel(data.axis_label("Γ/Γ$_s$", "1") + "\nΓ$_s$: where the seed median of the surface slip "
+                      "ratio crosses %g, on the line through Γ %s" % (SLIP_RATIO, " and ".join("%g" % g for g in GAMMAS)))
+        ax.set_ylabel(data.axis_label("L, the lean over the last cycle (%.1f-%.1f s)" % (DURATION - 0.2, DURATION),
+                                      "degree"))
+        ax.legend(loc="best", fontsize=7)
+        fig.suptitle(title, fontsize=9.5)
+        fig.supxlabel(_provenance(walled, periodic), fontsize=7, color="0.35")
+    return fig
+
+
+def write_figures(out_dir, campaign, archive, check):
+    """Write :data:`SURVIVAL_FIGURE` and :data:`LEAN_FIGURE` into ``out_dir`` from whatever runs there are.
+
+    Parameters
+    ----------
+    out_dir : str
+        Created if it does not exist.
+    campaign, archive, check
+        As for :func:`claims`.
+
+    Returns
+    -------
+    list of str
+        The two PNG paths.
+    """
+    from sinktilt.plots import style
+    os.makedirs(out_dir, exist_ok=True)
+    walled, periodic = build_arms(campaign, archive, check)[:2]
+    why = interim_reasons(walled, periodic, check)
+    paths = []
+    for name, draw, what, extra in ((SURVIVAL_FIGURE, draw_survival, SURVIVAL_TITLE,
+                                     dict(ramp_end=_ramp_end(campaign, archive))),
+                                    (LEAN_FIGURE, draw_lean, LEAN_TITLE, {})):
+        title = _title(what, why)
+        path = os.path.join(out_dir, name)
+        with style.style():
+            # as the project's figures: no software version in the file; the title in its text chunk too, so
+            # that whether a figure is INTERIM can be read without its pixels
+            draw(walled, periodic, title, **extra).savefig(path, format="png",
+                                                           metadata={"Software": None, "Title": title})
+        paths.append(path)
+    return paths
+
+
 def part_run_ids(seeds, intruders=("noring", "ring"), study=STUDY, sweep_path=SWEEP):
     """Ids of the sweep's runs of ``seeds`` (and ``intruders``) without a run file in ``study``, the check first.
 
@@ -862,6 +1123,7 @@ def main(argv=None):
                         help="3d-wide's archive, the walled arm's seeds 1-4 if the check passes")
     parser.add_argument("--runs-for-seeds", help="print the ids still to run of these seeds (e.g. 1,2,3)")
     parser.add_argument("--intruder", choices=("noring", "ring"), help="with --runs-for-seeds: one intruder only")
+    parser.add_argument("--figures", metavar="DIR", help="also write the Kaplan-Meier and the lean figures into DIR")
     args = parser.parse_args(argv)
     if args.runs_for_seeds:
         seeds = [int(s) for s in args.runs_for_seeds.split(",")]
@@ -870,6 +1132,9 @@ def main(argv=None):
         return 0
     campaign, archive, check = load_sources(args.study, args.walled_archive)
     sys.stdout.write(claims(campaign, archive, check))
+    if args.figures:
+        for path in write_figures(args.figures, campaign, archive, check):
+            sys.stdout.write("figure: %s\n" % _rel(path))
     return 0
 
 
