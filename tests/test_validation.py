@@ -1534,6 +1534,94 @@ def test_side_walls_part_one_is_the_check_then_the_periodic_no_ring(tmp_path):
     assert len(ids) == 7 and ids[0] == sw.check_record().run_id
 
 
+def _side_walls_png(path):
+    """The text chunks of a PNG file, after checking that it is one and that it decodes."""
+    from PIL import Image
+    with open(path, "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n", path
+    with Image.open(path) as img:
+        img.verify()
+    with Image.open(path) as img:
+        assert img.format == "PNG" and min(img.size) > 100
+        return dict(img.info)
+
+
+def test_side_walls_kaplan_meier_steps_are_the_hand_computed_survival():
+    """The walled runs at Gamma 0.6 tilting at 0.5, 1.0, 1.0 and 2.0 s, one censored at 1.5 s and one at 3 s:
+    S = 5/6 after 0.5 s, x 3/5 = 1/2 after 1.0 s, x 1/2 = 1/4 after 2.0 s (two at risk), to 3 s; a run
+    without an L is not in the curve, as in the log-rank test; the upright periodic arm stays at 1."""
+    sw = _side_walls_claims()
+    campaign, archive = _side_walls_sources(lambda s: (25.0, 0.0), lambda s: (3.0, 0.0))
+    walled, periodic = sw.build_arms(campaign, archive, sw.Check(sw.CHECK_PASSED, ["synthetic"]))[:2]
+    j = sw.GAMMAS.index(sw.CRITERION_GAMMA)
+    walled.tilt_passage[j] = [0.5, np.nan, 1.0, np.nan, 1.0, 2.0]
+    walled.record_end[j] = [3.0, 1.5, 3.0, 3.0, 3.0, 3.0]
+    runs = sw.survival_data(walled, periodic, "tilt_passage")
+    x, y, censored_x, censored_y = sw.survival_steps(*runs["walled"])
+    np.testing.assert_allclose(x, [0.0, 0.5, 1.0, 2.0, 3.0])
+    np.testing.assert_allclose(y, [1.0, 5 / 6, 1 / 2, 1 / 4, 1 / 4])
+    np.testing.assert_allclose(censored_x, [1.5, 3.0])
+    np.testing.assert_allclose(censored_y, [1 / 2, 1 / 4])
+    x, y, censored_x, censored_y = sw.survival_steps(*runs["periodic"])
+    np.testing.assert_allclose(x, [0.0, 3.0])
+    np.testing.assert_allclose(y, [1.0, 1.0])
+    assert censored_x.size == 6 and np.all(censored_y == 1.0)
+    # seed 6 without an L at 0.6: out of W2's and the log-rank's seeds, so out of the curve (5 runs)
+    walled.lean[j, 5] = np.nan
+    x, y, _, _ = sw.survival_steps(*sw.survival_data(walled, periodic, "tilt_passage")["walled"])
+    np.testing.assert_allclose(x, [0.0, 0.5, 1.0, 3.0])
+    np.testing.assert_allclose(y, [1.0, 4 / 5, 2 / 5, 2 / 5])
+
+
+def test_side_walls_figures_are_pngs_titled_interim_while_seeds_are_missing(tmp_path):
+    """--figures' two PNGs from the synthetic studies: confirmatory with every seed (the lean figure's medians
+    are lean_medians' at Gamma/Gamma_s 0.5 and 1, Gamma_s 0.6 in both arms); INTERIM in the title with the
+    periodic arm at Gamma 0.6 only, whose Gamma_s the lean figure then says is unknown, not guessed."""
+    sw = _side_walls_claims()
+    passed = sw.Check(sw.CHECK_PASSED, ["synthetic"])
+    campaign, archive = _side_walls_sources(lambda s: (20.0 + s, 0.0), lambda s: (3.0 + 0.2 * s, 0.0))
+    paths = sw.write_figures(str(tmp_path / "full"), campaign, archive, passed)
+    assert [os.path.basename(p) for p in paths] == ["fig_side_walls_survival.png", "fig_side_walls_lean.png"]
+    for path in paths:
+        title = _side_walls_png(path)["Title"]
+        assert "INTERIM" not in title and "No-ring" in title, title
+    walled, periodic = sw.build_arms(campaign, archive, passed)[:2]
+    fig = sw.draw_lean(walled, periodic, "title")
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    for arm in ("walled", "periodic"):
+        assert "%s runs: 6 seeds" % arm in labels
+        assert "%s seed median over 6 complete seeds; Γ$_s$ = 0.600" % arm in labels
+    medians = [line for line in fig.axes[0].get_lines() if line.get_label().startswith("walled seed median")]
+    np.testing.assert_allclose(medians[0].get_xdata(), [0.5, 1.0])
+    np.testing.assert_allclose(medians[0].get_ydata(), sw.lean_medians(walled))
+    assert fig.axes[0].get_ylabel().endswith("[°]") and "(dimensionless)" in fig.axes[0].get_xlabel()
+
+    campaign, archive = _side_walls_sources(lambda s: (20.0 + s, 0.0), lambda s: (3.0, 0.0), periodic_gammas=(0.6,))
+    paths = sw.write_figures(str(tmp_path / "interim"), campaign, archive, passed)
+    for path in paths:
+        title = _side_walls_png(path)["Title"]
+        assert title.startswith("INTERIM: ") and "fewer than the design's 6 complete seeds" in title, title
+    walled, periodic = sw.build_arms(campaign, archive, passed)[:2]
+    labels = [t.get_text() for t in sw.draw_lean(walled, periodic, "title").axes[0].get_legend().get_texts()]
+    assert "periodic: 6 runs of 6 seeds with an L; Γ$_s$ unknown (no seed has a run at both Γ yet): not placed" \
+        in labels
+    fig = sw.draw_survival(walled, periodic, "title")
+    assert [t.get_text() for t in fig.legends[0].get_texts()][:2] == ["walled: 6 seeds at Γ 0.6",
+                                                                      "periodic: 6 seeds at Γ 0.6"]
+    assert "past it: walled 6 of 6, periodic 0 of 6" in fig.axes[0].get_title()
+
+
+def test_side_walls_figures_without_the_campaign(tmp_path, capsys):
+    """No side-walls folder yet: --figures draws both from 3d-wide's walled arm alone, INTERIM, no traceback."""
+    sw = _side_walls_claims()
+    out = tmp_path / "figures"
+    assert sw.main([str(tmp_path / "side-walls"), "--figures", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "does not exist yet" in printed and "figure: %s" % (out / "fig_side_walls_lean.png") in printed
+    for name in (sw.SURVIVAL_FIGURE, sw.LEAN_FIGURE):
+        assert _side_walls_png(str(out / name))["Title"].startswith("INTERIM: ")
+
+
 #: issue 26's tests 4 and 5, pre-registered with a power script each: (study, power script, the arms' control)
 PREREGISTERED = [("size-ratio", "size_ratio_power.py", dict(grain_diameter=0.004)),
                  ("friction-yield", "friction_yield_power.py", dict(friction=0.3, intruder_friction=-1.0))]

@@ -3,6 +3,7 @@
 ::
 
     .venv/bin/python validation/side_walls_claims.py [validation/side-walls] [--walled-archive validation/3d-wide]
+        [--figures DIR]
     .venv/bin/python validation/side_walls_claims.py --runs-for-seeds 1,2,3 --intruder noring
 
 The first form prints every number of the pre-registration
@@ -21,6 +22,10 @@ experiment's criterion.  The campaign need not exist yet: whatever part is
 there is analysed, and with fewer than the design's 6 complete seeds in
 either arm, or the check not passed or failed, every test is headed
 INTERIM (descriptive; the tests are confirmatory on all 6 seeds only).
+``--figures DIR`` also writes the two figures hypotheses.md asks for, from
+the same runs: the Kaplan-Meier curves per arm at Gamma 0.6
+(``fig_side_walls_survival.png``) and L against Gamma/Gamma_s per arm
+(``fig_side_walls_lean.png``), titled INTERIM when the text is.
 
 The second form prints the run ids of a part (comma-separated, for
 ``run.py sweep --runs``): the runs of those seeds still to do, the check
@@ -939,7 +944,7 @@ def draw_survival(walled, periodic, title, ramp_end=None):
                     # unclipped, for a tick at the panel's edge; an empty unclipped line would stretch the
                     # layout's bounding box to the figure's corner
                     ax.plot(cx, cy, "|", color=colour, ms=10, mew=1.6, clip_on=False)
-            test = [t for t in secondary if t.name.startswith("time to %s " % what)][0]
+            test = next(each for each in secondary if each.name.startswith("time to %s " % what))
             # the counts in the title, not a legend in the panel: a curve can pass anywhere in it
             ax.set_title("time to %s: R past %g°\npast it: %s\n%s"
                          % (what, deg, ", ".join("%s %d of %d" % (name, o.sum(), t.size)
@@ -989,10 +994,8 @@ def draw_lean(walled, periodic, title):
 
     Parameters
     ----------
-    walled, periodic : Arm
-        The two No-ring arms.
-    title : str
-        The figure's title (:func:`_title`).
+    walled, periodic, title
+        As for :func:`draw_survival`.
 
     Returns
     -------
@@ -1043,7 +1046,8 @@ def draw_lean(walled, periodic, title):
         ax.set_xlim(min(spans) - pad, max(spans) + pad)
         ax.set_ylim(bottom=0.0)
         ax.set_xlabel(data.axis_label("Γ/Γ$_s$", "1") + "\nΓ$_s$: where the seed median of the surface slip "
-                      "ratio crosses %g, on the line through Γ %s" % (SLIP_RATIO, " and ".join("%g" % g for g in GAMMAS)))
+                      "ratio crosses %g, on the line through Γ %s"
+                      % (SLIP_RATIO, " and ".join("%g" % g for g in GAMMAS)))
         ax.set_ylabel(data.axis_label("L, the lean over the last cycle (%.1f-%.1f s)" % (DURATION - 0.2, DURATION),
                                       "degree"))
         ax.legend(loc="best", fontsize=7)
