@@ -1216,6 +1216,76 @@ def test_the_readme_quotes_base_roughness_claims():
             assert text in readme, text
 
 
+def test_the_readme_quotes_run_length_claims():
+    """The README's paragraph on issue 26's test 2 quotes validation/run-length/claims.txt (each number beside
+    the claims line it comes from)."""
+    with open(os.path.join(VALIDATION, "run-length", "claims.txt"), encoding="utf-8") as f:
+        claims = f.read()
+    with open(os.path.join(REPO, "README.md"), encoding="utf-8") as f:
+        readme = " ".join(f.read().split("**Nor is the run length**", 1)[1].split("`docs/validation.md` has each", 1)[0]
+                          .split())
+    assert "9 of the design's 9 seeds complete" in claims and "9 seeds" in readme
+    pairs = [("noring: 0 of 18 runs change class", ("No run changes class between 5 and 10 s",)),
+             ("ring  : 0 of 18 runs change class", ("No run changes class between 5 and 10 s",)),
+             ("Gamma 0.5 : upright 0 of 9", ("upright in 0 of 9 seeds at each Γ",)),
+             ("Gamma 0.75: upright 0 of 9", ("upright in 0 of 9 seeds at each Γ",)),
+             ("-> refuted", ("refuted again",)),
+             ("Holm 0.041 -> supported; median +1.60 deg/s, Hodges-Lehmann +1.40 deg/s", ("+1.40°/s, Holm 0.041",)),
+             ("Holm 0.016 -> supported; median +0.434 mm/s, Hodges-Lehmann +0.370 mm/s", ("+0.370 mm/s",
+                                                                                          "Holm 0.016")),
+             ("none within 10 s", ("no window is shown stopped", "run 10 s")),
+             ("Holm 0.0098 -> supported; median +30.4 deg", ("+30.4°, Holm 0.0098",)),
+             ("Ring only 13, No-ring only 0", ("13 (seed, Γ) pairs", "0 the other way"))]
+    for source, quoted in pairs:
+        assert source in claims, source
+        for text in quoted:
+            assert text in readme, text
+
+
+def test_run_length_numbers_in_the_docs_are_the_claims():
+    """docs/validation.md 0.10 quotes validation/run-length/claims.txt (each number beside its source line)."""
+    with open(os.path.join(VALIDATION, "run-length", "claims.txt"), encoding="utf-8") as f:
+        claims = f.read()
+    with open(os.path.join(REPO, "docs", "validation.md"), encoding="utf-8") as f:
+        docs = " ".join(f.read().split("### 0.10 ", 1)[1].split("## 7. ", 1)[0].split())
+    pairs = [("p = 0.027, Holm 0.055 -> not shown", ("0.027 (0.055)", "**not shown**")),
+             ("p = 0.85", ("(p = 0.85)",)), ("median +0.72 deg/s, Hodges-Lehmann +0.58 deg/s", ("+0.72°/s", "+0.58°/s")),
+             ("p = 0.014, Holm 0.041 -> supported; median +1.60 deg/s, Hodges-Lehmann +1.40 deg/s",
+              ("0.014 (0.041)", "+1.60°/s", "+1.40°/s")),
+             ("p = 0.25, Holm 0.25 -> not shown; median +0.172 mm/s, Hodges-Lehmann +0.087 mm/s",
+              ("0.25 (0.25)", "+0.172 mm/s", "+0.087 mm/s")),
+             ("p = 0.0039, Holm 0.016 -> supported; median +0.434 mm/s, Hodges-Lehmann +0.370 mm/s",
+              ("0.0039 (0.016)", "+0.434 mm/s", "+0.370 mm/s")),
+             ("p = 0.002, Holm 0.0098 -> supported; median +30.4 deg, Hodges-Lehmann +32.2 deg",
+              ("0.002 (0.0098)", "+30.4°", "+32.2°")),
+             ("p = 2.4e-04, Holm 0.0015 -> supported; Ring only 13, No-ring only 0, both 5, neither 0",
+              ("2.4 × 10⁻⁴ (0.0015)", "Ring only 13, No-ring only 0, both 5, neither 0")),
+             ("noring |slope| seed median 1.95 deg/s", ("1.95°/s",)), ("ring |slope| seed median 2.34 deg/s", ("2.34°/s",)),
+             ("late median |S_theta| noring 1.03, ring 1.66 deg/s", ("No-ring 1.03, Ring 1.66°/s",)),
+             ("noring Gamma 0.5 : 6 of 9 settle, plateau median 12.2 deg, time median 6.2 s", ("6 of 9", "12.2°")),
+             ("ring   Gamma 0.5 : 7 of 9 settle, plateau median 53.5 deg", ("7 of 9", "53.5°")),
+             ("the 7 still moving end at a median 29.4 deg", ("29.4°",)),
+             ("the 7 still moving end at a median 73.4 deg", ("73.4°",)),
+             ("events 18 vs 18 of 18, p = 2.1e-04", ("2.1 × 10⁻⁴",)),
+             ("events 18 vs 5 of 18, p = 3.5e-07", ("3.5 × 10⁻⁷", "5 of 18 No-ring runs")),
+             ("median +4.1 deg, p = 0.38, Holm 0.77", ()), ("tilt 46.8", ("46.8°",))]
+    for source, quoted in pairs:
+        assert source in claims, source
+        for text in quoted:
+            assert text in docs, text
+    # the smallest p of the stopped test over the windows, and the R(10 s) ranges, from the claims' own lines
+    import re
+    below = [float(p) for p in re.findall(r"below 1: p = ([0-9.]+)", claims)]
+    assert min(below) == 0.92 and "the smallest one-sided p is 0.92" in docs
+    ranges = {}
+    for line in claims.splitlines():
+        m = re.match(r"\s*(noring|ring)\s+Gamma [0-9.]+\s+R\(10 s\)\s+(.*)", line)
+        if m:
+            ranges.setdefault(m.group(1), []).extend(float(v) for v in m.group(2).split())
+    assert "%.1f° to %.1f°" % (min(ranges["noring"]), max(ranges["noring"])) in docs
+    assert "%.1f–%.1f°" % (min(ranges["ring"]), max(ranges["ring"])) in docs
+
+
 def test_base_roughness_numbers_in_the_docs_are_the_claims():
     """docs/validation.md 0.7 quotes validation/base-roughness/claims.txt (each number beside its source line)."""
     with open(os.path.join(BASE_ROUGHNESS, "claims.txt"), encoding="utf-8") as f:
