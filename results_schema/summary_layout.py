@@ -101,6 +101,11 @@ SUMMARY_VARS = OrderedDict([
     ("immersion_after_startup", _run("m", "final immersion minus the immersion at the end of the start-up")),
     ("tilt_oscillation", _run("degree", "rocking: half the peak-to-peak tilt over the last cycles")),
     ("final_sink_rate", _run("m/s", "sink rate at the end of the record (slope of the last cycle means)")),
+    ("final_rotation_rate", _run("degree/s", "rate of the rotation since the start at the end of the record "
+                                             "(Theil-Sen slope of the cycle means over its last "
+                                             "rotation_rate_window s, 2 s by default)")),
+    ("final_rotation_rate_reason", _run("", "why final_rotation_rate is NaN ('' if found, or if the run is left "
+                                            "out: see exclusion_reason)", "str")),
     ("fit_p0_a", _run("1/s", "Eq. 10 (p = 0) fit: a")),
     ("fit_p0_b", _run("m/s", "Eq. 10 (p = 0) fit: b")),
     ("fit_p0_a_err", _run("1/s", "Eq. 10 fit: 1-sigma error of a")),

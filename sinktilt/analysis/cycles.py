@@ -1,4 +1,4 @@
-"""Shaking-cycle bookkeeping: whole-cycle means and the initial slope.
+"""Shaking-cycle bookkeeping: whole-cycle means, the initial slope and a trend over a window.
 
 The walls oscillate at ``freq``; every recorded series carries that
 oscillation.  Averaging over *whole* cycles removes it without a filter
@@ -6,6 +6,10 @@ choice, so final values and times are all taken from cycle means.
 """
 
 import numpy as np
+from scipy import stats
+
+#: the fewest finite cycle means a Theil-Sen trend is fitted through (:func:`window_slope`)
+MIN_TREND_CYCLES = 3
 
 # Samples closer than this fraction of a cycle to a cycle boundary are put in
 # the later cycle, so that t = k / f computed in floating point (0.19999...)
@@ -256,3 +260,43 @@ def oscillation_amplitude(time, y, freq, n_cycles=3):
     slope = (means[-1] - means[0]) / ((use - 1) / freq) if use > 1 else 0.0
     detrended = yw - slope * tw
     return 0.5 * float(detrended.max() - detrended.min())
+
+
+def window_slope(t_mid, means, window, min_cycles=MIN_TREND_CYCLES):
+    """Theil-Sen slope of the cycle means whose mid time lies inside ``window``.
+
+    The trend of a series at the end of a run (``final_rotation_rate``) and
+    the run-length campaign's late slopes (``validation/run_length_claims.py``)
+    are both this one rule.  Theil-Sen (:func:`scipy.stats.theilslopes`),
+    not least squares, because a body that rolls onto its next face jumps by
+    tens of degrees within a cycle or two: the median of the pairwise slopes
+    is not carried by that one jump.
+
+    Parameters
+    ----------
+    t_mid : array_like
+        Mid times of the cycles (s), as :func:`cycle_means` returns them.
+    means : array_like
+        The cycle means on ``t_mid``; NaN means are skipped.
+    window : (float, float)
+        The open interval of mid times (s) to fit: a cycle counts when
+        ``window[0] < t_mid < window[1]``.  A mid time lies half a period
+        from any cycle boundary, so a window on the boundaries never
+        depends on rounding.
+    min_cycles : int
+        Fewer finite cycle means than this inside the window give NaN.
+
+    Returns
+    -------
+    float
+        The slope (units of ``means`` per second); NaN with fewer than
+        ``min_cycles`` finite cycle means inside the window.
+    """
+    t_mid = np.asarray(t_mid, dtype=float)
+    means = np.asarray(means, dtype=float)
+    keep = (t_mid > window[0]) & (t_mid < window[1])
+    x, y = t_mid[keep], means[keep]
+    ok = np.isfinite(y)
+    if ok.sum() < min_cycles:
+        return float("nan")
+    return float(stats.theilslopes(y[ok], x[ok])[0])

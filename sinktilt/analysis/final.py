@@ -27,6 +27,11 @@ final rate (``final_sink_rate``)
     The least-squares slope of the last ``n_cycles`` cycle means (default
     10, never more than half the record's cycles): how fast the depth still
     changes when the record ends, i.e. whether the run was long enough.
+final rotation rate (``final_rotation_rate``)
+    The Theil-Sen slope of the rotation's cycle means over the last
+    ``window`` s of whole cycles (default 2 s): whether the body still turns
+    when the record ends, the run-length campaign's measure at T = the end
+    (``validation/run-length/hypotheses.md``).
 fast sink / slow creep
     The fast stage ends when the cycle-averaged sink rate first drops below
     ``fraction`` (default 0.1) of the initial sink velocity; its depth there is
@@ -35,7 +40,7 @@ fast sink / slow creep
 
 import numpy as np
 
-from .cycles import cycle_means, initial_slope
+from .cycles import MIN_TREND_CYCLES, cycle_means, initial_slope, window_slope
 
 #: Cycles averaged for a final value.
 FINAL_CYCLES = 5
@@ -57,6 +62,12 @@ NOISE_FACTOR = 3.0
 RATE_CYCLES = 10
 #: Rate fraction (of the initial sink velocity) that ends the fast sink.
 FAST_FRACTION = 0.1
+#: The last stretch of a record (s) whose rotation trend is its final rotation rate: the window of the
+#: run-length campaign's pre-registered trend test (validation/run-length/hypotheses.md, "The duration T")
+ROTATION_RATE_WINDOW = 2.0
+#: A rotation is still turning at this |rate| (deg/s) or more: run-length's pre-registered "stopped" threshold
+#: (hypotheses.md: the seeds' |slope| shown below 1 deg/s), 2 deg over its 2 s window
+STOPPED_ROTATION_RATE = 1.0
 
 
 def final_value(t, y, freq, n_cycles=FINAL_CYCLES, max_fraction=0.25):
@@ -128,6 +139,49 @@ def final_rate(t, y, freq, n_cycles=RATE_CYCLES, max_fraction=0.5):
         return float("nan")
     tm, m = tm[-use:], m[-use:]
     return float(np.polyfit(tm, m, 1)[0])
+
+
+def final_rotation_rate(t, rotation, freq, window=ROTATION_RATE_WINDOW):
+    """How fast the rotation still changes at the end of the record (deg/s), or NaN and why.
+
+    The Theil-Sen slope (:func:`sinktilt.analysis.cycles.window_slope`) of
+    the cycle means of ``rotation`` whose cycle lies in the last ``window``
+    s of whole cycles: ``end - window < t_mid < end``, ``end`` the end of the
+    last whole cycle.  A record whose whole cycles are fewer than
+    ``window`` s long gives NaN rather than a slope over a shorter stretch,
+    which would be another measure (closer to the start's fast turning).
+
+    Parameters
+    ----------
+    t : array_like
+        Times (s) since shaking started.
+    rotation : array_like
+        The rotation of the axis since the start (deg): unwrapped in the
+        plane (:func:`sinktilt.analysis.lean.plane_rotation`), else
+        :func:`results_schema.tilt.rotation_since_start`.
+    freq : float
+        Shaking frequency (Hz).
+    window : float
+        The last stretch fitted (s).
+
+    Returns
+    -------
+    rate : float
+        deg/s; signed (a body turning back is negative); NaN when undefined.
+    reason : str
+        Why ``rate`` is NaN; '' when it is not.
+    """
+    tm, m, _ = cycle_means(t, rotation, freq)
+    if not tm.size:
+        return float("nan"), "no whole shaking cycle"
+    end = float(tm[-1] + 0.5 / freq)
+    # the cycle ends are multiples of the period in floating point: 1.9 + 0.1 may fall just short of 2
+    if end < window - 1e-6 / freq:
+        return float("nan"), "the record's whole cycles span %g s, less than the %g s window" % (end, window)
+    rate = window_slope(tm, m, (end - window, end))
+    if not np.isfinite(rate):
+        return rate, "fewer than %d cycles with a finite rotation in the last %g s" % (MIN_TREND_CYCLES, window)
+    return rate, ""
 
 
 def gain_after(t, y, t_from, final):

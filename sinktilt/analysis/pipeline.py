@@ -47,6 +47,7 @@ from . import fluidization
 from . import model
 from . import regime as reg
 from . import thresholds as thr
+from .lean import plane_rotation
 
 #: debug messages (``run.py -v``): the options, the runs left out, the floors and thresholds found
 LOG = logging.getLogger("sinktilt")
@@ -70,6 +71,7 @@ DEFAULT_OPTIONS = dict(
     plateau_min_points=thr.PLATEAU_MIN_POINTS,
     recipe_variant="slope",
     rate_cycles=fin.RATE_CYCLES,
+    rotation_rate_window=fin.ROTATION_RATE_WINDOW,
     slip_cycles=3,
     slip_ratio=0.5,
     gravity=model.G,
@@ -140,6 +142,12 @@ def _criteria(o):
                          "between cycle means (rocking; a steady lean gives ~0)" % o["slip_cycles"],
         final_sink_rate="slope of the least-squares line through the last min(%d, half the record) whole-cycle "
                         "means of depth" % o["rate_cycles"],
+        final_rotation_rate="Theil-Sen slope (scipy.stats.theilslopes) of the whole-cycle means of the rotation "
+                            "since the start whose cycle lies in the last %g s of whole cycles (at least %d), "
+                            "the rotation unwrapped in the shaking plane for a run in the plane (a body rolling "
+                            "past 180 degree keeps counting), else the angle from the axis at the start; NaN, "
+                            "with final_rotation_rate_reason, for a record shorter than the window"
+                            % (o["rotation_rate_window"], cycles.MIN_TREND_CYCLES),
         gamma_slide="lowest Gamma from which the seed-mean surface_slip_ratio, and at every higher Gamma, "
                     "exceeds %g (the Coulomb threshold Gamma = mu_eff of the packing)"
                     % o["slip_ratio"],
@@ -235,7 +243,7 @@ def _max_or_nan(y):
 
 
 def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=None, ramp_time=0.0,
-                rotation=None, rotation_folded=None):
+                rotation=None, rotation_folded=None, turning=None):
     """All per-run values of one run (the regime apart: it needs the intruder's depth floor).
 
     Parameters
@@ -261,6 +269,11 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
         :func:`results_schema.tilt.rotation_since_start`) and its fold;
         default the raw and the folded tilt (a body that starts upright).
         Without ``rotation_folded`` a given rotation is not folded.
+    turning : array_like, optional
+        The rotation whose rate at the end is ``final_rotation_rate``
+        (degree): in the plane, unwrapped
+        (:func:`sinktilt.analysis.lean.plane_rotation`); default
+        ``rotation``.
 
     Returns
     -------
@@ -275,9 +288,11 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
     if rotation is None:  # a body that starts upright: its tilt is its rotation
         rotation, rotation_folded = tilt, tilt_folded if rotation_folded is None else rotation_folded
     rotation_folded = rotation if rotation_folded is None else rotation_folded
+    turning = rotation if turning is None else turning
     immersion = nan_series if immersion is None else immersion
-    t, depth, tilt, tilt_folded, immersion, rotation, rotation_folded = _trim(
-        t, *(np.asarray(y, float) for y in (depth, tilt, tilt_folded, immersion, rotation, rotation_folded)))
+    t, depth, tilt, tilt_folded, immersion, rotation, rotation_folded, turning = _trim(
+        t, *(np.asarray(y, float) for y in (depth, tilt, tilt_folded, immersion, rotation, rotation_folded,
+                                            turning)))
     nan = float("nan")
     r = {}
     fd, fd_std, n = fin.final_value(t, depth, freq, n_cycles=o["final_cycles"])
@@ -306,6 +321,8 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
     r["tilt_time_cyclic"] = fin.tilt_time_cyclic(t, tilt, freq, abs_tol=o["tilt_abs_tol"], final=ft,
                                                  noise=t_noise, **cyc)
     r["final_sink_rate"] = fin.final_rate(t, depth, freq, n_cycles=o["rate_cycles"])
+    r["final_rotation_rate"], r["final_rotation_rate_reason"] = fin.final_rotation_rate(
+        t, turning, freq, window=o["rotation_rate_window"])
     t_up = startup_end(freq)
     r["startup_end"] = t_up
     r["fit_start"] = t_fit = fit_start(ramp_time, freq)
@@ -411,12 +428,20 @@ def _folded_tilt(study, tilt, run_dims):
 
 
 def _rotations(study, a):
-    """The rotation since the start of every run, and its fold by the run's intruder and aspect ratio."""
+    """The rotation since the start of every run, its fold by the run's intruder and aspect ratio, and the turning.
+
+    The turning is the rotation whose rate at the end is ``final_rotation_rate``: in the plane
+    (``geometry`` 'plane', whose intruder turns about y only) the signed in-plane angle unwrapped
+    (:func:`sinktilt.analysis.lean.plane_rotation`), so that a body rolling past 180 degree keeps counting
+    where the angle between two axes turns back; elsewhere, or without an azimuth, the rotation itself.
+    """
     azimuth = _series(study, "tilt_azimuth", a.run_dims, a.depth.shape) if "tilt_azimuth" in study.variables \
         else None
     width = a.per_run("intruder_diameter", np.nan, float)
+    geometry = a.per_run("geometry", "", object)
     rotation = np.full(a.depth.shape, np.nan)
     folded = np.full(a.depth.shape, np.nan)
+    turning = np.full(a.depth.shape, np.nan)
     intruders = a.template["intruder"].values
     for idx in np.ndindex(*a.shape):
         rotation[idx] = rotation_since_start(a.tilt[idx], None if azimuth is None else azimuth[idx])
@@ -424,7 +449,9 @@ def _rotations(study, a):
             aspect = a.height[idx] / width[idx]
         aspect = aspect if np.isfinite(aspect) else 1.0  # an older study without the sizes: the square
         folded[idx] = fold_intruder_tilt(rotation[idx], str(intruders[idx[0]]), aspect)
-    return rotation, folded
+        in_plane = azimuth is not None and str(geometry[idx]) == "plane"
+        turning[idx] = plane_rotation(a.tilt[idx], azimuth[idx]) if in_plane else rotation[idx]
+    return rotation, folded, turning
 
 
 def _seed_fractions(regimes, included, seed_axis):
@@ -483,7 +510,9 @@ def analyze_study(study, options=None):
     _put(out, "included", a.run_dims, r.included)
     _put(out, "exclusion_reason", a.run_dims, r.reasons.astype(str))
     for n in r.run_names:
-        if n in r.res or n in r.ints:
+        if n in r.texts:
+            _put(out, n, a.run_dims, r.texts[n].astype(str))
+        elif n in r.res or n in r.ints:
             _put(out, n, a.run_dims, r.res[n] if n in r.res else r.ints[n])
     _put(out, "regime", a.run_dims, regimes.astype(str))
     _across_seeds(out, a, r, regimes)
@@ -548,7 +577,7 @@ def _inputs(study):
     a.immersion = _series(study, "immersion", a.run_dims, a.depth.shape)
     a.base_z = _series(study, "base_z", a.run_dims, a.depth.shape)
     a.height = per_run("intruder_height", np.nan, float)
-    a.rotation, a.rotation_folded = _rotations(study, a)
+    a.rotation, a.rotation_folded, a.turning = _rotations(study, a)
     a.t = study["time"].values.astype(float)
     a.freq = per_run("freq", np.nan, float)
     a.status = per_run("status", states.OK, object)
@@ -564,8 +593,12 @@ def _inputs(study):
     return a
 
 
+#: the per-run texts that :func:`analyze_run` computes (the others, run_id to regime, are put by name)
+_RUN_TEXTS = ("final_rotation_rate_reason",)
+
+
 class _Runs(object):
-    """Per-run results: ``res`` (float), ``ints``, ``included``, ``reasons``, ``excluded``, ``run_names``."""
+    """Per-run results: ``res`` (float), ``ints``, ``texts``, ``included``, ``reasons``, ``excluded``, ``run_names``."""
 
 
 def _analyze_runs(study, a, o):
@@ -577,6 +610,7 @@ def _analyze_runs(study, a, o):
     # per-run counts and flags: 0 for a run left out
     r.ints = dict((n, np.zeros(a.shape, dtype=np.int64)) for n in r.run_names
                   if summary_layout.SUMMARY_VARS[n].dtype == "int64" and n != "included")
+    r.texts = dict((n, np.full(a.shape, "", dtype=object)) for n in _RUN_TEXTS)
     r.included = np.zeros(a.shape, dtype=np.int64)
     r.reasons = np.empty(a.shape, dtype=object)
     r.excluded = []
@@ -594,9 +628,9 @@ def _analyze_runs(study, a, o):
         r.included[idx] = 1
         values = analyze_run(a.t, a.depth[idx], a.tilt[idx], float(a.freq[idx]), o, tilt_folded=a.folded[idx],
                              immersion=a.immersion[idx], ramp_time=float(a.ramp[idx]), rotation=a.rotation[idx],
-                             rotation_folded=a.rotation_folded[idx])
+                             rotation_folded=a.rotation_folded[idx], turning=a.turning[idx])
         for n, v in values.items():
-            (r.ints if n in r.ints else r.res)[n][idx] = v
+            (r.ints if n in r.ints else r.texts if n in r.texts else r.res)[n][idx] = v
         r.res["floor_clearance"][idx] = _min_or_nan(a.base_z[idx])
     # the bed's own sliding is measured whether or not there is an intruder to analyse
     if "surface_slip" in study.variables:
