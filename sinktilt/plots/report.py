@@ -3,8 +3,9 @@
 Written from the store alone (``study.nc``, ``summary.nc`` and the figures
 already in ``DIR/figures``): this study beside the paper's values, the
 thresholds, a summary table, sink vs tilt by seeds (immersion, folded tilt,
-the fractions of seeds that tilt and topple, the regimes), the figures, what
-failed, and the provenance.
+the fractions of seeds that tilt and topple, the regimes), whether the
+rotations still change at the end of the runs, the figures, what failed, and
+the provenance.
 The runs counted, listed as failed and described in the provenance are the
 sweep's, over the whole study: a cell with status 'absent' is no run
 (:func:`sinktilt.plots.data.design_runs`).  The tables, like the figures, show one
@@ -22,6 +23,7 @@ import numpy as np
 from results_schema import states
 from results_schema.atomic import write_text
 from results_schema.study_folder import Study
+from sinktilt.analysis import final as fin
 from sinktilt.analysis import regime as reg
 
 from . import FIGURES, data, figure_files, prediction_section
@@ -41,7 +43,7 @@ _PROVENANCE_KEYS = OrderedDict([
 #: Summary variables whose criterion attributes are listed.
 _CRITERIA_VARS = ("final_depth", "final_immersion", "final_tilt", "final_tilt_folded", "regime",
                   "fraction_tilted", "fraction_toppled", "startup_end", "sink_after_startup", "sink_time", "tilt_time", "sink_time_cyclic", "tilt_time_cyclic",
-                  "initial_sink_velocity", "fit_p0_a", "fit_p0_h0", "best_p", "included", "gamma_onset",
+                  "initial_sink_velocity", "final_rotation_rate", "fit_p0_a", "fit_p0_h0", "best_p", "included", "gamma_onset",
                   "gamma_immersion_onset", "gamma_onset_fit", "alpha", "gamma_plateau", "gamma_tilt_onset",
                   "gamma_tilt_plateau")
 _CRITERIA_ATTRS = ("criterion", "method", "rule", "comment", "description")
@@ -322,6 +324,74 @@ def _seed_table(summary):
                       "fraction toppled [95 %]", "regimes of the seeds"), rows) + [""])
 
 
+def _rotation_window(summary):
+    """The window (s) the summary's ``final_rotation_rate`` was taken over: its analysis option, else the default."""
+    try:
+        options = json.loads(str(summary.attrs.get("analysis_options", "{}")))
+    except ValueError:
+        options = {}
+    return float(options.get("rotation_rate_window", fin.ROTATION_RATE_WINDOW)) if isinstance(options, dict) \
+        else fin.ROTATION_RATE_WINDOW
+
+
+def _still_turning(summary):
+    """Whether the rotations still change at the end of the runs: |final_rotation_rate| per intruder and Γ.
+
+    Run-length (issue 26, test 2) found no run length up to 10 s at which
+    the rotations have stopped, so every study says, from its own runs, how
+    fast they still turn when its records end.  A cell is still turning when
+    its seeds' median |rate| is :data:`sinktilt.analysis.final.STOPPED_ROTATION_RATE`
+    or more.
+    """
+    lines = ["## Are the rotations still changing at the end?", ""]
+    rates = data.get(summary, "final_rotation_rate")
+    if rates is None:
+        return lines + ["`summary.nc` lacks `final_rotation_rate` (made by an older analysis: rerun "
+                        "`python run.py analyze --out DIR`).", ""]
+    window, stop = _rotation_window(summary), fin.STOPPED_ROTATION_RATE
+    reasons = data.get(summary, "final_rotation_rate_reason")
+    rows, turning, judged, why = [], 0, 0, []
+    for intr in data.intruders(summary):
+        for g in data.gammas(summary):
+            values = np.abs(np.atleast_1d(rates.sel(intruder=intr, gamma=g).values).astype(float))
+            finite = values[np.isfinite(values)]
+            if not finite.size:
+                if reasons is not None:
+                    why += [str(r) for r in np.atleast_1d(reasons.sel(intruder=intr, gamma=g).values)
+                            if str(r) and str(r) not in why]
+                rows.append((data.intruder_name(intr), fmt(g), "0", DASH, DASH, "no rate"))
+                continue
+            median = float(np.median(finite))
+            judged += 1
+            turning += median >= stop
+            rows.append((data.intruder_name(intr), fmt(g), "%d" % finite.size, fmt(median, 3),
+                         "%s–%s" % (fmt(finite.min(), 2), fmt(finite.max(), 2)),
+                         "still turning" if median >= stop else "stopped by this measure"))
+    lines += ["The rate is `final_rotation_rate`: the Theil–Sen slope of the cycle means of the rotation since "
+              "the start of the shaking over the last %g s of each run (*Criteria of the analysis* below). "
+              "%g °/s is the run-length campaign's pre-registered \"stopped\" threshold "
+              "(`validation/run-length/hypotheses.md`); that campaign found no run length up to 10 s at which "
+              "the rotations have stopped (`validation/run-length/claims.txt`, `docs/validation.md`)."
+              % (window, stop), ""]
+    end = data.get(summary, "record_end")
+    # a default study's 2 s runs are no longer than the window: its rate is then the whole run's, the start's
+    # fast turning (and the ramp) included, which the reader must be told
+    if end is not None and np.isfinite(end.values).any() and float(np.nanmax(end.values)) <= window + 1e-6:
+        lines += ["These runs last %s s, so the window is the whole record, the start of the shaking included."
+                  % fmt(float(np.nanmax(end.values)), 3), ""]
+    if not judged:
+        lines += ["No rate: %s." % ("; ".join(why) or "no run was analysed"), ""]
+    elif turning:
+        lines += ["**Still turning at the end: the rotations have not stopped** (median |rate| ≥ %g °/s over the "
+                  "last %g s in %d of the %d intruder and Γ cells)." % (stop, window, turning, judged), ""]
+    else:
+        lines += ["**Stopped by this measure**: every intruder and Γ has a seed median |rate| below %g °/s over "
+                  "the last %g s (a median below the threshold, not run-length's test that shows it)."
+                  % (stop, window), ""]
+    return lines + _table(("intruder", "Γ", "seeds", "median |rate| [°/s]", "range [°/s]", "at the end"), rows) \
+        + [""]
+
+
 def _regime_map(whole, whole_summary):
     """The regime map over every shape and Γ of the store (docs/regime.md), with the model's fit."""
     from .regime_map import MODEL_NAMES, foundation_label, map_and_model, model_text
@@ -528,6 +598,7 @@ def render(out_dir):
     lines += _thresholds(summary)
     lines += _summary_table(study, summary)
     lines += _seed_table(summary)
+    lines += _still_turning(summary)
     lines += _regime_map(whole, whole_summary)
     lines += prediction_section.lines(whole, whole_summary, _table)
     lines += _figures(out_dir)
