@@ -135,6 +135,47 @@ def test_final_rate_known_answer():
     assert np.isnan(final.final_rate(T[:20], steady[:20], FREQ))
 
 
+def test_final_rotation_rate_known_answer():
+    """2 deg/s under a cyclic wobble is 2.0 deg/s; only the last 2 s of whole cycles count."""
+    wobble = 8.0 * np.sin(2 * np.pi * FREQ * T + 0.4) + 3.0 * np.cos(4 * np.pi * FREQ * T)
+    rate, why = final.final_rotation_rate(T, 2.0 * T + wobble, FREQ)
+    assert rate == pytest.approx(2.0, abs=1e-9) and why == ""
+    # 10 deg/s up to 6 s, then 2 deg/s: a window longer than 2 s, or not at the end, sees the faster turning
+    theta = np.where(T < 6.0, 10.0 * T, 60.0 + 2.0 * (T - 6.0)) + wobble
+    assert final.final_rotation_rate(T, theta, FREQ)[0] == pytest.approx(2.0, abs=1e-9)
+    assert final.final_rotation_rate(T, theta, FREQ, window=4.0)[0] > 4.0
+    # a body turning back is negative: the sign is kept, the report takes |rate|
+    assert final.final_rotation_rate(T, 30.0 - 1.5 * T, FREQ)[0] == pytest.approx(-1.5, abs=1e-9)
+    # a partial last cycle is dropped: the window ends with the last whole cycle (8 s of 8.1 s)
+    longer = np.arange(0.0, 8.1 + 1e-9, 0.005)
+    theta = np.where(longer < 8.0, 2.0 * longer, 16.0 + 50.0 * (longer - 8.0))
+    assert final.final_rotation_rate(longer, theta, FREQ)[0] == pytest.approx(2.0, abs=1e-9)
+
+
+def test_final_rotation_rate_is_nan_with_its_reason_for_a_short_record():
+    theta = 2.0 * T
+    rate, why = final.final_rotation_rate(T[:300], theta[:300], FREQ)  # 7 whole cycles, 1.4 s
+    assert np.isnan(rate) and why == "the record's whole cycles span 1.4 s, less than the 2 s window"
+    rate, why = final.final_rotation_rate(T[:20], theta[:20], FREQ)
+    assert np.isnan(rate) and why == "no whole shaking cycle"
+    # a rotation lost over the last 2 s but for two cycles: too few to fit
+    gappy = np.where((T > 6.0) & (T < 7.6), np.nan, theta)
+    rate, why = final.final_rotation_rate(T, gappy, FREQ)
+    assert np.isnan(rate) and why == "fewer than 3 cycles with a finite rotation in the last 2 s"
+    # a record of exactly the window (the default study's 2 s) has its rate
+    two = T[T <= 2.0 + 1e-9]
+    assert final.final_rotation_rate(two, 2.0 * two, FREQ) == (pytest.approx(2.0, abs=1e-9), "")
+
+
+def test_window_slope_takes_the_cycles_inside_the_open_window():
+    tm = (np.arange(10) + 0.5) * PERIOD
+    y = np.where(tm < 1.0, 0.0, 5.0 * tm)
+    assert cycles.window_slope(tm, y, (1.0, 2.0)) == pytest.approx(5.0)
+    assert cycles.window_slope(tm, y, (0.0, 1.0)) == pytest.approx(0.0)
+    # two finite means are no trend
+    assert np.isnan(cycles.window_slope(tm, np.where(tm > 1.5, y, np.nan), (1.0, 2.0)))
+
+
 def test_rocking_amplitude_is_told_from_a_steady_lean():
     from sinktilt.analysis.cycles import oscillation_amplitude
     lean = 12.0 + 0.0 * T

@@ -167,6 +167,10 @@ def test_short_single_run_store(tmp_path):
         assert np.isfinite(float(s["final_depth"].squeeze()))
         assert np.isnan(float(s["gamma_plateau"].squeeze()))
         assert str(s["gamma_plateau_reason"].squeeze().values) != ""
+        # 2 whole cycles: no rate of the rotation over the last 2 s, and why
+        assert np.isnan(float(s["final_rotation_rate"].squeeze()))
+        assert str(s["final_rotation_rate_reason"].squeeze().values) == \
+            "the record's whole cycles span 0.4 s, less than the 2 s window"
 
 
 def test_missing_study_is_reported(tmp_path):
@@ -188,7 +192,53 @@ def test_smoke_store_end_to_end(smoke_store, tmp_path):
             assert int(s["included"].sum()) == int(ok.sum())
         inc = s["included"] == 1
         assert bool(np.isfinite(s["final_depth"].where(inc)).sum() == inc.sum())
+        # the smoke runs last 0.4 s: every analysed run says why it has no final rotation rate
+        reasons = s["final_rotation_rate_reason"].values[inc.values]
+        assert np.isnan(s["final_rotation_rate"].values[inc.values]).all()
+        assert all("less than the 2 s window" in str(r) for r in reasons), reasons
     assert os.path.exists(str(tmp_path / "summary.csv"))
+
+
+def _rolling_store(path, geometry):
+    """Two seeds of one run each whose axis turns at 60 deg/s in the x-z plane, past 180 deg (240 at 4 s)."""
+    from tests.synthetic import make_synthetic_study
+    study = make_synthetic_study(intruders=("noring",), gammas=(0.6,), seeds=(1, 2), duration=4.0)
+    t = study["time"].values
+    phi = 60.0 * t + 4.0 * np.sin(2 * np.pi * 5.0 * t)
+    x, z = np.sin(np.radians(phi)), np.cos(np.radians(phi))
+    tilt = np.broadcast_to(np.degrees(np.arccos(np.clip(z, -1, 1))), study["tilt"].shape)
+    azimuth = np.broadcast_to(np.where(x >= 0, 0.0, 180.0), study["tilt"].shape)
+    study["tilt"] = (study["tilt"].dims, tilt.copy(), study["tilt"].attrs)
+    study["tilt_azimuth"] = (study["tilt"].dims, azimuth.copy(), study["tilt_azimuth"].attrs)
+    if geometry:
+        study = study.assign_coords(geometry=((), geometry, {"long_name": "bed geometry"}))
+    os.makedirs(path, exist_ok=True)
+    study.to_netcdf(os.path.join(path, "study.nc"))
+    with xr.open_dataset(analyze_store(path)) as s:
+        return s.load()
+
+
+def test_final_rotation_rate_is_unwrapped_in_the_plane(tmp_path):
+    """A body rolling past 180 deg at 60 deg/s: 60 deg/s in the plane; elsewhere the angle from the start's axis
+    turns back after 180 (it is symmetric about 3 s over the last 2 s: no trend)."""
+    plane = _rolling_store(str(tmp_path / "plane"), "plane")
+    assert _schema_problems(plane) == []
+    np.testing.assert_allclose(plane["final_rotation_rate"].values, 60.0, atol=1e-6)
+    assert (plane["final_rotation_rate_reason"].values == "").all()
+    var = plane["final_rotation_rate"]
+    assert var.attrs["units"] == "degree/s" and "last 2 s" in var.attrs["criterion"]
+    for geometry in ("3d", None):  # a 3D bed, and a study that does not say
+        other = _rolling_store(str(tmp_path / str(geometry)), geometry)
+        np.testing.assert_allclose(other["final_rotation_rate"].values, 0.0, atol=1e-6)
+
+
+def test_final_rotation_rate_of_the_synthetic_runs(synthetic):
+    """The synthetic tilts have settled by 8 s: rates near 0; the runs left out have none and no reason."""
+    _, _, s = synthetic
+    inc = (s["included"] == 1).values
+    rate = s["final_rotation_rate"].values
+    assert np.isfinite(rate[inc]).all() and np.nanmax(np.abs(rate[inc])) < 0.2
+    assert np.isnan(rate[~inc]).all() and (s["final_rotation_rate_reason"].values == "").all()
 
 
 def test_known_immersion_folded_tilt_and_fit_offsets(synthetic):

@@ -182,3 +182,58 @@ def test_report_leaves_cells_without_a_judged_run_out_of_the_map(written):
     cells = len(rows(full))
     assert "1 of the %d cells (shape and Γ) have no judged run yet" % cells in "\n".join(partial)
     assert not any("no judged run yet" in line for line in full)
+
+
+def test_report_of_an_older_summary_says_it_lacks_the_rotation_rate(written):
+    """The hand-built summary predates final_rotation_rate: the section says so instead of failing."""
+    _, _, text = written
+    section = text.split("## Are the rotations still changing at the end?", 1)[1].split("\n## ", 1)[0]
+    assert "`summary.nc` lacks `final_rotation_rate`" in section
+
+
+def _turning_store(out_dir, rate, duration=4.0):
+    """A synthetic study whose every run turns at ``rate`` deg/s under a cyclic wobble, analysed for real."""
+    import numpy as np
+    from sinktilt.analysis.pipeline import analyze_store
+    from tests.synthetic import make_synthetic_study
+    study = make_synthetic_study(gammas=(0.3, 0.6), seeds=(1, 2, 3), duration=duration)
+    t = study["time"].values
+    # the wobble keeps the axis on one side of its start (1 - cos): the rotation since the start, an unsigned angle,
+    # is then the signed one, and its cycle means lie on a line of slope ``rate``
+    theta = 5.0 + rate * t + 3.0 * (1.0 - np.cos(2 * np.pi * 5.0 * t))
+    study["tilt"] = (study["tilt"].dims, np.broadcast_to(theta, study["tilt"].shape).copy(), study["tilt"].attrs)
+    study["tilt_azimuth"] = (study["tilt"].dims, np.zeros(study["tilt"].shape), study["tilt_azimuth"].attrs)
+    os.makedirs(out_dir, exist_ok=True)
+    study.to_netcdf(os.path.join(out_dir, "study.nc"))
+    analyze_store(out_dir)
+    text = _read(report.write_report(out_dir)).decode("utf-8")
+    return text.split("## Are the rotations still changing at the end?", 1)[1].split("\n## ", 1)[0]
+
+
+def test_report_says_the_rotations_have_not_stopped(tmp_path):
+    """Turning at 3 deg/s to the end: still turning, with the seeds' median |rate| per intruder and Gamma."""
+    section = _turning_store(str(tmp_path / "turning"), 3.0)
+    assert "**Still turning at the end: the rotations have not stopped** (median |rate| ≥ 1 °/s over the last " \
+           "2 s in 4 of the 4 intruder and Γ cells)." in section
+    assert "| No-ring | 0.3 | 3 | 3 | 3–3 | still turning |" in section
+    assert "pre-registered \"stopped\" threshold (`validation/run-length/hypotheses.md`)" in section
+    assert "`docs/validation.md`" in section and "no run length up to 10 s" in section
+    assert "the window is the whole record" not in section  # 4 s runs, a 2 s window
+    html = _read(str(tmp_path / "turning" / "report.html")).decode("utf-8")
+    assert "Still turning at the end: the rotations have not stopped" in html
+
+
+def test_report_says_stopped_by_this_measure(tmp_path):
+    """Turning at 0.5 deg/s, below the 1 deg/s stop; 2 s runs: the window is the whole record, and it says so."""
+    section = _turning_store(str(tmp_path / "slow"), 0.5, duration=2.0)
+    assert "**Stopped by this measure**: every intruder and Γ has a seed median |rate| below 1 °/s over the " \
+           "last 2 s" in section and "still turning" not in section
+    assert "| Ring | 0.6 | 3 | 0.5 | 0.5–0.5 | stopped by this measure |" in section
+    assert "These runs last 2 s, so the window is the whole record" in section
+
+
+def test_report_of_runs_too_short_for_a_rate_says_why(tmp_path):
+    """1 s runs have no rate over the last 2 s: no verdict, the reason instead."""
+    section = _turning_store(str(tmp_path / "short"), 3.0, duration=1.0)
+    assert "No rate: the record's whole cycles span 1 s, less than the 2 s window." in section
+    assert "Still turning" not in section and "Stopped by" not in section and "whole record" not in section

@@ -1173,6 +1173,29 @@ def test_run_length_l4_counts_only_the_ring_toppling_more():
     assert "18 runs turned past 135 deg" in text
 
 
+def test_run_length_stop_and_window_are_the_preregistered_ones():
+    """The claims script takes its 1 deg/s stop and 2 s trend window from sinktilt.analysis.final, which every
+    study's final_rotation_rate and report use: they must stay hypotheses.md's numbers."""
+    rl = _run_length_claims()
+    assert rl.STOPPED_DEG_PER_S == 1.0 and rl.TREND_WINDOW == 2.0
+    with open(os.path.join(VALIDATION, "run-length", "hypotheses.md"), encoding="utf-8") as f:
+        text = " ".join(f.read().split())
+    assert "shown below 1°/s" in text and "over [T − 2 s, T]" in text
+
+
+def test_final_rotation_rate_is_run_lengths_slope_at_its_end():
+    """The archived run-length study analysed now: each run's final_rotation_rate is the claims' slope
+    over 8-10 s (the duration's last window), to the bit: one rule, not two."""
+    from sinktilt.analysis.pipeline import analyze_study
+    rl = _run_length_claims()
+    study, summary = rl.load(os.path.join(VALIDATION, "run-length"))
+    runs = rl.Runs(study, summary)
+    again = analyze_study(study)["final_rotation_rate"].transpose("intruder", "gamma", "seed")
+    expected = runs.slopes(runs.rotation, (10.0 - rl.TREND_WINDOW, 10.0))
+    np.testing.assert_array_equal(again.sel(intruder=list(rl.INTRUDERS)).values, expected)
+    assert np.isfinite(expected).all()
+
+
 def _printed_and_preregistered(script, study):
     """(what validation/SCRIPT prints, validation/STUDY/hypotheses.md with its whitespace collapsed)."""
     done = subprocess.run([sys.executable, os.path.join(VALIDATION, script)], capture_output=True, text=True, cwd=REPO)

@@ -356,9 +356,9 @@ def _still_turning(summary):
             values = np.abs(np.atleast_1d(rates.sel(intruder=intr, gamma=g).values).astype(float))
             finite = values[np.isfinite(values)]
             if not finite.size:
-                if reasons is not None:
-                    why += [str(r) for r in np.atleast_1d(reasons.sel(intruder=intr, gamma=g).values)
-                            if str(r) and str(r) not in why]
+                for r in np.atleast_1d(reasons.sel(intruder=intr, gamma=g).values) if reasons is not None else []:
+                    if str(r) and str(r) not in why:
+                        why.append(str(r))
                 rows.append((data.intruder_name(intr), fmt(g), "0", DASH, DASH, "no rate"))
                 continue
             median = float(np.median(finite))
@@ -376,7 +376,7 @@ def _still_turning(summary):
     end = data.get(summary, "record_end")
     # a default study's 2 s runs are no longer than the window: its rate is then the whole run's, the start's
     # fast turning (and the ramp) included, which the reader must be told
-    if end is not None and np.isfinite(end.values).any() and float(np.nanmax(end.values)) <= window + 1e-6:
+    if judged and end is not None and np.isfinite(end.values).any() and float(np.nanmax(end.values)) <= window + 1e-6:
         lines += ["These runs last %s s, so the window is the whole record, the start of the shaking included."
                   % fmt(float(np.nanmax(end.values)), 3), ""]
     if not judged:
