@@ -1174,10 +1174,12 @@ def test_run_length_l4_counts_only_the_ring_toppling_more():
 
 
 def test_run_length_stop_and_window_are_the_preregistered_ones():
-    """The claims script takes its 1 deg/s stop and 2 s trend window from sinktilt.analysis.final, which every
-    study's final_rotation_rate and report use: they must stay hypotheses.md's numbers."""
+    """Every study's final_rotation_rate and report use run-length's 1 deg/s stop and 2 s trend window
+    (sinktilt.analysis.final): the claims script's, which must stay hypotheses.md's numbers."""
+    from sinktilt.analysis import final
     rl = _run_length_claims()
-    assert rl.STOPPED_DEG_PER_S == 1.0 and rl.TREND_WINDOW == 2.0
+    assert rl.STOPPED_DEG_PER_S == final.STOPPED_ROTATION_RATE == 1.0
+    assert rl.TREND_WINDOW == final.ROTATION_RATE_WINDOW == 2.0
     with open(os.path.join(VALIDATION, "run-length", "hypotheses.md"), encoding="utf-8") as f:
         text = " ".join(f.read().split())
     assert "shown below 1°/s" in text and "over [T − 2 s, T]" in text

@@ -265,9 +265,10 @@ def oscillation_amplitude(time, y, freq, n_cycles=3):
 def window_slope(t_mid, means, window, min_cycles=MIN_TREND_CYCLES):
     """Theil-Sen slope of the cycle means whose mid time lies inside ``window``.
 
-    The trend of a series at the end of a run (``final_rotation_rate``) and
-    the run-length campaign's late slopes (``validation/run_length_claims.py``)
-    are both this one rule.  Theil-Sen (:func:`scipy.stats.theilslopes`),
+    The trend of a series at the end of a run (``final_rotation_rate``); the
+    run-length campaign's late slopes (``validation/run_length_claims.py``
+    ``Runs.slopes``) are the same rule, and a test checks the two equal to the
+    bit on its archive.  Theil-Sen (:func:`scipy.stats.theilslopes`),
     not least squares, because a body that rolls onto its next face jumps by
     tens of degrees within a cycle or two: the median of the pairwise slopes
     is not carried by that one jump.

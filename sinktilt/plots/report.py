@@ -356,9 +356,8 @@ def _still_turning(summary):
             values = np.abs(np.atleast_1d(rates.sel(intruder=intr, gamma=g).values).astype(float))
             finite = values[np.isfinite(values)]
             if not finite.size:
-                for r in np.atleast_1d(reasons.sel(intruder=intr, gamma=g).values) if reasons is not None else []:
-                    if str(r) and str(r) not in why:
-                        why.append(str(r))
+                said = [] if reasons is None else np.atleast_1d(reasons.sel(intruder=intr, gamma=g).values)
+                why += [r for r in dict.fromkeys(str(r) for r in said) if r and r not in why]
                 rows.append((data.intruder_name(intr), fmt(g), "0", DASH, DASH, "no rate"))
                 continue
             median = float(np.median(finite))
