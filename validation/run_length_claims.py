@@ -30,14 +30,14 @@ import os
 import sys
 
 import numpy as np
-from scipy import stats
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, REPO)
 
 from sinktilt.analysis import paired  # noqa: E402
-from sinktilt.analysis.cycles import cycle_means  # noqa: E402
+from sinktilt.analysis.cycles import cycle_means, window_slope  # noqa: E402
+from sinktilt.analysis.final import ROTATION_RATE_WINDOW, STOPPED_ROTATION_RATE  # noqa: E402
 from sinktilt.analysis.lean import plane_rotation  # noqa: E402
 from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
@@ -52,10 +52,12 @@ INTRUDERS = ("noring", "ring")
 FREQ = 5.0  # the sweep keeps the default shaking frequency
 #: the late window of the L tests (s)
 LATE = (6.0, 10.0)
-#: the window a trend at T looks back over (s), for the default study's duration
-TREND_WINDOW = 2.0
-#: stopped: the seeds' |slope| shown below this (deg/s), and each Gamma's seed median |slope| below it
-STOPPED_DEG_PER_S = 1.0
+#: the window a trend at T looks back over (s), for the default study's duration: the pre-registered 2 s, which
+#: every study's final_rotation_rate is taken over (the library owns it; a test pins it to hypotheses.md's)
+TREND_WINDOW = ROTATION_RATE_WINDOW
+#: stopped: the seeds' |slope| shown below this (deg/s), and each Gamma's seed median |slope| below it:
+#: the pre-registered 1 deg/s, which every study's report quotes (pinned by a test as TREND_WINDOW is)
+STOPPED_DEG_PER_S = STOPPED_ROTATION_RATE
 #: the later tests' duration when no T qualifies (s): the campaign's own length
 FALLBACK_T = 10.0
 #: a late sinking slower than this (mm/s: 0.4 mm over the 4 s window, a tenth of a grain) is negligible
@@ -144,15 +146,15 @@ class Runs(object):
         return self.slopes(self.rotation, LATE)
 
     def slopes(self, series, window):
-        """Theil-Sen slope per run of ``series`` [.., cycle] over the cycles inside ``window``, [intruder, gamma, seed]."""
-        keep = (self.t_cycle > window[0]) & (self.t_cycle < window[1])
+        """Theil-Sen slope per run of ``series`` [.., cycle] over the cycles inside ``window``, [intruder, gamma, seed].
+
+        The rule of every study's ``final_rotation_rate``
+        (:func:`sinktilt.analysis.cycles.window_slope`: the cycles whose mid
+        time is inside the open window, NaN below 3 finite ones).
+        """
         out = np.full(series.shape[:3], np.nan)
         for idx in np.ndindex(*out.shape):
-            y = series[idx][keep]
-            x = self.t_cycle[keep]
-            ok = np.isfinite(y)
-            if ok.sum() >= 3:
-                out[idx] = stats.theilslopes(y[ok], x[ok])[0]
+            out[idx] = window_slope(self.t_cycle, series[idx], window)
         return out
 
 
