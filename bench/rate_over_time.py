@@ -21,8 +21,13 @@ deposition and settling a run did itself) at the machine factor F
 do from session 18 on, else this boot's, as an estimate now would use).  The last column is the
 probe speed that would have made the estimate exact: the machine factor the
 runs really had, times ``orchestrator.machine.REFERENCE_PROBE_SPEED``.
-``--runs`` prints every run too.  Without folders it reads every study under
-validation/ that has a journal.  docs/performance.md section 13.
+``--runs`` prints every run too.  ``--eta`` replays, per part, the ETA a
+sweep now prints as its runs end (:class:`orchestrator.progress.Progress`:
+each run's share of the estimate, :func:`orchestrator.cost.run_shares`,
+scaled by the ended runs' wall time over their shares) against the time the
+part really had left, and the first estimate against the part's wall time.
+Without folders it reads every study under validation/ that has a journal.
+docs/performance.md section 13.
 """
 
 import argparse
@@ -82,7 +87,7 @@ def read_runs(folder):
         except (parameters.ParameterError, KeyError, ValueError):
             continue  # a record the current parameters no longer take (models 1-2)
         particles = float(a["n_grains"]) + float(a["n_intruder_members"])
-        runs.append(dict(id=rid, start=start, part=part, model=int(a["model_version"]), record=record,
+        runs.append(dict(id=rid, start=start, end=e["time"], part=part, model=int(a["model_version"]), record=record,
                          rate=float(a["shake_steps"]) * particles / float(a["shake_cpu_time"]),
                          busy=float(a["shake_cpu_time"]) / float(a["shake_wall_time"]),
                          wall=float(e.get("wall_time", a["wall_time"])), deposited=not int(a["bed_reused"]),
@@ -108,6 +113,72 @@ def estimate(run, factor):
     return seconds
 
 
+def _seconds(iso):
+    """Seconds since the epoch of a journal time ('2026-12-21T05:49:12.123+00:00')."""
+    import datetime
+    return datetime.datetime.fromisoformat(iso).timestamp()
+
+
+class _Cached(object):
+    """The beds and settled states a part found made: those none of its runs had to make itself."""
+
+    def __init__(self, runs):
+        made_beds = set(r["bed_key"] for r in runs if r["deposited"])
+        made_settled = set(r["settle_key"] for r in runs if r["settled"])
+        self._beds = set(r["bed_key"] for r in runs) - made_beds
+        self._settled = set(r["settle_key"] for r in runs) - made_settled
+
+    def has_bed(self, key):
+        return key in self._beds
+
+    def has_settled(self, key):
+        return key in self._settled
+
+
+def eta_replay(sel, factor):
+    """What the progress's ETA said at each run's end in one part, against the time the part had left.
+
+    The part's starts and ends, in the order of their journal times, drive a
+    real :class:`orchestrator.progress.Progress` on a clock set to each
+    event's time, with each run's share of the part's estimate: the lines it
+    writes are the lines a sweep run now would have printed.
+
+    Returns
+    -------
+    list of (int, float, float)
+        (runs ended, predicted seconds left, actual seconds left), at every end but the last.
+    """
+    import io
+    import re
+    from orchestrator.progress import Progress
+    from orchestrator.records import make_record
+    os.environ[machine.FACTOR_ENV] = repr(factor)
+    records = [make_record(r["record"]) for r in sel]
+    for r, rec in zip(sel, records):
+        r["bed_key"], r["settle_key"] = rec.bed_key, rec.settle_key
+    shares = cost.run_shares(records, cached=_Cached(sel))
+    now = [0.0]
+    stream = io.StringIO()
+    progress = Progress(len(sel), stream=stream, bar=False, estimates=dict((r["id"], s) for r, s in zip(sel, shares)),
+                        clock=lambda: now[0])
+    events = sorted([(_seconds(r["start"]), 0, r) for r in sel] + [(_seconds(r["end"]), 1, r) for r in sel],
+                    key=lambda e: (e[0], e[1]))
+    finish = max(t for t, _, _ in events)
+    out = []
+    for t, is_end, r in events:
+        now[0] = t
+        if not is_end:
+            progress.started(r["id"])
+            continue
+        progress.finished(r["id"], "ok", r["wall"])
+        said = re.search(r"\(ETA ([0-9:]+);", stream.getvalue().splitlines()[-1])
+        if said:
+            parts = [int(x) for x in said.group(1).split(":")]
+            seconds = sum(v * 60 ** i for i, v in enumerate(reversed(parts)))
+            out.append((len(out) + 1, float(seconds), finish - t))
+    return out
+
+
 def main(argv):
     parser = argparse.ArgumentParser(prog="rate_over_time.py", description=__doc__.splitlines()[0])
     parser.add_argument("folders", nargs="*", help="study folders (default: every one under validation/ with a "
@@ -115,6 +186,7 @@ def main(argv):
     parser.add_argument("--factor", type=float, help="the machine factor of the estimates (default: the one a "
                         "part's journal entry recorded, else this boot's)")
     parser.add_argument("--runs", action="store_true", help="print every run")
+    parser.add_argument("--eta", action="store_true", help="replay the self-correcting ETA per part")
     args = parser.parse_args(argv)
     if not args.folders:
         args.folders = sorted(os.path.dirname(p) for p in glob.glob(os.path.join(REPO, "validation", "*",
@@ -143,6 +215,10 @@ def main(argv):
                 name, part, sel[0]["start"][:19], len(sel), models, np.median(rates), rates.min(), rates.max(),
                 np.median([r["busy"] for r in sel]), factor, wall, est, wall / est,
                 factor * machine.REFERENCE_PROBE_SPEED * est / wall / 1e6))
+            if args.eta and len(sel) > 1:
+                said = eta_replay(sel, factor)
+                print("    ETA at each end, predicted / actual time left: %s"
+                      % ", ".join("[%d] %.0f/%.0f s = %.2f" % (k, p, a, p / a) for k, p, a in said if a > 0))
             if args.runs:
                 for r in sel:
                     p = r["record"]

@@ -277,18 +277,21 @@ def sweep_cost(records, cached=None):
 
 
 def run_shares(records, cached=None):
-    """Each record's share of :func:`sweep_cost`'s core-seconds: its run, and its part of what it prepares.
+    """Each record's part of :func:`sweep_cost`'s core-seconds: its run, and what it prepares for the others.
 
-    A bed (or a settled intruder) is made once for all the records that
-    use it, so each of them carries an equal part of its cost; the shares
-    add up to ``sweep_cost(records, cached)["core_seconds"]``.  The
-    progress's ETA scales them by the runs' measured wall times
+    A bed (or a settled intruder) is made once, by the first of the records
+    that use it in the order they run (:func:`orchestrator.sweep_runner.bed_interleaved`
+    starts one run per prepared state first), and loaded by the others; so
+    the first carries its whole cost and the others none.  The parts add
+    up to ``sweep_cost(records, cached)["core_seconds"]``.  The progress's
+    ETA scales them by the runs' measured wall times
     (:class:`orchestrator.progress.Progress`), so that a sweep's estimate
     corrects itself as its runs end.
 
     Parameters
     ----------
     records : list of RunRecord
+        In the order the runs start.
     cached : object with ``has_bed(key)`` and ``has_settled(key)``, optional
         As for :func:`sweep_cost`.
 
@@ -298,12 +301,13 @@ def run_shares(records, cached=None):
         Core-seconds, in the order of ``records``.
     """
     prepared, _ = _preparation_costs(records, cached)
-    users = {}
+    shares = []
     for record in records:
+        share = run_cost(record.params)
         for key in _preparations(record):
-            users[key] = users.get(key, 0) + 1
-    return [run_cost(record.params) + sum(prepared[k] / users[k] for k in _preparations(record))
-            for record in records]
+            share += prepared.pop(key, 0.0)  # the first user makes it; later ones find it made
+        shares.append(share)
+    return shares
 
 
 #: A run's default timeout: this many times its estimate (deposition and

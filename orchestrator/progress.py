@@ -27,7 +27,7 @@ class Progress(object):
         the mean run's wall time.
     """
 
-    def __init__(self, total, stream=None, bar=None, estimates=None):
+    def __init__(self, total, stream=None, bar=None, estimates=None, clock=time.time):
         self.total = total
         self.stream = stream or sys.stderr
         self.ok = self.failed = self.running = 0
@@ -37,6 +37,9 @@ class Progress(object):
         # (wall time, estimate) of the runs that ended ok: a failed run's estimate assumed it would finish
         self._measured = []
         self._peak = 0
+        # when each running run started: its elapsed time is work already done (the clock is a parameter for tests)
+        self._clock = clock
+        self._started_at = {}
         self._lock = threading.Lock()
         self._t0 = time.time()
         if bar is None:
@@ -52,6 +55,7 @@ class Progress(object):
         with self._lock:
             self.running += 1
             self._peak = max(self._peak, self.running)
+            self._started_at[label] = self._clock()
             if self._bar is not None:
                 self._refresh()
             else:
@@ -68,6 +72,7 @@ class Progress(object):
             done = self.ok + self.failed
             if wall_time is not None:
                 self._walls.append(wall_time)
+            self._started_at.pop(label, None)
             if self._estimates is not None:
                 estimate = self._estimates.pop(label, None)
                 if wall_time is not None and estimate is not None and outcome == states.OK:
@@ -105,8 +110,8 @@ class Progress(object):
         """The time left, and how the runs compare with their estimates.
 
         With every run's estimate: the estimates of the runs left x the
-        ratio of the ended runs' wall times to their estimates / the runs
-        at once, so that a machine slower or faster than the cost model
+        ratio of the ended runs' wall times to their estimates, less what
+        the running runs have already run, / the runs at once, so that a machine slower or faster than the cost model
         thought, or a sweep whose runs differ in cost, is caught up with
         after its first runs.  Without: the mean run's wall time x the
         runs left / the runs at once.  Elapsed / done would overstate it by
@@ -119,7 +124,11 @@ class Progress(object):
         at_once = max(1, min(self._peak, left))
         ratio = self._ratio()
         if ratio is not None:
-            remaining = ratio * sum(self._estimates.values()) / at_once
+            # a running run has done part of its work: count only what is left of it
+            now = self._clock()
+            work = sum(max(0.0, ratio * share - (now - self._started_at[label] if label in self._started_at else 0.0))
+                       for label, share in self._estimates.items())
+            remaining = work / at_once
             return " (ETA %s; the runs so far took %.2fx their estimate)" % (clock(remaining), ratio)
         if len(self._walls) == done:
             remaining = sum(self._walls) / done * left / at_once

@@ -375,6 +375,20 @@ def test_the_eta_corrects_the_estimates_by_the_runs_ended():
     assert "runs at 0.50x their estimate" in stream.getvalue()
 
 
+def test_the_eta_counts_only_what_is_left_of_a_running_run():
+    """Two at a time, estimates of 100 s and a ratio of 2 from the first run: the one still running since
+    150 s has 50 s left, the one not started 200 s; (50 + 200) / 2 at once = 125 s."""
+    now = [0.0]
+    stream = io.StringIO()
+    progress = Progress(3, stream=stream, bar=False, estimates={"a": 100.0, "b": 100.0, "c": 100.0},
+                        clock=lambda: now[0])
+    progress.started("a")
+    progress.started("b")
+    now[0] = 150.0
+    progress.finished("a", "ok", 200.0)
+    assert stream.getvalue().splitlines()[-1].endswith("(ETA 2:05; the runs so far took 2.00x their estimate)")
+
+
 def test_without_every_estimate_the_eta_is_the_mean_run():
     """Labels that collide (or estimates missing) leave the ETA to the mean wall time, not to a wrong ratio."""
     stream = io.StringIO()
@@ -384,15 +398,16 @@ def test_without_every_estimate_the_eta_is_the_mean_run():
     assert stream.getvalue().splitlines()[-1].endswith("(ETA 6:40)")
 
 
-def test_the_runs_share_what_they_prepare():
-    """Two runs on one bed carry half its deposit each; the shares add up to the sweep's estimate."""
+def test_the_first_run_of_a_bed_carries_its_preparation():
+    """Of two runs on one bed the first (in the order they start) deposits it and settles the intruder, the
+    second loads both; the parts add up to the sweep's estimate."""
     record = make_record({"geometry": "plane", "n_grains": 1000, "duration": 2.0})
     other = make_record(dict(record.params, gamma=0.9))
     apart = make_record(dict(record.params, seed=record.params["seed"] + 1))
     shares = costs.run_shares([record, other, apart])
-    assert shares[0] == pytest.approx(shares[1])
     deposit, settle = costs.deposit_cost(record.params), costs.settle_cost(record.params)
-    assert shares[0] == pytest.approx(costs.run_cost(record.params) + deposit / 2 + settle / 2)
+    assert shares[0] == pytest.approx(costs.run_cost(record.params) + deposit + settle)
+    assert shares[1] == pytest.approx(costs.run_cost(other.params))
     assert shares[2] == pytest.approx(costs.run_cost(apart.params) + costs.deposit_cost(apart.params)
                                       + costs.settle_cost(apart.params))
     assert sum(shares) == pytest.approx(costs.sweep_cost([record, other, apart])["core_seconds"])
