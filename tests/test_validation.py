@@ -20,6 +20,15 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 VALIDATION = os.path.join(REPO, "validation")
 
 
+def assert_quoted(claims, text, pairs):
+    """Each ``(source, quoted)`` pair: ``source`` is a line (or part of one) of the claims output, and every
+    string of ``quoted`` stands in ``text`` (the README's or the docs' paragraph that quotes it)."""
+    for source, quoted in pairs:
+        assert source in claims, source
+        for q in quoted:
+            assert q in text, q
+
+
 def _open(name, what="summary"):
     from results_schema.reading import load_dataset
     return load_dataset(os.path.join(VALIDATION, name, what + ".nc"))
@@ -866,10 +875,7 @@ def test_sink_prediction_numbers_in_the_docs_are_the_claims():
              ("1         4/5               23.9          26.7        1.0    -2.8      -5.8", ("−2.8", "−5.8")),
              ("0.5    5/5       23.1", ("23.1 mm at 0.5",)),
              ("1.3    5/5       23.3     2.30        54.1", ("54.1 mm/s",))]
-    for line, quoted in pairs:
-        assert line in claims, line
-        for q in quoted:
-            assert q in docs, q
+    assert_quoted(claims, docs, pairs)
 
 
 def _regime_prediction_table():
@@ -1235,10 +1241,7 @@ def test_the_readme_quotes_base_roughness_claims():
              ("Gamma 0.75 smooth: upright 0 of 8", ("upright in 2, 0 and 0 of 8 seeds",)),
              ("p = 1.1e-05, Holm 6.6e-05 -> supported; Ring only 21, No-ring only 1", ("21 pairs against 1",
                                                                                        "p = 1.1 × 10⁻⁵"))]
-    for source, quoted in pairs:
-        assert source in claims, source
-        for text in quoted:
-            assert text in readme, text
+    assert_quoted(claims, readme, pairs)
 
 
 def test_the_readme_quotes_run_length_claims():
@@ -1261,10 +1264,7 @@ def test_the_readme_quotes_run_length_claims():
              ("none within 10 s", ("no window is shown stopped", "run 10 s")),
              ("Holm 0.0098 -> supported; median +30.4 deg", ("+30.4°, Holm 0.0098",)),
              ("Ring only 13, No-ring only 0", ("13 (seed, Γ) pairs", "0 the other way"))]
-    for source, quoted in pairs:
-        assert source in claims, source
-        for text in quoted:
-            assert text in readme, text
+    assert_quoted(claims, readme, pairs)
 
 
 def test_run_length_numbers_in_the_docs_are_the_claims():
@@ -1295,10 +1295,7 @@ def test_run_length_numbers_in_the_docs_are_the_claims():
              ("events 18 vs 18 of 18, p = 2.1e-04", ("2.1 × 10⁻⁴",)),
              ("events 18 vs 5 of 18, p = 3.5e-07", ("3.5 × 10⁻⁷", "5 of 18 No-ring runs")),
              ("median +4.1 deg, p = 0.38, Holm 0.77", ()), ("tilt 46.8", ("46.8°",))]
-    for source, quoted in pairs:
-        assert source in claims, source
-        for text in quoted:
-            assert text in docs, text
+    assert_quoted(claims, docs, pairs)
     # the smallest p of the stopped test over the windows, and the R(10 s) ranges, from the claims' own lines
     import re
     below = [float(p) for p in re.findall(r"below 1: p = ([0-9.]+)", claims)]
@@ -1328,10 +1325,7 @@ def test_base_roughness_numbers_in_the_docs_are_the_claims():
              ("H4 Ring R, rough - smooth, seed means (two-sided Wilcoxon): p = 0.38", ("p = 0.38",)),
              ("median -0.36 mm", ("−0.36 mm",)), ("Gamma 0.3  smooth: upright 2 of 8", ("2, 0 and 0",)),
              ("smooth: Ring vs No-ring, stratified by seed: events 26 vs 6 of 32, p = 5.6e-07", ("5.6 × 10⁻⁷",))]
-    for source, quoted in pairs:
-        assert source in claims, source
-        for text in quoted:
-            assert text in docs, text
+    assert_quoted(claims, docs, pairs)
 
 
 # ------------------------------------------------ side-walls: issue 26's test 3, pre-registered
