@@ -411,3 +411,30 @@ def test_a_slow_drag_measures_the_base_friction(tmp_path):
     assert results["rough"]["bed_key"] == results["smooth"]["bed_key"]  # one bed, two bases
     proc = run_yade(os.path.join(REPO, "yade_scripts", "drag.py"), ["--params", str(tmp_path / "rough.json")])
     assert proc.returncode == 2 and "--out" in proc.stderr
+
+
+def test_a_long_phase_to_rest_says_how_far_it_is_and_the_physics_does_not_notice(tmp_path):
+    """With a progress line every chunk (SINKTILT_PROGRESS_SECONDS=0) the deposit and the settling say their
+    simulated time and how far each rest criterion is; the run's series are those of the run without them,
+    bit for bit (each run deposits its own bed)."""
+    series = {}
+    for name, env in (("quiet", None), ("talking", {"SINKTILT_PROGRESS_SECONDS": "0"})):
+        params = dict(TINY_2D, bed_cache=str(tmp_path / name / "beds"), intruder="noring", gamma=0.3,
+                      ramp_cycles=0.0)
+        os.makedirs(str(tmp_path / name))
+        path = tmp_path / name / "run.h5"
+        proc = run_shake(params, path, tmp_path / name, env=env)
+        assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+        lines = [line for line in proc.stdout.splitlines() if "unbalanced force" in line]
+        if env is None:
+            assert not lines  # the default interval (60 s of wall time) is longer than a tiny bed's deposit
+        else:
+            deposit = [line for line in lines if line.startswith("shake.py: bed deposition: ")]
+            settle = [line for line in lines if line.startswith("shake.py: intruder settling (upright): ")]
+            assert deposit and settle, lines[:5]
+            assert "s simulated (at most" in deposit[0] and "(at rest below" in deposit[0]
+            assert "the intruder's fastest point" in settle[0] and "the intruder's" not in deposit[0]
+        with h5py.File(path, "r") as h5:
+            series[name] = dict((k, h5["series"][k][()]) for k in h5["series"])
+    for key, values in series["quiet"].items():
+        assert np.array_equal(values, series["talking"][key], equal_nan=True), key

@@ -50,6 +50,7 @@ to come to rest fast; "at rest" means YADE's unbalancedForce below
 
 import math
 import os
+import time
 
 import contact_law
 from yade import O, utils, pack
@@ -379,13 +380,35 @@ def max_speed(ids):
     return best
 
 
-def run_until_rest(record, ids, what, chunk_time=0.02, min_time=0.05, intruder=None):
+#: Wall seconds between two progress lines of a phase run to rest (a 3D bed deposits for half an hour
+#: or more in silence otherwise); the environment variable overrides it (0: a line every chunk, for tests).
+PROGRESS_ENV = "SINKTILT_PROGRESS_SECONDS"
+PROGRESS_SECONDS = 60.0
+
+
+def progress_interval():
+    """Wall seconds between progress lines: ``$SINKTILT_PROGRESS_SECONDS``, else :data:`PROGRESS_SECONDS`."""
+    try:
+        return max(0.0, float(os.environ.get(PROGRESS_ENV, PROGRESS_SECONDS)))
+    except ValueError:
+        return PROGRESS_SECONDS
+
+
+def run_until_rest(record, ids, what, chunk_time=0.02, min_time=0.05, intruder=None, report=None):
     """Run until at rest (see module docstring); return the simulated time it took.
 
     With ``intruder`` (an :class:`intruder.Intruder`), the intruder itself must
     also be at rest: its fastest point (centre speed plus angular speed
     times its reach) below ``rest_speed``.  The bed's criteria alone can call
     a slowly creeping or rocking intruder at rest.
+
+    Parameters
+    ----------
+    report : callable, optional
+        Called with a progress line (str) every :func:`progress_interval`
+        wall seconds: the simulated time so far and how far each rest
+        criterion still is from its threshold.  The criteria are read
+        at every chunk anyway, so the line costs nothing of the physics.
 
     Raises
     ------
@@ -394,6 +417,9 @@ def run_until_rest(record, ids, what, chunk_time=0.02, min_time=0.05, intruder=N
     """
     t0 = O.time
     chunk = max(1, int(round(chunk_time / O.dt)))
+    every = progress_interval()
+    wall0 = last = time.time()
+    steps0 = O.iter
 
     def state():
         rim = intruder.rim_speed() if intruder is not None else 0.0
@@ -406,14 +432,24 @@ def run_until_rest(record, ids, what, chunk_time=0.02, min_time=0.05, intruder=N
         if elapsed >= min_time and unbalanced < record["rest_unbalanced"] \
                 and speed < record["rest_speed"] and rim < record["rest_speed"]:
             return elapsed
+        now = time.time()
+        if report is not None and now - last >= every:
+            last = now
+            report("%s: %.2f s simulated (at most %g), unbalanced force %.3g (at rest below %g), fastest grain "
+                   "%.3g m/s%s (below %g), %.0f steps/s"
+                   % (what, elapsed, record["settle_max_time"], unbalanced, record["rest_unbalanced"], speed,
+                      ", the intruder's fastest point %.3g m/s" % rim if intruder is not None else "",
+                      record["rest_speed"], (O.iter - steps0) / max(now - wall0, 1e-9)))
         if elapsed > record["settle_max_time"]:
             raise SettleError("%s not at rest after %.2f s (unbalanced force %.3g, max speed %.3g m/s, "
                               "intruder's fastest point %.3g m/s); raise settle_max_time or "
                               "rest_unbalanced/rest_speed" % (what, elapsed, unbalanced, speed, rim))
 
 
-def deposit_grains(record, material):
+def deposit_grains(record, material, report=None):
     """Drop a random loose cloud of grains under gravity until at rest.
+
+    ``report`` takes the progress lines (:func:`run_until_rest`).
 
     Returns
     -------
@@ -439,7 +475,7 @@ def deposit_grains(record, material):
     if record["geometry"] == "plane":
         for i in ids:
             O.bodies[i].state.blockedDOFs = PLANE_BLOCKED
-    return run_until_rest(record, grain_ids(), "bed deposition", min_time=0.2)
+    return run_until_rest(record, grain_ids(), "bed deposition", min_time=0.2, report=report)
 
 
 def _cloud_height(record):

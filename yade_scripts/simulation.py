@@ -89,7 +89,7 @@ def prepare_bed(record, out, result):
         scene.make_engines(record, record["deposit_damping"])
         t0 = time.time()
         try:
-            result.attrs["deposit_time"] = scene.deposit_grains(record, material)
+            result.attrs["deposit_time"] = scene.deposit_grains(record, material, report=_log)
         except scene.SettleError as err:
             raise SimulationError(str(err))
         _log("deposited %d grains in %.2f s simulated (%.0f s wall)"
@@ -183,16 +183,18 @@ def settle_intruder(record, intruder, grains):
     free = scene.PLANE_BLOCKED if record["geometry"] == "plane" else ""
     try:
         clump.state.blockedDOFs = "yXYZ" if free else "XYZ"  # upright: no rotation at all
-        settle_time = scene.run_until_rest(record, moving, "intruder settling (upright)", intruder=intruder)
+        settle_time = scene.run_until_rest(record, moving, "intruder settling (upright)", intruder=intruder,
+                                           report=_log)
         clump.state.blockedDOFs = free
         clump.state.angVel = Vector3(0, 0, 0)
-        settle_time += scene.run_until_rest(record, moving, "intruder settling (free)", intruder=intruder)
+        settle_time += scene.run_until_rest(record, moving, "intruder settling (free)", intruder=intruder,
+                                            report=_log)
         if record["settle_undamped"]:
             # the damping can hold a creeping intruder that then drops in
             # the first cycle: settle once more as it will be shaken
             scene.engine("newton").damping = 0.0
             settle_time += scene.run_until_rest(record, moving, "intruder settling (undamped)",
-                                                intruder=intruder)
+                                                intruder=intruder, report=_log)
     except scene.SettleError as err:
         raise SimulationError(str(err))
     return settle_time
