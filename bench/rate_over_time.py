@@ -140,8 +140,8 @@ def eta_replay(sel, factor):
 
     The part's starts and ends, in the order of their journal times, drive a
     real :class:`orchestrator.progress.Progress` on a clock set to each
-    event's time, with each run's share of the part's estimate: the lines it
-    writes are the lines a sweep run now would have printed.
+    event's time, with each run's share of the part's estimate: its
+    remaining time is what a sweep run now would have printed.
 
     Returns
     -------
@@ -149,7 +149,6 @@ def eta_replay(sel, factor):
         (runs ended, predicted seconds left, actual seconds left), at every end but the last.
     """
     import io
-    import re
     from orchestrator.progress import Progress
     from orchestrator.records import make_record
     os.environ[machine.FACTOR_ENV] = repr(factor)
@@ -158,9 +157,8 @@ def eta_replay(sel, factor):
         r["bed_key"], r["settle_key"] = rec.bed_key, rec.settle_key
     shares = cost.run_shares(records, cached=_Cached(sel))
     now = [0.0]
-    stream = io.StringIO()
-    progress = Progress(len(sel), stream=stream, bar=False, estimates=dict((r["id"], s) for r, s in zip(sel, shares)),
-                        clock=lambda: now[0])
+    progress = Progress(len(sel), stream=io.StringIO(), bar=False,
+                        estimates=dict((r["id"], s) for r, s in zip(sel, shares)), clock=lambda: now[0])
     events = sorted([(_seconds(r["start"]), 0, r) for r in sel] + [(_seconds(r["end"]), 1, r) for r in sel],
                     key=lambda e: (e[0], e[1]))
     finish = max(t for t, _, _ in events)
@@ -171,11 +169,10 @@ def eta_replay(sel, factor):
             progress.started(r["id"])
             continue
         progress.finished(r["id"], "ok", r["wall"])
-        said = re.search(r"\(ETA ([0-9:]+);", stream.getvalue().splitlines()[-1])
-        if said:
-            parts = [int(x) for x in said.group(1).split(":")]
-            seconds = sum(v * 60 ** i for i, v in enumerate(reversed(parts)))
-            out.append((len(out) + 1, float(seconds), finish - t))
+        remaining = progress.remaining_seconds()
+        if remaining is not None:
+            # to the second, as the progress line prints it
+            out.append((len(out) + 1, float(int(round(max(0.0, remaining)))), finish - t))
     return out
 
 

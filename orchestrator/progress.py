@@ -41,7 +41,7 @@ class Progress(object):
         self._clock = clock
         self._started_at = {}
         self._lock = threading.Lock()
-        self._t0 = time.time()
+        self._t0 = self._clock()
         if bar is None:
             bar = hasattr(self.stream, "isatty") and self.stream.isatty() and _columns(self.stream) >= 40
         self._bar = None
@@ -107,19 +107,35 @@ class Progress(object):
         return sum(w for w, _ in self._measured) / max(sum(e for _, e in self._measured), 1e-9)
 
     def _eta(self, done):
-        """The time left, and how the runs compare with their estimates.
+        """' (ETA 3:20)', with the ratio to the estimates once known ('' at the start and the end)."""
+        remaining = self.remaining_seconds(done)
+        if remaining is None:
+            return ""
+        ratio = self._ratio()
+        if ratio is not None:
+            return " (ETA %s; the runs so far took %.2fx their estimate)" % (clock(remaining), ratio)
+        return " (ETA %s)" % clock(remaining)
+
+    def remaining_seconds(self, done=None):
+        """The wall seconds the runs left will take, or None before the first end and after the last.
 
         With every run's estimate: the estimates of the runs left x the
         ratio of the ended runs' wall times to their estimates, less what
-        the running runs have already run, / the runs at once, so that a machine slower or faster than the cost model
-        thought, or a sweep whose runs differ in cost, is caught up with
-        after its first runs.  Without: the mean run's wall time x the
-        runs left / the runs at once.  Elapsed / done would overstate it by
-        up to the number of runs at once, since the first runs started
-        together end together.
+        the running runs have already run, / the runs at once, so that a
+        machine slower or faster than the cost model thought, or a sweep
+        whose runs differ in cost, is caught up with after its first runs.
+        Without: the mean run's wall time x the runs left / the runs at
+        once.  Elapsed / done would overstate it by up to the number of runs
+        at once, since the first runs started together end together.
+
+        Parameters
+        ----------
+        done : int, optional
+            Runs ended (default: the count so far).
         """
+        done = self.ok + self.failed if done is None else done
         if not done or done >= self.total:
-            return ""
+            return None
         left = self.total - done
         at_once = max(1, min(self._peak, left))
         ratio = self._ratio()
@@ -128,13 +144,10 @@ class Progress(object):
             now = self._clock()
             work = sum(max(0.0, ratio * share - (now - self._started_at[label] if label in self._started_at else 0.0))
                        for label, share in self._estimates.items())
-            remaining = work / at_once
-            return " (ETA %s; the runs so far took %.2fx their estimate)" % (clock(remaining), ratio)
+            return work / at_once
         if len(self._walls) == done:
-            remaining = sum(self._walls) / done * left / at_once
-        else:
-            remaining = (time.time() - self._t0) / done * left
-        return " (ETA %s)" % clock(remaining)
+            return sum(self._walls) / done * left / at_once
+        return (self._clock() - self._t0) / done * left
 
     def _line(self, text):
         self.stream.write("sweep: " + text + "\n")
