@@ -1347,11 +1347,11 @@ def test_side_walls_design_is_what_its_pre_registration_and_power_calculation_sa
     periodic = [r for r in records if r["geometry"] == P.PERIODIC_Y and r["intruder"] == "noring"]
     walled = [r for r in records if r["geometry"] == "3d"]
     assert sorted({r["seed"] for r in periodic}) == [1, 2, 3, 4, 5, 6] and len(periodic) == 12
-    # the check (seed 1 at 0.6) and the seeds 3d-wide lacks: seed 4 at 0.3, seeds 5 and 6 at both
-    assert sorted((r["seed"], r["gamma"]) for r in walled) == [(1, 0.6), (4, 0.3), (5, 0.3), (5, 0.6),
-                                                               (6, 0.3), (6, 0.6)]
+    # the check (seed 1 at 0.6) failed (session 20), so as pre-registered the walled arm is every seed at
+    # both Gamma on model 4, and 3d-wide's runs are not used
+    assert sorted((r["seed"], r["gamma"]) for r in walled) == [(s, g) for s in range(1, 7) for g in (0.3, 0.6)]
     noring = [r for r in records if r["intruder"] == "noring"]
-    assert len(noring) == 18 and {r["intruder_surface"] for r in records} == {"rough"}
+    assert len(noring) == 24 and {r["intruder_surface"] for r in records} == {"rough"}
     # the secondary Ring: periodic, Gamma 0.6, seeds 1-3
     assert sorted((r["geometry"], r["gamma"], r["seed"]) for r in records if r["intruder"] == "ring") == [
         (P.PERIODIC_Y, 0.6, s) for s in (1, 2, 3)]
@@ -1619,11 +1619,12 @@ def test_side_walls_bit_identity_check_sees_one_changed_series(tmp_path):
     assert done.state == sw.CHECK_FAILED and "not in both files, so not compared: immersion" in "\n".join(done.lines)
 
 
-def test_side_walls_part_one_is_the_check_then_the_periodic_no_ring(tmp_path):
-    """--runs-for-seeds 1,2,3 --intruder noring lists the 7 runs of part 1, the check first."""
+def test_side_walls_part_one_is_the_check_then_both_arms_seeds_1_to_3(tmp_path):
+    """--runs-for-seeds 1,2,3 --intruder noring lists the 12 runs of part 1 (both arms, both Gamma), the check
+    first: the walled arm is the campaign's own since the check failed."""
     sw = _side_walls_claims()
     ids = sw.part_run_ids([1, 2, 3], ("noring",), str(tmp_path))
-    assert len(ids) == 7 and ids[0] == sw.check_record().run_id
+    assert len(ids) == 12 and ids[0] == sw.check_record().run_id
 
 
 def _side_walls_png(path):

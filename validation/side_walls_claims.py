@@ -29,7 +29,8 @@ the same runs: the Kaplan-Meier curves per arm at Gamma 0.6
 
 The second form prints the run ids of a part (comma-separated, for
 ``run.py sweep --runs``): the runs of those seeds still to do, the check
-first.  Part 1 (the check and the periodic No-ring's seeds 1-3) is
+first.  Part 1 (the check, then both arms' No-ring seeds 1-3 at both Gamma:
+the check failed in session 20, so the walled arm is the campaign's own) is
 ``--runs-for-seeds 1,2,3 --intruder noring``.
 
 Where hypotheses.md leaves a point open, the script takes the most
