@@ -49,7 +49,7 @@ def test_the_models_are_fitted_on_the_squares_fed_the_predicted_immersion():
 
 
 def test_a_study_over_three_gamma_says_why_it_has_no_prediction():
-    study, summary = data.load_full_store(os.path.join(VALIDATION, "quick"))
+    study, summary = data.load_full_store(os.path.join(VALIDATION, "quick-model3"))
     text = "\n".join(prediction_section.lines(study, summary, report._table))
     assert prediction_section.TITLE in text
     assert "No prediction: the sinking predictor needs %d Γ" % predicted_immersion.MIN_GAMMAS in text

@@ -247,7 +247,14 @@ def test_frictionless_faces_leave_the_no_ring_tilt_near_the_seed_spread():
 # ------------------------------------------------ the default study (docs/validation.md section 0.4)
 @pytest.fixture(scope="module")
 def quick():
+    """The default study as `make run` runs it now (sinktilt/presets/quick.toml)."""
     return _open("quick")
+
+
+@pytest.fixture(scope="module")
+def quick_model3():
+    """The default study of sessions 6-19: model 3, the rough base, Gamma 0.3 / 0.4 / 0.55, 3 seeds, 2 s."""
+    return _open("quick-model3")
 
 
 @pytest.fixture(scope="module")
@@ -256,9 +263,11 @@ def quick_1000():
     return _open("quick-1000")
 
 
-def test_the_default_study_is_model_3_and_its_predecessor_model_2(quick):
-    assert int(quick.attrs["model_version"]) == 3
-    assert int(_open("quick", "study").attrs["model_version"]) == 3
+def test_the_default_study_is_this_model_and_its_predecessors_models_3_and_2(quick, quick_model3):
+    assert int(quick.attrs["model_version"]) == P.PARAMETERS_VERSION
+    assert int(_open("quick", "study").attrs["model_version"]) == P.PARAMETERS_VERSION
+    assert int(quick_model3.attrs["model_version"]) == 3
+    assert int(_open("quick-model3", "study").attrs["model_version"]) == 3
     assert int(_open("quick-1000", "study").attrs["model_version"]) == 3
     assert int(_open("quick-model2").attrs["model_version"]) == 2
     assert int(_open("paper2d-seeds").attrs["model_version"]) == 1  # the old archives say so
@@ -271,8 +280,46 @@ def test_the_default_study_is_the_calibrated_bed(quick):
     assert json.loads(str(study["provenance"].values.ravel()[0]))["parameters"]["box_x"] == 0.30
 
 
-def test_the_default_study_shows_the_contrast(quick):
-    """The calibrated bed (docs/validation.md 0.4): the Ring tilts in 7 of its 9 runs, the No-ring in 3 of 9."""
+def _design_script():
+    sys.path.insert(0, VALIDATION)
+    import default_study_design
+    return default_study_design
+
+
+def test_the_default_study_runs_the_design_the_archives_give(quick):
+    """Issue 26's rules on the archives (validation/default_study_design.py) set the preset and its archive:
+    the length by which every run-length run is in its 10 s class, a Gamma below paper2d's onset and the
+    Gamma of base-roughness's largest contrast."""
+    from orchestrator.presets import load_preset
+    design = _design_script().design()
+    assert design == {"duration": 5.0, "gamma": [0.1, 0.5]}
+    records = load_preset("quick").records
+    assert {r.params["duration"] for r in records} == {design["duration"]}
+    assert sorted({r.params["gamma"] for r in records}) == design["gamma"]
+    assert list(quick.gamma.values) == design["gamma"] and float(quick["record_end"].min()) >= design["duration"]
+
+
+def test_the_default_study_length_is_the_first_without_a_later_class_change():
+    """One second less and some run-length run still changes class by R; the last topple is at 4.55 s."""
+    script = _design_script()
+    duration, table = script.class_duration()
+    assert int(table[int(duration)].sum()) == 0 and int(table[int(duration) - 1].sum()) == 2
+    assert int(table[1].sum()) == 29
+    # a run that topples at 4.55 s is tilted at 4 s and toppled at 5 s
+    assert list(script.class_at([1.0, 1.0, np.nan], [4.55, np.nan, np.nan], 4.0)) == [1, 1, 0]
+    assert list(script.class_at([1.0, 1.0, np.nan], [4.55, np.nan, np.nan], 5.0)) == [2, 1, 0]
+
+
+def test_the_default_study_costs_what_the_old_one_did():
+    """The length was bought with a Gamma and a seed: 2 Gamma x 2 seeds x 5 s against 3 x 3 x 2 s."""
+    script = _design_script()
+    ratio = script.relative_cost(dict(script.design(), seed=[1, 2]))
+    assert 0.9 < ratio < 1.1, ratio
+    assert script.relative_cost(dict(script.design(), seed=[1, 2, 3])) > 1.4
+
+def test_the_model_3_default_study_showed_the_contrast(quick_model3):
+    """The calibrated bed on model 3 (docs/validation.md 0.4.1): the Ring tilted in 7 of its 9 runs, the No-ring in 3."""
+    quick = quick_model3
     regime = quick["regime"]
     tilted = regime.isin(["tilts", "topples"])
     assert int(tilted.sel(intruder="ring").sum()) == 7 and int(tilted.sel(intruder="noring").sum()) == 3
@@ -326,15 +373,16 @@ def test_the_larger_time_step_kept_the_physics():
         np.testing.assert_array_equal(a.values, b.values, err_msg=name)
 
 
-def test_the_default_bed_stays_amorphous():
-    study = _open("quick", "study")
+@pytest.mark.parametrize("name", ["quick", "quick-model3"])
+def test_the_default_bed_stays_amorphous(name):
+    study = _open(name, "study")
     psi6 = study["psi6"]
     assert float(psi6.isel(time=0).max()) < 0.65
     assert float(psi6.isel(time=slice(-20, None)).max()) < 0.66  # a 1 % bed reaches 0.9 (model2-checks)
 
 
-#: the model-3 archives whose summary.nc the current analysis must reproduce from their study.nc
-REANALYSED = ("quick", "convergence", "paper2d", "small-bed", "regime", "regime-aspect", "3d-wide")
+#: the archives (model 3, and the default study of this model) whose summary.nc the current analysis must reproduce from their study.nc
+REANALYSED = ("quick", "quick-model3", "convergence", "paper2d", "small-bed", "regime", "regime-aspect", "3d-wide")
 
 
 @pytest.mark.parametrize("name", REANALYSED)
@@ -357,16 +405,18 @@ def test_a_campaign_resumes_from_its_committed_run_files(tmp_path):
     import glob
     import shutil
     from tests.conftest import run_py
+    from orchestrator.presets import load_preset
     runs = sorted(glob.glob(os.path.join(VALIDATION, "quick", "runs", "*.h5")))
-    assert len(runs) == 18
+    n = len(load_preset("quick").records)
+    assert len(runs) == n
     os.makedirs(tmp_path / "study" / "runs")
     for path in runs:
         shutil.copy(path, tmp_path / "study" / "runs")
     done = run_py("sweep", "--preset", "quick", "--out", tmp_path / "study", "--dry-run")
-    # the archive is model 3; a run id hashes the model version, so under a later model its files are
-    # another model's runs, never taken for this one's (the model-3 sweep resumed from them, session 11)
+    # a run id hashes the model version, so under a later model an archive's files are another model's
+    # runs, never taken for this one's (the model-3 sweep resumed from them, session 11)
     archived = int(_open("quick", "study").attrs["model_version"])
-    expected = "18 done, 0 to run" if archived == P.PARAMETERS_VERSION else "0 done, 18 to run"
+    expected = "%d done, 0 to run" % n if archived == P.PARAMETERS_VERSION else "0 done, %d to run" % n
     assert done.returncode == 0 and expected in done.output, done
 
 
@@ -376,11 +426,10 @@ def test_collecting_an_archive_of_an_earlier_model_says_so(tmp_path):
     import hashlib
     import shutil
     from tests.conftest import run_py
-    archived = int(_open("quick", "study").attrs["model_version"])
-    if archived == P.PARAMETERS_VERSION:
-        pytest.skip("the quick archive is this model's")
-    copy = tmp_path / "quick"
-    shutil.copytree(os.path.join(VALIDATION, "quick"), copy, ignore=shutil.ignore_patterns("figures", "report.*"))
+    archived = int(_open("quick-model3", "study").attrs["model_version"])
+    assert archived < P.PARAMETERS_VERSION
+    copy = tmp_path / "quick-model3"
+    shutil.copytree(os.path.join(VALIDATION, "quick-model3"), copy, ignore=shutil.ignore_patterns("figures", "report.*"))
     before = hashlib.sha256((copy / "study.nc").read_bytes()).hexdigest()
     done = run_py("collect", "--out", copy)
     assert done.returncode != 0
