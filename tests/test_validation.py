@@ -299,22 +299,58 @@ def test_the_default_study_runs_the_design_the_archives_give(quick):
     assert list(quick.gamma.values) == design["gamma"] and float(quick["record_end"].min()) >= design["duration"]
 
 
-def test_the_default_study_length_is_the_first_without_a_later_class_change():
-    """One second less and some run-length run still changes class by R; the last topple is at 4.55 s."""
+def _passages(tilt, topple, end=10.0):
+    """A summary shaped as run-length's (one intruder, one Gamma) with these passage times (NaN: never)."""
+    n = len(tilt)
+    coords = dict(intruder=["noring"], gamma=[0.5], seed=np.arange(1, n + 1))
+    dims = ("intruder", "gamma", "seed")
+    shaped = lambda values: (dims, np.asarray(values, float).reshape(1, 1, n))  # noqa: E731
+    return xr.Dataset(dict(tilt_passage_time=shaped(tilt), topple_passage_time=shaped(topple),
+                           record_end=shaped([end] * n)), coords=coords)
+
+
+def test_the_default_study_length_rule_on_passages_it_is_given():
+    """The length is the first whole second after the last passage of R through 10 or 45 deg."""
     script = _design_script()
-    duration, table = script.class_duration()
-    assert int(table[int(duration)].sum()) == 0 and int(table[int(duration) - 1].sum()) == 2
-    assert int(table[1].sum()) == 29
+    nan = np.nan
+    assert script.class_duration(_passages([1.0, 2.5, nan], [4.55, nan, nan]))[0] == 5.0
+    assert script.class_duration(_passages([1.0, 2.5, nan], [5.1, nan, nan]))[0] == 6.0
+    assert script.class_duration(_passages([0.4, nan], [nan, nan]))[0] == 1.0
+    assert script.class_duration(_passages([nan, nan], [nan, nan]))[0] == 1.0
+    duration, table = script.class_duration(_passages([1.0, 2.5, 3.2], [4.55, nan, nan]))
+    assert [int(table[t].sum()) for t in (1, 2, 3, 4, 5)] == [3, 3, 2, 1, 0]
     # a run that topples at 4.55 s is tilted at 4 s and toppled at 5 s
-    assert list(script.class_at([1.0, 1.0, np.nan], [4.55, np.nan, np.nan], 4.0)) == [1, 1, 0]
-    assert list(script.class_at([1.0, 1.0, np.nan], [4.55, np.nan, np.nan], 5.0)) == [2, 1, 0]
+    assert list(script.class_at([1.0, 1.0, nan], [4.55, nan, nan], 4.0)) == [1, 1, 0]
+    assert list(script.class_at([1.0, 1.0, nan], [4.55, nan, nan], 5.0)) == [2, 1, 0]
+
+
+def test_the_default_study_length_is_the_first_without_a_later_class_change():
+    """On run-length: one second less and two runs still change class by R (the last topple is at 4.55 s)."""
+    duration, table = _design_script().class_duration()
+    assert duration == 5.0 and int(table[5].sum()) == 0 and int(table[4].sum()) == 2
+
+
+def test_the_default_study_gamma_rules_on_summaries_they_are_given():
+    script = _design_script()
+    onset = xr.Dataset(dict(gamma_onset=("intruder", [0.3, 0.3])), coords=dict(intruder=["noring", "ring"],
+                                                                              gamma=[0.1, 0.2, 0.3, 0.5]))
+    assert script.onset_gamma(onset) == (0.2, 0.3)
+    with pytest.raises(SystemExit, match="different onsets"):
+        script.onset_gamma(onset.assign(gamma_onset=("intruder", [0.2, 0.3])))
+    rotation = np.array([[[10.0, 12.0], [20.0, 22.0]], [[50.0, 40.0], [30.0, 30.0]]])  # intruder, gamma, seed
+    contrast = xr.Dataset(dict(max_rotation=(("intruder", "gamma", "seed", "variant"), rotation[..., None])),
+                          coords=dict(intruder=["noring", "ring"], gamma=[0.3, 0.5], seed=[1, 2],
+                                      variant=[script.SMOOTH]))
+    gamma, medians = script.contrast_gamma(contrast)
+    assert gamma == 0.3 and list(medians.values) == [34.0, 9.0]
 
 
 def test_the_default_study_costs_what_the_old_one_did():
-    """The length was bought with a Gamma and a seed: 2 Gamma x 2 seeds x 5 s against 3 x 3 x 2 s."""
+    """The length was bought with a Gamma and a seed: 2 Gamma x 2 seeds x 5 s against 3 x 3 x 2 s, whose
+    `make run` took 14.1 min from a clean clone (session 19), so the estimate leaves it within 15 min."""
     script = _design_script()
     ratio = script.relative_cost(dict(script.design(), seed=[1, 2]))
-    assert 0.9 < ratio < 1.1, ratio
+    assert 0.9 < ratio <= 15 / 14.1, ratio
     assert script.relative_cost(dict(script.design(), seed=[1, 2, 3])) > 1.4
 
 def test_the_model_3_default_study_showed_the_contrast(quick_model3):

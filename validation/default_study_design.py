@@ -2,7 +2,7 @@
 
 ::
 
-    .venv/bin/python validation/default_study_design.py
+    .venv/bin/python validation/default_study_design.py > validation/quick/claims.txt
 
 Issue 26 asks the default study (``make run``, preset ``quick``) to last until
 the seeds' rotations stop growing, to span the sinking onset and the Gamma
@@ -10,24 +10,39 @@ where the two intruders differ most, and to stay within 15 min on 2 cores,
 trading Gamma values or seeds for length.  Test 2 (``validation/run-length``)
 found no duration within 10 s at which the rotations stop (by the
 pre-registered trend test: the Theil-Sen slope of the cycle means over the
-last 2 s against 1 deg/s), so no length meets the first rule.  This script
-applies the next rule that can be met, and the other two, to the archives:
+last 2 s against 1 deg/s), so no length meets the first rule; its
+pre-registration asks the default study to say so, and how fast its
+rotations still change, which its report does.  The length is therefore set
+by a rule chosen after run-length was read (post hoc, not pre-registered),
+which some T always meets:
 
 - **duration**: the smallest whole second T by which every run of
   run-length (both intruders on the smooth base, Gamma 0.5 and 0.75, 9 seeds,
-  10 s) is in the regime class by R (upright, tilted, toppled) that it has
-  at 10 s.  R is a running maximum, so a class can only go up; the passage
-  times are the summary's ``tilt_passage_time`` and ``topple_passage_time``;
+  10 s) is in the class by R (upright below 10 deg, tilted, toppled from
+  45 deg) that it has at 10 s.  R is the largest rotation since the start, a
+  running maximum, so a class can only go up; the passage times are the
+  summary's ``tilt_passage_time`` and ``topple_passage_time``.  This class is
+  not the summary's ``regime``, which classes "tilts" by the final folded
+  angle and can still change after T (printed below);
 - **the onset**: the Gamma on paper2d's grid below its sinking onset Gamma*
-  (``gamma_onset``, both intruders);
+  (``gamma_onset``, the first Gamma whose descent passes the depth floor,
+  both intruders), beneath the bed's sliding threshold;
 - **the contrast**: the Gamma of base-roughness's smooth arm (5 s, 8 seeds)
   with the largest seed median of R(Ring) - R(No-ring).
 
-It prints the evidence for each, what the rule leaves out (the later class
-changes at Gamma = 0.3 on the smooth base, censored at 5 s, as a Kaplan-Meier
-estimate), and the cost of candidate designs relative to the 2 s design of
-models 3-4 (the machine factor cancels).  ``tests/test_validation.py`` checks
-that the preset runs the design this prints.
+T is measured on paper2d's 2000-grain bed at Gamma >= 0.5 and assumed, not
+shown, for the default study's 1500-grain bed and for its Gamma below the
+onset.
+
+It prints the evidence for each, what the length leaves out (how far R still
+grows after T in run-length, how many summary regimes change after T, and the
+smooth-base runs at Gamma = 0.3, whose passages come later), and the cost of candidate designs relative to the 2 s design of
+models 3-4 (the machine factor cancels).  Last, what the archived default
+study (``validation/quick``, as ``make run`` makes it) shows, per run: the
+largest rotation R and its class, the pipeline's regime, the centre's descent
+and the immersion, and whether the rotation still turns at the end (the
+report's trend test).  ``tests/test_validation.py`` checks that the preset
+runs the design this prints, and that the docs quote these numbers.
 """
 
 import argparse
@@ -43,11 +58,13 @@ sys.path.insert(0, REPO)
 from orchestrator import cost as costs  # noqa: E402
 from orchestrator.sweep_spec import sweep_from_dict  # noqa: E402
 from sinktilt.analysis import paired  # noqa: E402
+from sinktilt.analysis.final import ROTATION_RATE_WINDOW, STOPPED_ROTATION_RATE  # noqa: E402
 from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
 
 RUN_LENGTH = os.path.join(HERE, "run-length")
 BASE_ROUGHNESS = os.path.join(HERE, "base-roughness")
 PAPER2D = os.path.join(HERE, "paper2d")
+DEFAULT_STUDY = os.path.join(HERE, "quick")
 SMOOTH = "intruder_surface=smooth"
 #: the classes by R, in the order a run can pass through them
 CLASSES = ("upright", "tilted", "toppled")
@@ -129,18 +146,63 @@ def relative_cost(candidate, base=PREVIOUS):
     return core_seconds(candidate) / core_seconds(base)
 
 
-def _late_at_low_gamma(t):
-    """Kaplan-Meier share of the smooth-base runs still upright by R at ``t`` (base-roughness, Gamma 0.3)."""
-    summary = _summary(BASE_ROUGHNESS).sel(variant=SMOOTH, gamma=0.3)
+def late_passages_at_low_gamma(t, gamma=0.3):
+    """The smooth-base runs of base-roughness at ``gamma`` (5 s): per intruder, (runs, tilted after t - 2 s,
+    toppled after t - 2 s, still upright by R at the record's end, the last passage)."""
+    summary = _summary(BASE_ROUGHNESS).sel(variant=SMOOTH, gamma=gamma)
     rows = []
     for intruder in ("noring", "ring"):
         run = summary.sel(intruder=intruder)
-        time, observed = paired.event_times(run["tilt_passage_time"].values, run["record_end"].values)
-        times, survival = paired.kaplan_meier(time, observed)
-        still = survival[times <= t][-1] if np.any(times <= t) else 1.0
-        last = float(np.nanmax(run["tilt_passage_time"].values))
-        rows.append((intruder, int(observed.sum()), len(observed), float(still), last))
+        tilt, topple = run["tilt_passage_time"].values, run["topple_passage_time"].values
+        late = t - 2.0
+        rows.append((intruder, tilt.size, int(np.sum(tilt > late)), int(np.sum(topple > late)),
+                     int(np.sum(~np.isfinite(tilt))), float(np.nanmax(np.concatenate([tilt, topple])))))
     return rows
+
+
+def after_duration(duration):
+    """run-length re-analysed as if it had stopped at ``duration``: (R gain to 10 s, summary regime changed)."""
+    from results_schema.reading import load_dataset
+    from sinktilt.analysis.pipeline import analyze_study
+    full = _summary(RUN_LENGTH)
+    cut = analyze_study(load_dataset(os.path.join(RUN_LENGTH, "study.nc")).sel(time=slice(None, duration)))
+    gain = full["max_rotation"] - cut["max_rotation"]
+    changed = gain.copy(data=cut["regime"].values != full["regime"].values)
+    return gain, changed
+
+
+def _class_name(rotation):
+    """The class by R of a largest rotation (deg)."""
+    return CLASSES[2 if rotation >= TOPPLE_DEG else 1 if rotation >= TILT_DEG else 0]
+
+
+def print_study(folder=DEFAULT_STUDY):
+    """What the default study's archive shows, run by run, and the Ring - No-ring contrast by seed."""
+    summary = _summary(folder)
+    seeds = [int(s) for s in summary.seed.values]
+    print("The archived default study (%s): model %s, %d seeds, Gamma %s, %g s"
+          % (os.path.relpath(folder, REPO), summary.attrs.get("model_version"), len(seeds),
+             [float(g) for g in summary.gamma.values], float(summary["record_end"].min())))
+    print("   per run: R (largest rotation) and its class, the regime, the centre's descent, the immersion,")
+    print("   and the rotation's rate over the last %g s (still turning: |rate| >= %g deg/s)"
+          % (ROTATION_RATE_WINDOW, STOPPED_ROTATION_RATE))
+    for intruder in summary.intruder.values:
+        for gamma in summary.gamma.values:
+            for seed in seeds:
+                run = summary.sel(intruder=intruder, gamma=gamma, seed=seed)
+                rotation, rate = float(run["max_rotation"]), float(run["final_rotation_rate"])
+                print("   %-6s Gamma %-4g seed %d: R %5.1f deg (%s), %s, descent %.1f mm, immersion %.1f mm, "
+                      "rate %+.2f deg/s (%s)"
+                      % (intruder, float(gamma), seed, rotation, _class_name(rotation), str(run["regime"].values),
+                         1e3 * float(run["final_depth"]), 1e3 * float(run["final_immersion"]), rate,
+                         "still turning" if abs(rate) >= STOPPED_ROTATION_RATE else "stopped by this measure"))
+    rotation = summary["max_rotation"]
+    turning = int((np.abs(summary["final_rotation_rate"]) >= STOPPED_ROTATION_RATE).sum())
+    print("   still turning at the end: %d of %d runs" % (turning, int(summary["final_rotation_rate"].notnull().sum())))
+    for gamma in summary.gamma.values:
+        difference = (rotation.sel(intruder="ring", gamma=gamma) - rotation.sel(intruder="noring", gamma=gamma))
+        print("   Gamma %g: R(Ring) - R(No-ring) by seed: %s" % (float(gamma), ", ".join(
+            "%+.1f deg" % float(d) for d in difference.values)))
 
 
 def main(argv=None):
@@ -152,21 +214,36 @@ def main(argv=None):
     for t, late in table.items():
         cells = ", ".join("%s %g: %d" % (i, g, int(late.sel(intruder=i, gamma=g)))
                           for i in first.intruder.values for g in first.gamma.values)
-        print("   T = %2d s: %2d runs change class later (%s)" % (t, int(late.sum()), cells))
+        print("   T = %2d s: %2d runs change class by R later (%s)" % (t, int(late.sum()), cells))
     summary = _summary(RUN_LENGTH)
     print("   the last passages: tilt %.2f s, topple %.2f s" % (float(summary["tilt_passage_time"].max()),
                                                             float(summary["topple_passage_time"].max())))
     print("   -> T = %g s" % duration)
-    print("   What this leaves out, on the smooth base at Gamma = 0.3 (base-roughness, 8 seeds, censored at 5 s):")
-    for intruder, events, runs, still, last in _late_at_low_gamma(duration):
-        print("     %s: tilted in %d of %d runs, the last at %.2f s; Kaplan-Meier share still upright at %g s: %.2f"
-              % (intruder, events, runs, last, duration, still))
+    gain, changed = after_duration(duration)
+    print("   What it leaves out (run-length re-analysed as if it had stopped at %g s):" % duration)
+    for intruder in gain.intruder.values:
+        for gamma in gain.gamma.values:
+            cell = gain.sel(intruder=intruder, gamma=gamma)
+            print("     %-6s Gamma %-4g: R still grows by a seed median %.1f deg (largest %.1f) to 10 s; the summary's "
+                  "regime changes in %d of %d seeds" % (intruder, float(gamma), float(cell.median("seed")),
+                                                        float(cell.max("seed")),
+                                                        int(changed.sel(intruder=intruder, gamma=gamma).sum()),
+                                                        cell.sizes["seed"]))
+    print("   and on the smooth base at Gamma = 0.3 (base-roughness, 8 seeds, 5 s; after 5 s not measured):")
+    for intruder, runs, tilted, toppled, upright, last in late_passages_at_low_gamma(duration):
+        print("     %s: %d of %d runs pass 10 deg and %d pass 45 deg after %g s; %d still below 10 deg at 5 s; the "
+              "last passage at %.2f s" % (intruder, tilted, runs, toppled, duration - 2.0, upright, last))
     below, onset = onset_gamma()
     print("2. The onset: paper2d's sinking onset Gamma* = %g (both intruders); the grid value below it: %g"
           % (onset, below))
     contrast, medians = contrast_gamma()
     print("3. The contrast: base-roughness smooth arm, seed median of R(Ring) - R(No-ring) over 5 s:")
-    print("   " + ", ".join("Gamma %g: %+.1f deg" % (float(g), float(m)) for g, m in zip(medians.gamma.values, medians.values)))
+    rotation = _summary(BASE_ROUGHNESS).sel(variant=SMOOTH)["max_rotation"]
+    seeds = rotation.sel(intruder="ring") - rotation.sel(intruder="noring")
+    for g, m in zip(medians.gamma.values, medians.values):
+        cell = seeds.sel(gamma=g)
+        print("   Gamma %-4g: %+.1f deg (seeds %+.1f to %+.1f)" % (float(g), float(m), float(cell.min()),
+                                                                 float(cell.max())))
     print("   -> Gamma = %g" % contrast)
     chosen = design()
     print("Design: duration %g s, Gamma %s" % (chosen["duration"], chosen["gamma"]))
@@ -175,6 +252,10 @@ def main(argv=None):
     for seeds in ([1, 2], [1, 2, 3]):
         candidate = dict(chosen, seed=seeds)
         print("   %d seeds: %.2fx" % (len(seeds), relative_cost(candidate)))
+    if os.path.exists(os.path.join(DEFAULT_STUDY, "summary.nc")):
+        print_study()
+    else:
+        print("The default study is not archived (%s)" % os.path.relpath(DEFAULT_STUDY, REPO))
     return 0
 
 
