@@ -1895,3 +1895,53 @@ def test_preregistered_arms_change_one_thing(name, script, control):
     run_length = set(r.run_id for r in _preregistered_sweep("run-length").records)
     if all(r.params["duration"] == 10.0 for r in records):
         assert run_length <= shared
+
+
+def _default_study_claims():
+    with open(os.path.join(VALIDATION, "quick", "claims.txt"), encoding="utf-8") as f:
+        return f.read()
+
+
+def test_default_study_claims_are_what_the_script_prints_now():
+    """validation/quick/claims.txt is validation/default_study_design.py's output on the archives."""
+    done = subprocess.run([sys.executable, os.path.join(VALIDATION, "default_study_design.py")], cwd=REPO,
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == _default_study_claims()
+
+
+def test_the_readme_and_docs_quote_the_default_study_claims():
+    """The README's paragraph and docs/validation.md 0.4 quote validation/quick/claims.txt."""
+    claims = _default_study_claims()
+    with open(os.path.join(REPO, "README.md"), encoding="utf-8") as f:
+        readme = " ".join(f.read().split("**The default study**", 1)[1].split("![Fig. 7", 1)[0].split())
+    with open(os.path.join(REPO, "docs", "validation.md"), encoding="utf-8") as f:
+        docs = f.read()
+    docs = " ".join(docs.split("### 0.4 The default study", 1)[1].split("#### 0.4.1", 1)[0].split())
+    pairs = [("noring Gamma 0.1  seed 1: R   8.0 deg (upright)", ("8.0°",)),
+             ("noring Gamma 0.1  seed 2: R   2.1 deg (upright)", ("2.1°",)),
+             ("ring   Gamma 0.1  seed 1: R   3.1 deg", ("3.1°",)),
+             ("ring   Gamma 0.1  seed 2: R   1.1 deg", ("1.1°",)),
+             ("Gamma 0.5: R(Ring) - R(No-ring) by seed: +29.0 deg, +14.5 deg", ("+29.0° and +14.5°",)),
+             ("ring   Gamma 0.5  seed 1: R  62.3 deg (toppled), topples", ("62.3°",)),
+             ("noring Gamma 0.5  seed 1: R  33.3 deg (tilted)", ("33.3°",)),
+             ("noring Gamma 0.5  seed 2: R  16.8 deg (tilted)", ("16.8°",)),
+             ("rate +5.25 deg/s (still turning)", ("5.25",)), ("rate +3.95 deg/s (still turning)", ("3.95",)),
+             ("2 seeds: 1.03x", ("1.03×",)), ("-> T = 5 s", ("5 s",))]
+    assert_quoted(claims, readme, pairs)
+    docs_pairs = pairs + [("T =  4 s:  2 runs change class by R later", ("2 runs still change at 4 s",)),
+                          ("the last passages: tilt 2.03 s, topple 4.55 s", ("4.55 s",)),
+                          ("3 seeds: 1.54x", ("1.54×",)),
+                          ("noring Gamma 0.5 : R still grows by a seed median 0.0 deg", ("0.0° and 3.5° (No-ring)",)),
+                          ("noring Gamma 0.75: R still grows by a seed median 3.5 deg", ("0.0° and 3.5° (No-ring)",)),
+                          ("ring   Gamma 0.5 : R still grows by a seed median 2.3 deg", ("2.3° and 11.8° (Ring)",)),
+                          ("ring   Gamma 0.75: R still grows by a seed median 11.8 deg", ("2.3° and 11.8° (Ring)",)),
+                          ("regime changes in 1 of 9 seeds", ("1 and 3 of 9 No-ring seeds",)),
+                          ("regime changes in 3 of 9 seeds", ("1 and 3 of 9 No-ring seeds",)),
+                          ("2 still below 10 deg at 5 s; the last passage at 3.00 s", ("2 of 8 No-ring runs",
+                                                                                       "the last at 3.00 s")),
+                          ("Gamma 0.5 : +36.1 deg", ("+36.1°",)), ("Gamma 0.75: +35.7 deg", ("+35.7°",)),
+                          ("Gamma 0.3 : +26.4 deg", ("+26.4°",)), ("Gamma 1   : +19.9 deg", ("+19.9°",)),
+                          ("still turning at the end: 2 of 8 runs", ("Still turning: 2 of 8 runs",)),
+                          ("descent 5.0 mm", ("5.0, 6.1",)), ("descent 6.1 mm", ("5.0, 6.1",))]
+    assert_quoted(claims, docs, docs_pairs)
