@@ -516,8 +516,9 @@ def test_dry_run_prints_the_plan_and_creates_nothing(tmp_path):
     out = tmp_path / "study"
     done = run_py("sweep", "--preset", "quick", "--out", out, "--dry-run")
     assert done.returncode == 0, done
-    assert "0 done, 18 to run" in done.output and "core-hours" in done.output and "timeout per run" in done.output
-    assert done.output.count("intruder=") == 18 and "nothing was run or written" in done.output
+    n = len(load_preset("quick").records)
+    assert "0 done, %d to run" % n in done.output and "core-hours" in done.output and "timeout per run" in done.output
+    assert done.output.count("intruder=") == n and "nothing was run or written" in done.output
     assert not out.exists()
     refused = run_py("collect", "--preset", "quick", "--out", out, "--dry-run")
     assert refused.returncode == 2 and "--dry-run: only for the stages sweep and all" in refused.output

@@ -57,6 +57,7 @@ sys.path.insert(0, REPO)
 
 from orchestrator import cost as costs  # noqa: E402
 from orchestrator.sweep_spec import sweep_from_dict  # noqa: E402
+from results_schema.study_folder import Study  # noqa: E402
 from sinktilt.analysis import paired  # noqa: E402
 from sinktilt.analysis.final import ROTATION_RATE_WINDOW, STOPPED_ROTATION_RATE  # noqa: E402
 from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
@@ -73,8 +74,7 @@ PREVIOUS = {"duration": 2.0, "gamma": [0.3, 0.4, 0.55], "seed": [1, 2, 3]}
 
 
 def _summary(folder):
-    import xarray as xr
-    return xr.open_dataset(os.path.join(folder, "summary.nc"))
+    return Study(folder).open_summary()
 
 
 def class_at(tilt_passage, topple_passage, t):
@@ -162,10 +162,9 @@ def late_passages_at_low_gamma(t, gamma=0.3):
 
 def after_duration(duration):
     """run-length re-analysed as if it had stopped at ``duration``: (R gain to 10 s, summary regime changed)."""
-    from results_schema.reading import load_dataset
     from sinktilt.analysis.pipeline import analyze_study
     full = _summary(RUN_LENGTH)
-    cut = analyze_study(load_dataset(os.path.join(RUN_LENGTH, "study.nc")).sel(time=slice(None, duration)))
+    cut = analyze_study(Study(RUN_LENGTH).open_study().sel(time=slice(None, duration)))
     gain = full["max_rotation"] - cut["max_rotation"]
     changed = gain.copy(data=cut["regime"].values != full["regime"].values)
     return gain, changed
@@ -252,7 +251,7 @@ def main(argv=None):
     for seeds in ([1, 2], [1, 2, 3]):
         candidate = dict(chosen, seed=seeds)
         print("   %d seeds: %.2fx" % (len(seeds), relative_cost(candidate)))
-    if os.path.exists(os.path.join(DEFAULT_STUDY, "summary.nc")):
+    if os.path.exists(Study(DEFAULT_STUDY).summary_path):
         print_study()
     else:
         print("The default study is not archived (%s)" % os.path.relpath(DEFAULT_STUDY, REPO))
