@@ -247,7 +247,14 @@ def test_frictionless_faces_leave_the_no_ring_tilt_near_the_seed_spread():
 # ------------------------------------------------ the default study (docs/validation.md section 0.4)
 @pytest.fixture(scope="module")
 def quick():
+    """The default study as `make run` runs it now (sinktilt/presets/quick.toml)."""
     return _open("quick")
+
+
+@pytest.fixture(scope="module")
+def quick_model3():
+    """The default study of sessions 6-19: model 3, the rough base, Gamma 0.3 / 0.4 / 0.55, 3 seeds, 2 s."""
+    return _open("quick-model3")
 
 
 @pytest.fixture(scope="module")
@@ -256,9 +263,11 @@ def quick_1000():
     return _open("quick-1000")
 
 
-def test_the_default_study_is_model_3_and_its_predecessor_model_2(quick):
-    assert int(quick.attrs["model_version"]) == 3
-    assert int(_open("quick", "study").attrs["model_version"]) == 3
+def test_the_default_study_is_this_model_and_its_predecessors_models_3_and_2(quick, quick_model3):
+    assert int(quick.attrs["model_version"]) == P.PARAMETERS_VERSION
+    assert int(_open("quick", "study").attrs["model_version"]) == P.PARAMETERS_VERSION
+    assert int(quick_model3.attrs["model_version"]) == 3
+    assert int(_open("quick-model3", "study").attrs["model_version"]) == 3
     assert int(_open("quick-1000", "study").attrs["model_version"]) == 3
     assert int(_open("quick-model2").attrs["model_version"]) == 2
     assert int(_open("paper2d-seeds").attrs["model_version"]) == 1  # the old archives say so
@@ -271,8 +280,82 @@ def test_the_default_study_is_the_calibrated_bed(quick):
     assert json.loads(str(study["provenance"].values.ravel()[0]))["parameters"]["box_x"] == 0.30
 
 
-def test_the_default_study_shows_the_contrast(quick):
-    """The calibrated bed (docs/validation.md 0.4): the Ring tilts in 7 of its 9 runs, the No-ring in 3 of 9."""
+def _design_script():
+    sys.path.insert(0, VALIDATION)
+    import default_study_design
+    return default_study_design
+
+
+def test_the_default_study_runs_the_design_the_archives_give(quick):
+    """Issue 26's rules on the archives (validation/default_study_design.py) set the preset and its archive:
+    the length by which every run-length run is in its 10 s class, a Gamma below paper2d's onset and the
+    Gamma of base-roughness's largest contrast."""
+    from orchestrator.presets import load_preset
+    design = _design_script().design()
+    assert design == {"duration": 5.0, "gamma": [0.1, 0.5]}
+    records = load_preset("quick").records
+    assert {r.params["duration"] for r in records} == {design["duration"]}
+    assert sorted({r.params["gamma"] for r in records}) == design["gamma"]
+    assert list(quick.gamma.values) == design["gamma"] and float(quick["record_end"].min()) >= design["duration"]
+
+
+def _passages(tilt, topple, end=10.0):
+    """A summary shaped as run-length's (one intruder, one Gamma) with these passage times (NaN: never)."""
+    n = len(tilt)
+    coords = dict(intruder=["noring"], gamma=[0.5], seed=np.arange(1, n + 1))
+    dims = ("intruder", "gamma", "seed")
+    shaped = lambda values: (dims, np.asarray(values, float).reshape(1, 1, n))  # noqa: E731
+    return xr.Dataset(dict(tilt_passage_time=shaped(tilt), topple_passage_time=shaped(topple),
+                           record_end=shaped([end] * n)), coords=coords)
+
+
+def test_the_default_study_length_rule_on_passages_it_is_given():
+    """The length is the first whole second after the last passage of R through 10 or 45 deg."""
+    script = _design_script()
+    nan = np.nan
+    assert script.class_duration(_passages([1.0, 2.5, nan], [4.55, nan, nan]))[0] == 5.0
+    assert script.class_duration(_passages([1.0, 2.5, nan], [5.1, nan, nan]))[0] == 6.0
+    assert script.class_duration(_passages([0.4, nan], [nan, nan]))[0] == 1.0
+    assert script.class_duration(_passages([nan, nan], [nan, nan]))[0] == 1.0
+    duration, table = script.class_duration(_passages([1.0, 2.5, 3.2], [4.55, nan, nan]))
+    assert [int(table[t].sum()) for t in (1, 2, 3, 4, 5)] == [3, 3, 2, 1, 0]
+    # a run that topples at 4.55 s is tilted at 4 s and toppled at 5 s
+    assert list(script.class_at([1.0, 1.0, nan], [4.55, nan, nan], 4.0)) == [1, 1, 0]
+    assert list(script.class_at([1.0, 1.0, nan], [4.55, nan, nan], 5.0)) == [2, 1, 0]
+
+
+def test_the_default_study_length_is_the_first_without_a_later_class_change():
+    """On run-length: one second less and two runs still change class by R (the last topple is at 4.55 s)."""
+    duration, table = _design_script().class_duration()
+    assert duration == 5.0 and int(table[5].sum()) == 0 and int(table[4].sum()) == 2
+
+
+def test_the_default_study_gamma_rules_on_summaries_they_are_given():
+    script = _design_script()
+    onset = xr.Dataset(dict(gamma_onset=("intruder", [0.3, 0.3])), coords=dict(intruder=["noring", "ring"],
+                                                                              gamma=[0.1, 0.2, 0.3, 0.5]))
+    assert script.onset_gamma(onset) == (0.2, 0.3)
+    with pytest.raises(SystemExit, match="different onsets"):
+        script.onset_gamma(onset.assign(gamma_onset=("intruder", [0.2, 0.3])))
+    rotation = np.array([[[10.0, 12.0], [20.0, 22.0]], [[50.0, 40.0], [30.0, 30.0]]])  # intruder, gamma, seed
+    contrast = xr.Dataset(dict(max_rotation=(("intruder", "gamma", "seed", "variant"), rotation[..., None])),
+                          coords=dict(intruder=["noring", "ring"], gamma=[0.3, 0.5], seed=[1, 2],
+                                      variant=[script.SMOOTH]))
+    gamma, medians = script.contrast_gamma(contrast)
+    assert gamma == 0.3 and list(medians.values) == [34.0, 9.0]
+
+
+def test_the_default_study_costs_what_the_old_one_did():
+    """The length was bought with a Gamma and a seed: 2 Gamma x 2 seeds x 5 s against 3 x 3 x 2 s, whose
+    `make run` took 14.1 min from a clean clone (session 19), so the estimate leaves it within 15 min."""
+    script = _design_script()
+    ratio = script.relative_cost(dict(script.design(), seed=[1, 2]))
+    assert 0.9 < ratio <= 15 / 14.1, ratio
+    assert script.relative_cost(dict(script.design(), seed=[1, 2, 3])) > 1.4
+
+def test_the_model_3_default_study_showed_the_contrast(quick_model3):
+    """The calibrated bed on model 3 (docs/validation.md 0.4.1): the Ring tilted in 7 of its 9 runs, the No-ring in 3."""
+    quick = quick_model3
     regime = quick["regime"]
     tilted = regime.isin(["tilts", "topples"])
     assert int(tilted.sel(intruder="ring").sum()) == 7 and int(tilted.sel(intruder="noring").sum()) == 3
@@ -326,15 +409,16 @@ def test_the_larger_time_step_kept_the_physics():
         np.testing.assert_array_equal(a.values, b.values, err_msg=name)
 
 
-def test_the_default_bed_stays_amorphous():
-    study = _open("quick", "study")
+@pytest.mark.parametrize("name", ["quick", "quick-model3"])
+def test_the_default_bed_stays_amorphous(name):
+    study = _open(name, "study")
     psi6 = study["psi6"]
     assert float(psi6.isel(time=0).max()) < 0.65
     assert float(psi6.isel(time=slice(-20, None)).max()) < 0.66  # a 1 % bed reaches 0.9 (model2-checks)
 
 
-#: the model-3 archives whose summary.nc the current analysis must reproduce from their study.nc
-REANALYSED = ("quick", "convergence", "paper2d", "small-bed", "regime", "regime-aspect", "3d-wide")
+#: the archives (model 3, and the default study of this model) whose summary.nc the current analysis must reproduce from their study.nc
+REANALYSED = ("quick", "quick-model3", "convergence", "paper2d", "small-bed", "regime", "regime-aspect", "3d-wide")
 
 
 @pytest.mark.parametrize("name", REANALYSED)
@@ -357,16 +441,18 @@ def test_a_campaign_resumes_from_its_committed_run_files(tmp_path):
     import glob
     import shutil
     from tests.conftest import run_py
+    from orchestrator.presets import load_preset
     runs = sorted(glob.glob(os.path.join(VALIDATION, "quick", "runs", "*.h5")))
-    assert len(runs) == 18
+    n = len(load_preset("quick").records)
+    assert len(runs) == n
     os.makedirs(tmp_path / "study" / "runs")
     for path in runs:
         shutil.copy(path, tmp_path / "study" / "runs")
     done = run_py("sweep", "--preset", "quick", "--out", tmp_path / "study", "--dry-run")
-    # the archive is model 3; a run id hashes the model version, so under a later model its files are
-    # another model's runs, never taken for this one's (the model-3 sweep resumed from them, session 11)
+    # a run id hashes the model version, so under a later model an archive's files are another model's
+    # runs, never taken for this one's (the model-3 sweep resumed from them, session 11)
     archived = int(_open("quick", "study").attrs["model_version"])
-    expected = "18 done, 0 to run" if archived == P.PARAMETERS_VERSION else "0 done, 18 to run"
+    expected = "%d done, 0 to run" % n if archived == P.PARAMETERS_VERSION else "0 done, %d to run" % n
     assert done.returncode == 0 and expected in done.output, done
 
 
@@ -376,11 +462,10 @@ def test_collecting_an_archive_of_an_earlier_model_says_so(tmp_path):
     import hashlib
     import shutil
     from tests.conftest import run_py
-    archived = int(_open("quick", "study").attrs["model_version"])
-    if archived == P.PARAMETERS_VERSION:
-        pytest.skip("the quick archive is this model's")
-    copy = tmp_path / "quick"
-    shutil.copytree(os.path.join(VALIDATION, "quick"), copy, ignore=shutil.ignore_patterns("figures", "report.*"))
+    archived = int(_open("quick-model3", "study").attrs["model_version"])
+    assert archived < P.PARAMETERS_VERSION
+    copy = tmp_path / "quick-model3"
+    shutil.copytree(os.path.join(VALIDATION, "quick-model3"), copy, ignore=shutil.ignore_patterns("figures", "report.*"))
     before = hashlib.sha256((copy / "study.nc").read_bytes()).hexdigest()
     done = run_py("collect", "--out", copy)
     assert done.returncode != 0
@@ -1810,3 +1895,53 @@ def test_preregistered_arms_change_one_thing(name, script, control):
     run_length = set(r.run_id for r in _preregistered_sweep("run-length").records)
     if all(r.params["duration"] == 10.0 for r in records):
         assert run_length <= shared
+
+
+def _default_study_claims():
+    with open(os.path.join(VALIDATION, "quick", "claims.txt"), encoding="utf-8") as f:
+        return f.read()
+
+
+def test_default_study_claims_are_what_the_script_prints_now():
+    """validation/quick/claims.txt is validation/default_study_design.py's output on the archives."""
+    done = subprocess.run([sys.executable, os.path.join(VALIDATION, "default_study_design.py")], cwd=REPO,
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == _default_study_claims()
+
+
+def test_the_readme_and_docs_quote_the_default_study_claims():
+    """The README's paragraph and docs/validation.md 0.4 quote validation/quick/claims.txt."""
+    claims = _default_study_claims()
+    with open(os.path.join(REPO, "README.md"), encoding="utf-8") as f:
+        readme = " ".join(f.read().split("**The default study**", 1)[1].split("![Fig. 7", 1)[0].split())
+    with open(os.path.join(REPO, "docs", "validation.md"), encoding="utf-8") as f:
+        docs = f.read()
+    docs = " ".join(docs.split("### 0.4 The default study", 1)[1].split("#### 0.4.1", 1)[0].split())
+    pairs = [("noring Gamma 0.1  seed 1: R   8.0 deg (upright)", ("8.0°",)),
+             ("noring Gamma 0.1  seed 2: R   2.1 deg (upright)", ("2.1°",)),
+             ("ring   Gamma 0.1  seed 1: R   3.1 deg", ("3.1°",)),
+             ("ring   Gamma 0.1  seed 2: R   1.1 deg", ("1.1°",)),
+             ("Gamma 0.5: R(Ring) - R(No-ring) by seed: +29.0 deg, +14.5 deg", ("+29.0° and +14.5°",)),
+             ("ring   Gamma 0.5  seed 1: R  62.3 deg (toppled), topples", ("62.3°",)),
+             ("noring Gamma 0.5  seed 1: R  33.3 deg (tilted)", ("33.3°",)),
+             ("noring Gamma 0.5  seed 2: R  16.8 deg (tilted)", ("16.8°",)),
+             ("rate +5.25 deg/s (still turning)", ("5.25",)), ("rate +3.95 deg/s (still turning)", ("3.95",)),
+             ("2 seeds: 1.03x", ("1.03×",)), ("-> T = 5 s", ("5 s",))]
+    assert_quoted(claims, readme, pairs)
+    docs_pairs = pairs + [("T =  4 s:  2 runs change class by R later", ("2 runs still change at 4 s",)),
+                          ("the last passages: tilt 2.03 s, topple 4.55 s", ("4.55 s",)),
+                          ("3 seeds: 1.54x", ("1.54×",)),
+                          ("noring Gamma 0.5 : R still grows by a seed median 0.0 deg", ("0.0° and 3.5° (No-ring)",)),
+                          ("noring Gamma 0.75: R still grows by a seed median 3.5 deg", ("0.0° and 3.5° (No-ring)",)),
+                          ("ring   Gamma 0.5 : R still grows by a seed median 2.3 deg", ("2.3° and 11.8° (Ring)",)),
+                          ("ring   Gamma 0.75: R still grows by a seed median 11.8 deg", ("2.3° and 11.8° (Ring)",)),
+                          ("regime changes in 1 of 9 seeds", ("1 and 3 of 9 No-ring seeds",)),
+                          ("regime changes in 3 of 9 seeds", ("1 and 3 of 9 No-ring seeds",)),
+                          ("2 still below 10 deg at 5 s; the last passage at 3.00 s", ("2 of 8 No-ring runs",
+                                                                                       "the last at 3.00 s")),
+                          ("Gamma 0.5 : +36.1 deg", ("+36.1°",)), ("Gamma 0.75: +35.7 deg", ("+35.7°",)),
+                          ("Gamma 0.3 : +26.4 deg", ("+26.4°",)), ("Gamma 1   : +19.9 deg", ("+19.9°",)),
+                          ("still turning at the end: 2 of 8 runs", ("Still turning: 2 of 8 runs",)),
+                          ("descent 5.0 mm", ("5.0, 6.1",)), ("descent 6.1 mm", ("5.0, 6.1",))]
+    assert_quoted(claims, docs, docs_pairs)
