@@ -281,9 +281,7 @@ def test_the_default_study_is_the_calibrated_bed(quick):
 
 
 def _design_script():
-    sys.path.insert(0, VALIDATION)
-    import default_study_design
-    return default_study_design
+    return _validation_script("default_study_design")
 
 
 def test_the_default_study_runs_the_design_the_archives_give(quick):

@@ -58,9 +58,9 @@ sys.path.insert(0, REPO)
 from orchestrator import cost as costs  # noqa: E402
 from orchestrator.sweep_spec import sweep_from_dict  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
-from sinktilt.analysis import paired  # noqa: E402
 from sinktilt.analysis.final import ROTATION_RATE_WINDOW, STOPPED_ROTATION_RATE  # noqa: E402
 from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
+from run_length_claims import regime_class  # noqa: E402  (validation/ is on the path: the script's own folder)
 
 RUN_LENGTH = os.path.join(HERE, "run-length")
 BASE_ROUGHNESS = os.path.join(HERE, "base-roughness")
@@ -171,8 +171,8 @@ def after_duration(duration):
 
 
 def _class_name(rotation):
-    """The class by R of a largest rotation (deg)."""
-    return CLASSES[2 if rotation >= TOPPLE_DEG else 1 if rotation >= TILT_DEG else 0]
+    """The class by R of a largest rotation (deg): run-length's own rule (``run_length_claims.regime_class``)."""
+    return CLASSES[int(regime_class(rotation))]
 
 
 def print_study(folder=DEFAULT_STUDY):
