@@ -145,3 +145,60 @@ def test_logrank_without_variance_is_nan():
     time = np.array([1.0, 2.0, 1.0, 2.0])
     chi2, p = paired.logrank(time, np.ones(4), np.array([0, 0, 1, 1]), strata=np.array([0, 1, 0, 1]))
     assert np.isnan(chi2) and np.isnan(p)
+
+
+#: Hollander and Wolfe, Nonparametric Statistical Methods, example 6.2 (the motivational effect of
+#: knowledge of performance): three ordered groups of 6, no information < rough < accurate information
+MOTIVATION = ([40, 35, 38, 43, 44, 41], [38, 40, 47, 44, 40, 42], [48, 40, 45, 43, 46, 44])
+
+
+def test_ordered_trend_on_hollander_and_wolfes_motivation_example():
+    res = paired.ordered_trend(MOTIVATION, "greater")
+    # the book's J = 79; its normal approximation (mean 54, variance 153 without the tie correction)
+    # gives z = 2.02, p = 0.022; the permutation p of 100 000 assignments lies within its Monte Carlo error
+    assert res.jt == 79.0 and res.sizes == (6, 6, 6)
+    z = (79.0 - 54.0) / np.sqrt(153.0)
+    assert res.pvalue == pytest.approx(stats.norm.sf(z), abs=0.004)
+    scores = np.repeat([0.0, 1.0, 2.0], 6)
+    assert res.tau == pytest.approx(stats.kendalltau(scores, np.concatenate(MOTIVATION)).statistic, rel=1e-12)
+    # the same data read the other way: the falling trend is not there
+    assert paired.ordered_trend(MOTIVATION, "less").pvalue > 0.95
+    # reproducible: the permutations are seeded
+    assert paired.ordered_trend(MOTIVATION, "greater").pvalue == res.pvalue
+
+
+def test_the_batched_tau_b_is_scipys_with_ties():
+    rng = np.random.default_rng(3)
+    scores = np.repeat([0.0, 1.0, 2.0], [4, 5, 3])
+    values = rng.integers(0, 5, size=(20, scores.size)).astype(float)  # many ties
+    batched = paired._tau_b_batched(scores, values)
+    for row, tau in zip(values, batched):
+        assert tau == pytest.approx(stats.kendalltau(scores, row).statistic, rel=1e-12)
+
+
+def test_ordered_trend_leaves_missing_values_and_arms_out():
+    res = paired.ordered_trend([[1.0, np.nan, 2.0], [], [5.0, 6.0, 7.0]], "greater", n_resamples=999)
+    assert res.sizes == (2, 0, 3)
+    # the two arms left are wholly separated: of the C(5, 2) = 10 assignments one is as extreme, p = 1/10
+    assert res.pvalue == pytest.approx(0.1)
+    assert np.isnan(paired.ordered_trend([[1.0], [np.nan]], "less").pvalue)
+
+
+def test_page_trend_on_hollander_and_wolfes_cotton_fibres():
+    # Hollander and Wolfe example 7.2 (breaking strength of cotton fibres): 3 blocks, 5 potash levels in the
+    # predicted order; within-block ranks (2 1 4 5 3), (2 1 3 5 4), (1 3 2 4 5) give rank sums
+    # (5 5 9 14 12) and L = 1*5 + 2*5 + 3*9 + 4*14 + 5*12 = 158, of a possible 165
+    cotton = [[7.46, 7.17, 7.76, 8.14, 7.63], [7.68, 7.57, 7.73, 8.15, 8.00], [7.21, 7.80, 7.74, 7.87, 7.93]]
+    res = paired.page_trend(cotton)
+    assert res.blocks == 3 and res.statistic == 158.0
+    assert res.pvalue < 0.01
+    # a block with a missing treatment is left out: the three complete ones remain
+    assert paired.page_trend(cotton + [[1.0, np.nan, 2.0, 3.0, 4.0]]).blocks == 3
+
+
+def test_theil_sen_is_the_median_pairwise_slope():
+    # pairwise slopes of (1,1) (2,2) (3,2) (4,5): 1, 0.5, 1.333, 0, 1.5, 3 -> median (1 + 1.333) / 2
+    res = paired.theil_sen([1.0, 2.0, 3.0, 4.0, np.nan], [1.0, 2.0, 2.0, 5.0, 9.0])
+    assert res.n == 4 and res.slope == pytest.approx((1.0 + 4.0 / 3.0) / 2.0)
+    assert res.low <= res.slope <= res.high
+    assert np.isnan(paired.theil_sen([1.0, 1.0], [2.0, 3.0]).slope)

@@ -14,6 +14,11 @@ on the same beds compares the two arms seed by seed:
   (another geometry deposits its own), a measure's seed values (scipy's
   exact U, with the Hodges-Lehmann shift and Lehmann's exact interval) and
   a yes/no outcome (Fisher's exact test);
+- :func:`ordered_trend`, :func:`theil_sen` and :func:`page_trend`: a measure
+  across three or more ordered arms (a D/d, a friction): the
+  Jonckheere-Terpstra test as Kendall's tau_b with a permutation p for arms
+  that share no bed, the Theil-Sen slope, and Page's test for arms that
+  share each seed's bed (the seed a block);
 - :func:`holm`: a family of p values adjusted together.
 
 Each is checked against a textbook example in tests/test_paired_statistics.py.
@@ -294,3 +299,120 @@ def logrank(time, observed, group, strata=None):
     except np.linalg.LinAlgError:
         return float("nan"), float("nan")
     return float(chi2), float(p)
+
+
+# ------------------------------------------------------------------------ a trend across ordered arms
+Trend = collections.namedtuple("Trend", "sizes tau jt pvalue")
+
+
+def _tau_b_batched(scores, values):
+    """Kendall's tau_b of fixed ``scores`` (1-D) against each row of ``values`` (..., n), ties in either counted.
+
+    What :func:`ordered_trend` hands to ``scipy.stats.permutation_test`` as a vectorised statistic: a
+    permutation moves the values between the arms but keeps the ties of both, so only the numerator
+    changes; a test checks it against ``scipy.stats.kendalltau`` on data with ties.
+    """
+    scores = np.asarray(scores, float)
+    i, j = np.triu_indices(scores.size, k=1)
+    sx = np.sign(scores[j] - scores[i])
+    sy = np.sign(values[..., j] - values[..., i])
+    concordant = np.sum(sx * sy, axis=-1)
+    untied_x = np.count_nonzero(sx)
+    untied_y = np.count_nonzero(sy, axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return concordant / np.sqrt(untied_x * untied_y)
+
+
+def ordered_trend(groups, alternative, n_resamples=100000, rng=26):
+    """The Jonckheere-Terpstra trend test of arms in their order, as Kendall's tau_b with a permutation p.
+
+    Parameters
+    ----------
+    groups : sequence of array_like
+        One array of seed values per arm, in the arms' order (e.g. D/d 10,
+        14, 20); NaN left out.  The arms share no bed: the p permutes the
+        values over the arms (``scipy.stats.permutation_test``,
+        ``permutation_type="independent"``).
+    alternative : {'less', 'greater', 'two-sided'}
+        'less': the values fall along the order (tau_b < 0).
+    n_resamples : int
+        Random assignments; every one if there are fewer distinct ones.
+    rng : int
+        The permutations' seed, so that a claims file is reproduced.
+
+    Returns
+    -------
+    Trend
+        ``sizes`` (values per arm), ``tau`` (Kendall's tau_b between the arm's
+        index and the value, ``scipy.stats.kendalltau``), ``jt`` (the
+        Jonckheere-Terpstra J: the sum over arm pairs a < b of the
+        Mann-Whitney U of b over a, a tie counting 1/2) and ``pvalue``; tau
+        and p NaN with fewer than two arms holding values.
+    """
+    samples = [np.asarray(g, float)[np.isfinite(np.asarray(g, float))] for g in groups]
+    sizes = tuple(int(s.size) for s in samples)
+    filled = [s for s in samples if s.size]
+    if len(filled) < 2:
+        return Trend(sizes, np.nan, np.nan, np.nan)
+    scores = np.concatenate([np.full(s.size, k, float) for k, s in enumerate(samples)])
+    tau = float(stats.kendalltau(scores, np.concatenate(samples)).statistic)
+    jt = float(sum(stats.mannwhitneyu(samples[b], samples[a]).statistic
+                   for a in range(len(samples)) for b in range(a + 1, len(samples))
+                   if samples[a].size and samples[b].size))
+
+    def statistic(*arms, axis=-1):
+        return _tau_b_batched(scores, np.concatenate(arms, axis=axis))
+
+    # an arm without values drops out; the others keep their places in the order (``scores``)
+    res = stats.permutation_test(filled, statistic,
+                                 permutation_type="independent", vectorized=True, n_resamples=n_resamples,
+                                 batch=10000, alternative=alternative, rng=rng)
+    return Trend(sizes, tau, jt, float(res.pvalue))
+
+
+TheilSen = collections.namedtuple("TheilSen", "n slope low high")
+
+
+def theil_sen(x, y, level=0.95):
+    """The Theil-Sen slope of ``y`` on ``x`` with its ``level`` interval (``scipy.stats.theilslopes``; NaN pairs out).
+
+    Returns
+    -------
+    TheilSen
+        ``n`` points, the ``slope`` and its interval (NaN with fewer than
+        two points or one x).
+    """
+    x, y = np.asarray(x, float).ravel(), np.asarray(y, float).ravel()
+    keep = np.isfinite(x) & np.isfinite(y)
+    x, y = x[keep], y[keep]
+    if x.size < 2 or np.unique(x).size < 2:
+        return TheilSen(int(x.size), np.nan, np.nan, np.nan)
+    res = stats.theilslopes(y, x, alpha=level)
+    return TheilSen(int(x.size), float(res.slope), float(res.low_slope), float(res.high_slope))
+
+
+PageTrend = collections.namedtuple("PageTrend", "blocks statistic pvalue")
+
+
+def page_trend(table):
+    """Page's L test of an increasing trend across treatments within blocks (``scipy.stats.page_trend_test``).
+
+    Parameters
+    ----------
+    table : array_like [block, treatment]
+        A seed per row, the arms in their predicted increasing order as
+        columns.  A seed missing any arm is left out (its block is
+        incomplete).
+
+    Returns
+    -------
+    PageTrend
+        The complete ``blocks``, Page's L and its one-sided p (NaN with
+        fewer than two blocks, which scipy does not test).
+    """
+    t = np.asarray(table, float)
+    t = t[np.all(np.isfinite(t), axis=1)]
+    if t.shape[0] < 2 or t.shape[1] < 3:
+        return PageTrend(int(t.shape[0]), np.nan, np.nan)
+    res = stats.page_trend_test(t)
+    return PageTrend(int(t.shape[0]), float(res.statistic), float(res.pvalue))
