@@ -182,6 +182,8 @@ def test_ordered_trend_leaves_missing_values_and_arms_out():
     # the two arms left are wholly separated: of the C(5, 2) = 10 assignments one is as extreme, p = 1/10
     assert res.pvalue == pytest.approx(0.1)
     assert np.isnan(paired.ordered_trend([[1.0], [np.nan]], "less").pvalue)
+    # every value alike: nothing to order, no p (not a p of 0 from comparisons with NaN)
+    assert np.isnan(paired.ordered_trend([[2.0, 2.0], [2.0, 2.0], [2.0]], "two-sided").pvalue)
 
 
 def test_page_trend_on_hollander_and_wolfes_cotton_fibres():

@@ -347,7 +347,8 @@ def ordered_trend(groups, alternative, n_resamples=100000, rng=26):
         index and the value, ``scipy.stats.kendalltau``), ``jt`` (the
         Jonckheere-Terpstra J: the sum over arm pairs a < b of the
         Mann-Whitney U of b over a, a tie counting 1/2) and ``pvalue``; tau
-        and p NaN with fewer than two arms holding values.
+        and p NaN with fewer than two arms holding values, and p NaN when
+        every value is the same.
     """
     samples = [np.asarray(g, float)[np.isfinite(np.asarray(g, float))] for g in groups]
     sizes = tuple(int(s.size) for s in samples)
@@ -356,6 +357,9 @@ def ordered_trend(groups, alternative, n_resamples=100000, rng=26):
         return Trend(sizes, np.nan, np.nan, np.nan)
     scores = np.concatenate([np.full(s.size, k, float) for k, s in enumerate(samples)])
     tau = float(stats.kendalltau(scores, np.concatenate(samples)).statistic)
+    if not np.isfinite(tau):
+        # every value alike: no order to test (every permutation would give NaN, which no p counts)
+        return Trend(sizes, tau, np.nan, np.nan)
     jt = float(sum(stats.mannwhitneyu(samples[b], samples[a]).statistic
                    for a in range(len(samples)) for b in range(a + 1, len(samples))
                    if samples[a].size and samples[b].size))

@@ -1,0 +1,146 @@
+"""One arm of a campaign that changes one thing: its runs as [gamma, seed] arrays and its seeds' values.
+
+A campaign such as size-ratio (D/d) or friction-yield (a friction) is a
+sweep of several products, one per arm.  Collected, its summary has a
+``variant`` dimension whose coordinates are the parameters that differ
+between the products (``grain_diameter``, ``intruder_friction``, ...); a
+study of one product has them as scalars.  :class:`Arm` finds its variant
+by those parameter values and reads a measure of one intruder as an array
+over the design's Gamma and seeds, NaN wherever a run is not analysed.
+
+The unit is the seed's bed: within an arm, every run of a seed shares its
+bed, so a seed's value of a measure is its mean over the Gamma, and a seed
+counts only when every run of it in the arm is analysed
+(:attr:`Arm.complete`).  Seed values keep the design's seed order (NaN
+for a seed that does not count), so that two arms on the same beds pair by
+position and the tests of :mod:`sinktilt.analysis.paired` drop the
+incomplete pairs themselves.
+"""
+
+import numpy as np
+
+
+def _matches(values, wanted):
+    """Elementwise: ``values`` (a coordinate's values) equal ``wanted``, floats to rounding."""
+    values = np.atleast_1d(values)
+    if isinstance(wanted, str) or values.dtype.kind in "OUS":
+        return values.astype(str) == str(wanted)
+    return np.isclose(values.astype(float), float(wanted), rtol=1e-9, atol=0.0)
+
+
+def variant_index(summary, where):
+    """The ``variant`` index of the runs whose parameters are ``where`` (a dict), or None if there are none.
+
+    For a summary without a ``variant`` dimension, 0 if its scalar
+    parameters match and None if not.  A parameter the summary does not
+    carry at all matches nothing: an arm is never guessed.
+    """
+    for name in where:
+        if name not in summary.variables:
+            return None
+    if "variant" not in summary.dims:
+        ok = all(bool(_matches(summary[name].values, value).all()) for name, value in where.items())
+        return 0 if ok else None
+    hit = np.ones(summary.sizes["variant"], dtype=bool)
+    for name, value in where.items():
+        coord = summary[name]
+        if "variant" in coord.dims:
+            hit &= _matches(coord.values, value)
+        elif not _matches(coord.values, value).all():
+            return None
+    found = np.flatnonzero(hit)
+    if found.size > 1:
+        raise ValueError("arm %r matches %d variants of the summary (%s): name more parameters"
+                         % (where, found.size, ", ".join(str(v) for v in summary["variant"].values[found])))
+    return int(found[0]) if found.size else None
+
+
+class Arm(object):
+    """One arm of a variant study, read as arrays [gamma, seed].
+
+    Parameters
+    ----------
+    summary : xarray.Dataset or None
+        The campaign's ``summary.nc`` (None: not analysed yet; every value NaN).
+    name : str
+        The arm's label in the output (e.g. "D/d = 14").
+    where : dict
+        The parameter values that pick its variant (e.g. ``{"grain_diameter": 0.002}``).
+    gammas, seeds : sequence
+        The design's Gamma and seeds, the arrays' axes.
+    intruders : sequence of str
+        The intruders whose runs make a seed complete.
+    """
+
+    def __init__(self, summary, name, where, gammas, seeds, intruders=("noring", "ring")):
+        self.name, self.where = name, dict(where)
+        self.gammas, self.seeds, self.intruders = tuple(gammas), tuple(seeds), tuple(intruders)
+        self.summary = summary
+        self.index = None if summary is None else variant_index(summary, self.where)
+
+    def _run_array(self, name, intruder, fill):
+        out = np.full((len(self.gammas), len(self.seeds)), fill, dtype=object if isinstance(fill, str) else float)
+        if self.index is None or intruder not in np.asarray(self.summary["intruder"].values).astype(str):
+            return out
+        da = self.summary[name]
+        if "variant" in da.dims:
+            da = da.isel(variant=self.index)
+        da = da.sel(intruder=intruder)
+        gammas = np.asarray(self.summary["gamma"].values, float)
+        seeds = np.asarray(self.summary["seed"].values).astype(int)
+        for j, gamma in enumerate(self.gammas):
+            g = np.flatnonzero(np.isclose(gammas, gamma))
+            for k, seed in enumerate(self.seeds):
+                s = np.flatnonzero(seeds == seed)
+                if g.size and s.size:
+                    out[j, k] = da.isel(gamma=int(g[0]), seed=int(s[0])).values.item()
+        return out
+
+    def included(self, intruder):
+        """1 where the run is analysed, 0 where not (or absent), as [gamma, seed]."""
+        if self.summary is None or "included" not in self.summary:
+            return np.zeros((len(self.gammas), len(self.seeds)))
+        return np.nan_to_num(self._run_array("included", intruder, np.nan)).astype(float)
+
+    def runs(self, measure, intruder):
+        """``measure`` of ``intruder``'s runs as [gamma, seed] floats, NaN where a run is not analysed."""
+        values = self._run_array(measure, intruder, np.nan).astype(float)
+        return np.where(self.included(intruder) == 1, values, np.nan)
+
+    def texts(self, name, intruder):
+        """A per-run text variable (``run_id``, ``status``, ``exclusion_reason``) as [gamma, seed], '' if absent."""
+        if self.summary is None or name not in self.summary:
+            return np.full((len(self.gammas), len(self.seeds)), "", dtype=object)
+        return self._run_array(name, intruder, "")
+
+    @property
+    def complete(self):
+        """Boolean per design seed: every run of it in the arm (every intruder, every Gamma) analysed."""
+        return np.all([self.included(i) == 1 for i in self.intruders], axis=(0, 1))
+
+    def seed_values(self, values):
+        """Per design seed, the mean over the Gamma of ``values`` [gamma, seed]; NaN for a seed not complete."""
+        values = np.asarray(values, float)
+        with np.errstate(invalid="ignore"):
+            return np.where(self.complete, np.mean(values, axis=0), np.nan)
+
+    def seed_measure(self, measure, intruder):
+        """:meth:`seed_values` of ``measure`` of ``intruder``."""
+        return self.seed_values(self.runs(measure, intruder))
+
+    def at_gamma(self, values, gamma):
+        """The complete seeds' values at one Gamma (NaN for the others), in the design's seed order."""
+        return np.where(self.complete, np.asarray(values, float)[self.gammas.index(gamma)], np.nan)
+
+    def not_analysed(self):
+        """The arm's runs present in the summary but not analysed: (intruder, gamma, seed, run_id, why) tuples."""
+        out = []
+        for intruder in self.intruders:
+            ids, status = self.texts("run_id", intruder), self.texts("status", intruder)
+            reason, included = self.texts("exclusion_reason", intruder), self.included(intruder)
+            for j, gamma in enumerate(self.gammas):
+                for k, seed in enumerate(self.seeds):
+                    if ids[j, k] and included[j, k] != 1:
+                        out.append((intruder, gamma, seed, str(ids[j, k]),
+                                    str(reason[j, k]) or str(status[j, k]) or "not analysed"))
+        return out

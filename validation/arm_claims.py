@@ -1,0 +1,430 @@
+"""What the claims scripts of the one-change campaigns share (issue 26, tests 4 and 5).
+
+size-ratio (``validation/size_ratio_claims.py``) and friction-yield
+(``validation/friction_yield_claims.py``) are sweeps of several products,
+one per arm, on the design (intruder, Gamma, seed).  Both pre-registrations
+take the same unit (the seed's bed: a seed's value is its mean over the
+two Gamma, and it counts when all its runs in the arm are analysed), the
+same measures, the same counts, Kaplan-Meier curves censored at the run's
+end, interim labels until every seed is in, parts run by seed, and run
+files shared with another campaign by copying.  This module is the one
+owner of those; each script holds its own hypotheses and tests.
+
+Imported by the scripts as a sibling (``validation/`` is their
+``sys.path[0]``); it imports nothing the venv lacks.
+"""
+
+import collections
+import os
+import shutil
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+if REPO not in sys.path:
+    sys.path.insert(0, REPO)
+
+from results_schema.study_folder import Study  # noqa: E402
+from sinktilt.analysis import paired  # noqa: E402
+from sinktilt.analysis.arms import Arm  # noqa: E402
+from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
+
+ALPHA = 0.05
+INTRUDERS = ("noring", "ring")
+#: the experiment's bound on the flat cylinder's tilt (deg), reported beside TILT_DEG
+EXPERIMENT_DEG = 5.0
+#: the events of the Kaplan-Meier curves: (summary variable, name, R's threshold in deg)
+EVENTS = (("tilt_passage_time", "tilt", TILT_DEG), ("topple_passage_time", "topple", TOPPLE_DEG))
+INTRUDER_NAMES = {"noring": "No-ring", "ring": "Ring"}
+TITLE_WIDTH = 100
+
+_p = paired.format_p
+
+#: one test: its name, unadjusted p and what its numbers are
+Test = collections.namedtuple("Test", "name pvalue detail")
+
+
+def f(value, fmt="%.1f"):
+    """A number as the claims print it, 'n/a' for NaN."""
+    return "n/a" if value is None or not np.isfinite(value) else fmt % value
+
+
+def rel(path):
+    """``path`` relative to the repository when inside it (the output stays the same on every checkout)."""
+    path = os.path.abspath(path)
+    return os.path.relpath(path, REPO) if path.startswith(REPO + os.sep) else path
+
+
+# ------------------------------------------------------------------------------------------------ the design
+class Design(object):
+    """A campaign's design read from its sweep file: the arms' parameters, the Gamma, the seeds and T.
+
+    Parameters
+    ----------
+    sweep_path : str
+        The campaign's sweep file.
+    arm_parameters : sequence of str
+        The parameters whose values tell the arms apart (each product sets
+        them; a product that leaves one at its default takes the default).
+
+    Attributes
+    ----------
+    records : list of RunRecord
+    arms : list of dict
+        Each arm's ``{parameter: value}``, in the sweep's order of products.
+    gammas, seeds : tuple
+        Every Gamma and seed of the sweep (sorted).
+    duration : float
+        T, the runs' length (s): one value for every run.
+    """
+
+    def __init__(self, sweep_path, arm_parameters):
+        from orchestrator.sweep_spec import load_sweep_file
+        self.sweep_path = sweep_path
+        self.records = load_sweep_file(sweep_path).records
+        self.arm_parameters = tuple(arm_parameters)
+        arms = collections.OrderedDict()
+        for r in self.records:
+            key = tuple(r.params[name] for name in self.arm_parameters)
+            arms.setdefault(key, dict(zip(self.arm_parameters, key)))
+        self.arms = list(arms.values())
+        self.gammas = tuple(sorted(set(float(r.params["gamma"]) for r in self.records)))
+        self.seeds = tuple(sorted(set(int(r.params["seed"]) for r in self.records)))
+        durations = set(float(r.params["duration"]) for r in self.records)
+        if len(durations) != 1:
+            raise ValueError("%s: the runs have %d durations; the design has one T" % (sweep_path, len(durations)))
+        self.duration = durations.pop()
+
+    def arm(self, summary, name, where):
+        """The :class:`sinktilt.analysis.arms.Arm` of ``where`` in ``summary`` on this design's axes."""
+        return Arm(summary, name, where, self.gammas, self.seeds, INTRUDERS)
+
+    def part_run_ids(self, study, seeds, intruders=INTRUDERS):
+        """Ids of the sweep's runs of ``seeds`` (every arm) without a run file in ``study``."""
+        folder = Study(study)
+        return [r.run_id for r in self.records
+                if r.params["seed"] in seeds and r.params["intruder"] in intruders
+                and not os.path.exists(folder.run_file(r.run_id))]
+
+    def shared_runs(self, study, sources):
+        """(run_id, source folder) of the sweep's runs missing from ``study`` whose run file another study holds.
+
+        The first of ``sources`` that has the run's file gives it (an
+        archive keeps the run files, not always the parameter files the
+        sweep wrote to start them); the run id is the parameters' hash, so a
+        file of the same id is the same run.
+        """
+        here = Study(study)
+        out = []
+        for r in self.records:
+            if os.path.exists(here.run_file(r.run_id)):
+                continue
+            for source in sources:
+                there = Study(source)
+                if os.path.exists(there.run_file(r.run_id)):
+                    out.append((r.run_id, source))
+                    break
+        return out
+
+
+def copy_shared(study, shared):
+    """Copy each (run_id, source) of :meth:`Design.shared_runs` into ``study``'s runs/, atomically; the paths written.
+
+    The parameter file comes too where the source has one; the run file
+    last, through a temporary name, so that a copy cut short never leaves a
+    run file that a sweep would count as done.
+    """
+    here = Study(study)
+    os.makedirs(here.runs_dir, exist_ok=True)
+    written = []
+    for run_id, source in shared:
+        there = Study(source)
+        pairs = [(there.params_file(run_id), here.params_file(run_id))] if os.path.exists(
+            there.params_file(run_id)) else []
+        for src, dst in pairs + [(there.run_file(run_id), here.run_file(run_id))]:
+            partial = dst + ".part"
+            shutil.copy2(src, partial)
+            os.replace(partial, dst)
+            written.append(dst)
+    return written
+
+
+def load_summary(folder):
+    """(summary.nc or None, why not): a campaign not yet run or analysed is no error for the claims."""
+    import xarray as xr
+    paths = Study(folder)
+    if not os.path.isdir(paths.root):
+        return None, "%s does not exist yet (no run of it has been made)" % rel(paths.root)
+    if not os.path.exists(paths.summary_path):
+        runs = len([n for n in os.listdir(paths.runs_dir) if n.endswith(".h5")]) if os.path.isdir(paths.runs_dir) \
+            else 0
+        return None, "%s has no summary.nc (%d run files; `run.py collect` and `run.py analyze` write it)" % (
+            rel(paths.root), runs)
+    return xr.load_dataset(paths.summary_path), ""
+
+
+# ------------------------------------------------------------------------------------------------ the text
+def holm_lines(title, tests, verdicts=None):
+    """A family's tests with their raw and Holm-adjusted p (a missing p counts as 1), as text lines.
+
+    ``verdicts``: a callable (test, Holm p) -> text, appended to each line.
+    """
+    adjusted = paired.holm([t.pvalue for t in tests], missing="one")
+    lines = ["%s (Holm over %d)" % (title, len(tests))]
+    for t, q in zip(tests, adjusted):
+        lines.append("  %s: p = %s, Holm p = %s%s" % (t.name, _p(t.pvalue), _p(q),
+                                                       (": " + verdicts(t, q)) if verdicts else ""))
+        lines.append("    %s" % t.detail)
+    return lines, adjusted
+
+
+def secondary_lines(title, tests):
+    """Secondary tests, unadjusted and labelled so, as text lines."""
+    lines = ["%s (secondary, not adjusted)" % title]
+    for t in tests:
+        lines.append("  %s: p = %s" % (t.name, _p(t.pvalue)))
+        lines.append("    %s" % t.detail)
+    return lines
+
+
+def verdict(q, interim, seeds):
+    """A primary test's verdict from its Holm p: INTERIM while ``interim``, else supported or refuted."""
+    if interim:
+        return "INTERIM (descriptive; confirmatory on all %d seeds only)" % seeds
+    return "supported" if q < ALPHA else "refuted by the pre-registered rule (Holm p >= %g)" % ALPHA
+
+
+def wilcoxon_detail(res, unit="deg"):
+    return "%d seeds paired, median difference %s %s, Hodges-Lehmann %s %s" % (
+        res.n, f(res.median, "%+.1f"), unit, f(res.hodges_lehmann, "%+.1f"), unit)
+
+
+def mann_whitney_detail(res, first, second, unit="deg"):
+    interval = ("(%s, %s)" % (f(res.low, "%+.1f"), f(res.high, "%+.1f")) if np.isfinite(res.low)
+                else "n/a" if not (res.n_first and res.n_second) else "unbounded with these seeds")
+    return "%s %d vs %s %d seeds, U = %s, Hodges-Lehmann shift %s %s, two-sided 95 %% interval %s" % (
+        first, res.n_first, second, res.n_second, f(res.statistic, "%g"), f(res.shift, "%+.1f"), unit, interval)
+
+
+def trend_detail(res, labels, unit="deg"):
+    return "seeds per arm %s (%s), Kendall tau_b %s, Jonckheere-Terpstra J %s" % (
+        "/".join(str(n) for n in res.sizes), ", ".join(labels), f(res.tau, "%+.3f"), f(res.jt, "%g"))
+
+
+def mcnemar_detail(res, first, second, what):
+    return "%d (seed, Gamma) pairs: %s only %d, %s only %d, both %d, neither %d (%s)" % (
+        res.n, first, res.first_only, second, res.second_only, res.both, res.neither, what)
+
+
+def median_line(values):
+    """The median and range of seed values, as text."""
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v)]
+    if not v.size:
+        return "no complete seed"
+    return "median %.1f (%.1f to %.1f, %d seeds)" % (np.median(v), v.min(), v.max(), v.size)
+
+
+def count_lines(arms, gammas):
+    """Upright (R below 10 and 5 deg) and toppled (R above 45) runs per arm, intruder and Gamma, as text lines.
+
+    Every analysed run counts here, complete seed or not: these are counts of runs, not tests.
+    """
+    lines = ["counts of analysed runs: upright R < %g deg (R < %g deg), toppled R > %g deg"
+             % (TILT_DEG, EXPERIMENT_DEG, TOPPLE_DEG)]
+    for arm in arms:
+        for intruder in INTRUDERS:
+            r = arm.runs("max_rotation", intruder)
+            cells = []
+            for j, gamma in enumerate(gammas):
+                v = r[j][np.isfinite(r[j])]
+                cells.append("Gamma %g: %d (%d) upright, %d toppled of %d" % (
+                    gamma, np.sum(v < TILT_DEG), np.sum(v < EXPERIMENT_DEG), np.sum(v > TOPPLE_DEG), v.size))
+            lines.append("  %-16s %-8s %s" % (arm.name, INTRUDER_NAMES[intruder], "; ".join(cells)))
+    return lines
+
+
+def not_analysed_lines(arms):
+    """The runs of each arm present but left out by the analysis, with the reason, as text lines."""
+    lines = []
+    for arm in arms:
+        for intruder, gamma, seed, run_id, why in arm.not_analysed():
+            lines.append("  %s %s Gamma %g seed %d (%s): %s" % (arm.name, INTRUDER_NAMES[intruder], gamma, seed,
+                                                                run_id, why))
+    return ["runs left out by the analysis:"] + (lines or ["  none"])
+
+
+def upright(values, threshold=TILT_DEG):
+    """1 where R is below ``threshold``, 0 where not, NaN where there is no run."""
+    v = np.asarray(values, float)
+    return np.where(np.isfinite(v), v < threshold, np.nan)
+
+
+def toppled(values):
+    """1 where R passed :data:`TOPPLE_DEG`, 0 where not, NaN where there is no run."""
+    v = np.asarray(values, float)
+    return np.where(np.isfinite(v), v > TOPPLE_DEG, np.nan)
+
+
+def criterion_line(arm, seeds_needed, design_seeds, gammas):
+    """The experiment's picture in one arm: the No-ring upright (R < 10 deg) in enough seeds at each Gamma.
+
+    Met when at least ``seeds_needed`` of the ``design_seeds`` are upright
+    at every Gamma; refuted when ``design_seeds - seeds_needed + 1`` or more
+    pass 10 deg at any Gamma (the analysed runs count, complete seed or
+    not: a seed past 10 deg is past it whatever its other runs).
+    """
+    r = arm.runs("max_rotation", "noring")
+    past = [int(np.sum(r[j][np.isfinite(r[j])] >= TILT_DEG)) for j in range(len(gammas))]
+    up = [int(np.sum(r[j][np.isfinite(r[j])] < TILT_DEG)) for j in range(len(gammas))]
+    if max(past) >= design_seeds - seeds_needed + 1:
+        state = "refuted"
+    elif min(up) >= seeds_needed:
+        state = "met"
+    else:
+        state = "open (too few seeds yet)"
+    return "  %-16s No-ring upright %s, past 10 deg %s (at Gamma %s): %s" % (
+        arm.name, "/".join(map(str, up)), "/".join(map(str, past)), "/".join("%g" % g for g in gammas), state)
+
+
+# ------------------------------------------------------------------------------------------------ survival
+def survival_data(arm, intruder, event, duration, seeds=None):
+    """(time, observed) of one arm's runs of ``intruder`` for ``event``, every Gamma pooled.
+
+    A run without the event is censored at its last record (``record_end``,
+    T for a whole run).  ``seeds`` (a boolean mask over the design's seeds)
+    defaults to the arm's complete seeds (not fixed by the pre-registrations,
+    which say "per intruder and arm": the seeds the tests count, so the
+    curves and the tests show the same beds).
+    """
+    keep = arm.complete if seeds is None else np.asarray(seeds, bool)
+    passage = arm.runs(event, intruder)[:, keep]
+    end = arm.runs("record_end", intruder)[:, keep]
+    end = np.where(np.isfinite(end), end, duration)
+    return paired.event_times(passage, end)
+
+
+def logrank_arms(first, second, intruder, event, duration, stratified):
+    """The log-rank p of ``event`` for ``intruder``, ``first`` against ``second``, and the event counts.
+
+    ``stratified``: the two arms share each seed's bed, so a seed is a
+    stratum, and only the seeds complete in both count.
+    """
+    masks = (first.complete & second.complete,) * 2 if stratified else (first.complete, second.complete)
+    t1, o1 = survival_data(first, intruder, event, duration, masks[0])
+    t2, o2 = survival_data(second, intruder, event, duration, masks[1])
+    counts = (int(o1.sum()), int(t1.size), int(o2.sum()), int(t2.size))
+    if not (t1.size and t2.size):
+        return np.nan, counts
+    strata = None
+    if stratified:
+        # event_times flattens [gamma, seed] row by row: the seed index repeats once per Gamma
+        seeds = np.flatnonzero(masks[0])
+        strata = np.r_[np.tile(seeds, len(first.gammas)), np.tile(seeds, len(second.gammas))]
+    _, p = paired.logrank(np.r_[t1, t2], np.r_[o1, o2], np.r_[np.zeros(t1.size), np.ones(t2.size)], strata=strata)
+    return p, counts
+
+
+def title(what, why):
+    """A figure's title, headed INTERIM with ``why`` while it has any."""
+    import textwrap
+    what = textwrap.fill(what, TITLE_WIDTH)
+    if not why:
+        return what
+    return "INTERIM: %s\n%s" % (what, textwrap.fill("(%s)" % "; ".join(why), TITLE_WIDTH))
+
+
+def save_png(fig, path, fig_title):
+    """Write ``fig`` as a PNG at ``path`` as the project's figures are written, close it, and return the path.
+
+    No software version in the file (the bytes depend on the data alone);
+    the title in its text chunk too, so that whether a figure is INTERIM can
+    be read without its pixels.
+    """
+    import matplotlib.pyplot as plt
+    fig.savefig(path, format="png", metadata={"Software": None, "Title": fig_title})
+    plt.close(fig)
+    return path
+
+
+def draw_survival(arms, duration, fig_title, colours):
+    """Kaplan-Meier curves of the time to tilt and to topple, a row per intruder, a curve per arm.
+
+    Parameters
+    ----------
+    arms : list of Arm
+    duration : float
+        T (s): where the curves end and the runs without an event are censored.
+    fig_title : str
+        From :func:`title`.
+    colours : list of str
+        One per arm.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from sinktilt.plots import data, style
+    from sinktilt.plots.survival import step_curve
+    with style.style():
+        fig, axes = style.subplots(len(INTRUDERS), len(EVENTS), figsize=(8.6, 6.4), sharex=True, sharey=True,
+                                   squeeze=False, layout="constrained")
+        for r, intruder in enumerate(INTRUDERS):
+            for c, (event, what, deg) in enumerate(EVENTS):
+                ax = axes[r, c]
+                counts = []
+                for arm, colour in zip(arms, colours):
+                    t, o = survival_data(arm, intruder, event, duration)
+                    counts.append("%s %d/%d" % (arm.name, o.sum(), t.size))
+                    if not t.size:
+                        continue
+                    x, y = step_curve(t, o, duration)
+                    ax.step(x, y, where="post", color=colour, lw=1.5, label=arm.name)
+                    censored = t[o == 0]
+                    if censored.size:
+                        ax.plot(censored, y[np.searchsorted(x, censored, side="right") - 1], "|", color=colour,
+                                ms=8, mew=1.3, clip_on=False)
+                ax.set_title("%s, time to %s (R past %g°)\npast it: %s" % (INTRUDER_NAMES[intruder], what, deg,
+                                                                          ", ".join(counts)), fontsize=8)
+                ax.set_xlim(0.0, duration * 1.02)
+                ax.set_ylim(-0.03, 1.03)
+                if r == len(INTRUDERS) - 1:
+                    ax.set_xlabel(data.axis_label("time since the shaking started", "s"))
+        # one label for both rows: two would overlap between them
+        fig.supylabel(data.axis_label("S(t): fraction of runs not yet past the threshold", "1"), fontsize=9)
+        axes[0, 0].legend(fontsize=7.5, loc="lower left")
+        fig.suptitle(fig_title, fontsize=9)
+    return fig
+
+
+def draw_seed_values(arms, x, xlabel, fig_title, colours, measure="max_rotation", ylabel="R, largest rotation"):
+    """Each arm's seed values of ``measure`` (mean over the Gamma) per intruder, against the arms' ``x``.
+
+    A point per complete seed (jittered sideways), the arm's median as a
+    bar, the tilt and topple thresholds as lines.
+    """
+    from sinktilt.plots import data, style
+    with style.style():
+        fig, axes = style.subplots(1, len(INTRUDERS), figsize=(8.0, 3.8), sharey=True, squeeze=False,
+                                   layout="constrained")
+        rng = np.random.default_rng(0)
+        for ax, intruder in zip(axes[0], INTRUDERS):
+            for k, (arm, colour) in enumerate(zip(arms, colours)):
+                v = arm.seed_measure(measure, intruder)
+                v = v[np.isfinite(v)]
+                xs = np.full(v.size, x[k]) + rng.uniform(-0.06, 0.06, v.size) * (max(x) - min(x) or 1.0)
+                ax.plot(xs, v, "o", color=colour, ms=4, alpha=0.8)
+                if v.size:
+                    half = 0.09 * (max(x) - min(x) or 1.0)
+                    ax.plot([x[k] - half, x[k] + half], [np.median(v)] * 2, "-", color="k", lw=1.6)
+            for level in (TILT_DEG, TOPPLE_DEG):
+                ax.axhline(level, color="0.6", lw=0.8, ls=":")
+            ax.set_xticks(list(x))
+            ax.set_xticklabels([a.name for a in arms], fontsize=8)
+            ax.set_xlabel(xlabel)
+            ax.set_title(INTRUDER_NAMES[intruder], fontsize=9)
+        axes[0, 0].set_ylabel(data.axis_label("%s, seed mean over Γ" % ylabel, "deg"))
+        fig.suptitle(fig_title, fontsize=9)
+    return fig
