@@ -12,7 +12,8 @@ import xarray as xr
 
 INTRUDERS = ("noring", "ring")
 #: the per-run measures the claims read, and the value a run gets when a test does not set it
-DEFAULTS = dict(max_rotation=5.0, final_immersion=0.02, tilt_passage_time=np.nan, topple_passage_time=np.nan,
+DEFAULTS = dict(max_rotation=5.0, final_immersion=0.02, final_depth=0.015, tilt_passage_time=np.nan,
+                topple_passage_time=np.nan,
                 surface_slip_ratio=0.5)
 
 

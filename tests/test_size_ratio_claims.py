@@ -159,3 +159,13 @@ def test_an_arm_is_found_by_its_parameters_and_never_guessed():
     assert arms_module.variant_index(single, {"grain_diameter": 0.004}) == 0
     arm = arms_module.Arm(single, "one", {"grain_diameter": 0.004}, (0.5,), (1, 2, 3))
     assert arm.complete.tolist() == [True, True, False]  # seed 3 is not in the summary
+
+
+def test_the_d10_arm_is_friction_yields_control_by_run_id(S):
+    """hypotheses.md (both): size-ratio's D/d = 10 arm and friction-yield's control are one set of runs."""
+    from orchestrator.sweep_spec import load_sweep_file
+    d10 = set(r.run_id for r in S.design().records if r.params["grain_diameter"] == 0.004)
+    friction = load_sweep_file(os.path.join(VALIDATION, "friction-yield.toml")).records
+    control = set(r.run_id for r in friction if r.params["friction"] == 0.3 and r.params["intruder_friction"] == -1.0
+                  and r.params["seed"] <= 10)
+    assert len(d10) == 40 and d10 == control

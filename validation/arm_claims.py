@@ -201,11 +201,13 @@ def wilcoxon_detail(res, unit="deg"):
         res.n, f(res.median, "%+.1f"), unit, f(res.hodges_lehmann, "%+.1f"), unit)
 
 
-def mann_whitney_detail(res, first, second, unit="deg"):
-    interval = ("(%s, %s)" % (f(res.low, "%+.1f"), f(res.high, "%+.1f")) if np.isfinite(res.low)
+def mann_whitney_detail(res, first, second, unit="deg", fmt="%+.1f"):
+    """A Mann-Whitney result's numbers; ``fmt`` the shift's and the interval's (e.g. "%+.3f" for a ratio)."""
+    interval = ("(%s, %s)" % (f(res.low, fmt), f(res.high, fmt)) if np.isfinite(res.low)
                 else "n/a" if not (res.n_first and res.n_second) else "unbounded with these seeds")
-    return "%s %d vs %s %d seeds, U = %s, Hodges-Lehmann shift %s %s, two-sided 95 %% interval %s" % (
-        first, res.n_first, second, res.n_second, f(res.statistic, "%g"), f(res.shift, "%+.1f"), unit, interval)
+    return "%s %d vs %s %d seeds, U = %s, Hodges-Lehmann shift %s%s, two-sided 95 %% interval %s" % (
+        first, res.n_first, second, res.n_second, f(res.statistic, "%g"), f(res.shift, fmt),
+        " " + unit if unit else "", interval)
 
 
 def trend_detail(res, labels, unit="deg"):
@@ -225,6 +227,25 @@ def median_line(values):
     if not v.size:
         return "no complete seed"
     return "median %.1f (%.1f to %.1f, %d seeds)" % (np.median(v), v.min(), v.max(), v.size)
+
+
+def arm_lines(arms, n_seeds):
+    """Each arm's parameters and complete seeds, and its seed values of R, the immersion and the centre's depth.
+
+    ``final_depth``, the centre's penetration, stands beside the immersion
+    (the lowest point's), as both pre-registrations ask.
+    """
+    lines = []
+    for a in arms:
+        lines.append("%s (%s): %d complete seeds of %d%s" % (
+            a.name, ", ".join("%s = %g" % kv for kv in a.where.items()), a.complete.sum(), n_seeds,
+            "" if a.index is not None else " (no run of it analysed yet)"))
+        for intruder in INTRUDERS:
+            lines.append("  %-8s R (deg) %s; immersion (mm) %s; centre's depth (mm) %s" % (
+                INTRUDER_NAMES[intruder], median_line(a.seed_measure("max_rotation", intruder)),
+                median_line(1e3 * a.seed_measure("final_immersion", intruder)),
+                median_line(1e3 * a.seed_measure("final_depth", intruder))))
+    return lines
 
 
 def count_lines(arms, gammas):
@@ -254,6 +275,16 @@ def not_analysed_lines(arms):
             lines.append("  %s %s Gamma %g seed %d (%s): %s" % (arm.name, INTRUDER_NAMES[intruder], gamma, seed,
                                                                 run_id, why))
     return ["runs left out by the analysis:"] + (lines or ["  none"])
+
+
+def bed_slip(arm, gamma):
+    """Each complete seed's surface slip ratio at ``gamma`` (NaN for the others): the bed's sliding.
+
+    The mean over the seed's intruders' runs at that Gamma (not fixed by the
+    pre-registrations, which say "per arm and Gamma": the slip is the bed's,
+    one value per bed and Gamma, and each intruder's run measures it).
+    """
+    return arm.at_gamma(np.mean([arm.runs("surface_slip_ratio", i) for i in INTRUDERS], axis=0), gamma)
 
 
 def upright(values, threshold=TILT_DEG):
@@ -394,7 +425,8 @@ def draw_survival(arms, duration, fig_title, colours):
                     ax.set_xlabel(data.axis_label("time since the shaking started", "s"))
         # one label for both rows: two would overlap between them
         fig.supylabel(data.axis_label("S(t): fraction of runs not yet past the threshold", "1"), fontsize=9)
-        axes[0, 0].legend(fontsize=7.5, loc="lower left")
+        if axes[0, 0].get_legend_handles_labels()[0]:
+            axes[0, 0].legend(fontsize=7.5, loc="lower left")
         fig.suptitle(fig_title, fontsize=9)
     return fig
 

@@ -165,10 +165,7 @@ def secondary(arms, gammas, duration):
     tests.append(_trend(arms, contrasts, "two-sided", "the foundation's contrast R(Ring) - R(No-ring) across D/d "
                         "(two-sided trend)")[0])
     for gamma in gammas:
-        # a seed's slip ratio at a Gamma is the mean over its two intruders' runs (not fixed by the
-        # pre-registration, which says "per arm and Gamma": the bed's sliding, one value per bed and Gamma)
-        values = [a.at_gamma(np.mean([a.runs("surface_slip_ratio", i) for i in C.INTRUDERS], axis=0), gamma)
-                  for a in arms]
+        values = [C.bed_slip(a, gamma) for a in arms]
         test, _ = _trend(arms, values, "two-sided", "the bed's surface slip ratio at Gamma %g across D/d "
                          "(two-sided trend)" % gamma)
         tests.append(Test(test.name, test.pvalue, test.detail + "; medians %s" % ", ".join(
@@ -217,14 +214,7 @@ def claims(summary, d, why_missing=""):
         lines.append("no summary: %s" % why_missing)
     if interim:
         lines.append("INTERIM: %s; every test below is descriptive" % "; ".join(why))
-    for a in arms:
-        lines.append("%s (%s): %d complete seeds of %d%s" % (
-            a.name, ", ".join("%s = %g" % kv for kv in a.where.items()), a.complete.sum(), len(d.seeds),
-            "" if a.index is not None else " (no run of it analysed yet)"))
-        for intruder in C.INTRUDERS:
-            lines.append("  %-8s R %s; immersion %s mm" % (
-                C.INTRUDER_NAMES[intruder], C.median_line(a.seed_measure("max_rotation", intruder)),
-                C.median_line(1e3 * a.seed_measure("final_immersion", intruder))))
+    lines += C.arm_lines(arms, len(d.seeds))
     lines += C.not_analysed_lines(arms)
     tests = family_a(arms)
     text, adjusted_a = C.holm_lines("family A", tests, lambda t, q: _verdict(t, q, interim))

@@ -78,23 +78,42 @@ class Arm(object):
         self.summary = summary
         self.index = None if summary is None else variant_index(summary, self.where)
 
+    def _axes(self):
+        """(intruder labels, Gamma positions, seed positions) of the design's axes in the summary (-1: absent)."""
+        if getattr(self, "_positions", None) is None:
+            gammas = np.asarray(self.summary["gamma"].values, float)
+            seeds = np.asarray(self.summary["seed"].values).astype(int)
+
+            def position(found):
+                return int(found[0]) if found.size else -1
+            self._positions = (np.asarray(self.summary["intruder"].values).astype(str),
+                               np.array([position(np.flatnonzero(np.isclose(gammas, g))) for g in self.gammas]),
+                               np.array([position(np.flatnonzero(seeds == s)) for s in self.seeds]))
+        return self._positions
+
     def _run_array(self, name, intruder, fill):
-        out = np.full((len(self.gammas), len(self.seeds)), fill, dtype=object if isinstance(fill, str) else float)
-        if self.index is None or intruder not in np.asarray(self.summary["intruder"].values).astype(str):
-            return out
-        da = self.summary[name]
-        if "variant" in da.dims:
-            da = da.isel(variant=self.index)
-        da = da.sel(intruder=intruder)
-        gammas = np.asarray(self.summary["gamma"].values, float)
-        seeds = np.asarray(self.summary["seed"].values).astype(int)
-        for j, gamma in enumerate(self.gammas):
-            g = np.flatnonzero(np.isclose(gammas, gamma))
-            for k, seed in enumerate(self.seeds):
-                s = np.flatnonzero(seeds == seed)
-                if g.size and s.size:
-                    out[j, k] = da.isel(gamma=int(g[0]), seed=int(s[0])).values.item()
-        return out
+        """A per-run variable of one intruder on the design's [gamma, seed] axes, ``fill`` where it has no run.
+
+        The variable is read whole, once per (name, intruder): the claims ask for the same arrays many times.
+        """
+        cache = self.__dict__.setdefault("_cache", {})
+        if (name, intruder) in cache:
+            return cache[(name, intruder)].copy()
+        text = isinstance(fill, str)
+        out = np.full((len(self.gammas), len(self.seeds)), fill, dtype=object if text else float)
+        if self.index is not None:
+            intruders, g, k = self._axes()
+            if intruder in intruders:
+                da = self.summary[name]
+                if "variant" in da.dims:
+                    da = da.isel(variant=self.index)
+                values = da.isel(intruder=int(np.flatnonzero(intruders == intruder)[0]))
+                values = values.transpose("gamma", "seed").values
+                have = (g >= 0)[:, None] & (k >= 0)[None, :]
+                picked = values[np.ix_(np.where(g >= 0, g, 0), np.where(k >= 0, k, 0))]
+                out[have] = picked[have].astype(object if text else float)
+        cache[(name, intruder)] = out
+        return out.copy()
 
     def included(self, intruder):
         """1 where the run is analysed, 0 where not (or absent), as [gamma, seed]."""
@@ -116,7 +135,8 @@ class Arm(object):
     @property
     def complete(self):
         """Boolean per design seed: every run of it in the arm (every intruder, every Gamma) analysed."""
-        return np.all([self.included(i) == 1 for i in self.intruders], axis=(0, 1))
+        return np.all([self.included(i) == 1 for i in self.intruders], axis=(0, 1)) if self.intruders else \
+            np.zeros(len(self.seeds), dtype=bool)
 
     def seed_values(self, values):
         """Per design seed, the mean over the Gamma of ``values`` [gamma, seed]; NaN for a seed not complete."""
