@@ -26,18 +26,19 @@ REPO = os.path.dirname(HERE)
 if REPO not in sys.path:
     sys.path.insert(0, REPO)
 
+from results_schema import shapes  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 from sinktilt.analysis import paired  # noqa: E402
 from sinktilt.analysis.arms import Arm  # noqa: E402
 from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
 
 ALPHA = 0.05
-INTRUDERS = ("noring", "ring")
+INTRUDERS = (shapes.NORING, shapes.RING)
 #: the experiment's bound on the flat cylinder's tilt (deg), reported beside TILT_DEG
 EXPERIMENT_DEG = 5.0
 #: the events of the Kaplan-Meier curves: (summary variable, name, R's threshold in deg)
 EVENTS = (("tilt_passage_time", "tilt", TILT_DEG), ("topple_passage_time", "topple", TOPPLE_DEG))
-INTRUDER_NAMES = {"noring": "No-ring", "ring": "Ring"}
+INTRUDER_NAMES = dict((name, shapes.label(name)) for name in INTRUDERS)
 TITLE_WIDTH = 100
 
 _p = paired.format_p

@@ -19,6 +19,8 @@ incomplete pairs themselves.
 
 import numpy as np
 
+from results_schema import shapes
+
 
 def _matches(values, wanted):
     """Elementwise: ``values`` (a coordinate's values) equal ``wanted``, floats to rounding."""
@@ -72,7 +74,7 @@ class Arm(object):
         The intruders whose runs make a seed complete.
     """
 
-    def __init__(self, summary, name, where, gammas, seeds, intruders=("noring", "ring")):
+    def __init__(self, summary, name, where, gammas, seeds, intruders=(shapes.NORING, shapes.RING)):
         self.name, self.where = name, dict(where)
         self.gammas, self.seeds, self.intruders = tuple(gammas), tuple(seeds), tuple(intruders)
         self.summary = summary
