@@ -45,6 +45,8 @@ The runs of a study come from --preset NAME (sinktilt/presets/NAME.toml), --swee
 Every stage is resumable: rerunning does only what is missing.  A study
 directory DIR holds runs/ (one HDF5 file per run), logs/, beds/, journal.jsonl
 (start and end of every run), failures.json, study.nc and summary.nc.
+A running sweep stops gently on `kill -USR1 PID` (the running runs finish, no
+more start; exit status 3) and at once on Ctrl-C or `kill PID`.
 
 examples:
   python run.py presets
@@ -346,7 +348,9 @@ def main(argv=None):
     """Run ``run.py`` with ``argv``; return the exit status.
 
     0: done; 1: done, but some runs failed or a stage failed; 2: bad input
-    (every problem listed, nothing started).
+    (every problem listed, nothing started); 3: stopped gently
+    (``kill -USR1``, :mod:`orchestrator.drain`): the runs that ran are done,
+    the others not started.
     """
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -459,6 +463,10 @@ def _run_stages(args, sweep, store, executor, only):
             results[stage] = result
             if result.failures:
                 status = 1
+            if result.drained:
+                # asked to stop: the later stages would read a study with runs still to come
+                from .drain import EXIT_STATUS
+                return EXIT_STATUS, results
         elif stage == "collect":
             # xarray is imported only for the stages that need it
             from .collect import collect

@@ -22,6 +22,7 @@ from results_schema.run_file import validate_run_file
 
 from results_schema import atomic
 from . import cost
+from . import drain
 from . import machine
 from .journal import Journal, last_ends, read_journal
 from .progress import Progress
@@ -50,6 +51,8 @@ class SweepResult(object):
     ok : list of str
     failures : list of dict
         Failure records of the runs that are not done at the end.
+    not_started : list of str
+        Ids left unstarted by a gentle stop (:mod:`orchestrator.drain`); empty otherwise.
     wall_time : float
     """
 
@@ -60,7 +63,13 @@ class SweepResult(object):
         self.invalid = OrderedDict()
         self.ok = []
         self.failures = []
+        self.not_started = []
         self.wall_time = 0.0
+
+    @property
+    def drained(self):
+        """Whether a gentle stop left runs unstarted (``run.py`` then exits with :data:`drain.EXIT_STATUS`)."""
+        return bool(self.not_started)
 
 
 def write_sweep_file(sweep, store, say=print):
@@ -372,6 +381,8 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
                       estimate_wall_seconds=cost.wall_estimate(estimate, executor.jobs))
         say("running %d runs with %s; %s" % (len(tasks), executor.describe(),
                                              describe_timeouts([t.timeout for t in tasks], timeout)))
+        if executor.drains:
+            say(drain.hint(os.getpid()))
         say("estimated %.2g core-hours (%d beds to deposit and %d intruders to settle; %d found cached), about %s "
             "of wall time at %d at a time (orchestrator/cost.py; %s)"
             % (estimate["core_seconds"] / 3600.0, estimate["beds"], estimate["settles"], estimate["cached"],
@@ -381,7 +392,14 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
                             estimates={task.label: share for task, share in zip(tasks, shares)})
         events = _Events(journal, progress, executor.name, result, store)
         try:
-            executor.run(tasks, events, store)
+            with drain.listening():
+                executor.run(tasks, events, store)
+                asked = drain.requested()
+            if asked:
+                result.not_started = [t.run_id for t in tasks if t.run_id not in result.ran]
+                if not executor.drains:
+                    say("a gentle stop was asked for, but the %s executor cannot start fewer runs: it ran them all"
+                        % executor.name)
         except BaseException as err:
             events.interrupted(tasks)
             try:
@@ -404,9 +422,9 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
                               % (store.failures_path, err.strerror or err))
     result.wall_time = time.time() - t0
     if todo:
-        journal.write("sweep_end", sweep=sweep.name, outcome=str(OK) if not result.failures else "failures",
-                      ran=len(result.ran), ok=len(result.ok), failed=len(result.failures),
-                      wall_time=result.wall_time)
+        outcome = drain.SWEEP_OUTCOME if result.drained else str(OK) if not result.failures else "failures"
+        journal.write("sweep_end", sweep=sweep.name, outcome=outcome, ran=len(result.ran), ok=len(result.ok),
+                      failed=len(result.failures), not_started=len(result.not_started), wall_time=result.wall_time)
     report(result, store, say, rerun_command)
     return result
 
@@ -415,6 +433,9 @@ def report(result, store, say=print, rerun_command=None):
     """Print the end of a sweep: counts, what failed, how to rerun it."""
     say("sweep done in %.1f s: %d ran (%d ok), %d were already done, %d failed"
         % (result.wall_time, len(result.ran), len(result.ok), len(result.already_done), len(result.failures)))
+    if result.drained:
+        say("stopped gently: the running runs finished, %d were not started; rerun the same command to resume"
+            % len(result.not_started))
     if not result.failures:
         return
     say("failed runs (records in %s, journal %s):" % (store.failures_path, store.journal_path))

@@ -32,6 +32,9 @@ class Executor(object):
     #: whether ``--threads-when-idle`` is honoured (the local executor's
     #: :func:`~orchestrator.executors.local.idle_threads`); the others run every run single-threaded and refuse it
     gives_idle_threads = False
+    #: whether it starts no more runs once :func:`orchestrator.drain.requested` (``kill -USR1``): the local
+    #: executor does; a yade-batch table or a Dask cluster with every run queued goes on
+    drains = False
 
     def __init__(self, jobs=None):
         self.jobs = int(jobs or default_jobs())

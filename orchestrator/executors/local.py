@@ -15,6 +15,7 @@ one, and a run's file would depend on when it ran.
 import concurrent.futures
 import threading
 
+from .. import drain
 from ..runner import kill_group, run_one
 from .base import Executor, find_program
 
@@ -66,6 +67,7 @@ class LocalExecutor(Executor):
 
     name = "local"
     gives_idle_threads = True
+    drains = True
 
     def __init__(self, jobs=None, threads_when_idle=False):
         Executor.__init__(self, jobs)
@@ -116,7 +118,8 @@ class LocalExecutor(Executor):
         pool.shutdown(wait=True)
 
     def _one(self, task, events):
-        if self._stopping:
+        # a queued run starts only now, when a slot frees: after a gentle stop it does not start at all
+        if self._stopping or drain.requested():
             return
         self._start(task)
         try:
