@@ -14,6 +14,7 @@ Imported by the scripts as a sibling (``validation/`` is their
 ``sys.path[0]``); it imports nothing the venv lacks.
 """
 
+import argparse
 import collections
 import os
 import shutil
@@ -461,3 +462,53 @@ def draw_seed_values(arms, x, xlabel, fig_title, colours, measure="max_rotation"
         axes[0, 0].set_ylabel(data.axis_label("%s, seed mean over Γ" % ylabel, "deg"))
         fig.suptitle(fig_title, fontsize=9)
     return fig
+
+
+# ------------------------------------------------------------------------------------------------ the command
+def main(argv, doc, study, design, claims, write_figures, shared_sources):
+    """The claims scripts' command line: the claims (and ``--figures``), ``--runs-for-seeds`` or ``--copy-shared``.
+
+    Parameters
+    ----------
+    argv : list of str or None
+    doc : str
+        The script's docstring (its first line describes the command).
+    study : str
+        The campaign's folder, the default of the positional argument.
+    design : callable
+        () -> the script's :class:`Design`.
+    claims : callable
+        (summary or None, design, why it is missing) -> the text.
+    write_figures : callable
+        (folder, summary, design) -> the paths written.
+    shared_sources : sequence of str
+        The studies ``--copy-shared`` takes runs from when given none.
+    """
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument("study", nargs="?", default=study)
+    parser.add_argument("--runs-for-seeds", help="print the ids still to run of these seeds (e.g. 1,2), every arm")
+    parser.add_argument("--copy-shared", nargs="*", metavar="STUDY",
+                        help="copy in the run files other studies hold (default: %s)"
+                        % ", ".join(os.path.basename(s) for s in shared_sources))
+    parser.add_argument("--figures", metavar="DIR", help="also write the campaign's figures into DIR")
+    args = parser.parse_args(argv)
+    d = design()
+    if args.runs_for_seeds:
+        try:
+            seeds = [int(s) for s in args.runs_for_seeds.split(",")]
+        except ValueError:
+            parser.error("--runs-for-seeds: comma-separated seed numbers, e.g. 1,2 (not %r)" % args.runs_for_seeds)
+        print(",".join(d.part_run_ids(args.study, seeds)))
+        return 0
+    if args.copy_shared is not None:
+        shared = d.shared_runs(args.study, args.copy_shared or shared_sources)
+        for path in copy_shared(args.study, shared):
+            print("copied %s" % rel(path))
+        print("%d shared runs copied" % len(shared))
+        return 0
+    summary, why = load_summary(args.study)
+    sys.stdout.write(claims(summary, d, why))
+    if args.figures:
+        for path in write_figures(args.figures, summary, d):
+            sys.stdout.write("figure: %s\n" % rel(path))
+    return 0

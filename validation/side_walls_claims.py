@@ -50,6 +50,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, REPO)
 
+from arm_claims import toppled as _toppled, upright as _upright  # noqa: E402  (validation/ is sys.path[0])
 from results_schema import parameters as P  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 from sinktilt.analysis import paired  # noqa: E402
@@ -311,18 +312,6 @@ def primary_tests(walled, periodic):
     return [Test("W1 seed means of L, periodic < walled (one-sided exact Mann-Whitney)", w1.pvalue, _mw_detail(w1)),
             Test("W2 upright (L < %g deg) at Gamma %g, periodic more often (one-sided Fisher)"
                  % (UPRIGHT_DEG, CRITERION_GAMMA), w2.pvalue, _fisher_detail(w2, "upright"))]
-
-
-def _upright(lean, threshold=UPRIGHT_DEG):
-    """1 where L is below ``threshold``, 0 where not, NaN where no L."""
-    lean = np.asarray(lean, float)
-    return np.where(np.isfinite(lean), lean < threshold, np.nan)
-
-
-def _toppled(rotation):
-    """1 where R passed :data:`TOPPLE_DEG`, 0 where not, NaN where no run (analysis/regime.py: R > 45)."""
-    rotation = np.asarray(rotation, float)
-    return np.where(np.isfinite(rotation), rotation > TOPPLE_DEG, np.nan)
 
 
 def _logrank(walled, periodic, passage):

@@ -29,7 +29,6 @@ Where hypotheses.md leaves a point open, the script takes a reading and
 says so in a comment "not fixed by the pre-registration".
 """
 
-import argparse
 import math
 import os
 import sys
@@ -258,33 +257,7 @@ def write_figures(out_dir, summary, d):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("study", nargs="?", default=STUDY)
-    parser.add_argument("--runs-for-seeds", help="print the ids still to run of these seeds (e.g. 1,2), every arm")
-    parser.add_argument("--copy-shared", nargs="*", metavar="STUDY",
-                        help="copy in the run files other studies hold (default: run-length, friction-yield)")
-    parser.add_argument("--figures", metavar="DIR", help="also write the campaign's figures into DIR")
-    args = parser.parse_args(argv)
-    d = design()
-    if args.runs_for_seeds:
-        try:
-            seeds = [int(s) for s in args.runs_for_seeds.split(",")]
-        except ValueError:
-            parser.error("--runs-for-seeds: comma-separated seed numbers, e.g. 1,2 (not %r)" % args.runs_for_seeds)
-        print(",".join(d.part_run_ids(args.study, seeds)))
-        return 0
-    if args.copy_shared is not None:
-        shared = d.shared_runs(args.study, args.copy_shared or SHARED_SOURCES)
-        for path in C.copy_shared(args.study, shared):
-            print("copied %s" % C.rel(path))
-        print("%d shared runs copied" % len(shared))
-        return 0
-    summary, why = C.load_summary(args.study)
-    sys.stdout.write(claims(summary, d, why))
-    if args.figures:
-        for path in write_figures(args.figures, summary, d):
-            sys.stdout.write("figure: %s\n" % C.rel(path))
-    return 0
+    return C.main(argv, __doc__, STUDY, design, claims, write_figures, SHARED_SOURCES)
 
 
 if __name__ == "__main__":
