@@ -17,7 +17,7 @@ DEFAULTS = dict(max_rotation=5.0, final_immersion=0.02, final_depth=0.015, tilt_
                 surface_slip_ratio=0.5)
 
 
-def arm_summary(arms, gammas, seeds, duration, values=None, included=None, scalars=None):
+def arm_summary(arms, gammas, seeds, duration, values=None, included=None, scalars=None, design=None):
     """A summary of ``arms`` x intruder x Gamma x seed.
 
     Parameters
@@ -37,6 +37,9 @@ def arm_summary(arms, gammas, seeds, duration, values=None, included=None, scala
         exclusion reason.
     scalars : dict, optional
         Scalar parameter coordinates (e.g. ``{"friction": 0.3}``).
+    design : arm_claims.Design, optional
+        Whose run ids the runs get (``arms`` must then be ``design.arms``), so that
+        the claims find every design run in the summary; else made-up ids.
     """
     shape = (len(arms), len(INTRUDERS), len(gammas), len(seeds))
     dims = ("variant", "intruder", "gamma", "seed")
@@ -50,6 +53,14 @@ def arm_summary(arms, gammas, seeds, duration, values=None, included=None, scala
     data["record_end"] = (dims, np.full(shape, float(duration)))
     data["included"] = (dims, inc)
     ids = np.array(["%016x" % (i + 1) for i in range(int(np.prod(shape)))], dtype=object).reshape(shape)
+    if design is not None:
+        for k, where in enumerate(arms):
+            mine = set(design.arm_run_ids(where))
+            for r in design.records:
+                p = r.params
+                if r.run_id in mine and p["intruder"] in INTRUDERS:
+                    ids[k, INTRUDERS.index(p["intruder"]), list(gammas).index(p["gamma"]),
+                        list(seeds).index(p["seed"])] = r.run_id
     data["run_id"] = (dims, ids)
     data["status"] = (dims, np.where(inc == 1, "ok", "failed").astype(object))
     data["exclusion_reason"] = (dims, np.where(inc == 1, "", "the run failed").astype(object))

@@ -53,7 +53,7 @@ def _rotations(noring_by_arm, ring_by_arm=(60.0,) * 4, spread=3.0, seed=1):
 
 
 def _summary(d, included=None, **values):
-    return arm_summary(d.arms, d.gammas, d.seeds, d.duration, values=values, included=included)
+    return arm_summary(d.arms, d.gammas, d.seeds, d.duration, values=values, included=included, design=d)
 
 
 def _line(text, start):
@@ -109,11 +109,16 @@ def test_a_part_is_every_arm_of_its_seeds(F, d, tmp_path, capsys):
 
 def test_the_control_shares_run_lengths_runs(F, d, tmp_path):
     """hypotheses.md: at T = 10 s the control's seeds 1-9 are run-length's own runs (the same ids)."""
-    shared = d.shared_runs(str(tmp_path), F.SHARED_SOURCES)
+    shared = d.shared_runs(str(tmp_path), [os.path.join(VALIDATION, "run-length")])
     control = [r.run_id for r in d.records if r.params["intruder_friction"] == -1.0 and r.params["seed"] <= 9]
     assert len(shared) == 36
     assert set(run_id for run_id, _ in shared) == set(control)
-    assert set(source for _, source in shared) == {os.path.join(VALIDATION, "run-length")}
+    # the first source that holds a run gives it: a study built here, then run-length
+    first = tmp_path / "first"
+    os.makedirs(first / "runs")
+    (first / "runs" / (control[0] + ".h5")).write_bytes(b"")
+    sources = dict(d.shared_runs(str(tmp_path), [str(first), os.path.join(VALIDATION, "run-length")]))
+    assert sources[control[0]] == str(first) and sources[control[1]] == os.path.join(VALIDATION, "run-length")
 
 
 def test_copy_shared_copies_a_run_another_study_holds(F, d, tmp_path, capsys):
@@ -191,11 +196,12 @@ def test_a_run_left_out_makes_its_seed_incomplete_and_the_claims_interim(F, d):
     included[HIGH, RING, 0, 10] = 0  # mu_i 0.5's Ring at Gamma 0.5, seed 11
     summary = _summary(d, included=included, max_rotation=_rotations([20.0, 10.0, 35.0, 20.0]))
     text = F.claims(summary, d)
-    assert "INTERIM: complete seeds below the design's 11: mu_i 0.5 10;" in text
+    assert "INTERIM: design runs without a final outcome yet (not run, not analysed, or to be rerun): mu_i 0.5 1;" \
+        in text
     assert "mu_i 0.5 (friction = 0.3, intruder_friction = 0.5): 10 complete seeds of 11" in text
     run_id = summary["run_id"].values[HIGH, RING, 0, 10]
     assert "  mu_i 0.5 Ring Gamma 0.5 seed 11 (%s): the run failed" % run_id in text
-    assert _line(text, "F1: a more frictional").endswith("INTERIM (descriptive; confirmatory on all 11 seeds only)")
+    assert _line(text, "F1: a more frictional").endswith("INTERIM (descriptive; confirmatory once all 11 seeds have run)")
     # the No-ring's seed 11 is out too: the unit is the seed's bed, all four of its runs
     assert _detail(text, "F1: a more frictional").strip().startswith("10 seeds paired")
     assert "INTERIM (nothing is decided" in _line(text, "what the result decides")
@@ -205,7 +211,8 @@ def test_a_run_left_out_makes_its_seed_incomplete_and_the_claims_interim(F, d):
 def test_the_empty_campaign_prints_without_a_traceback(F, tmp_path, capsys):
     assert F.main([str(tmp_path / "friction-yield")]) == 0
     out = capsys.readouterr().out
-    assert "does not exist yet" in out and "INTERIM: complete seeds below the design's 11: control 0" in out
+    assert "does not exist yet" in out and "INTERIM: design runs without a final outcome yet" in out
+    assert "control 44, mu_i 0.1 44, mu_i 0.5 44, bed 0.5 44" in out
     assert "INTERIM (nothing is decided" in out
 
 
@@ -233,7 +240,8 @@ def test_f6_finds_a_bed_that_holds_the_body_higher_in_mm(F, d):
         assert _line(text, label + ":").endswith(": supported")
         shift = float(re.search(r"Hodges-Lehmann shift ([+-][0-9.]+) mm", _detail(text, label + ":")).group(1))
         assert -11.0 < shift < -9.0
-    assert "refuted by the pre-registered rule" in _line(text, "F5n:")
+    # F5 has no pre-registered refutation rule: not shown, not refuted
+    assert "not shown (Holm p >= 0.05" in _line(text, "F5n:")
 
 
 def test_f7_is_refuted_whatever_the_p_when_the_pairs_favour_mu_i_0_5(F, d):
@@ -305,3 +313,19 @@ def test_the_figures_are_written_and_say_interim_while_interim(F, d, tmp_path):
     paths = F.write_figures(str(tmp_path / "whole"), _summary(d, max_rotation=r, tilt_passage_time=tilt), d)
     for path in paths:
         assert Image.open(path).text["Title"].startswith("friction-yield: ")
+
+
+def test_a_bed_that_turns_the_no_ring_more_refutes_f2(F, d):
+    # the stronger bed's No-ring turns further: F2's one-sided "less" must not find it
+    text = F.claims(_summary(d, max_rotation=_rotations([20.0, 20.0, 20.0, 35.0])), d)
+    assert _p(_line(text, "F2: a bed of higher friction")) > 0.9
+    assert "refuted by the pre-registered rule" in _line(text, "F2: a bed of higher friction")
+
+
+def test_the_families_have_their_pre_registered_sizes(F, d):
+    text = F.claims(_summary(d, max_rotation=_rotations([20.0, 10.0, 35.0, 20.0])), d)
+    assert "family A (Holm over 2)" in text and "family C (Holm over 7)" in text
+    assert "family B, the issue's one Gamma (0.75) and the other (Holm over 4)" in text
+    family_c = text[text.index("family C (Holm over 7)"):text.index("the secondary tests (secondary")]
+    for label in ("F3:", "F4:", "F5n:", "F5r:", "F6n:", "F6r:", "F7:"):
+        assert "\n  %s" % label in family_c, label

@@ -67,10 +67,11 @@ def test_the_d10_arm_shares_run_lengths_runs(S, tmp_path):
     ids = set(run_id for run_id, _ in shared)
     d10 = [r for r in d.records if r.params["grain_diameter"] == 0.004 and r.params["seed"] <= 9]
     assert ids == set(r.run_id for r in d10)
-    # copied, the part to run lists them no more; the copies are whole (run-length's archive keeps no
-    # parameter files: the run files alone)
+    # copied, the part to run lists them no more; the copies are whole (the run file, and its parameter file
+    # where the source keeps one: an archive's are not committed)
     written = S.C.copy_shared(str(tmp_path), shared[:2])
-    assert len(written) == 2 and not any(p.endswith(".part") for p in os.listdir(tmp_path / "runs"))
+    assert [p for p in written if p.endswith(".h5")] == [str(tmp_path / "runs" / (i + ".h5")) for i, _ in shared[:2]]
+    assert not any(p.endswith(".part") for p in os.listdir(tmp_path / "runs"))
     for run_id, source in shared[:2]:
         assert (tmp_path / "runs" / (run_id + ".h5")).read_bytes() == \
             open(os.path.join(source, "runs", run_id + ".h5"), "rb").read()
@@ -79,7 +80,7 @@ def test_the_d10_arm_shares_run_lengths_runs(S, tmp_path):
 
 def test_a_strong_fall_with_d_over_d_supports_d1_and_meets_the_criterion(fast):
     d = fast.design()
-    summary = arm_summary(d.arms, d.gammas, d.seeds, 10.0, values=dict(max_rotation=_rotations([30.0, 18.0, 4.0])))
+    summary = arm_summary(d.arms, d.gammas, d.seeds, 10.0, design=d, values=dict(max_rotation=_rotations([30.0, 18.0, 4.0])))
     text = fast.claims(summary, d)
     assert "INTERIM" not in text
     assert _line(text, "D1 the No-ring's R falls").endswith(": supported")
@@ -94,7 +95,7 @@ def test_a_strong_fall_with_d_over_d_supports_d1_and_meets_the_criterion(fast):
 
 def test_no_fall_refutes_d1(fast):
     d = fast.design()
-    summary = arm_summary(d.arms, d.gammas, d.seeds, 10.0, values=dict(max_rotation=_rotations([25.0, 25.0, 25.0],
+    summary = arm_summary(d.arms, d.gammas, d.seeds, 10.0, design=d, values=dict(max_rotation=_rotations([25.0, 25.0, 25.0],
                                                                                               seed=4)))
     text = fast.claims(summary, d)
     assert "refuted by the pre-registered rule" in _line(text, "D1 the No-ring's R falls")
@@ -105,10 +106,11 @@ def test_a_missing_run_makes_its_seed_incomplete_and_the_claims_interim(fast):
     d = fast.design()
     included = np.ones((3, 2, 2, 10), int)
     included[2, 1, 0, 9] = 0  # D/d 20's Ring at Gamma 0.5, seed 10
-    summary = arm_summary(d.arms, d.gammas, d.seeds, 10.0, values=dict(max_rotation=_rotations([30.0, 18.0, 4.0])),
+    summary = arm_summary(d.arms, d.gammas, d.seeds, 10.0, design=d, values=dict(max_rotation=_rotations([30.0, 18.0, 4.0])),
                           included=included)
     text = fast.claims(summary, d)
-    assert "INTERIM: complete seeds below the design's 10: D/d = 20 9" in text
+    assert "INTERIM: design runs without a final outcome yet (not run, not analysed, or to be rerun): D/d = 20 1;" \
+        in text
     assert "D/d = 20 (grain_diameter = 0.002): 9 complete seeds of 10" in text
     assert "D/d = 20 Ring Gamma 0.5 seed 10" in text and "the run failed" in text
     assert "INTERIM (descriptive" in _line(text, "D1 the No-ring's R falls")
@@ -121,7 +123,7 @@ def test_d5_is_refuted_when_the_no_ring_topples_more(fast):
     r = _rotations([30.0, 18.0, 4.0])
     r[2, 0] = 60.0  # at D/d = 20 the No-ring topples everywhere
     r[2, 1] = 20.0  # and the Ring never
-    text = fast.claims(arm_summary(d.arms, d.gammas, d.seeds, 10.0, values=dict(max_rotation=r)), d)
+    text = fast.claims(arm_summary(d.arms, d.gammas, d.seeds, 10.0, design=d, values=dict(max_rotation=r)), d)
     assert _line(text, "D5 the Ring topples").endswith("refuted (the discordant pairs favour the No-ring)")
 
 
@@ -131,7 +133,7 @@ def test_the_figures_are_written_and_say_interim(fast, tmp_path):
     included = np.ones((3, 2, 2, 10), int)
     included[0, 0, 0, 0] = 0
     passage = np.where(_rotations([30.0, 18.0, 4.0]) > 10.0, 2.0, np.nan)
-    summary = arm_summary(d.arms, d.gammas, d.seeds, 10.0, included=included,
+    summary = arm_summary(d.arms, d.gammas, d.seeds, 10.0, design=d, included=included,
                           values=dict(max_rotation=_rotations([30.0, 18.0, 4.0]), tilt_passage_time=passage))
     paths = fast.write_figures(str(tmp_path), summary, d)
     assert [os.path.basename(p) for p in paths] == ["fig_size_ratio_survival.png", "fig_size_ratio_rotation.png"]
@@ -169,3 +171,57 @@ def test_the_d10_arm_is_friction_yields_control_by_run_id(S):
     control = set(r.run_id for r in friction if r.params["friction"] == 0.3 and r.params["intruder_friction"] == -1.0
                   and r.params["seed"] <= 10)
     assert len(d10) == 40 and d10 == control
+
+
+def test_the_permutations_are_the_pre_registered_ones(S):
+    """hypotheses.md: the trend test's p from 100 000 resamples with rng = 26 (the tests use fewer, `fast`)."""
+    assert S.PERMUTATIONS == dict(n_resamples=100000, rng=26)
+
+
+def test_the_families_have_their_pre_registered_sizes(fast):
+    d = fast.design()
+    text = fast.claims(arm_summary(d.arms, d.gammas, d.seeds, 10.0, design=d,
+                                   values=dict(max_rotation=_rotations([30.0, 18.0, 4.0]))), d)
+    assert "family A (Holm over 2)" in text and "family B (Holm over 6)" in text
+    for name in ("D1 at Gamma 0.5 alone", "D1 at Gamma 0.75 alone", "D3 ", "D4n ", "D4r ", "D5 "):
+        start = text.index("family B (Holm over 6)")
+        assert name in text[start:text.index("secondary (secondary")], name
+
+
+def test_a_rise_with_d_over_d_refutes_d1_and_a_reversed_foundation_refutes_d2(fast):
+    d = fast.design()
+    r = _rotations([5.0, 18.0, 30.0])  # the No-ring turns more on finer beds: the other way
+    r[2, 1] = r[2, 0] - 20.0  # and at D/d = 20 the Ring turns less than the No-ring
+    text = fast.claims(arm_summary(d.arms, d.gammas, d.seeds, 10.0, design=d, values=dict(max_rotation=r)), d)
+    assert "refuted by the pre-registered rule" in _line(text, "D1 the No-ring's R falls")
+    assert "refuted by the pre-registered rule" in _line(text, "D2 the Ring turns further")
+    # the secondary Mann-Whitney keeps its direction: D/d 20 < 10 is not shown when 20 turns more
+    assert float(_line(text, "No-ring R, D/d = 20 < D/d = 10").split("p = ")[1].split()[0]) > 0.9
+
+
+def test_d5_is_supported_when_the_ring_topples_more(fast):
+    d = fast.design()
+    r = _rotations([30.0, 18.0, 4.0], ring=60.0)
+    text = fast.claims(arm_summary(d.arms, d.gammas, d.seeds, 10.0, design=d, values=dict(max_rotation=r)), d)
+    assert _line(text, "D5 the Ring topples").endswith(": supported")
+    # D3 has no pre-registered refutation rule: without an effect it is not shown, not refuted
+    assert "not shown (Holm p >= 0.05" in _line(text, "D3 D/d changes the Ring's R")
+
+
+def test_a_run_the_watchdog_stopped_is_final_and_its_seed_does_not_count(fast):
+    """hypotheses.md: such a run is a result of the model, not rerun; its seed then does not count in the arm."""
+    d = fast.design()
+    included = np.ones((3, 2, 2, 10), int)
+    included[1, 0, 1, 4] = 0  # D/d = 14's No-ring at Gamma 0.75, seed 5
+    summary = arm_summary(d.arms, d.gammas, d.seeds, 10.0, design=d, included=included,
+                          values=dict(max_rotation=_rotations([30.0, 18.0, 4.0])))
+    run_id = str(summary["run_id"].values[1, 0, 1, 4])
+    stopped = {run_id: "exit status 4 (the run diverged and its watchdog stopped it): a wall was reached"}
+    text = fast.claims(summary, d, stopped=stopped)
+    assert "INTERIM" not in text
+    assert _line(text, "D1 the No-ring's R falls").endswith(": supported")
+    assert "D/d = 14 (grain_diameter = 0.00285714): 9 complete seeds of 10" in text
+    assert "the watchdog stopped it, not rerun, its seed does not count in the arm: exit status 4" in text
+    assert run_id not in fast.design().part_run_ids("/nonexistent", [5], stopped=stopped)
+    # the same run failed for another reason: it is rerun, and the claims wait for it
+    assert "INTERIM: design runs without a final outcome yet" in fast.claims(summary, d)

@@ -99,16 +99,30 @@ class Design(object):
             raise ValueError("%s: the runs have %d durations; the design has one T" % (sweep_path, len(durations)))
         self.duration = durations.pop()
 
+    def params_of(self, run_id):
+        """The parameters of the design's run ``run_id``."""
+        return next(r.params for r in self.records if r.run_id == run_id)
+
+    def arm_run_ids(self, where):
+        """The ids of the design's runs of the arm ``where`` (every intruder, Gamma and seed)."""
+        return [r.run_id for r in self.records
+                if all(np.isclose(float(r.params[k]), float(v), rtol=1e-9, atol=0.0) for k, v in where.items())]
+
     def arm(self, summary, name, where):
         """The :class:`sinktilt.analysis.arms.Arm` of ``where`` in ``summary`` on this design's axes."""
         return Arm(summary, name, where, self.gammas, self.seeds, INTRUDERS)
 
-    def part_run_ids(self, study, seeds, intruders=INTRUDERS):
-        """Ids of the sweep's runs of ``seeds`` (every arm) without a run file in ``study``."""
+    def part_run_ids(self, study, seeds, intruders=INTRUDERS, stopped=()):
+        """Ids of the sweep's runs of ``seeds`` (every arm) without a run file in ``study``.
+
+        The runs in ``stopped`` (:func:`watchdog_stops`) are left out: a run
+        the model's watchdog stopped is a result of the model and is not
+        rerun (both pre-registrations).
+        """
         folder = Study(study)
         return [r.run_id for r in self.records
                 if r.params["seed"] in seeds and r.params["intruder"] in intruders
-                and not os.path.exists(folder.run_file(r.run_id))]
+                and not os.path.exists(folder.run_file(r.run_id)) and r.run_id not in stopped]
 
     def shared_runs(self, study, sources):
         """(run_id, source folder) of the sweep's runs missing from ``study`` whose run file another study holds.
@@ -153,6 +167,49 @@ def copy_shared(study, shared):
     return written
 
 
+def watchdog_stops(folders):
+    """{run_id: the journal's message} of the runs whose last end, in any of ``folders``, is the watchdog's.
+
+    The watchdog's exit status (:data:`results_schema.exit_status.EXIT_DIVERGED`:
+    a diverging step, or a smooth intruder reaching a wall) is a result of
+    the model: such a run is not rerun, and its seed does not count in its
+    arm.  A shared run is journalled only where it ran, so the campaigns it
+    was copied from are read too.
+    """
+    from orchestrator.journal import last_ends, read_journal
+    from results_schema.exit_status import EXIT_DIVERGED
+    out = {}
+    for folder in folders:
+        for run_id, end in last_ends(read_journal(Study(folder).journal_path)).items():
+            if end.get("exit_status") == EXIT_DIVERGED:
+                out.setdefault(run_id, "%s (journalled in %s)" % (end.get("message", ""), rel(folder)))
+    return out
+
+
+def interim_reasons(arms, design, stopped):
+    """Why the tests are INTERIM (a list of phrases; empty when every design run has a final outcome).
+
+    A run's outcome is final when it is analysed, or when the watchdog
+    stopped it (``stopped``, :func:`watchdog_stops`).  Not fixed by the
+    pre-registrations, which say both "confirmatory only on all N seeds" and
+    that a watchdog-stopped run's seed does not count in its arm: read
+    together, the tests are confirmatory once every design run has run to a
+    final outcome, on the seeds that count then, whose number is printed.
+    A failed run, a timeout or a run not yet analysed keeps them INTERIM,
+    since it is rerun.
+    """
+    pending = []
+    for arm in arms:
+        analysed = arm.analysed_ids()
+        left = [i for i in design.arm_run_ids(arm.where) if i not in analysed and i not in stopped]
+        if left:
+            pending.append("%s %d" % (arm.name, len(left)))
+    if not pending:
+        return []
+    return ["design runs without a final outcome yet (not run, not analysed, or to be rerun): %s"
+            % ", ".join(pending)]
+
+
 def load_summary(folder):
     """(summary.nc or None, why not): a campaign not yet run or analysed is no error for the claims."""
     import xarray as xr
@@ -191,16 +248,26 @@ def secondary_lines(title, tests):
     return lines
 
 
-def verdict(q, interim, seeds):
-    """A primary test's verdict from its Holm p: INTERIM while ``interim``, else supported or refuted."""
+def verdict(q, interim, seeds, refutable=True):
+    """A test's verdict from its Holm p: INTERIM while ``interim``, else supported, refuted or not shown.
+
+    ``refutable``: the pre-registration states a refutation rule for the
+    test (Holm p >= 0.05); for one without (D3, D4, F3-F6) a Holm p >= 0.05
+    is "not shown", not "refuted".
+    """
     if interim:
-        return "INTERIM (descriptive; confirmatory on all %d seeds only)" % seeds
-    return "supported" if q < ALPHA else "refuted by the pre-registered rule (Holm p >= %g)" % ALPHA
+        return "INTERIM (descriptive; confirmatory once all %d seeds have run)" % seeds
+    if q < ALPHA:
+        return "supported"
+    if refutable:
+        return "refuted by the pre-registered rule (Holm p >= %g)" % ALPHA
+    return "not shown (Holm p >= %g; the pre-registration states no refutation rule for it)" % ALPHA
 
 
 def wilcoxon_detail(res, unit="deg"):
-    return "%d seeds paired, median difference %s %s, Hodges-Lehmann %s %s" % (
-        res.n, f(res.median, "%+.1f"), unit, f(res.hodges_lehmann, "%+.1f"), unit)
+    used = "" if res.nonzero == res.n else " (%d with a nonzero difference, which the test ranks)" % res.nonzero
+    return "%d seeds paired%s, median difference %s %s, Hodges-Lehmann %s %s" % (
+        res.n, used, f(res.median, "%+.1f"), unit, f(res.hodges_lehmann, "%+.1f"), unit)
 
 
 def mann_whitney_detail(res, first, second, unit="deg", fmt="%+.1f"):
@@ -269,13 +336,29 @@ def count_lines(arms, gammas):
     return lines
 
 
-def not_analysed_lines(arms):
-    """The runs of each arm present but left out by the analysis, with the reason, as text lines."""
+def not_analysed_lines(arms, design=None, stopped=None):
+    """The arm's design runs that the analysis left out, each with its reason, as text lines.
+
+    A run the watchdog stopped (``stopped``) is given with the journal's
+    message (the summary says only "failed"); the others with the
+    summary's exclusion reason.
+    """
+    stopped = stopped or {}
     lines = []
     for arm in arms:
         for intruder, gamma, seed, run_id, why in arm.not_analysed():
+            if run_id in stopped:
+                continue
             lines.append("  %s %s Gamma %g seed %d (%s): %s" % (arm.name, INTRUDER_NAMES[intruder], gamma, seed,
                                                                 run_id, why))
+        if design is not None:
+            for run_id in design.arm_run_ids(arm.where):
+                if run_id in stopped:
+                    params = design.params_of(run_id)
+                    lines.append("  %s %s Gamma %g seed %d (%s): the watchdog stopped it, not rerun, its seed does "
+                                 "not count in the arm: %s" % (arm.name, INTRUDER_NAMES[params["intruder"]],
+                                                                params["gamma"], params["seed"], run_id,
+                                                                stopped[run_id]))
     return ["runs left out by the analysis:"] + (lines or ["  none"])
 
 
@@ -306,20 +389,23 @@ def criterion_line(arm, seeds_needed, design_seeds, gammas):
 
     Met when at least ``seeds_needed`` of the ``design_seeds`` are upright
     at every Gamma; refuted when ``design_seeds - seeds_needed + 1`` or more
-    pass 10 deg at any Gamma (the analysed runs count, complete seed or
-    not: a seed past 10 deg is past it whatever its other runs).
+    pass 10 deg at any Gamma.  The seeds that count in the arm only (not
+    fixed by the pre-registrations, which say "in at least 9 of 10 seeds":
+    the unit is the seed whose runs in the arm are all analysed, as in every
+    test).
     """
-    r = arm.runs("max_rotation", "noring")
-    past = [int(np.sum(r[j][np.isfinite(r[j])] >= TILT_DEG)) for j in range(len(gammas))]
-    up = [int(np.sum(r[j][np.isfinite(r[j])] < TILT_DEG)) for j in range(len(gammas))]
+    r = arm.runs("max_rotation", "noring")[:, arm.complete]
+    past = [int(np.sum(r[j] >= TILT_DEG)) for j in range(len(gammas))]
+    up = [int(np.sum(r[j] < TILT_DEG)) for j in range(len(gammas))]
     if max(past) >= design_seeds - seeds_needed + 1:
         state = "refuted"
     elif min(up) >= seeds_needed:
         state = "met"
     else:
         state = "open (too few seeds yet)"
-    return "  %-16s No-ring upright %s, past 10 deg %s (at Gamma %s): %s" % (
-        arm.name, "/".join(map(str, up)), "/".join(map(str, past)), "/".join("%g" % g for g in gammas), state)
+    return "  %-16s No-ring upright %s, past 10 deg %s (at Gamma %s; %d seeds that count): %s" % (
+        arm.name, "/".join(map(str, up)), "/".join(map(str, past)), "/".join("%g" % g for g in gammas),
+        int(arm.complete.sum()), state)
 
 
 # ------------------------------------------------------------------------------------------------ survival
@@ -478,9 +564,9 @@ def main(argv, doc, study, design, claims, write_figures, shared_sources):
     design : callable
         () -> the script's :class:`Design`.
     claims : callable
-        (summary or None, design, why it is missing) -> the text.
+        (summary or None, design, why it is missing, watchdog stops) -> the text.
     write_figures : callable
-        (folder, summary, design) -> the paths written.
+        (folder, summary, design, watchdog stops) -> the paths written.
     shared_sources : sequence of str
         The studies ``--copy-shared`` takes runs from when given none.
     """
@@ -493,12 +579,18 @@ def main(argv, doc, study, design, claims, write_figures, shared_sources):
     parser.add_argument("--figures", metavar="DIR", help="also write the campaign's figures into DIR")
     args = parser.parse_args(argv)
     d = design()
+    stopped = watchdog_stops([args.study] + list(shared_sources))
     if args.runs_for_seeds:
         try:
             seeds = [int(s) for s in args.runs_for_seeds.split(",")]
         except ValueError:
             parser.error("--runs-for-seeds: comma-separated seed numbers, e.g. 1,2 (not %r)" % args.runs_for_seeds)
-        print(",".join(d.part_run_ids(args.study, seeds)))
+        ids = d.part_run_ids(args.study, seeds, stopped=stopped)
+        left = [i for i in stopped if i in set(r.run_id for r in d.records if r.params["seed"] in seeds)]
+        if left:
+            sys.stderr.write("left out: %d runs the watchdog stopped (not rerun, as pre-registered): %s\n"
+                             % (len(left), ", ".join(left)))
+        print(",".join(ids))
         return 0
     if args.copy_shared is not None:
         shared = d.shared_runs(args.study, args.copy_shared or shared_sources)
@@ -507,8 +599,8 @@ def main(argv, doc, study, design, claims, write_figures, shared_sources):
         print("%d shared runs copied" % len(shared))
         return 0
     summary, why = load_summary(args.study)
-    sys.stdout.write(claims(summary, d, why))
+    sys.stdout.write(claims(summary, d, why, stopped))
     if args.figures:
-        for path in write_figures(args.figures, summary, d):
+        for path in write_figures(args.figures, summary, d, stopped):
             sys.stdout.write("figure: %s\n" % rel(path))
     return 0

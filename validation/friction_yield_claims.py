@@ -98,12 +98,6 @@ def build_arms(summary, d):
     return [d.arm(summary, name, where[name]) for _, name in ARM_NAMES]
 
 
-def interim_reasons(arms):
-    """Why the tests are INTERIM (a list of phrases; empty when every arm has all its seeds)."""
-    short = ["%s %d" % (a.name, a.complete.sum()) for a in arms if a.complete.sum() < DESIGN_SEEDS]
-    return ["complete seeds below the design's %d: %s" % (DESIGN_SEEDS, ", ".join(short))] if short else []
-
-
 def _mm(values):
     return 1e3 * np.asarray(values, float)
 
@@ -246,8 +240,12 @@ def f7(low, high):
     return Test(name, res.pvalue, detail)
 
 
+#: the tests hypotheses.md gives a refutation rule (family B's by reference to F1 and F2); F3-F6 have none
+REFUTABLE = ("F1", "F2", "F7")
+
+
 def _verdict(test, q, interim):
-    text = C.verdict(q, interim, DESIGN_SEEDS)
+    text = C.verdict(q, interim, DESIGN_SEEDS, refutable=test.name.startswith(REFUTABLE))
     if interim:
         return text
     if NOT_TESTABLE in test.detail:
@@ -355,7 +353,7 @@ def decision(arms, q_f1, q_f2, criterion_low, interim):
     return lines
 
 
-def claims(summary, d, why_missing=""):
+def claims(summary, d, why_missing="", stopped=None):
     """Every number of the pre-registration as text.
 
     Parameters
@@ -366,13 +364,15 @@ def claims(summary, d, why_missing=""):
         From :func:`design`.
     why_missing : str
         Why there is no summary (from :func:`arm_claims.load_summary`).
+    stopped : dict, optional
+        The runs the watchdog stopped (:func:`arm_claims.watchdog_stops`).
 
     Returns
     -------
     str
     """
     arms = build_arms(summary, d)
-    why = interim_reasons(arms)
+    why = C.interim_reasons(arms, d, stopped or {})
     interim = bool(why)
     verdicts = lambda t, q: _verdict(t, q, interim)  # noqa: E731
     lines = ["friction-yield (issue 26, test 5): hypotheses.md's numbers, T = %g s, Gamma %s"
@@ -382,7 +382,7 @@ def claims(summary, d, why_missing=""):
     if interim:
         lines.append("INTERIM: %s; every test below is descriptive" % "; ".join(why))
     lines += C.arm_lines(arms, len(d.seeds))
-    lines += C.not_analysed_lines(arms)
+    lines += C.not_analysed_lines(arms, d, stopped)
     text, adjusted_a = C.holm_lines("family A", family_a(arms), verdicts)
     lines += text
     text, _ = C.holm_lines("family B, the issue's one Gamma (%g) and the other" % ISSUE_GAMMA,
@@ -405,10 +405,10 @@ def claims(summary, d, why_missing=""):
 
 
 # ------------------------------------------------------------------------------------------------ figures
-def write_figures(out_dir, summary, d):
+def write_figures(out_dir, summary, d, stopped=None):
     """The two figures of the campaign into ``out_dir``; the paths written."""
     arms = build_arms(summary, d)
-    why = interim_reasons(arms)
+    why = C.interim_reasons(arms, d, stopped or {})
     os.makedirs(out_dir, exist_ok=True)
     survival = C.title("friction-yield: time to tilt and to topple per arm, Kaplan-Meier over the complete seeds' "
                        "runs (both Γ), censored at T = %g s" % d.duration, why)

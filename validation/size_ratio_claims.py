@@ -45,7 +45,8 @@ from sinktilt.analysis import paired  # noqa: E402
 SWEEP = os.path.join(HERE, "size-ratio.toml")
 STUDY = os.path.join(HERE, "size-ratio")
 #: where the shared runs come from (hypotheses.md, "Shared runs")
-SHARED_SOURCES = (os.path.join(HERE, "run-length"), os.path.join(HERE, "friction-yield"))
+RUN_LENGTH = os.path.join(HERE, "run-length")
+SHARED_SOURCES = (RUN_LENGTH, os.path.join(HERE, "friction-yield"))
 #: the parameter that tells the arms apart
 ARM_PARAMETERS = ("grain_diameter",)
 #: the pre-registered design: 10 seeds per arm
@@ -72,12 +73,6 @@ def build_arms(summary, d):
     """The arms as :class:`sinktilt.analysis.arms.Arm` s, named "D/d = N", in the order of D/d."""
     order = np.argsort(d.ratios)
     return [d.arm(summary, "D/d = %d" % d.ratios[k], d.arms[k]) for k in order]
-
-
-def interim_reasons(arms):
-    """Why the tests are INTERIM (a list of phrases; empty when every arm has all its seeds)."""
-    short = ["%s %d" % (a.name, a.complete.sum()) for a in arms if a.complete.sum() < DESIGN_SEEDS]
-    return ["complete seeds below the design's %d: %s" % (DESIGN_SEEDS, ", ".join(short))] if short else []
 
 
 def _trend(arms, values, alternative, name):
@@ -169,6 +164,8 @@ def secondary(arms, gammas, duration):
                          "(two-sided trend)" % gamma)
         tests.append(Test(test.name, test.pvalue, test.detail + "; medians %s" % ", ".join(
             f(np.nanmedian(v) if np.isfinite(v).any() else np.nan, "%.2f") for v in values)))
+    # D/d 20 against 10, both Gamma pooled, two-sided, every analysed run (not fixed by the pre-registration,
+    # which says "Fisher's exact test on runs, D/d 20 against 10": these count runs, as the counts do)
     for intruder in C.INTRUDERS:
         for what, outcome in (("upright", C.upright), ("toppled", C.toppled)):
             first = outcome(arms[-1].runs("max_rotation", intruder))
@@ -187,6 +184,15 @@ def secondary(arms, gammas, duration):
     return tests
 
 
+def run_length_line(d, run_length=RUN_LENGTH):
+    """hypotheses.md: at T = 10 s the D/d = 10 arm's seeds 1-9 are run-length's runs, and their numbers are its."""
+    coarse = d.arms[int(np.argmin(d.ratios))]
+    ids = [r.run_id for r in d.records if r.run_id in set(d.arm_run_ids(coarse)) and r.params["seed"] <= 9]
+    held = [i for i in ids if os.path.exists(os.path.join(run_length, "runs", i + ".h5"))]
+    return ("shared: %d of the D/d = 10 arm's %d runs of seeds 1-9 are run-length's own (the same run ids in %s), "
+            "so their numbers are run-length's" % (len(held), len(ids), C.rel(run_length)))
+
+
 def decision(q_d1, criterion_finest, interim):
     """What the result decides (hypotheses.md), as one line."""
     if interim:
@@ -202,10 +208,10 @@ def decision(q_d1, criterion_finest, interim):
             "looked for (10 deg on the No-ring's seed value, at power 0.8), at this contact time")
 
 
-def claims(summary, d, why_missing=""):
+def claims(summary, d, why_missing="", stopped=None):
     """Every number of the pre-registration as text."""
     arms = build_arms(summary, d)
-    why = interim_reasons(arms)
+    why = C.interim_reasons(arms, d, stopped or {})
     interim = bool(why)
     lines = ["size-ratio (issue 26, test 4): hypotheses.md's numbers, T = %g s, Gamma %s"
              % (d.duration, ", ".join("%g" % g for g in d.gammas))]
@@ -214,7 +220,7 @@ def claims(summary, d, why_missing=""):
     if interim:
         lines.append("INTERIM: %s; every test below is descriptive" % "; ".join(why))
     lines += C.arm_lines(arms, len(d.seeds))
-    lines += C.not_analysed_lines(arms)
+    lines += C.not_analysed_lines(arms, d, stopped)
     tests = family_a(arms)
     text, adjusted_a = C.holm_lines("family A", tests, lambda t, q: _verdict(t, q, interim))
     lines += text + d1_estimates(arms, d.ratios)
@@ -222,6 +228,7 @@ def claims(summary, d, why_missing=""):
     lines += text
     lines += C.secondary_lines("secondary", secondary(arms, d.gammas, d.duration))
     lines += C.count_lines(arms, d.gammas)
+    lines.append(run_length_line(d))
     lines.append("the experiment's picture: the No-ring upright (R < 10 deg) in at least %d of %d seeds at each "
                  "Gamma" % (CRITERION_UPRIGHT, DESIGN_SEEDS))
     states = []
@@ -233,17 +240,21 @@ def claims(summary, d, why_missing=""):
     return "\n".join(lines) + "\n"
 
 
+#: the tests hypotheses.md gives a refutation rule (D1 per Gamma "as D1"); D3 and D4 have none
+REFUTABLE = ("D1", "D2", "D5")
+
+
 def _verdict(test, q, interim):
-    text = C.verdict(q, interim, DESIGN_SEEDS)
+    text = C.verdict(q, interim, DESIGN_SEEDS, refutable=test.name.startswith(REFUTABLE))
     if not interim and "refuted whatever the p" in test.detail:
         return "refuted (the discordant pairs favour the No-ring)"
     return text
 
 
-def write_figures(out_dir, summary, d):
+def write_figures(out_dir, summary, d, stopped=None):
     """The two figures of the campaign into ``out_dir``; the paths written."""
     arms = build_arms(summary, d)
-    why = interim_reasons(arms)
+    why = C.interim_reasons(arms, d, stopped or {})
     os.makedirs(out_dir, exist_ok=True)
     survival = C.title("size-ratio: time to tilt and to topple per D/d, Kaplan-Meier over the complete seeds' runs "
                        "(both Γ), censored at T = %g s" % d.duration, why)

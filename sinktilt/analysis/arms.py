@@ -154,6 +154,12 @@ class Arm(object):
         """The complete seeds' values at one Gamma (NaN for the others), in the design's seed order."""
         return np.where(self.complete, np.asarray(values, float)[self.gammas.index(gamma)], np.nan)
 
+    def analysed_ids(self):
+        """The run ids of the arm's analysed runs (every intruder)."""
+        return set(str(i) for intruder in self.intruders
+                   for i, inc in zip(self.texts("run_id", intruder).ravel(), self.included(intruder).ravel())
+                   if i and inc == 1)
+
     def not_analysed(self):
         """The arm's runs present in the summary but not analysed: (intruder, gamma, seed, run_id, why) tuples."""
         out = []

@@ -40,6 +40,9 @@ class WilcoxonResult(object):
     ----------
     n : int
         Seeds with both values finite.
+    nonzero : int
+        Of them, those with a nonzero difference: the ones the signed-rank
+        test ranks (scipy's ``zero_method="wilcox"`` drops the others).
     median : float
         Median of the paired differences.
     hodges_lehmann : float
@@ -50,9 +53,10 @@ class WilcoxonResult(object):
         differences zero).
     """
 
-    def __init__(self, n, median, hodges_lehmann, statistic, pvalue):
+    def __init__(self, n, median, hodges_lehmann, statistic, pvalue, nonzero=None):
         self.n, self.median, self.hodges_lehmann = n, median, hodges_lehmann
         self.statistic, self.pvalue = statistic, pvalue
+        self.nonzero = n if nonzero is None else nonzero
 
 
 def hodges_lehmann(differences):
@@ -83,8 +87,9 @@ def wilcoxon_seeds(first, second, alternative="two-sided"):
     d = a[keep] - b[keep]
     n = int(d.size)
     median = float(np.median(d)) if n else float("nan")
-    if n < 2 or not np.any(d != 0):
-        return WilcoxonResult(n, median, hodges_lehmann(d), float("nan"), float("nan"))
+    nonzero = int(np.count_nonzero(d))
+    if n < 2 or not nonzero:
+        return WilcoxonResult(n, median, hodges_lehmann(d), float("nan"), float("nan"), nonzero)
     # exact over the 2^n sign patterns: the seeds are few.  scipy's "exact" table assumes no zero and no
     # tied |difference|; with either, the permutation method enumerates every sign pattern (2^9 = 512 for
     # 9 seeds, below its default 9999 resamples), where the normal approximation would be anti-conservative
@@ -93,7 +98,7 @@ def wilcoxon_seeds(first, second, alternative="two-sided"):
     # (one batch of 2^10 evaluates every pattern of up to 10 seeds at once: the same p, a third of the time)
     method = stats.PermutationMethod(batch=1024) if ties_or_zeros else "exact"
     res = stats.wilcoxon(d, alternative=alternative, method=method)
-    return WilcoxonResult(n, median, hodges_lehmann(d), float(res.statistic), float(res.pvalue))
+    return WilcoxonResult(n, median, hodges_lehmann(d), float(res.statistic), float(res.pvalue), nonzero)
 
 
 class McNemarResult(object):
