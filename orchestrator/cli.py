@@ -10,6 +10,7 @@ import sys
 import textwrap
 
 from . import cost as costs
+from . import drain
 from .machine import speed_factor
 from .executors.base import default_jobs, make_executor
 from . import stage_stamps
@@ -350,7 +351,7 @@ def main(argv=None):
     0: done; 1: done, but some runs failed or a stage failed; 2: bad input
     (every problem listed, nothing started); 3: stopped gently
     (``kill -USR1``, :mod:`orchestrator.drain`): the runs that ran are done,
-    the others not started.
+    the others and the later stages not started (1 instead if a run failed).
     """
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -358,7 +359,9 @@ def main(argv=None):
     # a batch system's SIGTERM stops the runs as Ctrl-C does, journalled
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
-        return _main(args)
+        # and SIGUSR1 stops a sweep gently, whenever it comes (orchestrator/drain.py)
+        with drain.listening():
+            return _main(args)
     except InputProblems as err:
         complain("%s: nothing started; %d problem%s:\n%s" % (
             program_name(), len(err.problems), "" if len(err.problems) == 1 else "s", "\n".join("  - " + p for p in err.problems)))
@@ -463,10 +466,14 @@ def _run_stages(args, sweep, store, executor, only):
             results[stage] = result
             if result.failures:
                 status = 1
-            if result.drained:
-                # asked to stop: the later stages would read a study with runs still to come
-                from .drain import EXIT_STATUS
-                return EXIT_STATUS, results
+            if result.stop_asked:
+                # asked to stop: no later stage (it would read a study with runs still to come); a failure
+                # says more than the stop, so it keeps its status
+                return status or drain.EXIT_STATUS, results
+        elif drain.requested():
+            # a gentle stop asked for after the sweep: no further stage starts
+            say("stopped gently before %s: rerun the same command to go on" % stage)
+            return status or drain.EXIT_STATUS, results
         elif stage == "collect":
             # xarray is imported only for the stages that need it
             from .collect import collect

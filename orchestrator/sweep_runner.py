@@ -53,6 +53,8 @@ class SweepResult(object):
         Failure records of the runs that are not done at the end.
     not_started : list of str
         Ids left unstarted by a gentle stop (:mod:`orchestrator.drain`); empty otherwise.
+    stop_asked : bool
+        Whether a gentle stop was asked for during the sweep, runs left or not.
     wall_time : float
     """
 
@@ -64,11 +66,12 @@ class SweepResult(object):
         self.ok = []
         self.failures = []
         self.not_started = []
+        self.stop_asked = False
         self.wall_time = 0.0
 
     @property
     def drained(self):
-        """Whether a gentle stop left runs unstarted (``run.py`` then exits with :data:`drain.EXIT_STATUS`)."""
+        """Whether a gentle stop left runs unstarted."""
         return bool(self.not_started)
 
 
@@ -341,6 +344,8 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
     """
     result = SweepResult()
     t0 = time.time()
+    # a sweep starts unasked; a gentle stop asked for from now on is kept (orchestrator/drain.py)
+    drain.clear()
     store.ensure_dirs()
     for path in store.remove_stale_temporaries():
         say("  removed %s, left half-written by a run that died" % os.path.relpath(path, store.root))
@@ -381,8 +386,6 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
                       estimate_wall_seconds=cost.wall_estimate(estimate, executor.jobs))
         say("running %d runs with %s; %s" % (len(tasks), executor.describe(),
                                              describe_timeouts([t.timeout for t in tasks], timeout)))
-        if executor.drains:
-            say(drain.hint(os.getpid()))
         say("estimated %.2g core-hours (%d beds to deposit and %d intruders to settle; %d found cached), about %s "
             "of wall time at %d at a time (orchestrator/cost.py; %s)"
             % (estimate["core_seconds"] / 3600.0, estimate["beds"], estimate["settles"], estimate["cached"],
@@ -392,14 +395,16 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
                             estimates={task.label: share for task, share in zip(tasks, shares)})
         events = _Events(journal, progress, executor.name, result, store)
         try:
-            with drain.listening():
+            with drain.for_a_sweep():
+                if executor.drains:
+                    say(drain.hint(os.getpid()))
                 executor.run(tasks, events, store)
-                asked = drain.requested()
-            if asked:
+                result.stop_asked = drain.requested()
+            if result.stop_asked and executor.drains:
                 result.not_started = [t.run_id for t in tasks if t.run_id not in result.ran]
-                if not executor.drains:
-                    say("a gentle stop was asked for, but the %s executor cannot start fewer runs: it ran them all"
-                        % executor.name)
+            elif result.stop_asked:
+                say("a gentle stop was asked for, but the %s executor cannot start fewer runs: it ran them all"
+                    % executor.name)
         except BaseException as err:
             events.interrupted(tasks)
             try:

@@ -8,6 +8,7 @@ import sys
 import time
 
 from orchestrator import drain
+from orchestrator.journal import read_journal
 
 from .conftest import run_py
 from .tiny_beds import base_toml
@@ -17,24 +18,20 @@ RUN_PY = os.path.join(os.path.dirname(HERE), "run.py")
 
 
 def _journal(folder):
-    with open(os.path.join(folder, "journal.jsonl")) as f:
-        return [json.loads(line) for line in f]
+    # the sweep may be writing a line: read_journal leaves a half-written last line out
+    return read_journal(os.path.join(folder, "journal.jsonl"))
 
 
-def test_usr1_finishes_the_running_run_and_starts_no_more(tmp_path):
-    sweep = tmp_path / "drain.toml"
-    sweep.write_text('title = "drain: 3 tiny runs, one at a time"\n' + base_toml(duration=0.3) +
-                     '[product]\nintruder = ["noring"]\ngamma = [0.2, 0.3, 0.4]\n')
-    out = tmp_path / "study"
+def _start_and_ask(tmp_path, sweep, out, *argv):
+    """Start ``run.py ARGV`` on ``sweep``, send the gentle stop once a run has started; (status, log text)."""
     log = open(tmp_path / "sweep.log", "w")
-    proc = subprocess.Popen([sys.executable, RUN_PY, "sweep", "--sweep", str(sweep), "--out", str(out), "--jobs", "1",
-                             "--timeout", "0"], stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    proc = subprocess.Popen([sys.executable, RUN_PY] + list(argv) + ["--sweep", str(sweep), "--out", str(out),
+                            "--jobs", "1", "--timeout", "0"], stdout=log, stderr=subprocess.STDOUT,
+                            start_new_session=True)
     try:
-        # ask while the first run is running (its start journalled, no end yet)
         deadline = time.time() + 300
         while time.time() < deadline:
-            entries = _journal(out) if os.path.exists(out / "journal.jsonl") else []
-            if any(e["event"] == "start" for e in entries):
+            if any(e["event"] == "start" for e in _journal(out)):
                 break
             assert proc.poll() is None, (tmp_path / "sweep.log").read_text()
             time.sleep(0.2)
@@ -45,9 +42,17 @@ def test_usr1_finishes_the_running_run_and_starts_no_more(tmp_path):
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
         log.close()
-    text = (tmp_path / "sweep.log").read_text()
+    return status, (tmp_path / "sweep.log").read_text(), proc.pid
+
+
+def test_usr1_finishes_the_running_run_and_starts_no_more(tmp_path):
+    sweep = tmp_path / "drain.toml"
+    sweep.write_text('title = "drain: 3 tiny runs, one at a time"\n' + base_toml(duration=0.3) +
+                     '[product]\nintruder = ["noring"]\ngamma = [0.2, 0.3, 0.4]\n')
+    out = tmp_path / "study"
+    status, text, pid = _start_and_ask(tmp_path, sweep, out, "sweep")
     assert status == drain.EXIT_STATUS, text
-    assert "kill -USR1 %d" % proc.pid in text
+    assert "kill -USR1 %d" % pid in text
     assert "stopped gently: the running runs finished, 2 were not started" in text
     entries = _journal(out)
     ends = [e for e in entries if e["event"] == "end"]
@@ -63,6 +68,18 @@ def test_usr1_finishes_the_running_run_and_starts_no_more(tmp_path):
     again = run_py("sweep", "--sweep", sweep, "--out", out, "--jobs", "1", "--timeout", "0")
     assert again.returncode == 0, again.output
     assert "1 done, 2 to run" in again.output
+
+
+def test_a_stop_asked_for_after_the_last_run_started_ends_run_py_all_after_the_sweep(tmp_path):
+    """Every run started already: they all finish, and no later stage (collect, analyze, ...) starts."""
+    sweep = tmp_path / "one.toml"
+    sweep.write_text('title = "drain: one tiny run"\n' + base_toml(duration=0.3) +
+                     '[product]\nintruder = ["noring"]\ngamma = [0.3]\n')
+    out = tmp_path / "study"
+    status, text, _ = _start_and_ask(tmp_path, sweep, out, "all")
+    assert status == drain.EXIT_STATUS, text
+    assert [e["outcome"] for e in _journal(out) if e["event"] == "end"] == ["ok"]
+    assert not os.path.exists(out / "study.nc"), "collect ran after the stop"
 
 
 def test_listening_restores_the_handler_and_forgets_the_request():

@@ -119,9 +119,8 @@ class LocalExecutor(Executor):
 
     def _one(self, task, events):
         # a queued run starts only now, when a slot frees: after a gentle stop it does not start at all
-        if self._stopping or drain.requested():
+        if not self._start(task):
             return
-        self._start(task)
         try:
             events.started(task)
             outcome = run_one(task, on_spawn=self._add, on_exit=self._remove)
@@ -132,12 +131,19 @@ class LocalExecutor(Executor):
             events.finished(task, outcome)
 
     def _start(self, task):
-        """Count ``task`` as started and set its threads (1 without the opt-in)."""
+        """Count ``task`` as started and set its threads (1 without the opt-in); False: it is not to start.
+
+        The stop flags are read under the lock that counts the start, so a run
+        is either counted as started or left, never both.
+        """
         with self._lock:
+            if self._stopping or drain.requested():
+                return False
             if self.threads_when_idle:
                 task.threads = idle_threads(self.jobs, sum(self._running.values()), self._left)
             self._left -= 1
             self._running[task.run_id] = task.threads
+            return True
 
     def _add(self, proc):
         with self._lock:
