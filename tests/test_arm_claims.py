@@ -18,6 +18,7 @@ def C():
     import importlib
     sys.path.insert(0, VALIDATION)
     try:
+        importlib.import_module("size_ratio_claims")  # for the command's tests
         return importlib.import_module("arm_claims")
     finally:
         sys.path.remove(VALIDATION)
@@ -64,14 +65,39 @@ def test_the_criterion_counts_the_seeds_that_count(C):
     line = C.criterion_line(arm, 10, 10, (0.5, 0.75))
     assert "upright 9/9" in line and "9 seeds that count" in line and line.endswith("open (too few seeds yet)")
     assert C.criterion_line(arm, 9, 10, (0.5, 0.75)).endswith(": met")
+    # once every run has its final outcome (seed 10's run stopped by the watchdog), 9 of 10 is not met
+    assert C.criterion_line(arm, 10, 10, (0.5, 0.75), final=True).endswith("not met: fewer than 10 seeds upright "
+                                                                           "at every Gamma")
 
 
-def test_watchdog_stops_are_read_from_every_journal(C, tmp_path):
+def test_watchdog_stops_are_read_from_every_journal_and_the_latest_end_decides(C, tmp_path):
     from results_schema.exit_status import EXIT_DIVERGED
-    for name, status in (("here", EXIT_DIVERGED), ("there", 1)):
-        os.makedirs(tmp_path / name)
+
+    def journal(name, *ends):
+        os.makedirs(tmp_path / name, exist_ok=True)
         with open(tmp_path / name / "journal.jsonl", "w") as f:
-            f.write(json.dumps(dict(event="end", run_id="run-" + name, outcome="failed", exit_status=status,
-                                    message="exit status %d" % status)) + "\n")
+            for run_id, status, time in ends:
+                f.write(json.dumps(dict(event="end", run_id=run_id, outcome="ok" if status == 0 else "failed",
+                                        exit_status=status, time=time, message="exit status %d" % status)) + "\n")
+    journal("here", ("a", 1, "2026-12-01T10:00"), ("b", 0, "2026-12-02T10:00"))
+    journal("there", ("a", EXIT_DIVERGED, "2026-12-01T09:00"), ("b", EXIT_DIVERGED, "2026-12-01T09:00"),
+            ("c", EXIT_DIVERGED, "2026-12-01T09:00"))
     stopped = C.watchdog_stops([str(tmp_path / "here"), str(tmp_path / "there"), str(tmp_path / "absent")])
-    assert list(stopped) == ["run-here"] and stopped["run-here"].startswith("exit status %d" % EXIT_DIVERGED)
+    # a: stopped there, failed later here for another reason (rerun); b: stopped there, done later here; c: stopped
+    assert sorted(stopped) == ["c"] and stopped["c"].startswith("exit status %d" % EXIT_DIVERGED)
+    assert "there" in stopped["c"]
+
+
+def test_the_command_names_a_bad_argument(C, tmp_path, capsys):
+    import size_ratio_claims as S  # validation/ is on the path while the module fixture imports arm_claims
+    a_file = tmp_path / "a-file"
+    a_file.write_text("")
+    for argv, said in (([str(a_file)], "is a file, not a study folder"),
+                       ([str(tmp_path / "s"), "--runs-for-seeds", "1,x"], "comma-separated seed numbers"),
+                       ([str(tmp_path / "s"), "--runs-for-seeds", "99"], "seed 99 not in the design"),
+                       ([str(tmp_path / "s"), "--sources", str(tmp_path / "none")], "is not a study folder"),
+                       ([str(tmp_path / "s"), "--figures", str(a_file)], "is a file, not a folder"),
+                       ([str(tmp_path / "s"), "--copy-shared", "--runs-for-seeds", "1"], "not allowed with")):
+        with pytest.raises(SystemExit) as stop:
+            S.main(argv)
+        assert stop.value.code == 2 and said in capsys.readouterr().err, argv

@@ -11,6 +11,7 @@ file.
 
 import os
 import re
+import shutil
 import sys
 
 import numpy as np
@@ -90,20 +91,28 @@ def test_a_sweep_with_other_arms_is_refused(F, tmp_path):
     text = open(F.SWEEP).read().replace("friction = [0.5]", "friction = [0.4]")
     other = tmp_path / "friction-yield.toml"
     other.write_text(text)
-    with pytest.raises(ValueError, match="not hypotheses.md's"):
+    with pytest.raises(ValueError, match="that hypotheses.md does not have"):
         F.design(str(other))
 
 
 def test_a_part_is_every_arm_of_its_seeds(F, d, tmp_path, capsys):
     study = str(tmp_path / "friction-yield")
-    assert F.main([study, "--runs-for-seeds", "1"]) == 0
+    none = str(tmp_path / "none")  # no shared study: nothing read outside tmp_path
+    os.makedirs(none)
+    assert F.main([study, "--runs-for-seeds", "1", "--sources", none]) == 0
     ids = capsys.readouterr().out.strip().split(",")
     # 4 arms x 2 intruders x 2 Gamma
     assert len(ids) == 16 and len(set(ids)) == 16
     assert set(ids) == set(r.run_id for r in d.records if r.params["seed"] == 1)
+    # a run file that validates is done: the part lists it no more (run-length holds the control's seed 1)
+    control = next(i for i in ids if i in set(d.arm_run_ids(d.arms[d.names.index("control")])))
     os.makedirs(os.path.join(study, "runs"))
-    open(os.path.join(study, "runs", ids[0] + ".h5"), "w").close()
-    assert F.main([study, "--runs-for-seeds", "1,2"]) == 0
+    shutil.copy(os.path.join(VALIDATION, "run-length", "runs", control + ".h5"), os.path.join(study, "runs"))
+    assert F.main([study, "--runs-for-seeds", "1,2", "--sources", none]) == 0
+    assert len(capsys.readouterr().out.strip().split(",")) == 31
+    # an empty file of another id is not a run: it stays in the part
+    open(os.path.join(study, "runs", ids[-1] + ".h5"), "w").close()
+    assert F.main([study, "--runs-for-seeds", "1,2", "--sources", none]) == 0
     assert len(capsys.readouterr().out.strip().split(",")) == 31
 
 
@@ -116,7 +125,8 @@ def test_the_control_shares_run_lengths_runs(F, d, tmp_path):
     # the first source that holds a run gives it: a study built here, then run-length
     first = tmp_path / "first"
     os.makedirs(first / "runs")
-    (first / "runs" / (control[0] + ".h5")).write_bytes(b"")
+    shutil.copy(os.path.join(VALIDATION, "run-length", "runs", control[0] + ".h5"), first / "runs")
+    (first / "runs" / (control[1] + ".h5")).write_bytes(b"")  # not a run file: the next source gives it
     sources = dict(d.shared_runs(str(tmp_path), [str(first), os.path.join(VALIDATION, "run-length")]))
     assert sources[control[0]] == str(first) and sources[control[1]] == os.path.join(VALIDATION, "run-length")
 
@@ -126,13 +136,16 @@ def test_copy_shared_copies_a_run_another_study_holds(F, d, tmp_path, capsys):
                           and r.params["seed"] == 1)
     source = tmp_path / "size-ratio"
     (source / "runs").mkdir(parents=True)
-    (source / "runs" / (control_seed_1 + ".h5")).write_bytes(b"a run")
-    (source / "runs" / (control_seed_1 + ".json")).write_text("{}")
+    original = os.path.join(VALIDATION, "run-length", "runs", control_seed_1 + ".h5")
+    shutil.copy(original, source / "runs")
+    (source / "runs" / (control_seed_1 + ".json")).write_text('{"out": "elsewhere"}')
     study = str(tmp_path / "friction-yield")
-    assert F.main([study, "--copy-shared", str(source)]) == 0
+    assert F.main([study, "--copy-shared", "--sources", str(source)]) == 0
     assert "1 shared runs copied" in capsys.readouterr().out
-    assert open(os.path.join(study, "runs", control_seed_1 + ".h5"), "rb").read() == b"a run"
-    assert F.main([study, "--runs-for-seeds", "1"]) == 0
+    assert open(os.path.join(study, "runs", control_seed_1 + ".h5"), "rb").read() == open(original, "rb").read()
+    # the run file alone: the source's parameter file names the source's paths
+    assert os.listdir(os.path.join(study, "runs")) == [control_seed_1 + ".h5"]
+    assert F.main([study, "--runs-for-seeds", "1", "--sources", str(source)]) == 0
     assert len(capsys.readouterr().out.strip().split(",")) == 15
 
 
@@ -201,7 +214,8 @@ def test_a_run_left_out_makes_its_seed_incomplete_and_the_claims_interim(F, d):
     assert "mu_i 0.5 (friction = 0.3, intruder_friction = 0.5): 10 complete seeds of 11" in text
     run_id = summary["run_id"].values[HIGH, RING, 0, 10]
     assert "  mu_i 0.5 Ring Gamma 0.5 seed 11 (%s): the run failed" % run_id in text
-    assert _line(text, "F1: a more frictional").endswith("INTERIM (descriptive; confirmatory once all 11 seeds have run)")
+    assert _line(text, "F1: a more frictional").endswith(
+        "INTERIM (descriptive; confirmatory once each run of the 11 seeds has a final outcome)")
     # the No-ring's seed 11 is out too: the unit is the seed's bed, all four of its runs
     assert _detail(text, "F1: a more frictional").strip().startswith("10 seeds paired")
     assert "INTERIM (nothing is decided" in _line(text, "what the result decides")
@@ -209,7 +223,8 @@ def test_a_run_left_out_makes_its_seed_incomplete_and_the_claims_interim(F, d):
 
 
 def test_the_empty_campaign_prints_without_a_traceback(F, tmp_path, capsys):
-    assert F.main([str(tmp_path / "friction-yield")]) == 0
+    (tmp_path / "none").mkdir()
+    assert F.main([str(tmp_path / "friction-yield"), "--sources", str(tmp_path / "none")]) == 0
     out = capsys.readouterr().out
     assert "does not exist yet" in out and "INTERIM: design runs without a final outcome yet" in out
     assert "control 44, mu_i 0.1 44, mu_i 0.5 44, bed 0.5 44" in out

@@ -204,3 +204,10 @@ def test_theil_sen_is_the_median_pairwise_slope():
     assert res.n == 4 and res.slope == pytest.approx((1.0 + 4.0 / 3.0) / 2.0)
     assert res.low <= res.slope <= res.high
     assert np.isnan(paired.theil_sen([1.0, 1.0], [2.0, 3.0]).slope)
+
+
+def test_wilcoxon_counts_the_nonzero_differences_it_ranks():
+    # 5 pairs, one difference zero: scipy's signed-rank test ranks the other 4
+    res = paired.wilcoxon_seeds([1.0, 2.0, 3.0, 4.0, 5.0], [1.0, 1.0, 1.0, 1.0, 1.0], alternative="greater")
+    assert res.n == 5 and res.nonzero == 4
+    assert res.pvalue == pytest.approx(1.0 / 16)  # all 4 one way: 1 / 2^4

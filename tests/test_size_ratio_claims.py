@@ -142,7 +142,9 @@ def test_the_figures_are_written_and_say_interim(fast, tmp_path):
 
 
 def test_the_empty_campaign_prints_without_a_traceback(S, tmp_path, capsys):
-    assert S.main([str(tmp_path / "size-ratio")]) == 0
+    # no shared study either (their journals are read for the watchdog's stops): nothing outside tmp_path
+    (tmp_path / "none").mkdir()
+    assert S.main([str(tmp_path / "size-ratio"), "--sources", str(tmp_path / "none")]) == 0
     out = capsys.readouterr().out
     assert "does not exist yet" in out and "INTERIM" in out
 

@@ -30,7 +30,9 @@ if REPO not in sys.path:
 from results_schema import shapes  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 from sinktilt.analysis import paired  # noqa: E402
-from sinktilt.analysis.arms import Arm  # noqa: E402
+from results_schema.atomic import atomic_path  # noqa: E402
+from results_schema.run_file import validate_run_file  # noqa: E402
+from sinktilt.analysis.arms import Arm, same_value  # noqa: E402
 from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
 
 ALPHA = 0.05
@@ -105,8 +107,7 @@ class Design(object):
 
     def arm_run_ids(self, where):
         """The ids of the design's runs of the arm ``where`` (every intruder, Gamma and seed)."""
-        return [r.run_id for r in self.records
-                if all(np.isclose(float(r.params[k]), float(v), rtol=1e-9, atol=0.0) for k, v in where.items())]
+        return [r.run_id for r in self.records if all(bool(same_value(r.params[k], v)[0]) for k, v in where.items())]
 
     def arm(self, summary, name, where):
         """The :class:`sinktilt.analysis.arms.Arm` of ``where`` in ``summary`` on this design's axes."""
@@ -119,71 +120,75 @@ class Design(object):
         the model's watchdog stopped is a result of the model and is not
         rerun (both pre-registrations).
         """
-        folder = Study(study)
         return [r.run_id for r in self.records
                 if r.params["seed"] in seeds and r.params["intruder"] in intruders
-                and not os.path.exists(folder.run_file(r.run_id)) and r.run_id not in stopped]
+                and not is_done(study, r.run_id) and r.run_id not in stopped]
 
     def shared_runs(self, study, sources):
         """(run_id, source folder) of the sweep's runs missing from ``study`` whose run file another study holds.
 
-        The first of ``sources`` that has the run's file gives it (an
-        archive keeps the run files, not always the parameter files the
-        sweep wrote to start them); the run id is the parameters' hash, so a
-        file of the same id is the same run.
+        The first of ``sources`` that has a valid run file of it gives it;
+        the run id is the parameters' hash, so a file of the same id is the
+        same run.
         """
-        here = Study(study)
         out = []
         for r in self.records:
-            if os.path.exists(here.run_file(r.run_id)):
+            if is_done(study, r.run_id):
                 continue
             for source in sources:
-                there = Study(source)
-                if os.path.exists(there.run_file(r.run_id)):
+                if is_done(source, r.run_id):
                     out.append((r.run_id, source))
                     break
         return out
 
 
-def copy_shared(study, shared):
-    """Copy each (run_id, source) of :meth:`Design.shared_runs` into ``study``'s runs/, atomically; the paths written.
+def check_seeds(design, design_seeds):
+    """Raise ValueError unless the sweep file has the pre-registration's number of seeds (one count, two files)."""
+    if len(design.seeds) != design_seeds:
+        raise ValueError("%s has %d seeds; its hypotheses.md fixes %d"
+                         % (rel(design.sweep_path), len(design.seeds), design_seeds))
 
-    The parameter file comes too where the source has one; the run file
-    last, through a temporary name, so that a copy cut short never leaves a
-    run file that a sweep would count as done.
+
+def is_done(study, run_id):
+    """Whether ``study`` holds a run file of ``run_id`` that validates: what "done" is to a sweep too."""
+    return not validate_run_file(Study(study).run_file(run_id), expected_run_id=run_id)
+
+
+def copy_shared(study, shared):
+    """Copy the run file of each (run_id, source) of :meth:`Design.shared_runs` into ``study``; the paths written.
+
+    The run file alone: its parameter file names the source's own paths (its
+    ``out``, its bed cache), and a sweep writes a run's parameter file anew
+    before it starts one.  Each copy is atomic (:func:`results_schema.atomic.atomic_path`).
     """
     here = Study(study)
-    os.makedirs(here.runs_dir, exist_ok=True)
     written = []
     for run_id, source in shared:
-        there = Study(source)
-        pairs = [(there.params_file(run_id), here.params_file(run_id))] if os.path.exists(
-            there.params_file(run_id)) else []
-        for src, dst in pairs + [(there.run_file(run_id), here.run_file(run_id))]:
-            partial = dst + ".part"
-            shutil.copy2(src, partial)
-            os.replace(partial, dst)
-            written.append(dst)
+        with atomic_path(here.run_file(run_id)) as partial:
+            shutil.copyfile(Study(source).run_file(run_id), partial)
+        written.append(here.run_file(run_id))
     return written
 
 
 def watchdog_stops(folders):
-    """{run_id: the journal's message} of the runs whose last end, in any of ``folders``, is the watchdog's.
+    """{run_id: the journal's message} of the runs whose last end, over all ``folders``, is the watchdog's.
 
     The watchdog's exit status (:data:`results_schema.exit_status.EXIT_DIVERGED`:
     a diverging step, or a smooth intruder reaching a wall) is a result of
     the model: such a run is not rerun, and its seed does not count in its
     arm.  A shared run is journalled only where it ran, so the campaigns it
-    was copied from are read too.
+    was copied from are read too; of a run's ends in several journals the
+    latest decides (a later successful run is not a stop).
     """
     from orchestrator.journal import last_ends, read_journal
     from results_schema.exit_status import EXIT_DIVERGED
-    out = {}
+    latest = {}
     for folder in folders:
         for run_id, end in last_ends(read_journal(Study(folder).journal_path)).items():
-            if end.get("exit_status") == EXIT_DIVERGED:
-                out.setdefault(run_id, "%s (journalled in %s)" % (end.get("message", ""), rel(folder)))
-    return out
+            if run_id not in latest or str(end.get("time", "")) >= str(latest[run_id][0].get("time", "")):
+                latest[run_id] = (end, folder)
+    return dict((run_id, "%s (journalled in %s)" % (end.get("message", ""), rel(folder)))
+                for run_id, (end, folder) in latest.items() if end.get("exit_status") == EXIT_DIVERGED)
 
 
 def interim_reasons(arms, design, stopped):
@@ -256,7 +261,7 @@ def verdict(q, interim, seeds, refutable=True):
     is "not shown", not "refuted".
     """
     if interim:
-        return "INTERIM (descriptive; confirmatory once all %d seeds have run)" % seeds
+        return "INTERIM (descriptive; confirmatory once each run of the %d seeds has a final outcome)" % seeds
     if q < ALPHA:
         return "supported"
     if refutable:
@@ -352,8 +357,9 @@ def not_analysed_lines(arms, design=None, stopped=None):
             lines.append("  %s %s Gamma %g seed %d (%s): %s" % (arm.name, INTRUDER_NAMES[intruder], gamma, seed,
                                                                 run_id, why))
         if design is not None:
+            analysed = arm.analysed_ids()
             for run_id in design.arm_run_ids(arm.where):
-                if run_id in stopped:
+                if run_id in stopped and run_id not in analysed:
                     params = design.params_of(run_id)
                     lines.append("  %s %s Gamma %g seed %d (%s): the watchdog stopped it, not rerun, its seed does "
                                  "not count in the arm: %s" % (arm.name, INTRUDER_NAMES[params["intruder"]],
@@ -384,7 +390,7 @@ def toppled(values):
     return np.where(np.isfinite(v), v > TOPPLE_DEG, np.nan)
 
 
-def criterion_line(arm, seeds_needed, design_seeds, gammas):
+def criterion_line(arm, seeds_needed, design_seeds, gammas, final=False):
     """The experiment's picture in one arm: the No-ring upright (R < 10 deg) in enough seeds at each Gamma.
 
     Met when at least ``seeds_needed`` of the ``design_seeds`` are upright
@@ -392,7 +398,9 @@ def criterion_line(arm, seeds_needed, design_seeds, gammas):
     pass 10 deg at any Gamma.  The seeds that count in the arm only (not
     fixed by the pre-registrations, which say "in at least 9 of 10 seeds":
     the unit is the seed whose runs in the arm are all analysed, as in every
-    test).
+    test).  ``final``: every design run has its final outcome (not INTERIM),
+    so that seeds a watchdog stop left out will not come: too few upright
+    seeds is then "not met", not "open".
     """
     r = arm.runs("max_rotation", "noring")[:, arm.complete]
     past = [int(np.sum(r[j] >= TILT_DEG)) for j in range(len(gammas))]
@@ -401,6 +409,8 @@ def criterion_line(arm, seeds_needed, design_seeds, gammas):
         state = "refuted"
     elif min(up) >= seeds_needed:
         state = "met"
+    elif final:
+        state = "not met: fewer than %d seeds upright at every Gamma" % seeds_needed
     else:
         state = "open (too few seeds yet)"
     return "  %-16s No-ring upright %s, past 10 deg %s (at Gamma %s; %d seeds that count): %s" % (
@@ -568,35 +578,56 @@ def main(argv, doc, study, design, claims, write_figures, shared_sources):
     write_figures : callable
         (folder, summary, design, watchdog stops) -> the paths written.
     shared_sources : sequence of str
-        The studies ``--copy-shared`` takes runs from when given none.
+        The studies the campaign shares runs with (``--sources`` by default):
+        where ``--copy-shared`` takes runs from, and whose journals say which
+        shared runs the watchdog stopped.
+
+    Returns
+    -------
+    int
+        0; a bad argument ends the command with argparse's message and status 2.
     """
     parser = argparse.ArgumentParser(description=doc.splitlines()[0])
     parser.add_argument("study", nargs="?", default=study)
-    parser.add_argument("--runs-for-seeds", help="print the ids still to run of these seeds (e.g. 1,2), every arm")
-    parser.add_argument("--copy-shared", nargs="*", metavar="STUDY",
-                        help="copy in the run files other studies hold (default: %s)"
-                        % ", ".join(os.path.basename(s) for s in shared_sources))
-    parser.add_argument("--figures", metavar="DIR", help="also write the campaign's figures into DIR")
+    what = parser.add_mutually_exclusive_group()
+    what.add_argument("--runs-for-seeds", metavar="SEEDS",
+                      help="print the ids still to run of these seeds (e.g. 1,2), every arm")
+    what.add_argument("--copy-shared", action="store_true",
+                      help="copy in the run files of this campaign's runs that the --sources hold")
+    what.add_argument("--figures", metavar="DIR", help="also write the campaign's figures into DIR")
+    parser.add_argument("--sources", nargs="+", metavar="STUDY", default=list(shared_sources),
+                        help="the studies it shares runs with (default: %s)"
+                        % ", ".join(rel(s) for s in shared_sources))
     args = parser.parse_args(argv)
+    if os.path.exists(args.study) and not os.path.isdir(args.study):
+        parser.error("study: %s is a file, not a study folder" % args.study)
+    for source in args.sources:
+        if not os.path.isdir(source):
+            parser.error("--sources: %s is not a study folder" % source)
+    if args.figures and os.path.exists(args.figures) and not os.path.isdir(args.figures):
+        parser.error("--figures: %s is a file, not a folder" % args.figures)
     d = design()
-    stopped = watchdog_stops([args.study] + list(shared_sources))
-    if args.runs_for_seeds:
+    stopped = watchdog_stops([args.study] + list(args.sources))
+    if args.runs_for_seeds is not None:
         try:
             seeds = [int(s) for s in args.runs_for_seeds.split(",")]
         except ValueError:
             parser.error("--runs-for-seeds: comma-separated seed numbers, e.g. 1,2 (not %r)" % args.runs_for_seeds)
-        ids = d.part_run_ids(args.study, seeds, stopped=stopped)
-        left = [i for i in stopped if i in set(r.run_id for r in d.records if r.params["seed"] in seeds)]
+        unknown = sorted(set(seeds) - set(d.seeds))
+        if unknown:
+            parser.error("--runs-for-seeds: seed %s not in the design (seeds %s)"
+                         % (", ".join(map(str, unknown)), ", ".join(map(str, d.seeds))))
+        left = sorted(i for i in stopped if i in set(r.run_id for r in d.records if r.params["seed"] in seeds))
         if left:
             sys.stderr.write("left out: %d runs the watchdog stopped (not rerun, as pre-registered): %s\n"
                              % (len(left), ", ".join(left)))
-        print(",".join(ids))
+        print(",".join(d.part_run_ids(args.study, seeds, stopped=stopped)))
         return 0
-    if args.copy_shared is not None:
-        shared = d.shared_runs(args.study, args.copy_shared or shared_sources)
+    if args.copy_shared:
+        shared = d.shared_runs(args.study, args.sources)
         for path in copy_shared(args.study, shared):
             print("copied %s" % rel(path))
-        print("%d shared runs copied" % len(shared))
+        print("%d shared runs copied from %s" % (len(shared), ", ".join(rel(s) for s in args.sources)))
         return 0
     summary, why = load_summary(args.study)
     sys.stdout.write(claims(summary, d, why, stopped))

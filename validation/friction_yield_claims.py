@@ -4,7 +4,7 @@
 
     .venv/bin/python validation/friction_yield_claims.py [validation/friction-yield] [--figures DIR]
     .venv/bin/python validation/friction_yield_claims.py --runs-for-seeds 1,2
-    .venv/bin/python validation/friction_yield_claims.py --copy-shared validation/size-ratio validation/run-length
+    .venv/bin/python validation/friction_yield_claims.py --copy-shared [--sources STUDY ...]
 
 The first form prints every number the pre-registration names, from the
 campaign's ``summary.nc``: per arm (the control, the intruder's friction
@@ -15,8 +15,8 @@ straighter), family B (F1 and F2 at Gamma 0.75 alone and at Gamma 0.5
 alone) and family C (F3, F4, F5n, F5r, F6n, F6r, F7), each under Holm; the
 secondary tests; the counts; the experiment's criterion per arm; and what
 the result decides.  Whatever part of the campaign is there is analysed;
-with fewer than the design's 11 complete seeds in any arm, every test is
-headed INTERIM (descriptive).  ``--figures DIR`` writes the Kaplan-Meier
+while any design run has no final outcome (analysed, or stopped by the
+model's watchdog), every test is headed INTERIM (descriptive).  ``--figures DIR`` writes the Kaplan-Meier
 curves per intruder and arm (``fig_friction_yield_survival.png``) and the
 seed values per arm (``fig_friction_yield_rotation.png``).
 
@@ -47,6 +47,7 @@ sys.path.insert(0, HERE)
 import arm_claims as C  # noqa: E402
 from arm_claims import Test, f  # noqa: E402
 from sinktilt.analysis import paired  # noqa: E402
+from sinktilt.analysis.arms import same_value  # noqa: E402
 
 SWEEP = os.path.join(HERE, "friction-yield.toml")
 STUDY = os.path.join(HERE, "friction-yield")
@@ -79,17 +80,18 @@ def design(sweep_path=SWEEP):
         never guessed.
     """
     d = C.Design(sweep_path, ARM_PARAMETERS)
-    known = dict((_key(values), name) for values, name in ARM_NAMES)
-    keys = [_key(tuple(a[p] for p in ARM_PARAMETERS)) for a in d.arms]
-    if sorted(keys) != sorted(known):
-        raise ValueError("%s: arms %s, not hypotheses.md's %s" % (sweep_path, keys, sorted(known)))
-    d.names = [known[k] for k in keys]
+    d.names = []
+    for a in d.arms:
+        named = [name for values, name in ARM_NAMES
+                 if all(bool(same_value(a[p], v)[0]) for p, v in zip(ARM_PARAMETERS, values))]
+        if not named:
+            raise ValueError("%s: an arm %s that hypotheses.md does not have (%s)"
+                             % (sweep_path, a, ", ".join(name for _, name in ARM_NAMES)))
+        d.names.append(named[0])
+    if sorted(d.names) != sorted(name for _, name in ARM_NAMES):
+        raise ValueError("%s: arms %s, not hypotheses.md's %s" % (sweep_path, d.names, [n for _, n in ARM_NAMES]))
+    C.check_seeds(d, DESIGN_SEEDS)
     return d
-
-
-def _key(values):
-    # the parameters are floats read from TOML: compare them to rounding
-    return tuple(round(float(v), 9) for v in values)
 
 
 def build_arms(summary, d):
@@ -329,7 +331,8 @@ def decision(arms, q_f1, q_f2, criterion_low, interim):
     control, low, high, bed = arms
     head = "what the result decides: "
     if interim:
-        return [head + "INTERIM (nothing is decided before every arm has all %d seeds)" % DESIGN_SEEDS]
+        return [head + "INTERIM (nothing is decided before every run of the %d seeds has a final outcome)"
+                % DESIGN_SEEDS]
     noring = _seed_r("noring")
     lines = []
     if q_f1 < C.ALPHA:
@@ -397,7 +400,7 @@ def claims(summary, d, why_missing="", stopped=None):
                      C.TILT_DEG, CRITERION_UPRIGHT, DESIGN_SEEDS, DESIGN_SEEDS - CRITERION_UPRIGHT + 1, C.TILT_DEG))
     states = {}
     for a in arms:
-        line = C.criterion_line(a, CRITERION_UPRIGHT, DESIGN_SEEDS, d.gammas)
+        line = C.criterion_line(a, CRITERION_UPRIGHT, DESIGN_SEEDS, d.gammas, final=not interim)
         states[a.name] = line.rsplit(": ", 1)[1]
         lines.append(line)
     lines += decision(arms, adjusted_a[0], adjusted_a[1], states[arms[1].name], interim)

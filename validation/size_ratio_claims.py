@@ -4,7 +4,7 @@
 
     .venv/bin/python validation/size_ratio_claims.py [validation/size-ratio] [--figures DIR]
     .venv/bin/python validation/size_ratio_claims.py --runs-for-seeds 1,2
-    .venv/bin/python validation/size_ratio_claims.py --copy-shared validation/run-length validation/friction-yield
+    .venv/bin/python validation/size_ratio_claims.py --copy-shared [--sources STUDY ...]
 
 The first form prints every number the pre-registration names, from the
 campaign's ``summary.nc``: per arm (D/d 10, 14, 20) the seed values of R
@@ -12,8 +12,9 @@ campaign's ``summary.nc``: per arm (D/d 10, 14, 20) the seed values of R
 No-ring's trend in D/d; D2, the foundation at D/d 20) and family B (D1 per
 Gamma, D3, D4n, D4r, D5), each under Holm; the secondary tests; the counts;
 the log-rank tests; and the experiment's criterion per arm.  Whatever part
-of the campaign is there is analysed; with fewer than the design's 10
-complete seeds in any arm, every test is headed INTERIM (descriptive).
+of the campaign is there is analysed; while any design run has no final
+outcome (analysed, or stopped by the model's watchdog), every test is
+headed INTERIM (descriptive).
 ``--figures DIR`` writes the Kaplan-Meier curves per intruder and arm
 (``fig_size_ratio_survival.png``) and the seed values against D/d
 (``fig_size_ratio_rotation.png``).
@@ -66,6 +67,7 @@ def design(sweep_path=SWEEP):
         raise ValueError("%s: %d intruder diameters; D/d needs one" % (sweep_path, len(diameters)))
     body = diameters.pop()
     d.ratios = [int(round(body / a["grain_diameter"])) for a in d.arms]
+    C.check_seeds(d, DESIGN_SEEDS)
     return d
 
 
@@ -188,7 +190,7 @@ def run_length_line(d, run_length=RUN_LENGTH):
     """hypotheses.md: at T = 10 s the D/d = 10 arm's seeds 1-9 are run-length's runs, and their numbers are its."""
     coarse = d.arms[int(np.argmin(d.ratios))]
     ids = [r.run_id for r in d.records if r.run_id in set(d.arm_run_ids(coarse)) and r.params["seed"] <= 9]
-    held = [i for i in ids if os.path.exists(os.path.join(run_length, "runs", i + ".h5"))]
+    held = [i for i in ids if C.is_done(run_length, i)]
     return ("shared: %d of the D/d = 10 arm's %d runs of seeds 1-9 are run-length's own (the same run ids in %s), "
             "so their numbers are run-length's" % (len(held), len(ids), C.rel(run_length)))
 
@@ -196,7 +198,8 @@ def run_length_line(d, run_length=RUN_LENGTH):
 def decision(q_d1, criterion_finest, interim):
     """What the result decides (hypotheses.md), as one line."""
     if interim:
-        return "what the result decides: INTERIM (nothing is decided before all %d seeds)" % DESIGN_SEEDS
+        return "what the result decides: INTERIM (nothing is decided before every run of the %d seeds has a final " \
+            "outcome)" % DESIGN_SEEDS
     if q_d1 < C.ALPHA and criterion_finest == "met":
         return ("what the result decides: D1 supported and the criterion met at D/d = 20: a D/d of 20 makes the "
                 "flat body stand at this contact time; the follow-up at t_c proportional to d is pre-registered "
@@ -233,7 +236,7 @@ def claims(summary, d, why_missing="", stopped=None):
                  "Gamma" % (CRITERION_UPRIGHT, DESIGN_SEEDS))
     states = []
     for a in arms:
-        line = C.criterion_line(a, CRITERION_UPRIGHT, DESIGN_SEEDS, d.gammas)
+        line = C.criterion_line(a, CRITERION_UPRIGHT, DESIGN_SEEDS, d.gammas, final=not interim)
         states.append(line.rsplit(": ", 1)[1])
         lines.append(line)
     lines.append(decision(adjusted_a[0], states[-1], interim))

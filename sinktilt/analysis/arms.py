@@ -22,8 +22,13 @@ import numpy as np
 from results_schema import shapes
 
 
-def _matches(values, wanted):
-    """Elementwise: ``values`` (a coordinate's values) equal ``wanted``, floats to rounding."""
+def same_value(values, wanted):
+    """Elementwise: parameter ``values`` equal ``wanted``; a text exactly, a number to rounding.
+
+    The one test of "the same parameter value" for the arms, their runs and
+    their Gamma: the values come from TOML, JSON and netCDF, each with its own
+    last digit.
+    """
     values = np.atleast_1d(values)
     if isinstance(wanted, str) or values.dtype.kind in "OUS":
         return values.astype(str) == str(wanted)
@@ -41,14 +46,14 @@ def variant_index(summary, where):
         if name not in summary.variables:
             return None
     if "variant" not in summary.dims:
-        ok = all(bool(_matches(summary[name].values, value).all()) for name, value in where.items())
+        ok = all(bool(same_value(summary[name].values, value).all()) for name, value in where.items())
         return 0 if ok else None
     hit = np.ones(summary.sizes["variant"], dtype=bool)
     for name, value in where.items():
         coord = summary[name]
         if "variant" in coord.dims:
-            hit &= _matches(coord.values, value)
-        elif not _matches(coord.values, value).all():
+            hit &= same_value(coord.values, value)
+        elif not same_value(coord.values, value).all():
             return None
     found = np.flatnonzero(hit)
     if found.size > 1:
@@ -89,7 +94,7 @@ class Arm(object):
             def position(found):
                 return int(found[0]) if found.size else -1
             self._positions = (np.asarray(self.summary["intruder"].values).astype(str),
-                               np.array([position(np.flatnonzero(np.isclose(gammas, g))) for g in self.gammas]),
+                               np.array([position(np.flatnonzero(same_value(gammas, g))) for g in self.gammas]),
                                np.array([position(np.flatnonzero(seeds == s)) for s in self.seeds]))
         return self._positions
 
@@ -152,7 +157,8 @@ class Arm(object):
 
     def at_gamma(self, values, gamma):
         """The complete seeds' values at one Gamma (NaN for the others), in the design's seed order."""
-        return np.where(self.complete, np.asarray(values, float)[self.gammas.index(gamma)], np.nan)
+        row = int(np.flatnonzero(same_value(np.asarray(self.gammas, float), gamma))[0])
+        return np.where(self.complete, np.asarray(values, float)[row], np.nan)
 
     def analysed_ids(self):
         """The run ids of the arm's analysed runs (every intruder)."""
