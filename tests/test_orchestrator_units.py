@@ -163,11 +163,11 @@ def test_presets_load_and_are_sized():
     assert len({r.params["gamma"] for r in smoke.records}) == 2
     assert costs.wall_estimate(costs.sweep_cost(smoke.records), 2) < 180
     quick_gammas = sorted({r.params["gamma"] for r in quick.records})
-    # the default study: both intruders, 2 seeds, a Gamma below the sinking onset and one above it, the
+    # the default study: both intruders, one seed, a Gamma below the sinking onset and one above it, the
     # paper's 10 x 10 intruder (D/d = 10) in the plane (the design: validation/default_study_design.py,
     # checked in tests/test_validation.py)
     assert quick_gammas[0] < 0.2 < quick_gammas[-1] and len(quick_gammas) >= 2
-    assert {r.params["seed"] for r in quick.records} == {1, 2}
+    assert {r.params["seed"] for r in quick.records} == {1}
     q = quick.records[0].params
     assert q["geometry"] == "plane" and q["intruder_diameter"] / q["grain_diameter"] == 10
     assert costs.wall_estimate(costs.sweep_cost(quick.records), 2) <= 45 * 60

@@ -286,15 +286,17 @@ def _design_script():
 
 def test_the_default_study_runs_the_design_the_archives_give(quick):
     """Issue 26's rules on the archives (validation/default_study_design.py) set the preset and its archive:
-    the length by which every run-length run is in its 10 s class, a Gamma below paper2d's onset and the
-    Gamma of base-roughness's largest contrast."""
+    the length by which every run-length run is in its 10 s class, a Gamma below paper2d's onset, the
+    Gamma of base-roughness's largest contrast, and the seeds that fit 15 min on every machine timed."""
     from orchestrator.presets import load_preset
     design = _design_script().design()
-    assert design == {"duration": 5.0, "gamma": [0.1, 0.5]}
+    assert design == {"duration": 5.0, "gamma": [0.1, 0.5], "seed": [1]}
     records = load_preset("quick").records
     assert {r.params["duration"] for r in records} == {design["duration"]}
     assert sorted({r.params["gamma"] for r in records}) == design["gamma"]
+    assert sorted({r.params["seed"] for r in records}) == design["seed"]
     assert list(quick.gamma.values) == design["gamma"] and float(quick["record_end"].min()) >= design["duration"]
+    assert [int(s) for s in quick.seed.values] == design["seed"]
 
 
 def _passages(tilt, topple, end=10.0):
@@ -343,13 +345,31 @@ def test_the_default_study_gamma_rules_on_summaries_they_are_given():
     assert gamma == 0.3 and list(medians.values) == [34.0, 9.0]
 
 
-def test_the_default_study_costs_what_the_old_one_did():
-    """The length was bought with a Gamma and a seed: 2 Gamma x 2 seeds x 5 s against 3 x 3 x 2 s, whose
-    `make run` took 14.1 min from a clean clone (session 19), so the estimate leaves it within 15 min."""
+def test_the_default_study_seeds_fit_the_slowest_machine_timed():
+    """The seeds rule: two seeds (1.03x the 2 s design) took 29.2 min on session 20's machine, so the study
+    keeps one (0.51x), predicted within 15 min there; the rule takes the most seeds that fit everywhere."""
     script = _design_script()
-    ratio = script.relative_cost(dict(script.design(), seed=[1, 2]))
-    assert 0.9 < ratio <= 15 / 14.1, ratio
-    assert script.relative_cost(dict(script.design(), seed=[1, 2, 3])) > 1.4
+    design = script.design()
+    one, two = (dict(design, seed=list(range(1, n + 1))) for n in (1, 2))
+    assert 0.45 < script.relative_cost(one) < 0.55 and 0.9 < script.relative_cost(two) < 1.1
+    assert max(m for _, m in script.predicted_minutes(one)) <= script.CAP_MINUTES
+    assert max(m for _, m in script.predicted_minutes(two)) > script.CAP_MINUTES
+    # each measurement predicts itself
+    for where, minutes, ran in script.MEASURED:
+        assert dict(script.predicted_minutes(ran))[where] == pytest.approx(minutes)
+    # with the slow machine's time halved, two seeds would fit; none fits within a minute
+    original = script.MEASURED
+    try:
+        script.MEASURED = tuple((w, m / 2.0 if m > 20 else m, r) for w, m, r in original)
+        assert script.seeds_rule(design["duration"], design["gamma"]) == [1, 2]
+        script.CAP_MINUTES, cap = 1.0, script.CAP_MINUTES
+        try:
+            assert script.seeds_rule(design["duration"], design["gamma"]) == [1]
+        finally:
+            script.CAP_MINUTES = cap
+    finally:
+        script.MEASURED = original
+
 
 def test_the_model_3_default_study_showed_the_contrast(quick_model3):
     """The calibrated bed on model 3 (docs/validation.md 0.4.1): the Ring tilted in 7 of its 9 runs, the No-ring in 3."""
@@ -1917,19 +1937,18 @@ def test_the_readme_and_docs_quote_the_default_study_claims():
         docs = f.read()
     docs = " ".join(docs.split("### 0.4 The default study", 1)[1].split("#### 0.4.1", 1)[0].split())
     pairs = [("noring Gamma 0.1  seed 1: R   8.0 deg (upright)", ("8.0°",)),
-             ("noring Gamma 0.1  seed 2: R   2.1 deg (upright)", ("2.1°",)),
              ("ring   Gamma 0.1  seed 1: R   3.1 deg", ("3.1°",)),
-             ("ring   Gamma 0.1  seed 2: R   1.1 deg", ("1.1°",)),
-             ("Gamma 0.5: R(Ring) - R(No-ring) by seed: +29.0 deg, +14.5 deg", ("+29.0° and +14.5°",)),
+             ("Gamma 0.5: R(Ring) - R(No-ring) by seed: +29.0 deg", ("+29.0°",)),
              ("ring   Gamma 0.5  seed 1: R  62.3 deg (toppled), topples", ("62.3°",)),
              ("noring Gamma 0.5  seed 1: R  33.3 deg (tilted)", ("33.3°",)),
-             ("noring Gamma 0.5  seed 2: R  16.8 deg (tilted)", ("16.8°",)),
-             ("rate +5.25 deg/s (still turning)", ("5.25",)), ("rate +3.95 deg/s (still turning)", ("3.95",)),
-             ("2 seeds: 1.03x", ("1.03×",)), ("-> T = 5 s", ("5 s",))]
+             ("rate +5.25 deg/s (still turning)", ("5.25",)),
+             ("1 seed: 0.51x; 7.2 min on session 19's machine, 14.6 min on session 20's machine", ("14.6 min",)),
+             ("measured: 29.2 min on session 20's machine", ("29.2 min",)), ("-> T = 5 s", ("5 s",))]
     assert_quoted(claims, readme, pairs)
     docs_pairs = pairs + [("T =  4 s:  2 runs change class by R later", ("2 runs still change at 4 s",)),
                           ("the last passages: tilt 2.03 s, topple 4.55 s", ("4.55 s",)),
-                          ("3 seeds: 1.54x", ("1.54×",)),
+                          ("2 seeds: 1.03x", ("1.03×",)), ("1 seed: 0.51x", ("0.51×",)),
+                          ("measured: 14.1 min on session 19's machine", ("14.1 min",)),
                           ("noring Gamma 0.5 : R still grows by a seed median 0.0 deg", ("0.0° and 3.5° (No-ring)",)),
                           ("noring Gamma 0.75: R still grows by a seed median 3.5 deg", ("0.0° and 3.5° (No-ring)",)),
                           ("ring   Gamma 0.5 : R still grows by a seed median 2.3 deg", ("2.3° and 11.8° (Ring)",)),
@@ -1940,6 +1959,6 @@ def test_the_readme_and_docs_quote_the_default_study_claims():
                                                                                        "the last at 3.00 s")),
                           ("Gamma 0.5 : +36.1 deg", ("+36.1°",)), ("Gamma 0.75: +35.7 deg", ("+35.7°",)),
                           ("Gamma 0.3 : +26.4 deg", ("+26.4°",)), ("Gamma 1   : +19.9 deg", ("+19.9°",)),
-                          ("still turning at the end: 2 of 8 runs", ("Still turning: 2 of 8 runs",)),
-                          ("descent 5.0 mm", ("5.0, 6.1",)), ("descent 6.1 mm", ("5.0, 6.1",))]
+                          ("still turning at the end: 1 of 4 runs", ("Still turning: 1 of 4 runs",)),
+                          ("descent 5.0 mm", ("5.0 mm",))]
     assert_quoted(claims, docs, docs_pairs)

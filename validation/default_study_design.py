@@ -28,7 +28,12 @@ which some T always meets:
   (``gamma_onset``, the first Gamma whose descent passes the depth floor,
   both intruders), beneath the bed's sliding threshold;
 - **the contrast**: the Gamma of base-roughness's smooth arm (5 s, 8 seeds)
-  with the largest seed median of R(Ring) - R(No-ring).
+  with the largest seed median of R(Ring) - R(No-ring);
+- **the seeds**: the most seeds (of 1, 2, 3) whose ``make run`` fits
+  15 min on the slowest machine it was measured on, its measured time
+  scaled by the cost model's ratio of the two designs.  With the length and
+  the two Gamma fixed by the rules above, the seeds are what is left to
+  trade (the issue: "trade Gamma values or seeds for length").
 
 T is measured on paper2d's 2000-grain bed at Gamma >= 0.5 and assumed, not
 shown, for the default study's 1500-grain bed and for its Gamma below the
@@ -71,6 +76,12 @@ SMOOTH = "intruder_surface=smooth"
 CLASSES = ("upright", "tilted", "toppled")
 #: the design the default study ran in models 3-4 (sessions 6-19): the baseline of the cost ratios
 PREVIOUS = {"duration": 2.0, "gamma": [0.3, 0.4, 0.55], "seed": [1, 2, 3]}
+#: the end-to-end limit on 2 cores the issue sets (min)
+CAP_MINUTES = 15.0
+#: ``make run`` from a clean clone, timed with /usr/bin/time: (where, minutes, the design it ran); the
+#: sweep's own wall time is in each archive's journal (validation/quick-model3, validation/quick-2seeds)
+MEASURED = (("session 19's machine", 14.1, PREVIOUS),
+            ("session 20's machine", 29.2, {"duration": 5.0, "gamma": [0.1, 0.5], "seed": [1, 2]}))
 
 
 def _summary(folder):
@@ -121,12 +132,35 @@ def contrast_gamma(summary=None):
     return float(medians.gamma[int(medians.argmax("gamma"))]), medians
 
 
+def predicted_minutes(candidate):
+    """[(where, predicted minutes)] of ``candidate``'s ``make run``: each measurement scaled by the cost ratio.
+
+    The scaling is linear in the whole time, the set-up and the reports
+    included, which grow less than the runs: it errs short for a cheaper
+    design, by about the set-up's minute.
+    """
+    return [(where, minutes * relative_cost(candidate, base=ran)) for where, minutes, ran in MEASURED]
+
+
+def seeds_rule(duration, gammas, choices=(3, 2, 1)):
+    """The most seeds of ``choices`` whose predicted ``make run`` fits :data:`CAP_MINUTES` on every measured machine.
+
+    The fewest of them if none fits (and :func:`main` says so).
+    """
+    for n in choices:
+        candidate = {"duration": duration, "gamma": gammas, "seed": list(range(1, n + 1))}
+        if max(m for _, m in predicted_minutes(candidate)) <= CAP_MINUTES:
+            return candidate["seed"]
+    return list(range(1, min(choices) + 1))
+
+
 def design():
-    """The default study's duration and Gamma values by the three rules: {'duration': T, 'gamma': [...]}."""
+    """The default study by the four rules: {'duration': T, 'gamma': [...], 'seed': [...]}."""
     duration, _ = class_duration()
     below, _ = onset_gamma()
     contrast, _ = contrast_gamma()
-    return {"duration": duration, "gamma": sorted({below, contrast})}
+    gammas = sorted({below, contrast})
+    return {"duration": duration, "gamma": gammas, "seed": seeds_rule(duration, gammas)}
 
 
 def relative_cost(candidate, base=PREVIOUS):
@@ -179,8 +213,9 @@ def print_study(folder=DEFAULT_STUDY):
     """What the default study's archive shows, run by run, and the Ring - No-ring contrast by seed."""
     summary = _summary(folder)
     seeds = [int(s) for s in summary.seed.values]
-    print("The archived default study (%s): model %s, %d seeds, Gamma %s, %g s"
+    print("The archived default study (%s): model %s, %d seed%s, Gamma %s, %g s"
           % (os.path.relpath(folder, REPO), summary.attrs.get("model_version"), len(seeds),
+             "" if len(seeds) == 1 else "s",
              [float(g) for g in summary.gamma.values], float(summary["record_end"].min())))
     print("   per run: R (largest rotation) and its class, the regime, the centre's descent, the immersion,")
     print("   and the rotation's rate over the last %g s (still turning: |rate| >= %g deg/s)"
@@ -245,12 +280,22 @@ def main(argv=None):
                                                                  float(cell.max())))
     print("   -> Gamma = %g" % contrast)
     chosen = design()
-    print("Design: duration %g s, Gamma %s" % (chosen["duration"], chosen["gamma"]))
-    print("Cost against the 2 s design of models 3-4 (Gamma %s, seeds %s; estimated core-seconds, the same machine):"
+    print("4. The seeds: the most that fit %g min on 2 cores end to end on every machine `make run` was timed on"
+          % CAP_MINUTES)
+    for where, minutes, ran in MEASURED:
+        print("   measured: %.1f min on %s (%g s, Gamma %s, %d seeds)" % (minutes, where, ran["duration"],
+                                                                       ran["gamma"], len(ran["seed"])))
+    print("   cost against the 2 s design of models 3-4 (Gamma %s, seeds %s; estimated core-seconds, the same "
+          "machine), and the predicted make run (each measurement times the cost ratio):"
           % (PREVIOUS["gamma"], PREVIOUS["seed"]))
-    for seeds in ([1, 2], [1, 2, 3]):
-        candidate = dict(chosen, seed=seeds)
-        print("   %d seeds: %.2fx" % (len(seeds), relative_cost(candidate)))
+    for n in (1, 2, 3):
+        candidate = dict(chosen, seed=list(range(1, n + 1)))
+        print("   %d seed%s: %.2fx; %s" % (n, "" if n == 1 else "s", relative_cost(candidate), ", ".join(
+            "%.1f min on %s" % (m, where) for where, m in predicted_minutes(candidate))))
+    fits = max(m for _, m in predicted_minutes(chosen)) <= CAP_MINUTES
+    print("   -> %d seed%s%s" % (len(chosen["seed"]), "" if len(chosen["seed"]) == 1 else "s",
+                                "" if fits else " (none fits: the fewest)"))
+    print("Design: duration %g s, Gamma %s, seeds %s" % (chosen["duration"], chosen["gamma"], chosen["seed"]))
     if os.path.exists(Study(DEFAULT_STUDY).summary_path):
         print_study()
     else:
