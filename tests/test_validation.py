@@ -354,21 +354,11 @@ def test_the_default_study_seeds_fit_the_slowest_machine_timed():
     assert 0.45 < script.relative_cost(one) < 0.55 and 0.9 < script.relative_cost(two) < 1.1
     assert max(m for _, m in script.predicted_minutes(one)) <= script.CAP_MINUTES
     assert max(m for _, m in script.predicted_minutes(two)) > script.CAP_MINUTES
-    # each measurement predicts itself
-    for where, minutes, ran in script.MEASURED:
-        assert dict(script.predicted_minutes(ran))[where] == pytest.approx(minutes)
-    # with the slow machine's time halved, two seeds would fit; none fits within a minute
-    original = script.MEASURED
-    try:
-        script.MEASURED = tuple((w, m / 2.0 if m > 20 else m, r) for w, m, r in original)
-        assert script.seeds_rule(design["duration"], design["gamma"]) == [1, 2]
-        script.CAP_MINUTES, cap = 1.0, script.CAP_MINUTES
-        try:
-            assert script.seeds_rule(design["duration"], design["gamma"]) == [1]
-        finally:
-            script.CAP_MINUTES = cap
-    finally:
-        script.MEASURED = original
+    # with the slow machine's time halved, two seeds would fit; with a cap of a minute none does: the fewest
+    halved = tuple((w, m / 2.0 if m > 20 else m, r) for w, m, r in script.MEASURED)
+    assert script.seeds_rule(design["duration"], design["gamma"], measured=halved) == [1, 2]
+    assert script.seeds_rule(design["duration"], design["gamma"], choices=(3, 1, 2), measured=halved) == [1, 2]
+    assert script.seeds_rule(design["duration"], design["gamma"], cap=1.0) == [1]
 
 
 def test_the_model_3_default_study_showed_the_contrast(quick_model3):

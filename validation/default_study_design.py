@@ -132,24 +132,24 @@ def contrast_gamma(summary=None):
     return float(medians.gamma[int(medians.argmax("gamma"))]), medians
 
 
-def predicted_minutes(candidate):
+def predicted_minutes(candidate, measured=MEASURED):
     """[(where, predicted minutes)] of ``candidate``'s ``make run``: each measurement scaled by the cost ratio.
 
     The scaling is linear in the whole time, the set-up and the reports
     included, which grow less than the runs: it errs short for a cheaper
     design, by about the set-up's minute.
     """
-    return [(where, minutes * relative_cost(candidate, base=ran)) for where, minutes, ran in MEASURED]
+    return [(where, minutes * relative_cost(candidate, base=ran)) for where, minutes, ran in measured]
 
 
-def seeds_rule(duration, gammas, choices=(3, 2, 1)):
-    """The most seeds of ``choices`` whose predicted ``make run`` fits :data:`CAP_MINUTES` on every measured machine.
+def seeds_rule(duration, gammas, choices=(1, 2, 3), measured=MEASURED, cap=CAP_MINUTES):
+    """The most seeds of ``choices`` whose predicted ``make run`` fits ``cap`` minutes on every measured machine.
 
     The fewest of them if none fits (and :func:`main` says so).
     """
-    for n in choices:
+    for n in sorted(choices, reverse=True):
         candidate = {"duration": duration, "gamma": gammas, "seed": list(range(1, n + 1))}
-        if max(m for _, m in predicted_minutes(candidate)) <= CAP_MINUTES:
+        if max(m for _, m in predicted_minutes(candidate, measured)) <= cap:
             return candidate["seed"]
     return list(range(1, min(choices) + 1))
 
