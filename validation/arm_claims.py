@@ -418,6 +418,59 @@ def criterion_line(arm, seeds_needed, design_seeds, gammas, final=False):
         int(arm.complete.sum()), state)
 
 
+def claims_head(title, d, arms, summary, why_missing, why):
+    """The first lines of a campaign's claims: what it is, why there is no summary, INTERIM, its arms and runs left out.
+
+    Parameters
+    ----------
+    title : str
+        The campaign, e.g. "size-ratio (issue 26, test 4)".
+    d : Design
+    arms : list of Arm
+    summary : xarray.Dataset or None
+    why_missing : str
+        Why there is no summary.
+    why : list of str
+        :func:`interim_reasons`.
+    """
+    lines = ["%s: hypotheses.md's numbers, T = %g s, Gamma %s" % (title, d.duration,
+                                                                  ", ".join("%g" % g for g in d.gammas))]
+    if summary is None:
+        lines.append("no summary: %s" % why_missing)
+    if why:
+        lines.append("INTERIM: %s; every test below is descriptive" % "; ".join(why))
+    return lines + arm_lines(arms, len(d.seeds))
+
+
+def write_campaign_figures(out_dir, campaign, arms, d, why, x, xlabel, colours, per):
+    """A campaign's two figures into ``out_dir``: the Kaplan-Meier curves and the seed values; the paths written.
+
+    Parameters
+    ----------
+    campaign : str
+        Its name, which names the files (``fig_<campaign>_survival.png``,
+        ``fig_<campaign>_rotation.png``, '-' as '_') and heads the titles.
+    arms, d, why
+        As for :func:`claims_head`.
+    x, xlabel : sequence of float, str
+        Where each arm's seed values stand, and what that axis is.
+    colours : sequence of str
+        One per arm.
+    per : str
+        What the arms are, in the titles ("D/d", "arm").
+    """
+    os.makedirs(out_dir, exist_ok=True)
+    stem = "fig_%s_" % campaign.replace("-", "_")
+    survival = title("%s: time to tilt and to topple per %s, Kaplan-Meier over the complete seeds' runs (both Γ), "
+                     "censored at T = %g s" % (campaign, per, d.duration), why)
+    rotation = title("%s: each seed's R (mean over Γ %s) per %s; bars the medians"
+                     % (campaign, "/".join("%g" % g for g in d.gammas), per), why)
+    return [save_png(draw_survival(arms, d.duration, survival, colours),
+                     os.path.join(out_dir, stem + "survival.png"), survival),
+            save_png(draw_seed_values(arms, list(x), xlabel, rotation, colours),
+                     os.path.join(out_dir, stem + "rotation.png"), rotation)]
+
+
 # ------------------------------------------------------------------------------------------------ survival
 def survival_data(arm, intruder, event, duration, seeds=None):
     """(time, observed) of one arm's runs of ``intruder`` for ``event``, every Gamma pooled.

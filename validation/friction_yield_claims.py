@@ -378,13 +378,7 @@ def claims(summary, d, why_missing="", stopped=None):
     why = C.interim_reasons(arms, d, stopped or {})
     interim = bool(why)
     verdicts = lambda t, q: _verdict(t, q, interim)  # noqa: E731
-    lines = ["friction-yield (issue 26, test 5): hypotheses.md's numbers, T = %g s, Gamma %s"
-             % (d.duration, ", ".join("%g" % g for g in d.gammas))]
-    if summary is None:
-        lines.append("no summary: %s" % why_missing)
-    if interim:
-        lines.append("INTERIM: %s; every test below is descriptive" % "; ".join(why))
-    lines += C.arm_lines(arms, len(d.seeds))
+    lines = C.claims_head("friction-yield (issue 26, test 5)", d, arms, summary, why_missing, why)
     lines += C.not_analysed_lines(arms, d, stopped)
     text, adjusted_a = C.holm_lines("family A", family_a(arms), verdicts)
     lines += text
@@ -411,19 +405,11 @@ def claims(summary, d, why_missing="", stopped=None):
 def write_figures(out_dir, summary, d, stopped=None):
     """The two figures of the campaign into ``out_dir``; the paths written."""
     arms = build_arms(summary, d)
-    why = C.interim_reasons(arms, d, stopped or {})
-    os.makedirs(out_dir, exist_ok=True)
-    survival = C.title("friction-yield: time to tilt and to topple per arm, Kaplan-Meier over the complete seeds' "
-                       "runs (both Γ), censored at T = %g s" % d.duration, why)
-    rotation = C.title("friction-yield: each seed's R (mean over Γ %s) per arm; bars the medians"
-                       % "/".join("%g" % g for g in d.gammas), why)
-    return [C.save_png(C.draw_survival(arms, d.duration, survival, COLOURS),
-                       os.path.join(out_dir, "fig_friction_yield_survival.png"), survival),
-            C.save_png(C.draw_seed_values(arms, list(range(len(arms))), "arm (the friction changed)", rotation,
-                                          COLOURS),
-                       os.path.join(out_dir, "fig_friction_yield_rotation.png"), rotation)]
+    return C.write_campaign_figures(out_dir, "friction-yield", arms, d, C.interim_reasons(arms, d, stopped or {}),
+                                    range(len(arms)), "arm (the friction changed)", COLOURS, "arm")
 
 
+# ------------------------------------------------------------------------------------------------ the command
 def main(argv=None):
     return C.main(argv, __doc__, STUDY, design, claims, write_figures, SHARED_SOURCES)
 

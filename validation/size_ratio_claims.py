@@ -216,13 +216,7 @@ def claims(summary, d, why_missing="", stopped=None):
     arms = build_arms(summary, d)
     why = C.interim_reasons(arms, d, stopped or {})
     interim = bool(why)
-    lines = ["size-ratio (issue 26, test 4): hypotheses.md's numbers, T = %g s, Gamma %s"
-             % (d.duration, ", ".join("%g" % g for g in d.gammas))]
-    if summary is None:
-        lines.append("no summary: %s" % why_missing)
-    if interim:
-        lines.append("INTERIM: %s; every test below is descriptive" % "; ".join(why))
-    lines += C.arm_lines(arms, len(d.seeds))
+    lines = C.claims_head("size-ratio (issue 26, test 4)", d, arms, summary, why_missing, why)
     lines += C.not_analysed_lines(arms, d, stopped)
     tests = family_a(arms)
     text, adjusted_a = C.holm_lines("family A", tests, lambda t, q: _verdict(t, q, interim))
@@ -257,17 +251,9 @@ def _verdict(test, q, interim):
 def write_figures(out_dir, summary, d, stopped=None):
     """The two figures of the campaign into ``out_dir``; the paths written."""
     arms = build_arms(summary, d)
-    why = C.interim_reasons(arms, d, stopped or {})
-    os.makedirs(out_dir, exist_ok=True)
-    survival = C.title("size-ratio: time to tilt and to topple per D/d, Kaplan-Meier over the complete seeds' runs "
-                       "(both Γ), censored at T = %g s" % d.duration, why)
-    rotation = C.title("size-ratio: each seed's R (mean over Γ %s) per D/d; bars the medians"
-                       % "/".join("%g" % g for g in d.gammas), why)
-    return [C.save_png(C.draw_survival(arms, d.duration, survival, COLOURS),
-                       os.path.join(out_dir, "fig_size_ratio_survival.png"), survival),
-            C.save_png(C.draw_seed_values(arms, sorted(d.ratios), "D/d (the intruder's width over the mean grain)",
-                                          rotation, COLOURS),
-                       os.path.join(out_dir, "fig_size_ratio_rotation.png"), rotation)]
+    return C.write_campaign_figures(out_dir, "size-ratio", arms, d, C.interim_reasons(arms, d, stopped or {}),
+                                    sorted(d.ratios), "D/d (the intruder's width over the mean grain)", COLOURS,
+                                    "D/d")
 
 
 def main(argv=None):
