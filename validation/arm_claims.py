@@ -270,6 +270,7 @@ def verdict(q, interim, seeds, refutable=True):
 
 
 def wilcoxon_detail(res, unit="deg"):
+    """A paired Wilcoxon's numbers: the seeds, those it ranks, the median difference and the Hodges-Lehmann estimate."""
     used = "" if res.nonzero == res.n else " (%d with a nonzero difference, which the test ranks)" % res.nonzero
     return "%d seeds paired%s, median difference %s %s, Hodges-Lehmann %s %s" % (
         res.n, used, f(res.median, "%+.1f"), unit, f(res.hodges_lehmann, "%+.1f"), unit)
@@ -284,12 +285,14 @@ def mann_whitney_detail(res, first, second, unit="deg", fmt="%+.1f"):
         " " + unit if unit else "", interval)
 
 
-def trend_detail(res, labels, unit="deg"):
+def trend_detail(res, labels):
+    """A trend test's numbers: the seeds per arm, Kendall's tau_b and the Jonckheere-Terpstra J."""
     return "seeds per arm %s (%s), Kendall tau_b %s, Jonckheere-Terpstra J %s" % (
         "/".join(str(n) for n in res.sizes), ", ".join(labels), f(res.tau, "%+.3f"), f(res.jt, "%g"))
 
 
 def mcnemar_detail(res, first, second, what):
+    """An exact McNemar's numbers: the (seed, Gamma) pairs, the discordant ones each way and the concordant ones."""
     return "%d (seed, Gamma) pairs: %s only %d, %s only %d, both %d, neither %d (%s)" % (
         res.n, first, res.first_only, second, res.second_only, res.both, res.neither, what)
 

@@ -351,9 +351,9 @@ def ordered_trend(groups, alternative, n_resamples=100000, rng=26):
         ``sizes`` (values per arm), ``tau`` (Kendall's tau_b between the arm's
         index and the value, ``scipy.stats.kendalltau``), ``jt`` (the
         Jonckheere-Terpstra J: the sum over arm pairs a < b of the
-        Mann-Whitney U of b over a, a tie counting 1/2) and ``pvalue``; tau
-        and p NaN with fewer than two arms holding values, and p NaN when
-        every value is the same.
+        Mann-Whitney U of b over a, a tie counting 1/2) and ``pvalue``; tau,
+        J and p NaN with fewer than two arms holding values, and J and p NaN
+        when every value is the same.
     """
     samples = [np.asarray(g, float)[np.isfinite(np.asarray(g, float))] for g in groups]
     sizes = tuple(int(s.size) for s in samples)
@@ -417,7 +417,8 @@ def page_trend(table):
     -------
     PageTrend
         The complete ``blocks``, Page's L and its one-sided p (NaN with
-        fewer than two blocks, which scipy does not test).
+        fewer than two complete blocks or three treatments, which scipy does
+        not test).
     """
     t = np.asarray(table, float)
     t = t[np.all(np.isfinite(t), axis=1)]
