@@ -62,12 +62,12 @@ def test_the_criterion_counts_the_seeds_that_count(C):
     summary = arm_summary([{"friction": 0.3}], (0.5, 0.75), range(1, 11), 10.0, included=included,
                           values=dict(max_rotation=rotation))
     arm = C.Arm(summary, "arm", {"friction": 0.3}, (0.5, 0.75), tuple(range(1, 11)))
-    line = C.criterion_line(arm, 10, 10, (0.5, 0.75))
+    line = C.criterion_state(arm, 10, 10, (0.5, 0.75))[1]
     assert "upright 9/9" in line and "9 seeds that count" in line and line.endswith("open (too few seeds yet)")
-    assert C.criterion_line(arm, 9, 10, (0.5, 0.75)).endswith(": met")
+    assert C.criterion_state(arm, 9, 10, (0.5, 0.75))[1].endswith(": met")
     # once every run has its final outcome (seed 10's run stopped by the watchdog), 9 of 10 is not met
-    assert C.criterion_line(arm, 10, 10, (0.5, 0.75), final=True).endswith("not met: fewer than 10 seeds upright "
-                                                                           "at every Gamma")
+    state, line = C.criterion_state(arm, 10, 10, (0.5, 0.75), final=True)
+    assert state == "not met: fewer than 10 seeds upright at every Gamma" and line.endswith(state)
 
 
 def test_watchdog_stops_are_read_from_every_journal_and_the_latest_end_decides(C, tmp_path):

@@ -393,8 +393,8 @@ def toppled(values):
     return np.where(np.isfinite(v), v > TOPPLE_DEG, np.nan)
 
 
-def criterion_line(arm, seeds_needed, design_seeds, gammas, final=False):
-    """The experiment's picture in one arm: the No-ring upright (R < 10 deg) in enough seeds at each Gamma.
+def criterion_state(arm, seeds_needed, design_seeds, gammas, final=False):
+    """The experiment's picture in one arm: (state, its line); the No-ring upright (R < 10 deg) in enough seeds.
 
     Met when at least ``seeds_needed`` of the ``design_seeds`` are upright
     at every Gamma; refuted when ``design_seeds - seeds_needed + 1`` or more
@@ -416,7 +416,7 @@ def criterion_line(arm, seeds_needed, design_seeds, gammas, final=False):
         state = "not met: fewer than %d seeds upright at every Gamma" % seeds_needed
     else:
         state = "open (too few seeds yet)"
-    return "  %-16s No-ring upright %s, past 10 deg %s (at Gamma %s; %d seeds that count): %s" % (
+    return state, "  %-16s No-ring upright %s, past 10 deg %s (at Gamma %s; %d seeds that count): %s" % (
         arm.name, "/".join(map(str, up)), "/".join(map(str, past)), "/".join("%g" % g for g in gammas),
         int(arm.complete.sum()), state)
 

@@ -394,8 +394,7 @@ def claims(summary, d, why_missing="", stopped=None):
                      C.TILT_DEG, CRITERION_UPRIGHT, DESIGN_SEEDS, DESIGN_SEEDS - CRITERION_UPRIGHT + 1, C.TILT_DEG))
     states = {}
     for a in arms:
-        line = C.criterion_line(a, CRITERION_UPRIGHT, DESIGN_SEEDS, d.gammas, final=not interim)
-        states[a.name] = line.rsplit(": ", 1)[1]
+        states[a.name], line = C.criterion_state(a, CRITERION_UPRIGHT, DESIGN_SEEDS, d.gammas, final=not interim)
         lines.append(line)
     lines += decision(arms, adjusted_a[0], adjusted_a[1], states[arms[1].name], interim)
     return "\n".join(lines) + "\n"

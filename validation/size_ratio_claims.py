@@ -230,8 +230,8 @@ def claims(summary, d, why_missing="", stopped=None):
                  "Gamma" % (CRITERION_UPRIGHT, DESIGN_SEEDS))
     states = []
     for a in arms:
-        line = C.criterion_line(a, CRITERION_UPRIGHT, DESIGN_SEEDS, d.gammas, final=not interim)
-        states.append(line.rsplit(": ", 1)[1])
+        state, line = C.criterion_state(a, CRITERION_UPRIGHT, DESIGN_SEEDS, d.gammas, final=not interim)
+        states.append(state)
         lines.append(line)
     lines.append(decision(adjusted_a[0], states[-1], interim))
     return "\n".join(lines) + "\n"

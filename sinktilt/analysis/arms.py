@@ -141,9 +141,14 @@ class Arm(object):
 
     @property
     def complete(self):
-        """Boolean per design seed: every run of it in the arm (every intruder, every Gamma) analysed."""
-        return np.all([self.included(i) == 1 for i in self.intruders], axis=(0, 1)) if self.intruders else \
-            np.zeros(len(self.seeds), dtype=bool)
+        """Boolean per design seed: every run of it in the arm (every intruder, every Gamma) analysed.
+
+        Derived once from :meth:`included` (the summary does not change under an arm); a copy each time.
+        """
+        if getattr(self, "_complete", None) is None:
+            self._complete = np.all([self.included(i) == 1 for i in self.intruders], axis=(0, 1)) \
+                if self.intruders else np.zeros(len(self.seeds), dtype=bool)
+        return self._complete.copy()
 
     def seed_values(self, values):
         """Per design seed, the mean over the Gamma of ``values`` [gamma, seed]; NaN for a seed not complete."""
