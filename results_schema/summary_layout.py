@@ -122,6 +122,24 @@ SUMMARY_VARS = OrderedDict([
     ("surface_slip_amplitude", _run("m", "amplitude of the bed surface's slip against the box, last cycles")),
     ("surface_slip_ratio", _run("1", "surface_slip_amplitude over the wall amplitude A = Gamma g / (2 pi f)^2")),
     ("best_p_sq_residual", _run("m^2", "sum of squared residuals of Eq. 12 at best_p")),
+    # Eq. 10 and Eq. 12 from the start of the shaking on the shaking clock, to the topple
+    # (sinktilt.analysis.sink_fit.fits_to_topple): best_p's recipe needs the initial slope, which a ramp from
+    # rest makes zero
+    ("start_fit_h_eq", _run("m", "Eq. 10 (p = 0) fitted from the start of the shaking to the topple: the "
+                                 "equilibrium depth h_eq = b / a")),
+    ("start_fit_rate", _run("1/s", "Eq. 10 fitted from the start: the rate b / h_eq at the full Gamma")),
+    ("start_fit_b", _run("m/s", "Eq. 10 fitted from the start: b, the sink velocity at the full Gamma from h = 0")),
+    ("start_fit_n", _run("1", "Eq. 10 fitted from the start: the ramp exponent n (fluidity ~ Gamma(t)**n "
+                              "during the ramp; NaN without a ramp)")),
+    ("start_fit_rms", _run("m", "Eq. 10 fitted from the start: rms residual of the cycle means")),
+    ("start_fit_reason", _run("", "why the start_fit_* are NaN ('' if fitted, or if the run is left out)", "str")),
+    ("p_scan_best", _run("1", "Eq. 12's p over 0, 0.1, ..., 1, each p fitted from the start of the shaking "
+                              "to the topple: the p of the least squared residual")),
+    ("p_scan_low", _run("1", "the smallest p of the 95 % profile interval of p_scan_best (the cycles counted "
+                             "as an AR(1) series' effective number)")),
+    ("p_scan_high", _run("1", "the largest p of the 95 % profile interval of p_scan_best")),
+    ("p_scan_reason", _run("", "why p_scan_best is NaN, or why its interval is a point ('' otherwise, or if the "
+                               "run is left out)", "str")),
     # ------------------------------------------------- per (intruder, gamma)
     ("n_seeds", _gam("1", "number of analysed seeds", "int64", COUNT)),
     ("final_depth_mean", _gam("m", "final depth, mean over seeds")),

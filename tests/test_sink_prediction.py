@@ -199,3 +199,91 @@ def test_the_figure_draws_the_held_out_prediction_over_paper2d():
     study, summary = plots.data.load_store(store)
     row = sink_predictor.leave_one_gamma_out(sink_predictor.runs_of(study, summary, "noring"))[0]
     assert axes[0].get_title().startswith("Γ = 0.1: error %+.1f mm" % (1e3 * row["error"]))
+
+
+def _rotation_toppling_at(t_topple):
+    """A rotation record (degree) that stays near 0, then turns past the topple angle at ``t_topple``."""
+    from sinktilt.analysis import regime
+    return np.where(T < t_topple, 0.5, regime.TOPPLE_DEG + 10.0 * (T - t_topple))
+
+
+def test_every_analysed_run_keeps_its_fits_from_the_start_in_the_summary():
+    """analyze_run keeps Eq. 10 from the start and the p scan, cut at the run's own topple (issue 30)."""
+    from sinktilt.analysis.pipeline import analyze_run
+    h = sink_fit.model_depth(T, 0.022, 1.4, 0.0, 1.0, 1.5)
+    upright = analyze_run(T, _record(h, noise=0.05e-3), np.zeros_like(T), FREQ, ramp_time=1.0)
+    assert upright["start_fit_h_eq"] == pytest.approx(0.022, rel=0.02)
+    assert upright["start_fit_rate"] == pytest.approx(1.4, rel=0.05)
+    assert upright["start_fit_b"] == pytest.approx(1.4 * 0.022, rel=0.05)
+    assert upright["start_fit_n"] == pytest.approx(1.5, abs=0.3)
+    assert upright["start_fit_rms"] < 0.2e-3 and upright["start_fit_reason"] == ""
+    assert upright["p_scan_best"] <= 0.1 and upright["p_scan_low"] == 0.0 and upright["p_scan_high"] < 1.0
+    assert upright["p_scan_reason"] == ""
+    # after its topple the depth is a turning body's: the summary's fit stops there, as the whole record cannot
+    turned = np.where(T > 3.0, h + 0.02 * (T - 3.0), h)
+    tilt = _rotation_toppling_at(3.0)
+    toppled = analyze_run(T, _record(turned), tilt, FREQ, ramp_time=1.0)
+    assert toppled["topple_passage_time"] == pytest.approx(3.0, abs=0.01)
+    cut = sink_fit.fit_from_start(T, _record(turned), FREQ, 1.0, t_end=toppled["topple_passage_time"])
+    assert toppled["start_fit_h_eq"] == cut["h_eq"]
+    # a body that toppled within a few cycles has no fit, and says why
+    early = analyze_run(T, _record(turned), _rotation_toppling_at(0.9), FREQ, ramp_time=1.0)
+    assert np.isnan(early["start_fit_h_eq"]) and np.isnan(early["p_scan_best"])
+    assert early["start_fit_reason"].startswith("fewer than 6 whole cycles")
+    assert early["p_scan_reason"] == early["start_fit_reason"]
+
+
+def _summary_of_one_fit_and_one_failure():
+    """The summary of a study of two runs: one that sinks as Eq. 10 (h_eq 20 mm, rate 1.2 /s), one that failed."""
+    import xarray as xr
+    from sinktilt.analysis.pipeline import analyze_study
+    h = sink_fit.model_depth(T, 0.02, 1.2, 0.0, 1.0, 1.0)
+    depth = np.stack([_record(h), np.full(T.size, np.nan)])[None, :, None, :]
+    study = xr.Dataset(
+        dict(depth=(("intruder", "gamma", "seed", "time"), depth),
+             tilt=(("intruder", "gamma", "seed", "time"), np.zeros_like(depth)),
+             status=(("intruder", "gamma", "seed"), np.array([[["ok"], ["failed"]]], dtype=object)),
+             freq=FREQ, ramp_time=1.0),
+        coords=dict(intruder=["noring"], gamma=[0.5, 0.8], seed=[1], time=T))
+    return analyze_study(study)
+
+
+def test_the_summary_declares_the_fits_from_the_start():
+    """summary.nc carries them with units and their rule, and a run left out has NaN and no reason."""
+    from results_schema import summary_layout
+    summary = _summary_of_one_fit_and_one_failure()
+    for name in ("start_fit_h_eq", "start_fit_rate", "start_fit_b", "start_fit_n", "start_fit_rms",
+                 "start_fit_reason", "p_scan_best", "p_scan_low", "p_scan_high", "p_scan_reason"):
+        assert summary[name].attrs == dict(summary_layout.SUMMARY_VARS[name].attrs(),
+                                           criterion=summary[name].attrs.get("criterion")), name
+    assert "fit_from_start" in summary["start_fit_h_eq"].attrs["criterion"]
+    assert "scan_p" in summary["p_scan_best"].attrs["criterion"]
+    at = dict(intruder="noring", seed=1)
+    assert float(summary["start_fit_h_eq"].sel(gamma=0.5, **at)) == pytest.approx(0.02, rel=0.03)
+    assert np.isnan(float(summary["start_fit_h_eq"].sel(gamma=0.8, **at)))
+    assert str(summary["start_fit_reason"].sel(gamma=0.8, **at).values) == ""
+
+
+def _table(header, rows):
+    return [" | ".join(header)] + [" | ".join(r) for r in rows]
+
+
+def test_the_report_tabulates_the_fits_from_the_start_per_gamma():
+    """The report's section: the medians in display units, how many runs fitted, and the p counts."""
+    from sinktilt.plots import start_fit_section
+    lines = start_fit_section.lines(_summary_of_one_fit_and_one_failure(), _table)
+    assert lines[0] == start_fit_section.TITLE
+    fitted = next(l for l in lines if l.startswith("No-ring | 0.5 |")).split(" | ")
+    assert fitted[2] == "1/1" and float(fitted[3]) == pytest.approx(20.0, rel=0.03)   # h_eq in mm
+    assert float(fitted[4]) == pytest.approx(1.2, rel=0.05) and float(fitted[5]) == pytest.approx(24.0, rel=0.06)
+    assert fitted[8].startswith("1; ")
+    failed = next(l for l in lines if l.startswith("No-ring | 0.8 |")).split(" | ")
+    assert failed[2] == "0/0" and failed[3] == failed[8] == "—"
+
+
+def test_the_report_says_when_a_summary_predates_the_fits_from_the_start():
+    """An archived summary analysed before these fits gets the command that adds them, not a traceback."""
+    from sinktilt.plots import start_fit_section
+    summary = _summary_of_one_fit_and_one_failure().drop_vars(["p_scan_best", "start_fit_n"])
+    lines = start_fit_section.lines(summary, _table)
+    assert "Not in this summary (start_fit_n, p_scan_best)" in lines[2] and "run.py analyze --out DIR" in lines[2]

@@ -59,9 +59,7 @@ def run_fits(study, summary, intruder):
                 continue
             depth = study["depth"].sel(at).values
             ramp = float(study["ramp_time"].sel(at)) if "ramp_time" in study else 0.0
-            t_end = float(summary["topple_passage_time"].sel(at))
-            rows.append((sink_fit.fit_from_start(t, depth, freq, ramp, p=0.0, t_end=t_end),
-                         sink_fit.scan_p(t, depth, freq, ramp, t_end=t_end)))
+            rows.append(sink_fit.fits_to_topple(t, depth, freq, ramp, float(summary["topple_passage_time"].sel(at))))
         out[float(gamma)] = rows
     return out
 

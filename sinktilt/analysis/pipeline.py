@@ -46,6 +46,7 @@ from . import final as fin
 from . import fluidization
 from . import model
 from . import regime as reg
+from . import sink_fit
 from . import thresholds as thr
 from .lean import plane_rotation
 
@@ -172,6 +173,15 @@ def _criteria(o):
                "a = b / final_depth**(p+1))" % o["recipe_variant"] if o["recipe_variant"] == "slope" else
                "Eq. 12 over p = 0, 0.1, ..., 1, a and b interpolated linearly in p between the Eq. 10 "
                "and Eq. 11 fits",
+        start_fit_h_eq="least squares of Eq. 10 (h(0) = 0, h_eq and b / h_eq free, the fluidity ~ Gamma(t)**n during "
+                       "the ramp with n free in [%g, %g]) to the whole-cycle means from the start of the shaking to "
+                       "the last whole cycle before topple_passage_time, each against the model's own cycle mean "
+                       "(sinktilt.analysis.sink_fit.fit_from_start); NaN with start_fit_reason when fewer than %d "
+                       "cycles, no net sinking, or h_eq would pass %g x the deepest cycle mean"
+                       % (sink_fit.N_BOUNDS[0], sink_fit.N_BOUNDS[1], sink_fit.MIN_CYCLES, sink_fit.H_EQ_BOUND),
+        p_scan_best="Eq. 9 of each p = 0, 0.1, ..., 1 fitted as start_fit_h_eq; p_scan_low and p_scan_high bound "
+                    "the p whose n_eff ln(ssr / ssr_min) stays within the chi-square(1) 95 % quantile, n_eff the "
+                    "AR(1) effective number of the best fit's residuals (sinktilt.analysis.sink_fit.scan_p)",
         final_depth_spread="standard deviation (ddof=1) over the analysed seeds",
         final_depth_ci95="Student-t 95 % half-width of the mean over the analysed seeds",
         depth_floor="max(%g * median intruder_height (fallback %g m), %g * median final_depth_std)"
@@ -353,6 +363,10 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
         r["best_p"] = rec["best_p"]
         if np.isfinite(rec["best_p"]):
             r["best_p_sq_residual"] = float(np.nanmin(rec["sq_residuals"]))
+    # Eq. 10 and Eq. 12's p from the start of the shaking, to the topple (issue 30): the recipe above takes
+    # b from the initial slope, which a ramp from rest makes zero; these fit every constant
+    r.update(sink_fit.summary_values(*sink_fit.fits_to_topple(t, depth, freq, ramp_time,
+                                                              r["topple_passage_time"])))
     return r
 
 
@@ -593,8 +607,8 @@ def _inputs(study):
     return a
 
 
-#: the per-run texts that :func:`analyze_run` computes (the others, run_id to regime, are put by name)
-_RUN_TEXTS = ("final_rotation_rate_reason",)
+#: the per-run values that :func:`analyze_study` puts by name; :func:`analyze_run` computes every other one
+_PUT_BY_NAME = ("run_id", "status", "included", "exclusion_reason", "regime")
 
 
 class _Runs(object):
@@ -609,8 +623,9 @@ def _analyze_runs(study, a, o):
                  if summary_layout.SUMMARY_VARS[n].dtype == "float64")
     # per-run counts and flags: 0 for a run left out
     r.ints = dict((n, np.zeros(a.shape, dtype=np.int64)) for n in r.run_names
-                  if summary_layout.SUMMARY_VARS[n].dtype == "int64" and n != "included")
-    r.texts = dict((n, np.full(a.shape, "", dtype=object)) for n in _RUN_TEXTS)
+                  if summary_layout.SUMMARY_VARS[n].dtype == "int64" and n not in _PUT_BY_NAME)
+    r.texts = dict((n, np.full(a.shape, "", dtype=object)) for n in r.run_names
+                   if summary_layout.SUMMARY_VARS[n].dtype == "str" and n not in _PUT_BY_NAME)
     r.included = np.zeros(a.shape, dtype=np.int64)
     r.reasons = np.empty(a.shape, dtype=object)
     r.excluded = []
@@ -798,8 +813,12 @@ def _attributes(out, study, o, excluded):
         out[name].attrs["criterion"] = crit["final_depth_spread"]
     for name in ("final_immersion_ci95", "final_tilt_ci95", "final_tilt_folded_ci95"):
         out[name].attrs["criterion"] = crit["final_depth_ci95"]
-    for x, y in (("fit_p0_b", "fit_p0_a"), ("fit_p1_b", "fit_p1_a"), ("fraction_tilted_hi", "fraction_tilted_lo"),
-                 ("fraction_toppled_lo", "fraction_tilted_lo"), ("fraction_toppled_hi", "fraction_tilted_lo")):
+    shared = ((("fit_p0_b", "fit_p0_a"), ("fit_p1_b", "fit_p1_a"), ("fraction_tilted_hi", "fraction_tilted_lo"),
+               ("fraction_toppled_lo", "fraction_tilted_lo"), ("fraction_toppled_hi", "fraction_tilted_lo"))
+              + tuple((x, "start_fit_h_eq") for x in ("start_fit_rate", "start_fit_b", "start_fit_n", "start_fit_rms",
+                                                      "start_fit_reason"))
+              + tuple((x, "p_scan_best") for x in ("p_scan_low", "p_scan_high", "p_scan_reason")))
+    for x, y in shared:
         out[x].attrs["criterion"] = crit[y]
     out.attrs = dict(
         schema_version=layout.SCHEMA_VERSION,

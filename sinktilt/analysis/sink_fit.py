@@ -356,3 +356,57 @@ def scan_p(t, depth, freq, ramp_time, p_values=P_VALUES, t_end=None, level=0.95)
     out.update(best_p=float(p_values[i]), p_lo=float(lo), p_hi=float(hi), n_cycles=n_cyc, n_eff=n_eff, lag1=lag1,
                at_edge="both" if edge == "lowhigh" else edge, reason="")
     return out
+
+
+#: what the summary keeps of a run's fits from the start (:func:`summary_values`): its name, the fit's key
+SUMMARY_START_FIT = (("start_fit_h_eq", "h_eq"), ("start_fit_rate", "rate"), ("start_fit_b", "b"),
+                     ("start_fit_n", "n"), ("start_fit_rms", "rms"))
+#: what the summary keeps of a run's p scan: its name, the scan's key
+SUMMARY_P_SCAN = (("p_scan_best", "best_p"), ("p_scan_low", "p_lo"), ("p_scan_high", "p_hi"))
+
+
+def fits_to_topple(t, depth, freq, ramp_time, topple_time):
+    """Eq. 10 from the start of the shaking and Eq. 12's p scan of one run, both cut at its topple.
+
+    What :func:`sinktilt.analysis.pipeline.analyze_run` keeps of a run
+    (:func:`summary_values`) and what ``validation/sink_prediction_claims.py``
+    counts: one rule for both.
+
+    Parameters
+    ----------
+    t, depth, freq, ramp_time
+        As :func:`fit_from_start`.
+    topple_time : float
+        When the body first turned past the topple angle (s); NaN for a body
+        that did not: the fits take the whole record.
+
+    Returns
+    -------
+    (dict, dict)
+        :func:`fit_from_start` at p = 0 and :func:`scan_p`.
+    """
+    t_end = float(topple_time) if np.isfinite(topple_time) else None
+    return (fit_from_start(t, depth, freq, ramp_time, p=0.0, t_end=t_end),
+            scan_p(t, depth, freq, ramp_time, t_end=t_end))
+
+
+def summary_values(fit, scan):
+    """The summary's per-run values of :func:`fits_to_topple`'s two results.
+
+    Returns
+    -------
+    dict
+        ``start_fit_h_eq`` (m), ``start_fit_rate`` (1/s), ``start_fit_b``
+        (m/s), ``start_fit_n``, ``start_fit_rms`` (m), all NaN where the fit
+        failed, with ``start_fit_reason`` ("" where it fitted); and
+        ``p_scan_best``, ``p_scan_low``, ``p_scan_high`` (NaN where there is
+        no p) with ``p_scan_reason`` ("" where there is one, or the caveat of
+        an exact fit).
+    """
+    nan = float("nan")
+    out = dict((name, float(fit[key]) if fit["success"] else nan) for name, key in SUMMARY_START_FIT)
+    out["start_fit_reason"] = "" if fit["success"] else (fit["reason"] or "the fit did not converge")
+    out.update((name, float(scan[key])) for name, key in SUMMARY_P_SCAN)
+    out["p_scan_reason"] = scan.get("reason", "")
+    return out
+

@@ -26,7 +26,7 @@ from results_schema.study_folder import Study
 from sinktilt.analysis import final as fin
 from sinktilt.analysis import regime as reg
 
-from . import FIGURES, data, figure_files, prediction_section
+from . import FIGURES, data, figure_files, prediction_section, start_fit_section
 from .aggregate import mean_and_spread
 from .compare import DASH, compare, fmt
 from .markdown_html import to_html
@@ -43,7 +43,8 @@ _PROVENANCE_KEYS = OrderedDict([
 #: Summary variables whose criterion attributes are listed.
 _CRITERIA_VARS = ("final_depth", "final_immersion", "final_tilt", "final_tilt_folded", "regime",
                   "fraction_tilted", "fraction_toppled", "startup_end", "sink_after_startup", "sink_time", "tilt_time", "sink_time_cyclic", "tilt_time_cyclic",
-                  "initial_sink_velocity", "final_rotation_rate", "fit_p0_a", "fit_p0_h0", "best_p", "included", "gamma_onset",
+                  "initial_sink_velocity", "final_rotation_rate", "fit_p0_a", "fit_p0_h0", "best_p", "start_fit_h_eq",
+                  "p_scan_best", "included", "gamma_onset",
                   "gamma_immersion_onset", "gamma_onset_fit", "alpha", "gamma_plateau", "gamma_tilt_onset",
                   "gamma_tilt_plateau")
 _CRITERIA_ATTRS = ("criterion", "method", "rule", "comment", "description")
@@ -598,6 +599,7 @@ def render(out_dir):
     lines += _summary_table(study, summary)
     lines += _seed_table(summary)
     lines += _still_turning(summary)
+    lines += start_fit_section.lines(summary, _table)
     lines += _regime_map(whole, whole_summary)
     lines += prediction_section.lines(whole, whole_summary, _table)
     lines += _figures(out_dir)
