@@ -939,6 +939,51 @@ def test_sink_prediction_claims_come_from_paper2d():
     assert "runs with a p: 40 of 40" in out.stdout
 
 
+def test_yield_margin_claims_come_from_the_regime_map():
+    """validation/yield-margin/claims.txt is what its script prints from the regime map's and paper2d's archives
+    (issue 30)."""
+    script = os.path.join(VALIDATION, "yield_margin_claims.py")
+    out = subprocess.run([sys.executable, script, os.path.join(VALIDATION, "regime"),
+                          os.path.join(VALIDATION, "paper2d")], capture_output=True, text=True, check=True)
+    with open(os.path.join(VALIDATION, "yield-margin", "claims.txt"), encoding="utf-8") as f:
+        assert out.stdout == f.read()
+    # the margin it compares with is the one of record (docs/regime.md)
+    assert "fitted M 1.73 [1.70, 1.76], bootstrap [1.11, 2.51]" in out.stdout
+
+
+def test_yield_margin_numbers_in_the_docs_are_the_claims():
+    """docs/regime.md's section on the derived margin quotes validation/yield-margin/claims.txt."""
+    with open(os.path.join(VALIDATION, "yield-margin", "claims.txt"), encoding="utf-8") as f:
+        claims = f.read()
+    with open(os.path.join(os.path.dirname(VALIDATION), "docs", "regime.md"), encoding="utf-8") as f:
+        docs = " ".join(f.read().split("## The margin M derived from the bed's yield", 1)[1]
+                        .split("\n## ", 1)[0].split())
+    pairs = [("paper2d noring: 28 runs turned 10 degree; the pivot's height over the centre's: median -0.49, quartiles "
+              "-0.87 to -0.15", ("median −0.49, quartiles −0.87 to −0.15, over 28 runs",)),
+             ("paper2d ring: 30 runs turned 10 degree; the pivot's height over the centre's: median -0.14",
+              ("median −0.14, over 30 runs",)),
+             ("regime noring: 24 runs turned 10 degree; the pivot's height over the centre's: median -0.40",
+              ("median −0.40, over 24 runs",)),
+             ("regime ring: 109 runs turned 10 degree; the pivot's height over the centre's: median -0.12",
+              ("median −0.12, over 109 runs",)),
+             ("mu = Gamma_s 0.25 (K_p", ("Γ_s = 0.25",)), ("mu = contact friction 0.3 (K_p", ("contact friction 0.3",)),
+             ("about the base (mu = Gamma_s): F 4.18 to 7.22 against the sides' margin 1.32 to 2.30; the sides hold 0 of "
+              "25 cells", ("F is 4.18 to 7.22 against the sides' margin of 1.32 to 2.30", "hold none", "25 H/W = 1")),
+             ("about the base (mu = contact friction): F 4.18 to 7.22 against the sides' margin 1.41 to 2.62",
+              ("1.41 to 2.62 at μ = 0.3",)),
+             ("the flat square at the median s 0.25: F 4.39; the sides (mu = Gamma_s) alone hold it up to 1.7 degree",
+              ("median s 0.25 (F 4.39)", "up to 1.7°")),
+             ("needed (mu = Gamma_s): median 0.19, range 0.14 to 0.23", ("median 0.19 (range 0.14 to 0.23)",)),
+             ("in the floating model's terms (mu = Gamma_s): median 1.22, range 1.06 to 1.86; without the sides' shear "
+              "median 1.05, range 1.01 to 1.30", ("1.06 to 1.86 (median 1.22; 1.01 to 1.30 without",)),
+             ("fitted M 1.73 [1.70, 1.76], bootstrap [1.11, 2.51]", ("1.73, bootstrap 1.11 to 2.51",)),
+             ("84 /  44 % |  64 /  62 %  about the base with the sides' yield, mu = Gamma_s",
+              ("84 / 44 % at H/W = 1 and 64 / 62 %",)),
+             ("76 /  80 % |  66 /  90 %  the floating model, M 1.73", ("76 / 80 % and 66 / 90 %",)),
+             ("84 /  44 % |  66 /  82 %  the floating model with M = 1", ("M = 1 gets 84 / 44 % and 66 / 82 %",))]
+    assert_quoted(claims, docs, pairs)
+
+
 def test_sink_prediction_numbers_in_the_docs_are_the_claims():
     """docs/validation.md 0.8 quotes validation/sink-prediction/claims.txt (each number beside its source line)."""
     with open(os.path.join(VALIDATION, "sink-prediction", "claims.txt"), encoding="utf-8") as f:

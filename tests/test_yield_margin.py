@@ -1,0 +1,128 @@
+"""sinktilt.analysis.yield_margin and sinktilt.analysis.pivot (issue 30): the margin derived from the bed's yield.
+
+Each moment is checked against the forces it stands for, computed here
+another way: the pressures integrated over the immersed part, and a pivot
+recovered from a body turned about a known point.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from sinktilt.analysis import pivot, tilt_onset, yield_margin
+from sinktilt.analysis.regime import AT_REST, SINKS_UPRIGHT, TILTS, TOPPLES
+
+SQUARE = tilt_onset.Block(0.04, 0.04)
+
+
+def test_rankine_coefficients_are_the_textbook_ones():
+    # phi = 30 degrees: K_p = 3, K_a = 1/3 (Rankine's theory, e.g. Craig's Soil Mechanics)
+    assert yield_margin.rankine(math.tan(math.radians(30.0))) == pytest.approx((3.0, 1.0 / 3.0))
+    assert yield_margin.rankine(0.0) == (1.0, 1.0)          # a frictionless bed: a fluid's pressure
+    with pytest.raises(ValueError, match="mu"):
+        yield_margin.rankine(-0.1)
+
+
+@pytest.mark.parametrize("aspect, s", [(1.0, 0.25), (0.5, 0.6), (2.0, 0.4)])
+def test_the_buoyant_righting_moment_is_the_displaced_bed_turned_about_the_base(aspect, s):
+    """The immersed part of the body turned by a small theta about its base's middle, integrated column by column."""
+    block = tilt_onset.Block(0.04, aspect * 0.04)
+    w, h = block.width, block.total_height
+    depth, theta = s * h, 1e-3
+    # in space z' = z cos theta - x sin theta: the column at body x is immersed up to L(x) above the base
+    x = np.linspace(-w / 2, w / 2, 200001)
+    length = np.minimum(h, (depth + x * math.sin(theta)) / math.cos(theta))
+    # the displaced bed's weight (rho g = 1) acts up at the immersed part's centroid: its moment about the pivot
+    # is the integral of the space x, x cos theta + z sin theta, over the immersed part
+    righting = np.trapezoid(x * math.cos(theta) * length + math.sin(theta) * length ** 2 / 2.0, x) / theta
+    assert yield_margin.buoyant_righting(block, depth) == pytest.approx(righting, rel=2e-3)
+    assert yield_margin.overturning(block) == pytest.approx(w * h * h / 2.0)
+    f = 6.0 * aspect ** 2 / (1.0 + 6.0 * s * s * aspect ** 2)
+    assert yield_margin.instability(block, depth) == pytest.approx(f)
+
+
+def test_the_side_moment_is_the_earth_pressure_integrated_over_the_immersed_sides():
+    depth, mu = 0.012, 0.3
+    passive, active = yield_margin.rankine(mu)
+    z = np.linspace(0.0, depth, 20001)                         # depth below the surface
+    lateral = np.trapezoid((passive - active) * z * (depth - z), z)          # about the base, d - z above it
+    # each side's normal force times mu, at W / 2 from the pivot
+    shear = mu * (np.trapezoid(passive * z, z) + np.trapezoid(active * z, z)) * SQUARE.width / 2.0
+    assert yield_margin.side_moment(SQUARE, depth, mu, wall_friction=False) == pytest.approx(lateral, rel=1e-6)
+    assert yield_margin.side_moment(SQUARE, depth, mu) == pytest.approx(lateral + shear, rel=1e-6)
+    assert yield_margin.side_moment(SQUARE, depth, 0.0) == 0.0
+
+
+def test_the_margins_and_the_base_share_are_the_moments_over_the_righting_ones():
+    depth, mu, theta = 0.01, 0.25, math.radians(10.0)
+    s = depth / SQUARE.total_height
+    side = yield_margin.side_moment(SQUARE, depth, mu)
+    righting = yield_margin.buoyant_righting(SQUARE, depth)
+    assert yield_margin.base_margin(SQUARE, depth, mu, theta) == pytest.approx(1.0 + side / (righting * theta))
+    # the floating model's terms: over m g BM theta with BM = W^2 / (12 s H)
+    bm = SQUARE.width ** 2 / (12.0 * s * SQUARE.total_height)
+    expected = 1.0 + side / (SQUARE.width * SQUARE.total_height * bm * theta)
+    assert yield_margin.floating_frame_margin(SQUARE, depth, mu, theta) == pytest.approx(expected)
+    assert math.isnan(yield_margin.floating_frame_margin(SQUARE, 0.0, mu, theta))
+    # the unbuoyed weight on rigid ground, at half the base's width
+    rigid = yield_margin.rigid_base_moment(SQUARE, depth)
+    assert rigid == pytest.approx((1.0 - s) * SQUARE.width * SQUARE.total_height * SQUARE.width / 2.0)
+    share = yield_margin.base_share_needed(SQUARE, depth, mu, theta)
+    net = (yield_margin.overturning(SQUARE) - righting) * theta - side
+    assert share == pytest.approx(net / rigid) and 0.0 < share < 1.0
+    # a flat plate (H / W = 0.25) half immersed is stable on the buoyancy alone: nothing is asked of its base
+    plate = tilt_onset.Block(0.08, 0.02)
+    assert yield_margin.instability(plate, 0.01) < 1.0 and yield_margin.base_share_needed(plate, 0.01, mu) == 0.0
+
+
+def test_the_balance_about_the_base_is_the_floating_rule_with_its_own_ratio_and_margin():
+    footed = tilt_onset.Block(0.04, 0.04, feet=(2, 2))
+    plate = tilt_onset.Block(0.08, 0.02)
+    slide = 0.25
+    assert yield_margin.predict_about_base(SQUARE, 0.2, 0.01, 0.25, slide) == AT_REST
+    # the square is unstable about its base by F = 4.36 at s = 0.25; its sides' yield holds 1.57 of it
+    assert yield_margin.instability(SQUARE, 0.01) == pytest.approx(6.0 / (1.0 + 6.0 / 16.0))
+    assert yield_margin.base_margin(SQUARE, 0.01, 0.25) == pytest.approx(1.574, abs=1e-3)
+    assert yield_margin.predict_about_base(SQUARE, 0.6, 0.01, 0.25, slide) == TOPPLES
+    assert yield_margin.predict_about_base(plate, 0.6, 0.01, 0.25, slide) == SINKS_UPRIGHT
+    wide_footed = tilt_onset.Block(0.08, 0.02, feet=(1, 1))
+    assert yield_margin.predict_about_base(wide_footed, 0.6, 0.012, 0.25, slide) == TILTS
+    assert yield_margin.predict_about_base(footed, 0.6, 0.01, 0.25, slide) == TOPPLES
+
+
+FREQ = 5.0
+T = np.arange(0.0, 6.0 + 1e-9, 0.005)
+
+
+def _turned_about(pivot_height, centre_height=0.02, rate_deg=12.0):
+    """A body turning at ``rate_deg`` /s about a point ``pivot_height`` above its lowest point, with the walls'
+    oscillation on its x: (centre x, centre z, base z, tilt, azimuth)."""
+    phi = np.radians(rate_deg) * T
+    arm = centre_height - pivot_height
+    wobble = 0.5e-3 * np.sin(2 * np.pi * FREQ * T)
+    x = 0.1 + arm * np.sin(phi) + wobble
+    base = 0.05 - pivot_height * (1 - np.cos(phi))
+    centre = base + centre_height * np.cos(phi)
+    return x, centre, base, np.degrees(phi), np.zeros_like(T)
+
+
+@pytest.mark.parametrize("height", [0.0, 0.008, -0.01])
+def test_the_pivot_is_found_where_the_body_turns(height):
+    got, centre, reason = pivot.pivot_height(T, FREQ, *_turned_about(height))
+    assert reason == "" and centre == pytest.approx(0.02)
+    assert got == pytest.approx(height, abs=5e-4)
+
+
+def test_a_body_leaning_the_other_way_has_the_same_pivot():
+    x, cz, bz, tilt, azimuth = _turned_about(0.008)
+    mirrored = 0.2 - x
+    got, _, _ = pivot.pivot_height(T, FREQ, mirrored, cz, bz, tilt, azimuth + 180.0)
+    assert got == pytest.approx(0.008, abs=5e-4)
+
+
+def test_the_pivot_says_why_not():
+    x, cz, bz, tilt, azimuth = _turned_about(0.0, rate_deg=1.0)        # 6 degrees in 6 s
+    assert pivot.pivot_height(T, FREQ, x, cz, bz, tilt, azimuth)[2] == "never turned 10 degree"
+    x, cz, bz, tilt, azimuth = _turned_about(0.0, rate_deg=100.0)      # past 45 degrees within half a second
+    assert pivot.pivot_height(T, FREQ, x, cz, bz, tilt, azimuth)[2] == "turned past 45 degree within 4 cycles"
