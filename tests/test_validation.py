@@ -958,22 +958,27 @@ def test_yield_margin_numbers_in_the_docs_are_the_claims():
     with open(os.path.join(os.path.dirname(VALIDATION), "docs", "regime.md"), encoding="utf-8") as f:
         docs = " ".join(f.read().split("## The margin M derived from the bed's yield", 1)[1]
                         .split("\n## ", 1)[0].split())
-    pairs = [("paper2d noring: 28 runs turned 10 degree; the pivot's height over the centre's: median -0.49, quartiles "
-              "-0.87 to -0.15", ("median −0.49, quartiles −0.87 to −0.15, over 28 runs",)),
-             ("paper2d ring: 30 runs turned 10 degree; the pivot's height over the centre's: median -0.14",
-              ("median −0.14, over 30 runs",)),
-             ("regime noring: 24 runs turned 10 degree; the pivot's height over the centre's: median -0.40",
-              ("median −0.40, over 24 runs",)),
-             ("regime ring: 109 runs turned 10 degree; the pivot's height over the centre's: median -0.12",
-              ("median −0.12, over 109 runs",)),
+    pairs = [("paper2d noring: 28 runs turned 10 degree; the pivot's height over the centre's: median -0.51, quartiles "
+              "-0.93 to -0.08", ("| paper2d's No-ring | −0.51 | −0.93 to −0.08 | 28 |",)),
+             ("paper2d ring: 27 runs turned 10 degree; the pivot's height over the centre's: median -0.21",
+              ("| paper2d's Ring | −0.21 | | 27 |",)),
+             ("regime noring: 23 runs turned 10 degree; the pivot's height over the centre's: median -0.11",
+              ("| the map's flat bases | −0.11 | | 23 |",)),
+             ("regime ring: 98 runs turned 10 degree; the pivot's height over the centre's: median -0.06, quartiles "
+              "-0.25 to 0.13", ("| the map's footed shapes | −0.06 | −0.25 to 0.13 | 98 |",)),
              ("mu = Gamma_s 0.25 (K_p", ("Γ_s = 0.25",)), ("mu = contact friction 0.3 (K_p", ("contact friction 0.3",)),
              ("about the base (mu = Gamma_s): F 4.18 to 7.22 against the sides' margin 1.32 to 2.30; the sides hold 0 of "
               "25 cells", ("F is 4.18 to 7.22 against the sides' margin of 1.32 to 2.30", "hold none", "25 H/W = 1")),
              ("about the base (mu = contact friction): F 4.18 to 7.22 against the sides' margin 1.41 to 2.62",
               ("1.41 to 2.62 at μ = 0.3",)),
-             ("the flat square at the median s 0.25: F 4.39; the sides (mu = Gamma_s) alone hold it up to 1.7 degree",
-              ("median s 0.25 (F 4.39)", "up to 1.7°")),
+             ("the flat square at the median s 0.25: F 4.39; the sides (mu = Gamma_s) alone hold it up to 1.7 degree; "
+              "they would need 6.0 times their moment to hold it at 10 degree",
+              ("median s 0.25 has F 4.39", "up to 1.7°", "6.0 times their moment")),
+             ("over Rankine's: 1.33; a square is unstable about its base (F > 1) up to s 0.91",
+              ("1.33 times Rankine's at μ = 0.25", "up to s 0.91")),
              ("needed (mu = Gamma_s): median 0.19, range 0.14 to 0.23", ("median 0.19 (range 0.14 to 0.23)",)),
+             ("with Gamma 0.75 (p 1e-05); with F minus the sides' margin 0.18 (p 0.4); with the base's share needed "
+              "0.31 (p 0.1)", ("(Spearman 0.75)", "margin (0.18)", "needed (0.31)")),
              ("in the floating model's terms (mu = Gamma_s): median 1.22, range 1.06 to 1.86; without the sides' shear "
               "median 1.05, range 1.01 to 1.30", ("1.06 to 1.86 (median 1.22; 1.01 to 1.30 without",)),
              ("fitted M 1.73 [1.70, 1.76], bootstrap [1.11, 2.51]", ("1.73, bootstrap 1.11 to 2.51",)),

@@ -95,13 +95,16 @@ FREQ = 5.0
 T = np.arange(0.0, 6.0 + 1e-9, 0.005)
 
 
-def _turned_about(pivot_height, centre_height=0.02, rate_deg=12.0):
-    """A body turning at ``rate_deg`` /s about a point ``pivot_height`` above its lowest point, with the walls'
-    oscillation on its x: (centre x, centre z, base z, tilt, azimuth)."""
-    phi = np.radians(rate_deg) * T
+def _turned_about(pivot_height, centre_height=0.02, rate_deg=12.0, drift=0.0, plateau=None):
+    """A body turning about a point ``pivot_height`` above its lowest point, unevenly (``rate_deg`` /s on
+    average, as a shaken body does) and up to ``plateau`` degrees if given, drifting sideways at ``drift``
+    (m/s), with the walls' oscillation on its x: (centre x, centre z, base z, tilt, azimuth)."""
+    phi = np.radians(rate_deg) * (T + 0.3 * np.sin(2 * np.pi * 0.4 * T) / (2 * np.pi * 0.4))
+    if plateau is not None:
+        phi = np.minimum(phi, np.radians(plateau))
     arm = centre_height - pivot_height
     wobble = 0.5e-3 * np.sin(2 * np.pi * FREQ * T)
-    x = 0.1 + arm * np.sin(phi) + wobble
+    x = 0.1 + arm * np.sin(phi) + wobble + drift * T
     base = 0.05 - pivot_height * (1 - np.cos(phi))
     centre = base + centre_height * np.cos(phi)
     return x, centre, base, np.degrees(phi), np.zeros_like(T)
@@ -112,6 +115,26 @@ def test_the_pivot_is_found_where_the_body_turns(height):
     got, centre, reason = pivot.pivot_height(T, FREQ, *_turned_about(height))
     assert reason == "" and centre == pytest.approx(0.02)
     assert got == pytest.approx(height, abs=5e-4)
+
+
+def test_a_sideways_drift_is_not_taken_for_a_lower_pivot():
+    """A body drifting 2 mm/s towards its lean as it turns about its base: the fit's drift takes it."""
+    got, _, reason = pivot.pivot_height(T, FREQ, *_turned_about(0.0, drift=2e-3))
+    assert reason == "" and got == pytest.approx(0.0, abs=5e-4)
+
+
+def test_the_fit_ends_with_the_turn():
+    """A body that turns to 20 degrees and then only drifts: the drift after the turn does not count."""
+    x, cz, bz, tilt, azimuth = _turned_about(0.008, plateau=20.0)
+    after = tilt >= 20.0 - 1e-9
+    x = np.where(after, x + 5e-3 * (T - T[after][0]), x)
+    got, _, reason = pivot.pivot_height(T, FREQ, x, cz, bz, tilt, azimuth)
+    assert reason == "" and got == pytest.approx(0.008, abs=5e-4)
+    # nor does the turn past the topple angle: a body that rolls over keeps to its first 45 degrees
+    x, cz, bz, tilt, azimuth = _turned_about(0.008, rate_deg=30.0)
+    rolled = np.radians(tilt) > np.radians(45.0)
+    x = np.where(rolled, x + 0.05 * np.sin(np.radians(tilt) - np.radians(45.0)), x)
+    assert pivot.pivot_height(T, FREQ, x, cz, bz, tilt, azimuth)[0] == pytest.approx(0.008, abs=5e-4)
 
 
 def test_a_body_leaning_the_other_way_has_the_same_pivot():
@@ -125,4 +148,40 @@ def test_the_pivot_says_why_not():
     x, cz, bz, tilt, azimuth = _turned_about(0.0, rate_deg=1.0)        # 6 degrees in 6 s
     assert pivot.pivot_height(T, FREQ, x, cz, bz, tilt, azimuth)[2] == "never turned 10 degree"
     x, cz, bz, tilt, azimuth = _turned_about(0.0, rate_deg=100.0)      # past 45 degrees within half a second
-    assert pivot.pivot_height(T, FREQ, x, cz, bz, tilt, azimuth)[2] == "turned past 45 degree within 4 cycles"
+    assert pivot.pivot_height(T, FREQ, x, cz, bz, tilt, azimuth)[2] == (
+        "its turn ended (at its largest, or past 45 degree) within 4 cycles")
+
+
+def test_a_square_is_stable_about_its_base_only_when_nearly_immersed():
+    """F = 1 at s = sqrt(5/6): below it the square tips on its buoyancy alone; a flat plate never asks the base."""
+    h = SQUARE.total_height
+    assert yield_margin.instability(SQUARE, math.sqrt(5.0 / 6.0) * h) == pytest.approx(1.0)
+    assert yield_margin.instability(SQUARE, 0.9 * h) > 1.0 > yield_margin.instability(SQUARE, 0.95 * h)
+    assert yield_margin.base_share_needed(SQUARE, 0.95 * h, 0.0) == 0.0
+    # a tower of H = 8 W barely immersed: at 10 degrees its centre is past its base's edge (atan(1/8) = 7.1
+    # degrees), so not even rigid ground holds it
+    tower = tilt_onset.Block(0.01, 0.08)
+    assert yield_margin.base_share_needed(tower, 0.004, 0.25) > 1.0
+
+
+def test_coulomb_passive_pressure_is_rankines_on_a_smooth_wall_and_the_textbook_value_with_friction():
+    mu = math.tan(math.radians(30.0))
+    assert yield_margin.coulomb_passive(mu, 0.0) == pytest.approx(yield_margin.rankine(mu)[0])
+    # phi = 30, delta = 15 degrees: K_p = 4.98 (Coulomb's passive coefficient for a vertical wall and a level
+    # bed, as tabulated in Das, Principles of Foundation Engineering), whose normal component is K_p cos delta
+    got = yield_margin.coulomb_passive(mu, math.tan(math.radians(15.0)))
+    assert got / math.cos(math.radians(15.0)) == pytest.approx(4.98, abs=0.01)
+
+
+def test_the_claims_script_refuses_a_study_without_one_friction(tmp_path):
+    """It names what it found instead of assuming a friction."""
+    import os
+    import sys
+    import xarray as xr
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "validation"))
+    import yield_margin_claims
+    with pytest.raises(SystemExit, match="records no 'friction'"):
+        yield_margin_claims.contact_friction(xr.Dataset())
+    with pytest.raises(SystemExit, match=r"several frictions \(\[0.3, 0.5\]\)"):
+        yield_margin_claims.contact_friction(xr.Dataset(dict(friction=("variant", [0.3, 0.5]))))
+    assert yield_margin_claims.contact_friction(xr.Dataset(dict(friction=("variant", [0.3, 0.3])))) == 0.3

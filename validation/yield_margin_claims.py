@@ -21,8 +21,9 @@ of 10 degrees:
    friction, the share of the rigid base's moment the base must add, and
    the sides' margin in the floating model's own terms (with and without
    the sides' shear);
-4. the derived margins against the fitted M, the friction the sides alone
-   would need, and the angle at which they would hold the median cell;
+4. the derived margins against the fitted M, what the toppled share
+   follows across those cells (Spearman, descriptive), and the angle up to
+   which the sides alone would hold the median cell;
 5. the balance about the base with the sides' yield (no parameter) scored
    as the fitted model is: right on tilted / toppled on H/W = 1 and on the
    other shapes, beside the fitted M and M = 1.
@@ -33,6 +34,7 @@ import os
 import sys
 
 import numpy as np
+from scipy.stats import spearmanr
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
@@ -132,13 +134,27 @@ def main(folder, paper2d):
               "cells" % (n, min(unstable), max(unstable), min(margins[n]), max(margins[n]), held, len(square)))
     print("  the base's share of its rigid-ground moment needed (%s): median %.2f, range %.2f to %.2f"
           % (first, np.median(shares), min(shares), max(shares)))
+    # what the toppled share follows across the cells (descriptive: the cells of a seed share its bed)
+    toppled = [r["toppled"] / float(r["seeds"]) for _, r in square]
+    gap = [f - m for f, m in zip(unstable, margins[first])]
+    print("  the toppled share across the %d cells, Spearman (descriptive: the cells of a seed share its bed): "
+          "with Gamma %s; with F minus the sides' margin %s; with the base's share needed %s"
+          % ((len(square),) + tuple("%.2f (p %.1g)" % tuple(spearmanr(toppled, v)) for v in
+                                    ([r["gamma"] for _, r in square], gap, shares))))
     s_median = float(np.median([r[regime_map.MODEL_DEPTH] / b.total_height for b, r in square]))
     flat = tilt_onset.Block(width, width, member=member)
     d_median = s_median * flat.total_height
     need = yield_margin.side_moment(flat, d_median, mu0) / ((yield_margin.overturning(flat)
                                                               - yield_margin.buoyant_righting(flat, d_median)))
-    print("  the flat square at the median s %.2f: F %.2f; the sides (%s) alone hold it up to %.1f degree"
-          % (s_median, yield_margin.instability(flat, d_median), first, math.degrees(need)))
+    print("  the flat square at the median s %.2f: F %.2f; the sides (%s) alone hold it up to %.1f degree; they "
+          "would need %.1f times their moment to hold it at %g degree"
+          % (s_median, yield_margin.instability(flat, d_median), first, math.degrees(need),
+             (yield_margin.instability(flat, d_median) - 1.0) / (yield_margin.base_margin(flat, d_median, mu0) - 1.0),
+             math.degrees(theta)))
+    rankine_passive = yield_margin.rankine(mu0)[0]
+    print("  Coulomb's passive pressure with the sides' friction (delta = phi, %s) over Rankine's: %.2f; a square is "
+          "unstable about its base (F > 1) up to s %.2f" % (first, yield_margin.coulomb_passive(mu0, mu0)
+                                                          / rankine_passive, math.sqrt(5.0 / 6.0)))
     print("5. right on tilted / toppled, by the majority of seeds: H/W = 1 | the others")
     other = [c for c, r in zip(cases, judged) if r["aspect"] != 1.0]
     on_fit = [c for c, r in zip(cases, judged) if r["aspect"] == 1.0]

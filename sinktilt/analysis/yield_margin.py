@@ -20,8 +20,8 @@ rho, turned by a small theta about the middle of its base.
   d / 2) theta``, ``BM_d = W^2 / (12 d)`` the metacentric radius of the
   immersed part: ``m g (W^2 / (12 H) + s^2 H / 2) theta``.  Their ratio,
   :func:`instability` ``F = 6 (H/W)^2 / (1 + 6 s^2 (H/W)^2)``, exceeds 1
-  for any square: without a moment from the bed's yield every body
-  topples.
+  for a square immersed less than ``sqrt(5/6) = 0.91`` of its height:
+  without a moment from the bed's yield it topples.
 * The rest of the weight, ``(1 - s) m g``, rests on the base.  On a bed at
   bearing failure (a body still sinking) it passes through the pivot and
   rights nothing; on rigid ground it rights up to ``(1 - s) m g W / 2``
@@ -35,8 +35,8 @@ rho, turned by a small theta about the middle of its base.
   degrees, so their friction (taken as the bed's, ``tan delta = mu``) is
   engaged on both and rights by ``mu (K_p + K_a) rho g (d^2 / 2) (W /
   2)``.  (Rankine's coefficients are a smooth wall's; with wall friction
-  Coulomb's K_p is larger, by 20 % at phi = 14 degrees, so this is the
-  lower side.)
+  Coulomb's K_p is larger, :func:`coulomb_passive`, so this is the lower
+  side.)
 
 Yield moments are plastic: they do not vanish as theta goes to 0, so the
 margin they give, ``M = 1 + T / (righting per radian x theta)``, depends on
@@ -83,6 +83,18 @@ def rankine(mu):
     sine = math.sin(math.atan(mu))
     passive = (1.0 + sine) / (1.0 - sine)
     return passive, 1.0 / passive
+
+
+def coulomb_passive(mu, wall_friction):
+    """Coulomb's passive coefficient's normal component for a vertical wall and a level bed, ``K_p cos delta``.
+
+    ``K_p = cos^2 phi / (cos delta (1 - sqrt(sin(phi + delta) sin phi / cos delta))^2)``
+    with ``tan phi = mu`` and ``tan delta = wall_friction``; Rankine's
+    :func:`rankine` passive coefficient at ``wall_friction = 0``.
+    """
+    phi, delta = math.atan(mu), math.atan(wall_friction)
+    root = math.sqrt(math.sin(phi + delta) * math.sin(phi) / math.cos(delta))
+    return math.cos(phi) ** 2 / (math.cos(delta) * (1.0 - root) ** 2) * math.cos(delta)
 
 
 def overturning(block):
