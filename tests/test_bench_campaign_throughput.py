@@ -1,0 +1,55 @@
+"""bench/campaign_throughput.py: a run is set against the estimate for the machine it ran on (its journal's)."""
+
+import glob
+import json
+import math
+import os
+import shutil
+import sys
+
+import h5py
+import pytest
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(REPO, "bench"))
+
+import campaign_throughput  # noqa: E402
+from orchestrator import cost  # noqa: E402
+
+
+def _journal(folder, events):
+    with open(os.path.join(folder, "journal.jsonl"), "w", encoding="utf-8") as f:
+        for e in events:
+            f.write(json.dumps(e) + "\n")
+
+
+def test_each_run_takes_the_factor_of_the_sweep_that_started_it(tmp_path):
+    _journal(tmp_path, [{"event": "sweep_start", "machine_factor": 2.0}, {"event": "start", "run_id": "a"},
+                        {"event": "start", "run_id": "b"}, {"event": "sweep_start", "machine_factor": 5.0},
+                        {"event": "start", "run_id": "b"}, {"event": "sweep_start"},
+                        {"event": "start", "run_id": "c"}])
+    # b ran last on the second machine; c's sweep recorded no factor
+    assert campaign_throughput.run_factors(str(tmp_path)) == {"a": 2.0, "b": 5.0}
+
+
+def test_the_ratio_is_against_the_estimate_on_the_runs_own_machine(tmp_path):
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    source = sorted(glob.glob(os.path.join(REPO, "validation", "quick", "runs", "*.h5")))[0]
+    run_id = os.path.basename(source)[:-len(".h5")]
+    shutil.copy(source, runs)
+    _journal(tmp_path, [{"event": "sweep_start", "machine_factor": 3.0}, {"event": "start", "run_id": run_id}])
+    row = campaign_throughput.study_rows(str(tmp_path))[0]
+    with h5py.File(source, "r") as h5:
+        a = h5.attrs
+        params = json.loads(a["parameters"])
+        wall, shake_wall = float(a["wall_time"]), float(a["shake_wall_time"])
+        work = float(a["shake_steps"]) * int(a["n_grains"] + a["n_intruder_members"])
+        reused = bool(a["bed_reused"])
+    # the run reused its bed, so its wall time is set against the estimate without the deposition
+    assert reused
+    assert row[2] == pytest.approx(wall / (cost.run_cost(params) * cost.machine_factor() / 3.0))
+    assert row[3] == pytest.approx(work / shake_wall / 3.0)
+    # without the journal's factor the run has no ratio, rather than this machine's
+    os.remove(tmp_path / "journal.jsonl")
+    assert math.isnan(campaign_throughput.study_rows(str(tmp_path))[0][3])
