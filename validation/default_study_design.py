@@ -42,7 +42,8 @@ onset.
 It prints the evidence for each, what the length leaves out (how far R still
 grows after T in run-length, how many summary regimes change after T, and the
 smooth-base runs at Gamma = 0.3, whose passages come later), and the cost of candidate designs relative to the 2 s design of
-models 3-4 (the machine factor cancels).  Last, what the archived default
+models 3-4 (at the speed factor of the machine that timed ``make run``, :func:`ratio_machine_factor`, so that
+the output does not depend on the machine that prints it).  Last, what the archived default
 study (``validation/quick``, as ``make run`` makes it) shows, per run: the
 largest rotation R and its class, the pipeline's regime, the centre's descent
 and the immersion, and whether the rotation still turns at the end (the
@@ -163,8 +164,27 @@ def design():
     return {"duration": duration, "gamma": gammas, "seed": seeds_rule(duration, gammas)}
 
 
+#: the journal of the machine the cost ratios are taken on: the one that timed the present design's make run
+#: (session 20's, validation/quick-2seeds), whose speed factor its sweep recorded.  The cost model's fixed start-up
+#: per run makes a ratio of designs depend a little on the factor (0.51x at 2.2, 0.52x at 1), and the claims
+#: must not depend on the machine that prints them.
+RATIO_MACHINE_JOURNAL = os.path.join(HERE, "quick-2seeds", "journal.jsonl")
+
+
+def ratio_machine_factor():
+    """The speed factor the cost ratios are taken at: the last one :data:`RATIO_MACHINE_JOURNAL` records."""
+    from orchestrator.journal import read_journal
+    factors = [e["machine_factor"] for e in read_journal(RATIO_MACHINE_JOURNAL)
+               if e.get("event") == "sweep_start" and e.get("machine_factor")]
+    if not factors:
+        raise SystemExit("default_study_design: %s records no machine factor" % RATIO_MACHINE_JOURNAL)
+    return float(factors[-1])
+
+
 def relative_cost(candidate, base=PREVIOUS):
-    """Estimated core-seconds of ``candidate`` over those of ``base`` (both on the quick preset's bed)."""
+    """Estimated core-seconds of ``candidate`` over those of ``base`` (both on the quick preset's bed), on the
+    machine of :func:`ratio_machine_factor`."""
+    from orchestrator.machine import FACTOR_ENV
     from orchestrator.presets import preset_path
     import tomllib
 
@@ -177,7 +197,15 @@ def relative_cost(candidate, base=PREVIOUS):
         sweep = sweep_from_dict(data, "default_study_design", "candidate")
         return costs.sweep_cost(sweep.records)["core_seconds"]
 
-    return core_seconds(candidate) / core_seconds(base)
+    before = os.environ.get(FACTOR_ENV)
+    os.environ[FACTOR_ENV] = repr(ratio_machine_factor())
+    try:
+        return core_seconds(candidate) / core_seconds(base)
+    finally:
+        if before is None:
+            del os.environ[FACTOR_ENV]
+        else:
+            os.environ[FACTOR_ENV] = before
 
 
 def late_passages_at_low_gamma(t, gamma=0.3):
