@@ -87,7 +87,13 @@ PREPARATION_SIZE_FACTOR_3D = ((4260, 1.0), (8660, 0.41), (16800, 0.36))
 #: from 8660 to 16800 (0.36 / 0.41).  No factor for Γ: over the campaign's
 #: first 12 runs the rate was 4.2-4.4e5 at Γ 0.3, 3.6-4.5e5 at 0.6 and
 #: 4.0-4.1e5 at 1.2 (the spread is within a cell, not across Γ).
-SHAKE_SIZE_FACTOR_3D = ((4260, 1.0), (8632, 0.234), (16800, 0.234 * 0.36 / 0.41))
+#: Model 4's side-walls (the same 8632 particles and Verlet distance, the rough No-ring, two at once) ran
+#: slower per unit of the machine factor: 9.49e4 particle-steps per second over the factor its journal recorded
+#: (the walled arm's median over 3 runs on two machines; the periodic arm's 8.82e4, 0.93 of it, where
+#: PERIODIC_Y_SPEED says 0.90), against 0.234's 1.63e5 (bench/campaign_throughput.py validation/side-walls,
+#: docs/performance.md section 13.5): 0.234 x 9.49 / 16.3 = 0.136.
+SHAKE_3D_8632 = 0.136
+SHAKE_SIZE_FACTOR_3D = ((4260, 1.0), (8632, SHAKE_3D_8632), (16800, SHAKE_3D_8632 * 0.36 / 0.41))
 #: Speed-up per step against the contact time in quasi2d (bench/campaign_throughput.py
 #: on validation bare-bed and bare-bed-stiffness: 0.76e6, 0.98e6 and 1.11e6
 #: particle-steps/s at 1, 0.5 and 0.25 ms): stiffer contacts overlap less and

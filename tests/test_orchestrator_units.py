@@ -715,13 +715,14 @@ def test_beds_and_settled_intruders_in_the_cache_are_not_paid_for_again(tmp_path
 
 def test_a_large_3d_bed_costs_more_per_particle_step_as_measured():
     """3D: the rate is flat up to 3d-large's 4260 particles; at 3d-wide's sizes it is what was measured there:
-    depositing 16800 at 0.36 of it, shaking 8632 at 0.234 (and 16800, not measured, at 0.234 x 0.36 / 0.41);
+    depositing 16800 at 0.36 of it, shaking 8632 at side-walls' 0.136 (and 16800, not measured, at 0.136 x 0.36 /
+    0.41);
     the settling runs at the preparation's Verlet distance, so the run's does not speed it up."""
     small = make_record({"geometry": "3d", "n_grains": 2000, "intruder": "none"}).params
     large = dict(small, n_grains=16800)
     base = costs.THROUGHPUT["3d"] * costs.machine_factor()
     assert costs.throughput(small) == pytest.approx(base)
-    shake_large = 0.234 * 0.36 / 0.41
+    shake_large = 0.136 * 0.36 / 0.41
     assert costs.throughput(large) == pytest.approx(shake_large * base)
     assert costs.run_cost(large) / costs.run_cost(small) == pytest.approx(8.4 / shake_large, rel=0.05)
     assert costs.deposit_cost(large) / costs.deposit_cost(small) == pytest.approx(16800 / 2000.0 / 0.36)
