@@ -40,8 +40,12 @@ def run_factors(folder):
     for entry in read_journal(os.path.join(folder, "journal.jsonl")):
         if entry.get("event") == "sweep_start":
             current = entry.get("machine_factor")
-        elif entry.get("event") == "start" and current:
-            factors[entry["run_id"]] = float(current)
+        elif entry.get("event") == "start":
+            # a run started again by a sweep that recorded no factor ran on a machine the journal does not name
+            if current:
+                factors[entry["run_id"]] = float(current)
+            else:
+                factors.pop(entry["run_id"], None)
     return factors
 
 
@@ -62,8 +66,8 @@ def study_rows(folder):
             cpu = float(a["shake_cpu_time"]) if "shake_cpu_time" in a else float("nan")
             # the machine the run ran on; a journal from before the factor was recorded does not say
             factor = factors.get(os.path.basename(path)[:-len(".h5")], float("nan"))
-            # the estimate on that machine: the model's, this machine's factor taken out of it
-            estimate = cost.run_cost(params) * here / factor
+            # the estimate on that machine: the model's work at its factor, and the fixed start-up
+            estimate = (cost.run_cost(params) - cost.STARTUP) * here / factor + cost.STARTUP
             # the estimate without deposition, against the run's wall time without it
             rows.append((work / float(a["shake_wall_time"]), work / cpu,
                          float(a["wall_time"]) / estimate if a["bed_reused"] else float("nan"),

@@ -93,7 +93,8 @@ PREPARATION_SIZE_FACTOR_3D = ((4260, 1.0), (8660, 0.41), (16800, 0.36))
 #: PERIODIC_Y_SPEED says 0.90), against 0.234's 1.63e5 (bench/campaign_throughput.py validation/side-walls,
 #: docs/performance.md section 13.5): 0.234 x 9.49 / 16.3 = 0.136.
 SHAKE_3D_8632 = 0.136
-SHAKE_SIZE_FACTOR_3D = ((4260, 1.0), (8632, SHAKE_3D_8632), (16800, SHAKE_3D_8632 * 0.36 / 0.41))
+SHAKE_SIZE_FACTOR_3D = ((4260, 1.0), (8632, SHAKE_3D_8632),
+                        (16800, SHAKE_3D_8632 * PREPARATION_SIZE_FACTOR_3D[2][1] / PREPARATION_SIZE_FACTOR_3D[1][1]))
 #: Speed-up per step against the contact time in quasi2d (bench/campaign_throughput.py
 #: on validation bare-bed and bare-bed-stiffness: 0.76e6, 0.98e6 and 1.11e6
 #: particle-steps/s at 1, 0.5 and 0.25 ms): stiffer contacts overlap less and

@@ -27,12 +27,14 @@ def test_each_run_takes_the_factor_of_the_sweep_that_started_it(tmp_path):
     _journal(tmp_path, [{"event": "sweep_start", "machine_factor": 2.0}, {"event": "start", "run_id": "a"},
                         {"event": "start", "run_id": "b"}, {"event": "sweep_start", "machine_factor": 5.0},
                         {"event": "start", "run_id": "b"}, {"event": "sweep_start"},
-                        {"event": "start", "run_id": "c"}])
-    # b ran last on the second machine; c's sweep recorded no factor
-    assert campaign_throughput.run_factors(str(tmp_path)) == {"a": 2.0, "b": 5.0}
+                        {"event": "start", "run_id": "c"}, {"event": "start", "run_id": "a"}])
+    # b ran last on the second machine; c's sweep recorded no factor, and a ran again there, on a machine unknown
+    assert campaign_throughput.run_factors(str(tmp_path)) == {"b": 5.0}
 
 
-def test_the_ratio_is_against_the_estimate_on_the_runs_own_machine(tmp_path):
+def test_the_ratio_is_against_the_estimate_on_the_runs_own_machine(tmp_path, monkeypatch):
+    from orchestrator.machine import FACTOR_ENV
+    monkeypatch.setenv(FACTOR_ENV, "1")          # this machine: the model's own (no probe)
     runs = tmp_path / "runs"
     runs.mkdir()
     source = sorted(glob.glob(os.path.join(REPO, "validation", "quick", "runs", "*.h5")))[0]
@@ -48,8 +50,11 @@ def test_the_ratio_is_against_the_estimate_on_the_runs_own_machine(tmp_path):
         reused = bool(a["bed_reused"])
     # the run reused its bed, so its wall time is set against the estimate without the deposition
     assert reused
-    assert row[2] == pytest.approx(wall / (cost.run_cost(params) * cost.machine_factor() / 3.0))
+    # on a machine 3x the model's, the work takes a third of the model's time and the start-up the same
+    work_seconds = cost.run_cost(params) - cost.STARTUP
+    assert row[2] == pytest.approx(wall / (work_seconds / 3.0 + cost.STARTUP))
     assert row[3] == pytest.approx(work / shake_wall / 3.0)
     # without the journal's factor the run has no ratio, rather than this machine's
     os.remove(tmp_path / "journal.jsonl")
-    assert math.isnan(campaign_throughput.study_rows(str(tmp_path))[0][3])
+    unknown = campaign_throughput.study_rows(str(tmp_path))[0]
+    assert math.isnan(unknown[2]) and math.isnan(unknown[3])

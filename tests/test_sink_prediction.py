@@ -276,7 +276,8 @@ def test_the_report_tabulates_the_fits_from_the_start_per_gamma():
     fitted = next(l for l in lines if l.startswith("No-ring | 0.5 |")).split(" | ")
     assert fitted[2] == "1/1" and float(fitted[3]) == pytest.approx(20.0, rel=0.03)   # h_eq in mm
     assert float(fitted[4]) == pytest.approx(1.2, rel=0.05) and float(fitted[5]) == pytest.approx(24.0, rel=0.06)
-    assert fitted[8].startswith("1; ")
+    # the one run has a p, its interval (0 to 0.1 for a record made at p = 0) is not the whole grid, and its best is 0
+    assert fitted[8] == "1; 0; 1"
     failed = next(l for l in lines if l.startswith("No-ring | 0.8 |")).split(" | ")
     assert failed[2] == "0/0" and failed[3] == failed[8] == "—"
 

@@ -958,14 +958,14 @@ def test_yield_margin_numbers_in_the_docs_are_the_claims():
     with open(os.path.join(os.path.dirname(VALIDATION), "docs", "regime.md"), encoding="utf-8") as f:
         docs = " ".join(f.read().split("## The margin M derived from the bed's yield", 1)[1]
                         .split("\n## ", 1)[0].split())
-    pairs = [("paper2d noring: 28 runs turned 10 degree; the pivot's height over the centre's: median -0.51, quartiles "
-              "-0.93 to -0.08", ("| paper2d's No-ring | −0.51 | −0.93 to −0.08 | 28 |",)),
-             ("paper2d ring: 27 runs turned 10 degree; the pivot's height over the centre's: median -0.21",
-              ("| paper2d's Ring | −0.21 | | 27 |",)),
-             ("regime noring: 23 runs turned 10 degree; the pivot's height over the centre's: median -0.11",
-              ("| the map's flat bases | −0.11 | | 23 |",)),
-             ("regime ring: 98 runs turned 10 degree; the pivot's height over the centre's: median -0.06, quartiles "
-              "-0.25 to 0.13", ("| the map's footed shapes | −0.06 | −0.25 to 0.13 | 98 |",)),
+    pairs = [("paper2d noring: 27 runs with a pivot (turned 10 degree, not too steadily); the pivot's height over "
+              "the centre's: median -0.52, quartiles -1.00 to -0.06", ("| paper2d's No-ring | −0.52 | −1.00 to −0.06 | 27 |",)),
+             ("paper2d ring: 26 runs with a pivot (turned 10 degree, not too steadily); the pivot's height over the "
+              "centre's: median -0.24", ("| paper2d's Ring | −0.24 | | 26 |",)),
+             ("regime noring: 23 runs with a pivot (turned 10 degree, not too steadily); the pivot's height over the "
+              "centre's: median -0.11", ("| the map's flat bases | −0.11 | | 23 |",)),
+             ("regime ring: 97 runs with a pivot (turned 10 degree, not too steadily); the pivot's height over the "
+              "centre's: median -0.05, quartiles -0.24 to 0.13", ("| the map's footed shapes | −0.05 | −0.24 to 0.13 | 97 |",)),
              ("mu = Gamma_s 0.25 (K_p", ("Γ_s = 0.25",)), ("mu = contact friction 0.3 (K_p", ("contact friction 0.3",)),
              ("about the base (mu = Gamma_s): F 4.18 to 7.22 against the sides' margin 1.32 to 2.30; the sides hold 0 of "
               "25 cells", ("F is 4.18 to 7.22 against the sides' margin of 1.32 to 2.30", "hold none", "25 H/W = 1")),

@@ -99,7 +99,7 @@ def _turned_about(pivot_height, centre_height=0.02, rate_deg=12.0, drift=0.0, pl
     """A body turning about a point ``pivot_height`` above its lowest point, unevenly (``rate_deg`` /s on
     average, as a shaken body does) and up to ``plateau`` degrees if given, drifting sideways at ``drift``
     (m/s), with the walls' oscillation on its x: (centre x, centre z, base z, tilt, azimuth)."""
-    phi = np.radians(rate_deg) * (T + 0.3 * np.sin(2 * np.pi * 0.4 * T) / (2 * np.pi * 0.4))
+    phi = np.radians(rate_deg) * (T + 0.9 * np.sin(2 * np.pi * 0.4 * T) / (2 * np.pi * 0.4))
     if plateau is not None:
         phi = np.minimum(phi, np.radians(plateau))
     arm = centre_height - pivot_height
@@ -129,7 +129,8 @@ def test_the_fit_ends_with_the_turn():
     after = tilt >= 20.0 - 1e-9
     x = np.where(after, x + 5e-3 * (T - T[after][0]), x)
     got, _, reason = pivot.pivot_height(T, FREQ, x, cz, bz, tilt, azimuth)
-    assert reason == "" and got == pytest.approx(0.008, abs=5e-4)
+    # (the cycle in which the turn ends holds a little of the drift after it: 1 mm of a 20 mm centre height)
+    assert reason == "" and got == pytest.approx(0.008, abs=1e-3)
     # nor does the turn past the topple angle: a body that rolls over keeps to its first 45 degrees
     x, cz, bz, tilt, azimuth = _turned_about(0.008, rate_deg=30.0)
     rolled = np.radians(tilt) > np.radians(45.0)
@@ -173,15 +174,37 @@ def test_coulomb_passive_pressure_is_rankines_on_a_smooth_wall_and_the_textbook_
     assert got / math.cos(math.radians(15.0)) == pytest.approx(4.98, abs=0.01)
 
 
-def test_the_claims_script_refuses_a_study_without_one_friction(tmp_path):
+def test_the_claims_script_refuses_a_study_without_one_friction(monkeypatch):
     """It names what it found instead of assuming a friction."""
     import os
     import sys
     import xarray as xr
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "validation"))
+    monkeypatch.syspath_prepend(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "validation"))
     import yield_margin_claims
     with pytest.raises(SystemExit, match="records no 'friction'"):
         yield_margin_claims.contact_friction(xr.Dataset())
-    with pytest.raises(SystemExit, match=r"several frictions \(\[0.3, 0.5\]\)"):
+    with pytest.raises(SystemExit, match=r"several friction \(\[0.3, 0.5\]\)"):
         yield_margin_claims.contact_friction(xr.Dataset(dict(friction=("variant", [0.3, 0.5]))))
     assert yield_margin_claims.contact_friction(xr.Dataset(dict(friction=("variant", [0.3, 0.3])))) == 0.3
+
+
+def test_an_immersion_that_is_not_a_number_is_refused_and_a_full_one_asks_nothing_of_the_base():
+    with pytest.raises(ValueError, match="depth: nan is not an immersion"):
+        yield_margin.predict_about_base(SQUARE, 0.6, float("nan"), 0.25, 0.25)
+    # fully immersed the square is stable on the buoyancy alone (F < 1), and its base carries nothing
+    assert yield_margin.instability(SQUARE, SQUARE.total_height) < 1.0
+    assert yield_margin.rigid_base_moment(SQUARE, SQUARE.total_height) == 0.0
+    assert yield_margin.base_share_needed(SQUARE, SQUARE.total_height, 0.25) == 0.0
+    # so is any body fully immersed, however tall: F = 6 k / (1 + 6 k) with k = (H/W)^2
+    tower = tilt_onset.Block(0.01, 0.08)
+    assert yield_margin.instability(tower, tower.total_height) == pytest.approx(384.0 / 385.0)
+    assert yield_margin.base_share_needed(tower, tower.total_height, 0.0) == 0.0
+
+
+def test_a_steady_turn_cannot_tell_a_pivot_from_a_drift():
+    phi = np.radians(12.0) * T                                  # a turn at a constant rate
+    x = 0.1 + 0.02 * np.sin(phi) + 1e-3 * T
+    base = np.full(T.size, 0.05)
+    got, _, reason = pivot.pivot_height(T, FREQ, x, base + 0.02 * np.cos(phi), base, np.degrees(phi),
+                                        np.zeros_like(T))
+    assert math.isnan(got) and reason.startswith("its turn was too steady to tell a pivot from a drift")

@@ -78,8 +78,8 @@ def print_fits(intruder, fits):
 def _p_counts(scans):
     """(with a p, indifferent, p = 1 left out, p = 0 left out) of a list of scans."""
     have = [s for s in scans if np.isfinite(s["best_p"])]
-    return (len(have), sum(s["at_edge"] == "both" for s in have), sum(s["p_hi"] < 1.0 for s in have),
-            sum(s["p_lo"] > 0.0 for s in have))
+    return (len(have), sum(bool(sink_fit.indifferent(s["p_lo"], s["p_hi"])) for s in have),
+            sum(s["p_hi"] < 1.0 for s in have), sum(s["p_lo"] > 0.0 for s in have))
 
 
 def print_p(intruder, fits):

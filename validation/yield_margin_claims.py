@@ -52,44 +52,63 @@ def contact_friction(study):
     """The contacts' friction of a study's runs: its one value, or an error that names what it found."""
     if "friction" not in study.variables:
         raise SystemExit("yield_margin_claims: the study records no 'friction'")
-    values = sorted({float(v) for v in np.atleast_1d(study["friction"].values).ravel()})
+    return _one_value(study, "friction")
+
+
+def _one_value(study, name):
+    """The one value of ``name`` over a study's runs, or an error that names what it found."""
+    values = sorted({float(v) for v in np.atleast_1d(study[name].values).ravel()})
     if len(values) != 1:
-        raise SystemExit("yield_margin_claims: the study's runs have several frictions (%s)" % values)
+        raise SystemExit("yield_margin_claims: the study's runs have several %s (%s)" % (name, values))
     return values[0]
 
 
-def pivots(study):
-    """{intruder: [(pivot height / centre height, immersion / centre height at the end of the fit)]} of a study."""
-    freq = np.atleast_1d(study["freq"].values).ravel()[0]
+def pivots(study, summary):
+    """{intruder: [pivot height over centre height]} of a study's analysed runs that have a pivot.
+
+    Parameters
+    ----------
+    study, summary : xarray.Dataset
+        A collected study and its analysis (``included`` picks the runs).
+
+    Returns
+    -------
+    dict
+    """
+    freq = _one_value(study, "freq")
     dims = [d for d in study["depth"].dims if d != "time"]
-    stacked = study.stack(run=dims)
+    stacked, included = study.stack(run=dims), summary["included"].stack(run=dims)
     out = {}
     for i in range(stacked.sizes["run"]):
         run = stacked.isel(run=i)
-        if str(run["status"].values) != "ok":
+        if not int(included.isel(run=i)):
             continue
         height, centre, reason = pivot.pivot_height(
-            study["time"].values, float(freq), run["center_x"].values, run["center_z"].values, run["base_z"].values,
+            study["time"].values, freq, run["center_x"].values, run["center_z"].values, run["base_z"].values,
             run["tilt"].values, run["tilt_azimuth"].values)
         if not reason:
             out.setdefault(str(run["intruder"].values), []).append(height / centre)
     return out
 
 
-def print_pivots(label, study):
-    for intruder, values in sorted(pivots(study).items()):
+def print_pivots(label, folder):
+    """One line a intruder: the pivot heights' median, quartiles and how many lie below the lowest point."""
+    study, summary = Study(folder).open_study(), Study(folder).open_summary()
+    for intruder, values in sorted(pivots(study, summary).items()):
         q = np.percentile(values, [25, 50, 75])
-        print("  %s %s: %d runs turned 10 degree; the pivot's height over the centre's: median %.2f, quartiles %.2f "
-              "to %.2f; below the lowest point in %d" % (label, intruder, len(values), q[1], q[0], q[2],
-                                                         sum(v < 0 for v in values)))
+        print("  %s %s: %d runs with a pivot (turned 10 degree, not too steadily); the pivot's height over the "
+              "centre's: median %.2f, quartiles %.2f to %.2f; below the lowest point in %d"
+              % (label, intruder, len(values), q[1], q[0], q[2], sum(v < 0 for v in values)))
 
 
 def _score(cases, slide, predictor, value):
+    """'tilted / toppled %' right of ``cases`` by ``predictor`` with ``value`` (:func:`tilt_onset.score`)."""
     _, tilted, toppled = tilt_onset.score(cases, value, slide, predictor=predictor)
     return "%3.0f / %3.0f %%" % (100 * tilted, 100 * toppled)
 
 
 def main(folder, paper2d):
+    """Print the claims of the regime map in ``folder`` and of paper2d in ``paper2d``."""
     study, summary = Study(folder).open_study(), Study(folder).open_summary()
     rows, models, width, member = map_and_model(study, summary)
     slide = gamma_slide_of(summary)
@@ -103,8 +122,8 @@ def main(folder, paper2d):
                                for n, mu in frictions), fitted["value"]) + tuple(fitted["interval"])
              + tuple(fitted["bootstrap"][:2]) + (fitted["depth"],)))
     print("2. where the bodies turn (0: about the lowest point, 1: about the centre)")
-    print_pivots("paper2d", Study(paper2d).open_study())
-    print_pivots("regime", study)
+    print_pivots("paper2d", paper2d)
+    print_pivots("regime", folder)
     judged, blocks, cases = regime_map.model_cases(rows, width, member)
     square = [(b, r) for b, r in zip(blocks, judged) if r["aspect"] == 1.0]
     first, mu0 = frictions[0]

@@ -17,9 +17,12 @@ bed's surface the immersion, one at the centre ``h_c``.
 
 What it cannot tell: a turn about a point off the axis (the edge of the
 base, say) from one about a point on it, and a drift that keeps pace with
-the turn from a lower pivot.
+the turn from a lower pivot; a turn at so steady a rate that it is a line
+in time (|r| > :data:`MAX_CORRELATION`) gets no pivot, and a reason.  It
+reads the turn in the x-z plane: a body of the plane, or a 3D body that
+leans along the shaking.
 
-It is what :mod:`sinktilt.analysis.yield_margin` takes the moments about.
+It tests the axis :mod:`sinktilt.analysis.yield_margin` takes the moments about.
 """
 
 import numpy as np
@@ -32,6 +35,8 @@ from .regime import TILT_DEG, TOPPLE_DEG
 MIN_CYCLES = 4
 #: a turn has ended where it first comes this close to its largest value (degree)
 END_TOLERANCE_DEG = 1.0
+#: above this correlation of the turn with time the fit cannot separate the pivot from the drift
+MAX_CORRELATION = 0.99
 
 
 def signed_lean(tilt_deg, azimuth_deg):
@@ -62,7 +67,7 @@ def pivot_height(t, freq, center_x, center_z, base_z, tilt_deg, azimuth_deg):
         that never turned :data:`sinktilt.analysis.regime.TILT_DEG` from its
         start, or whose turn ended (at its largest, or past
         :data:`sinktilt.analysis.regime.TOPPLE_DEG`) within
-        :data:`MIN_CYCLES` cycles.
+        :data:`MIN_CYCLES` cycles, or was too steady (:data:`MAX_CORRELATION`).
     """
     nan = float("nan")
     lean = signed_lean(tilt_deg, azimuth_deg)
@@ -91,6 +96,10 @@ def pivot_height(t, freq, center_x, center_z, base_z, tilt_deg, azimuth_deg):
         return nan, h_c, "its turn ended (at its largest, or past %g degree) within %d cycles" % (TOPPLE_DEG,
                                                                                                    MIN_CYCLES)
     mid = mid[ok][:end]
+    # a turn at a steady rate is a straight line in time: a pivot and a drift cannot be told apart then
+    if abs(np.corrcoef(sine_mean[:end], mid)[0, 1]) > MAX_CORRELATION:
+        return nan, h_c, "its turn was too steady to tell a pivot from a drift (sin lean against time: |r| > %g)" \
+            % MAX_CORRELATION
     design = np.column_stack([np.ones(end), sine_mean[:end], mid])
     arm = float(np.linalg.lstsq(design, x_mean[:end], rcond=None)[0][1])
     return float(h_c - arm), h_c, ""

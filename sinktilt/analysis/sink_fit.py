@@ -410,3 +410,8 @@ def summary_values(fit, scan):
     out["p_scan_reason"] = scan.get("reason", "")
     return out
 
+
+def indifferent(p_low, p_high, p_values=P_VALUES):
+    """Whether a p interval holds the whole grid (the paper's "indifferent to p"): elementwise for arrays."""
+    return (np.asarray(p_low) <= np.min(p_values)) & (np.asarray(p_high) >= np.max(p_values))
+

@@ -8,9 +8,10 @@ carries all of its weight (a fluid of density rho / s for a body isodense
 with the bed, rho the bed's bulk density).  M is fitted: it takes up what
 the ratio leaves out.
 
-Here the same balance is made for the bed as it is, and about the point the
-DEM bodies turn about, their base (:mod:`sinktilt.analysis.pivot`
-measures it): an isodense rectangle W wide and H high (its envelope's total
+Here the same balance is made for the bed as it is, about the middle of the
+body's base: the point the DEM bodies turn about, as assumed here and
+tested by :mod:`sinktilt.analysis.pivot` (which finds the pivot near the
+base, or below it, in the plane's runs): an isodense rectangle W wide and H high (its envelope's total
 height; a footed shape's envelope, as the floating model takes it), ``m =
 rho W H`` per unit thickness, immersed to ``d = s H`` in a bed of density
 rho, turned by a small theta about the middle of its base.
@@ -53,6 +54,8 @@ puts the same side moment in the floating model's own normalisation (over
 
 import math
 
+from results_schema import shapes
+
 from .regime import AT_REST, SINKS_UPRIGHT, TILT_DEG, TILTS, TOPPLES
 
 #: the angle (rad) the margins are asked at: the regime rule's tilt threshold
@@ -60,10 +63,23 @@ THETA = math.radians(TILT_DEG)
 
 
 def _envelope(block, depth):
-    """(W, H, d, s) of the block's envelope immersed to ``depth`` (clipped to 0..H)."""
+    """(W, H, d, s) of the block's envelope immersed to ``depth`` (clipped to 0..H).
+
+    Raises
+    ------
+    ValueError
+        For an immersion that is not a number (NaN): no regime can be told
+        without one.
+    """
+    if not math.isfinite(float(depth)):
+        raise ValueError("depth: %r is not an immersion" % (depth,))
     h = block.total_height
     d = min(h, max(0.0, float(depth)))
     return block.width, h, d, d / h
+
+
+#: the metacentric radius's divisor of a rectangle, BM = W^2 / (DIVISOR d): the shape table's
+_DIVISOR = shapes.METACENTRIC_DIVISOR["rectangle"]
 
 
 def rankine(mu):
@@ -105,7 +121,7 @@ def overturning(block):
 def buoyant_righting(block, depth):
     """The bed's buoyancy's righting moment per radian about the base, over rho g: ``W H (W^2 / (12 H) + s^2 H / 2)``."""
     w, h, _, s = _envelope(block, depth)
-    return w * h * (w * w / (12.0 * h) + s * s * h / 2.0)
+    return w * h * (w * w / (_DIVISOR * h) + s * s * h / 2.0)
 
 
 def instability(block, depth):
@@ -152,12 +168,16 @@ def base_margin(block, depth, mu, theta=THETA, wall_friction=True):
 def base_share_needed(block, depth, mu, theta=THETA, wall_friction=True):
     """The share of :func:`rigid_base_moment` the base must give, beside the sides, to hold the body at ``theta``.
 
-    0 where the buoyancy and the sides hold it alone; above 1 where not even
-    rigid ground would.
+    0 where the buoyancy and the sides hold it alone (always when fully
+    immersed); above 1 where not even rigid ground would.
     """
     short = (overturning(block) - buoyant_righting(block, depth)) * theta - side_moment(block, depth, mu,
                                                                                         wall_friction)
-    return max(0.0, short) / rigid_base_moment(block, depth)
+    # fully immersed (where the base carries nothing) every body is stable on its buoyancy, F = 6k / (1 + 6k) < 1,
+    # so nothing is short there and the division below never meets a base without load
+    if short <= 0.0:
+        return 0.0
+    return short / rigid_base_moment(block, depth)
 
 
 def floating_frame_margin(block, depth, mu, theta=THETA, wall_friction=True):
@@ -171,7 +191,7 @@ def floating_frame_margin(block, depth, mu, theta=THETA, wall_friction=True):
     w, h, _, s = _envelope(block, depth)
     if s <= 0.0:
         return float("nan")
-    return 1.0 + side_moment(block, depth, mu, wall_friction) / (w * h * w * w / (12.0 * s * h) * theta)
+    return 1.0 + side_moment(block, depth, mu, wall_friction) / (w * h * w * w / (_DIVISOR * s * h) * theta)
 
 
 def predict_about_base(block, gamma, depth, mu, gamma_slide, theta=THETA, wall_friction=True, **_):

@@ -10,6 +10,8 @@ only), so nothing stands beside them; the paper's own reading of p
 
 import numpy as np
 
+from sinktilt.analysis import sink_fit
+
 from . import data
 from .compare import DASH, fmt
 
@@ -31,7 +33,7 @@ def _p_text(best, low, high):
     have = np.isfinite(best)
     if not have.any():
         return DASH
-    indifferent = int(np.sum(have & (low == 0.0) & (high == 1.0)))
+    indifferent = int(np.sum(have & sink_fit.indifferent(low, high)))
     return "%d; %d; %d" % (int(have.sum()), indifferent, int(np.sum(have & (best == 0.0))))
 
 
