@@ -2002,3 +2002,22 @@ def test_the_readme_and_docs_quote_the_default_study_claims():
                           ("still turning at the end: 1 of 4 runs", ("Still turning: 1 of 4 runs",)),
                           ("descent 5.0 mm", ("5.0 mm",))]
     assert_quoted(claims, docs, docs_pairs)
+
+
+def test_the_default_study_designs_cost_ratios_do_not_depend_on_the_machine(monkeypatch):
+    """They are taken at the factor of the machine that timed make run, whatever this one's, and leave the
+    caller's SINKTILT_MACHINE_FACTOR as it was."""
+    from orchestrator.machine import FACTOR_ENV
+    monkeypatch.syspath_prepend(VALIDATION)
+    import default_study_design as design
+    one_seed = {"duration": 5.0, "gamma": [0.1, 0.5], "seed": [1]}
+    ratios = []
+    for factor in ("1", "5.1"):
+        monkeypatch.setenv(FACTOR_ENV, factor)
+        ratios.append(design.relative_cost(one_seed))
+        assert os.environ[FACTOR_ENV] == factor
+    assert ratios[0] == ratios[1]
+    monkeypatch.delenv(FACTOR_ENV)
+    design.relative_cost(one_seed)
+    assert FACTOR_ENV not in os.environ
+    assert design.ratio_machine_factor() == pytest.approx(2.2105, abs=1e-4)

@@ -177,7 +177,8 @@ def _criteria(o):
                        "the ramp with n free in [%g, %g]) to the whole-cycle means from the start of the shaking to "
                        "the last whole cycle before topple_passage_time, each against the model's own cycle mean "
                        "(sinktilt.analysis.sink_fit.fit_from_start); NaN with start_fit_reason when fewer than %d "
-                       "cycles, no net sinking, or h_eq would pass %g x the deepest cycle mean"
+                       "cycles, no net sinking, h_eq would pass %g x the deepest cycle mean, or the least "
+                       "squares did not converge"
                        % (sink_fit.N_BOUNDS[0], sink_fit.N_BOUNDS[1], sink_fit.MIN_CYCLES, sink_fit.H_EQ_BOUND),
         p_scan_best="Eq. 9 of each p = 0, 0.1, ..., 1 fitted as start_fit_h_eq; p_scan_low and p_scan_high bound "
                     "the p whose n_eff ln(ssr / ssr_min) stays within the chi-square(1) 95 % quantile, n_eff the "
@@ -273,7 +274,8 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
     immersion : array_like, optional
         Immersion of the lowest point below the local surface (m); default NaN.
     ramp_time : float
-        The run's wall ramp (s), for :func:`fit_start`.
+        The run's wall ramp (s), for :func:`fit_start` and the fits from the
+        start of the shaking (:func:`sinktilt.analysis.sink_fit.fits_to_topple`).
     rotation, rotation_folded : array_like, optional
         The angle the axis turned since the start (degree,
         :func:`results_schema.tilt.rotation_since_start`) and its fold;
@@ -289,7 +291,8 @@ def analyze_run(t, depth, tilt, freq, options=None, tilt_folded=None, immersion=
     -------
     dict
         The per-run variables of :data:`results_schema.summary_layout.SUMMARY_VARS`
-        but ``regime`` (floats, NaN where undefined), keyed by their names.
+        but ``regime``, keyed by their names: floats (NaN where undefined),
+        and the texts of the ``*_reason`` variables ("" where there is none).
     """
     o = dict(DEFAULT_OPTIONS, **(options or {}))
     t = np.asarray(t, float)
