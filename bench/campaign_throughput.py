@@ -20,7 +20,6 @@ what a recalibration of ``orchestrator/cost.py`` compares.
 """
 
 import glob
-import json
 import os
 import sys
 
@@ -31,6 +30,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, REPO)
 
 from orchestrator import cost  # noqa: E402
+from rate_over_time import run_record  # noqa: E402  (a run file's record as the current code reads it)
 
 
 def run_factors(folder):
@@ -58,9 +58,7 @@ def study_rows(folder):
     for path in sorted(glob.glob(os.path.join(folder, "runs", "*.h5"))):
         with h5py.File(path, "r") as h5:
             a = h5.attrs
-            params = json.loads(a["parameters"])
-            # a record of model 1-3 has no intruder_surface: every intruder was rough before model 4
-            params.setdefault("intruder_surface", "rough")
+            params = run_record(a)
             particles = int(a["n_grains"] + a["n_intruder_members"])
             work = float(a["shake_steps"]) * particles
             cpu = float(a["shake_cpu_time"]) if "shake_cpu_time" in a else float("nan")

@@ -131,7 +131,8 @@ def main(folder, paper2d):
           "sides' margin in the floating model's terms (%s, without the sides' shear); toppled"
           % (", ".join(n for n, _ in frictions), first, first))
     floating_frame, bare, shares, margins = [], [], [], dict((n, []) for n, _ in frictions)
-    for b, r in square:
+    unstable = [yield_margin.instability(b, r[regime_map.MODEL_DEPTH]) for b, r in square]
+    for (b, r), f in zip(square, unstable):
         d = r[regime_map.MODEL_DEPTH]
         for n, mu in frictions:
             margins[n].append(yield_margin.base_margin(b, d, mu))
@@ -139,10 +140,9 @@ def main(folder, paper2d):
         floating_frame.append(yield_margin.floating_frame_margin(b, d, mu0))
         bare.append(yield_margin.floating_frame_margin(b, d, mu0, wall_friction=False))
         print("  %-26s Gamma %-5g s %.2f  F %.2f  sides %s  base share %.2f  floating terms %.2f, %.2f  toppled %d/%d"
-              % (foundation_label(r["feet"]), r["gamma"], d / b.total_height, yield_margin.instability(b, d),
+              % (foundation_label(r["feet"]), r["gamma"], d / b.total_height, f,
                  " ".join("%.2f" % margins[n][-1] for n, _ in frictions), shares[-1], floating_frame[-1], bare[-1],
                  r["toppled"], r["seeds"]))
-    unstable = [yield_margin.instability(b, r[regime_map.MODEL_DEPTH]) for b, r in square]
     print("4. the derived margins against the fitted M %.2f:" % fitted["value"])
     print("  in the floating model's terms (%s): median %.2f, range %.2f to %.2f; without the sides' shear median "
           "%.2f, range %.2f to %.2f" % (first, np.median(floating_frame), min(floating_frame), max(floating_frame),

@@ -39,12 +39,6 @@ END_TOLERANCE_DEG = 1.0
 MAX_CORRELATION = 0.99
 
 
-def signed_lean(tilt_deg, azimuth_deg):
-    """The axis' signed angle from vertical in the x-z plane (rad): positive leaning towards +x."""
-    x, _, z = unit_axis(tilt_deg, azimuth_deg)
-    return np.arctan2(x, z)
-
-
 def pivot_height(t, freq, center_x, center_z, base_z, tilt_deg, azimuth_deg):
     """The height of the pivot above the body's lowest point (m), over the body's turn (see the module).
 
@@ -70,10 +64,11 @@ def pivot_height(t, freq, center_x, center_z, base_z, tilt_deg, azimuth_deg):
         :data:`MIN_CYCLES` cycles, or was too steady (:data:`MAX_CORRELATION`).
     """
     nan = float("nan")
-    lean = signed_lean(tilt_deg, azimuth_deg)
+    axis_x, _, axis_z = unit_axis(tilt_deg, azimuth_deg)
+    lean = np.arctan2(axis_x, axis_z)                       # signed: positive leaning towards +x
     mid, lean_mean, _ = cycle_means(t, lean, freq)
     # the axis' x component is sin(lean) sample by sample: its cycle mean is what x_c's is linear in
-    _, sine_mean, _ = cycle_means(t, unit_axis(tilt_deg, azimuth_deg)[0], freq)
+    _, sine_mean, _ = cycle_means(t, axis_x, freq)
     _, x_mean, _ = cycle_means(t, center_x, freq)
     centre = np.asarray(center_z, float) - np.asarray(base_z, float)
     h_c = float(centre[np.flatnonzero(np.isfinite(centre))[0]]) if np.isfinite(centre).any() else nan

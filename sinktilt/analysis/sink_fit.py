@@ -323,7 +323,7 @@ def scan_p(t, depth, freq, ramp_time, p_values=P_VALUES, t_end=None, level=0.95)
     -------
     dict
         ``p`` (the grid), ``ssr`` (m^2 per p, NaN where the fit failed),
-        ``best_p``, ``p_lo`` and ``p_hi`` (the ends of the grid's p whose
+        ``fits`` (each p's :func:`fit_from_start`), ``best_p``, ``p_lo`` and ``p_hi`` (the ends of the grid's p whose
         ``n_eff ln(ssr / ssr_min)`` stays within the chi-square(1)
         quantile: the likelihood-ratio interval for normal residuals, with
         the cycles counted as ``n_eff`` independent ones,
@@ -337,7 +337,7 @@ def scan_p(t, depth, freq, ramp_time, p_values=P_VALUES, t_end=None, level=0.95)
     fits = [fit_from_start(t, depth, freq, ramp_time, p=p, t_end=t_end) for p in p_values]
     ssr = np.array([f["ssr"] if f["success"] else np.nan for f in fits])
     nan = float("nan")
-    out = dict(p=p_values, ssr=ssr, best_p=nan, p_lo=nan, p_hi=nan, at_edge="", n_cycles=0, n_eff=nan, lag1=nan,
+    out = dict(p=p_values, fits=fits, ssr=ssr, best_p=nan, p_lo=nan, p_hi=nan, at_edge="", n_cycles=0, n_eff=nan, lag1=nan,
                caveat="the cycles count as an AR(1) series' effective number; a correlation longer than one "
                       "cycle would still make the interval too narrow")
     if not np.isfinite(ssr).any():
@@ -386,8 +386,9 @@ def fits_to_topple(t, depth, freq, ramp_time, topple_time):
         :func:`fit_from_start` at p = 0 and :func:`scan_p`.
     """
     t_end = float(topple_time) if np.isfinite(topple_time) else None
-    return (fit_from_start(t, depth, freq, ramp_time, p=0.0, t_end=t_end),
-            scan_p(t, depth, freq, ramp_time, t_end=t_end))
+    scan = scan_p(t, depth, freq, ramp_time, t_end=t_end)
+    # the scan's grid holds p = 0: its fit there is Eq. 10's, made with the same arguments
+    return scan["fits"][int(np.flatnonzero(scan["p"] == 0.0)[0])], scan
 
 
 def summary_values(fit, scan):

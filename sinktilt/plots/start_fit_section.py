@@ -56,11 +56,10 @@ def rows(summary):
         for g in data.gammas(summary):
             at = summary.sel(intruder=intr, gamma=g)
             analysed = int(np.sum(at["included"].values))
-            h_eq = np.atleast_1d(at["start_fit_h_eq"].values).astype(float)
             value = dict((n, np.atleast_1d(at[n].values).astype(float))
                          for n in VARIABLES if n not in ("start_fit_reason", "included"))
-            out.append((data.intruder_name(intr), fmt(g), "%d/%d" % (int(np.isfinite(h_eq).sum()), analysed),
-                        _median(h_eq, 1e3), _median(value["start_fit_rate"]), _median(value["start_fit_b"], 1e3),
+            out.append((data.intruder_name(intr), fmt(g), "%d/%d" % (int(np.isfinite(value["start_fit_h_eq"]).sum()), analysed),
+                        _median(value["start_fit_h_eq"], 1e3), _median(value["start_fit_rate"]), _median(value["start_fit_b"], 1e3),
                         _median(value["start_fit_n"], digits=2), _median(value["start_fit_rms"], 1e3, 2),
                         _p_text(value["p_scan_best"], value["p_scan_low"], value["p_scan_high"])))
     return out
