@@ -35,18 +35,8 @@ from rate_over_time import run_record  # noqa: E402  (a run file's record as the
 
 def run_factors(folder):
     """run_id -> the speed factor of the machine that ran it last (the journal's), for every run started."""
-    from orchestrator.journal import read_journal
-    factors, current = {}, None
-    for entry in read_journal(os.path.join(folder, "journal.jsonl")):
-        if entry.get("event") == "sweep_start":
-            current = entry.get("machine_factor")
-        elif entry.get("event") == "start":
-            # a run started again by a sweep that recorded no factor ran on a machine the journal does not name
-            if current:
-                factors[entry["run_id"]] = float(current)
-            else:
-                factors.pop(entry["run_id"], None)
-    return factors
+    from orchestrator.journal import read_journal, run_factors as journal_run_factors
+    return journal_run_factors(read_journal(os.path.join(folder, "journal.jsonl")))
 
 
 def study_rows(folder):

@@ -43,6 +43,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, REPO)
 
 from orchestrator import cost, machine  # noqa: E402
+from orchestrator.journal import read_journal, sweep_factors  # noqa: E402
 from results_schema import parameters  # noqa: E402
 
 #: the run-file attributes read (timing and counts only)
@@ -61,17 +62,9 @@ def run_record(attrs):
 
 def read_runs(folder):
     """The study's runs, each a dict of its journal times and timing attributes, in the order they started."""
-    ends, parts = {}, []
-    with open(os.path.join(folder, "journal.jsonl")) as f:
-        for line in f:
-            try:
-                e = json.loads(line)
-            except ValueError:
-                continue
-            if e["event"] == "sweep_start":
-                parts.append((e["time"], e.get("machine_factor")))
-            elif e["event"] == "end" and e.get("outcome", "ok") == "ok":
-                ends[e["run_id"]] = e
+    entries = read_journal(os.path.join(folder, "journal.jsonl"))
+    parts = sweep_factors(entries)
+    ends = dict((e["run_id"], e) for e in entries if e["event"] == "end" and e.get("outcome", "ok") == "ok")
     runs = []
     for path in glob.glob(os.path.join(folder, "runs", "*.h5")):
         with h5py.File(path, "r") as h5:

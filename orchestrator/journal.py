@@ -85,3 +85,30 @@ def last_ends(entries):
         if entry.get("event") == "end" and "run_id" in entry:
             ends[entry["run_id"]] = entry
     return ends
+
+
+def sweep_factors(entries):
+    """The machine factor each sweep used: ``(time, factor)`` per ``sweep_start``, in journal order.
+
+    ``factor`` is a float, or None for a sweep from before the factor was journalled.
+    """
+    return [(entry["time"], float(entry["machine_factor"]) if entry.get("machine_factor") else None)
+            for entry in entries if entry.get("event") == "sweep_start"]
+
+
+def run_factors(entries):
+    """run_id -> the machine factor of the sweep that started the run last, for every run started.
+
+    A run started again by a sweep that journalled no factor ran on a machine the journal does not name, so it
+    is left out rather than given the factor of an earlier start.
+    """
+    factors, current = {}, None
+    for entry in entries:
+        if entry.get("event") == "sweep_start":
+            current = entry.get("machine_factor")
+        elif entry.get("event") == "start" and "run_id" in entry:
+            if current:
+                factors[entry["run_id"]] = float(current)
+            else:
+                factors.pop(entry["run_id"], None)
+    return factors

@@ -23,15 +23,6 @@ def _journal(folder, events):
             f.write(json.dumps(e) + "\n")
 
 
-def test_each_run_takes_the_factor_of_the_sweep_that_started_it(tmp_path):
-    _journal(tmp_path, [{"event": "sweep_start", "machine_factor": 2.0}, {"event": "start", "run_id": "a"},
-                        {"event": "start", "run_id": "b"}, {"event": "sweep_start", "machine_factor": 5.0},
-                        {"event": "start", "run_id": "b"}, {"event": "sweep_start"},
-                        {"event": "start", "run_id": "c"}, {"event": "start", "run_id": "a"}])
-    # b ran last on the second machine; c's sweep recorded no factor, and a ran again there, on a machine unknown
-    assert campaign_throughput.run_factors(str(tmp_path)) == {"b": 5.0}
-
-
 def test_the_ratio_is_against_the_estimate_on_the_runs_own_machine(tmp_path, monkeypatch):
     from orchestrator.machine import FACTOR_ENV
     monkeypatch.setenv(FACTOR_ENV, "1")          # this machine: the model's own (no probe)

@@ -7,7 +7,7 @@ import time
 import pytest
 
 from orchestrator import cost as costs
-from orchestrator.journal import Journal, last_ends, read_journal
+from orchestrator.journal import Journal, last_ends, read_journal, run_factors, sweep_factors
 from orchestrator.lock import LockedError, StoreLock
 from orchestrator.presets import load_preset, preset_names
 from orchestrator.progress import Progress
@@ -288,6 +288,16 @@ def test_bad_table_lines_are_all_reported(tmp_path):
 
 
 # ---------------------------------------------------------------- journal, lock, progress, order
+def test_each_run_takes_the_machine_factor_of_the_sweep_that_started_it_last():
+    entries = [{"time": "t1", "event": "sweep_start", "machine_factor": 2.0}, {"event": "start", "run_id": "a"},
+               {"event": "start", "run_id": "b"}, {"time": "t2", "event": "sweep_start", "machine_factor": 5.0},
+               {"event": "start", "run_id": "b"}, {"time": "t3", "event": "sweep_start"},
+               {"event": "start", "run_id": "c"}, {"event": "start", "run_id": "a"}]
+    # b ran last on the second machine; c's sweep recorded no factor, and a ran again there, on a machine unknown
+    assert run_factors(entries) == {"b": 5.0}
+    assert sweep_factors(entries) == [("t1", 2.0), ("t2", 5.0), ("t3", None)]
+
+
 def test_journal_appends_and_survives_a_cut_line(tmp_path):
     path = str(tmp_path / "journal.jsonl")
     journal = Journal(path)

@@ -173,9 +173,8 @@ RATIO_MACHINE_JOURNAL = os.path.join(HERE, "quick-2seeds", "journal.jsonl")
 
 def ratio_machine_factor():
     """The speed factor the cost ratios are taken at: the last one :data:`RATIO_MACHINE_JOURNAL` records."""
-    from orchestrator.journal import read_journal
-    factors = [e["machine_factor"] for e in read_journal(RATIO_MACHINE_JOURNAL)
-               if e.get("event") == "sweep_start" and e.get("machine_factor")]
+    from orchestrator.journal import read_journal, sweep_factors
+    factors = [factor for _, factor in sweep_factors(read_journal(RATIO_MACHINE_JOURNAL)) if factor]
     if not factors:
         raise SystemExit("default_study_design: %s records no machine factor" % RATIO_MACHINE_JOURNAL)
     return float(factors[-1])
