@@ -1067,6 +1067,23 @@ def test_regime_prediction_scores_come_from_the_frozen_immersions():
         assert round(value / height, 2) == table[(aspect, feet, gamma)]["predicted_immersion"], (aspect, feet, gamma)
 
 
+def test_the_start_spread_of_a_prediction_the_data_fix_is_nil():
+    """The flat square's held-out predictions: every start within 1 % of the best cost predicts the same s / H
+    (to 0.005), and the best is the frozen table's value; the spread the docs quote for H/W = 2 is not there."""
+    sys.path.insert(0, VALIDATION)
+    import regime_prediction_claims as rp
+    from sinktilt.analysis import predicted_immersion, regime_map
+    _, table = _regime_prediction_table()
+    study, summary = _open("regime", "study"), _open("regime")
+    spread = predicted_immersion.start_spread(study, summary, shapes=[(1.0, (0, 0))])
+    assert len(spread) == 5
+    height = regime_map.blocks([dict(aspect=1.0, feet=(0, 0))], rp.WIDTH, rp.MEMBER)[0].total_height
+    for key, row in spread.items():
+        assert row["low"] <= row["best"] <= row["high"] and row["near"] >= 1
+        assert (row["high"] - row["low"]) / height < 0.005, key
+        assert round(row["best"] / height, 2) == table[key]["predicted_immersion"], key
+
+
 def test_regime_prediction_numbers_in_the_docs_are_the_claims():
     """docs/regime.md's section on the predicted immersion quotes validation/regime-prediction/claims.txt."""
     text, table = _regime_prediction_table()

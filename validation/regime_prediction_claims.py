@@ -20,6 +20,17 @@ a few minutes: 75 fits of the sinking predictor).  It prints:
 The predictions are frozen in the table of part 1: tests/test_validation.py
 recomputes two shapes' predictions, and every score of parts 2 and 3 from
 the table.
+
+::
+
+    .venv/bin/python validation/regime_prediction_claims.py --start-spread [DIR]
+
+prints instead, per cell, how far the training Γ fix its prediction
+(:func:`sinktilt.analysis.predicted_immersion.start_spread`): the range of
+the predicted s / H over the fit's starts that end within 1 % of the best
+cost, how many do, and the next start's cost over the best.  Where the range
+is wide or one start alone is best, a rerun on another machine may print
+another value in the table (docs/regime.md says which cells).
 """
 
 import argparse
@@ -101,10 +112,30 @@ def rows_of(folder):
     return rows, gamma_slide_of(summary)
 
 
+def print_start_spread(study_dir):
+    """Per cell: the best prediction of s / H, its range over the starts within 1 % of the best cost, how many."""
+    folder = Study(study_dir)
+    study, summary = folder.open_study(), folder.open_summary()
+    spread = predicted_immersion.start_spread(study, summary)
+    print("the predicted s / H over the fit's starts within %g %% of the best cost (%s)"
+          % (100 * predicted_immersion.NEAR_BEST, os.path.basename(os.path.normpath(study_dir))))
+    print("  H/W  feet    Gamma  best   low  high  near  next/best")
+    for (aspect, feet, gamma), row in spread.items():
+        height = regime_map.blocks([dict(aspect=aspect, feet=feet)], WIDTH, MEMBER)[0].total_height
+        print("  %-4g %-7s %-5g %5.2f %5.2f %5.2f  %4d  %9.3f" % (
+            aspect, feet_text(feet), gamma, row["best"] / height, row["low"] / height, row["high"] / height,
+            row["near"], row["second"]))
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("study", nargs="?", default=STUDY)
+    parser.add_argument("--start-spread", action="store_true",
+                        help="print how far the training Gamma fix each prediction, instead of the claims")
     args = parser.parse_args(argv)
+    if args.start_spread:
+        print_start_spread(args.study)
+        return 0
     rows, slide = rows_of(args.study)
     print("regime prediction on %s (issue 30): the models' input predicted from Gamma and the ramp, not measured; "
           "Gamma_s = %g" % (os.path.basename(os.path.normpath(args.study)), slide))

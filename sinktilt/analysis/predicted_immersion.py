@@ -47,6 +47,28 @@ def shape_runs(study, summary):
     return out
 
 
+def _predicted(study, pairs, gamma, constants):
+    """The held-out cell's seeds' mean of s(t = 0) plus the prediction's final depth with ``constants`` (m)."""
+    held = [(r, s0) for r, s0 in pairs if r.gamma == gamma]
+    longest = max((r for r, _ in held), key=lambda r: r.mid.size)
+    # the whole record's last cycles, not those of the longest run up to its topple
+    n_cycles = int(round((study["time"].values[-1] + 1e-9) * longest.freq))
+    last = (np.arange(n_cycles - sink_predictor.FINAL_CYCLES, n_cycles) + 0.5) / longest.freq
+    final = float(np.mean(cycle_average(
+        lambda tt: sink_predictor.predict_depth(tt, gamma, longest.ramp_time, constants), last, longest.freq)))
+    return float(np.mean([s0 for _, s0 in held])) + final
+
+
+def _predictable(study, summary, shapes):
+    """(shape, [(Run, s0), ...], [Run, ...]) of each shape with at least :data:`MIN_GAMMAS` Γ (of ``shapes``)."""
+    for shape, pairs in shape_runs(study, summary).items():
+        if shapes is not None and shape not in shapes:
+            continue
+        runs = [r for r, _ in pairs]
+        if len(set(r.gamma for r in runs)) >= MIN_GAMMAS:
+            yield shape, pairs, runs
+
+
 def predicted_immersions(study, summary, shapes=None):
     """{(aspect, feet, Γ): predicted immersion (m)} of every shape with at least :data:`MIN_GAMMAS` Γ.
 
@@ -66,23 +88,40 @@ def predicted_immersions(study, summary, shapes=None):
         shape's other Γ.
     """
     out = OrderedDict()
-    for shape, pairs in shape_runs(study, summary).items():
-        if shapes is not None and shape not in shapes:
-            continue
-        runs = [r for r, _ in pairs]
-        gammas = sorted(set(r.gamma for r in runs))
-        if len(gammas) < MIN_GAMMAS:
-            continue
-        for gamma in gammas:
-            constants = sink_predictor.fit([r for r in runs if r.gamma != gamma])["constants"]
-            held = [(r, s0) for r, s0 in pairs if r.gamma == gamma]
-            longest = max((r for r, _ in held), key=lambda r: r.mid.size)
-            # the whole record's last cycles, not those of the longest run up to its topple
-            n_cycles = int(round((study["time"].values[-1] + 1e-9) * longest.freq))
-            last = (np.arange(n_cycles - sink_predictor.FINAL_CYCLES, n_cycles) + 0.5) / longest.freq
-            final = float(np.mean(cycle_average(
-                lambda tt: sink_predictor.predict_depth(tt, gamma, longest.ramp_time, constants), last, longest.freq)))
-            out[(shape[0], shape[1], gamma)] = float(np.mean([s0 for _, s0 in held])) + final
+    for shape, pairs, runs in _predictable(study, summary, shapes):
+        for gamma, fitted in sink_predictor.held_out_fits(runs).items():
+            out[(shape[0], shape[1], gamma)] = _predicted(study, pairs, gamma, fitted["constants"])
+    return out
+
+
+#: a start whose cost is within this fraction of the best fits as well (its rms within half of it)
+NEAR_BEST = 0.01
+
+
+def start_spread(study, summary, shapes=None, near_best=NEAR_BEST):
+    """How far the data fix each prediction: the range of it over the fit's starts that end as good as the best.
+
+    The predictor's fit tries eight starts (:func:`sinktilt.analysis.sink_predictor.fit`). Where the
+    training Γ leave a constant loose (a cap the training layers never reach), starts end at the same cost
+    with other constants, and the held-out prediction is one of several equally good ones; where the cost
+    is rugged, one start alone reaches the best, and another machine's rounding may find another minimum.
+
+    Returns
+    -------
+    OrderedDict
+        {(aspect, feet, Γ): dict(best=, low=, high= (m), near= (starts within ``near_best`` of the best
+        cost), second= (the next start's cost over the best, 1 where two tie))}.
+    """
+    out = OrderedDict()
+    for shape, pairs, runs in _predictable(study, summary, shapes):
+        for gamma, fitted in sink_predictor.held_out_fits(runs).items():
+            best = min(cost for cost, _ in fitted["starts"])
+            near = [_predicted(study, pairs, gamma, k) for cost, k in fitted["starts"]
+                    if cost <= best * (1.0 + near_best)]
+            costs = sorted(cost for cost, _ in fitted["starts"])
+            out[(shape[0], shape[1], gamma)] = dict(
+                best=_predicted(study, pairs, gamma, fitted["constants"]), low=min(near), high=max(near),
+                near=len(near), second=costs[1] / best if best > 0 else float("nan"))
     return out
 
 

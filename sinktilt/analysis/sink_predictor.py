@@ -164,7 +164,9 @@ def fit(runs):
     dict
         ``constants`` (an OrderedDict of :data:`CONSTANTS`), ``rms`` (m,
         over every training cycle mean), ``n_runs``, ``gammas`` (the
-        training Gamma), ``success`` and ``message``.
+        training Gamma), ``success`` and ``message``; ``starts``, every
+        start's end as ``(cost, constants)`` in the order tried (the best is
+        ``constants``), to show where the data leave the constants loose.
 
     Raises
     ------
@@ -195,16 +197,17 @@ def fit(runs):
     # a rate above 100/s sinks within one cycle, which cycle means cannot tell apart (the bound keeps the ramp's sum
     # finite); a layer deepening by 10 m per unit Gamma is a step, as good as any steeper one
     upper = [np.log(10.0), gammas[-1], np.log(5.0 * deepest), np.log(100.0), 8.0]
-    res = None
+    res, starts = None, []
     for onset in (0.1 * gammas[0], 0.9 * gammas[0]):
         for n in (0.0, 0.2, 1.0, 2.5):
             x0 = [np.log(deepest / max(gammas[-1] - onset, 1e-3)), onset, np.log(deepest), 0.0, n]
             trial = least_squares(residuals, x0, bounds=(lower, upper), x_scale="jac", max_nfev=2000)
+            starts.append((float(trial.cost), _unpack(trial.x)))
             if res is None or trial.cost < res.cost:
                 res = trial
     r = residuals(res.x)
     return dict(constants=_unpack(res.x), rms=float(np.sqrt(np.mean(r ** 2))), n_runs=len(runs),
-                gammas=gammas, success=bool(res.success), message=str(res.message))
+                gammas=gammas, success=bool(res.success), message=str(res.message), starts=starts)
 
 
 def final_depth(run):
@@ -284,6 +287,16 @@ def baseline_curve(curves, gamma, length):
     return out
 
 
+def held_out_fits(runs):
+    """{Gamma: :func:`fit` of the runs at every other Gamma}, for each Gamma of ``runs`` in increasing order.
+
+    The one place a Gamma is held out of its own prediction: :func:`leave_one_gamma_out` scores these
+    fits and :mod:`sinktilt.analysis.predicted_immersion` feeds them to the regime rules.
+    """
+    return OrderedDict((gamma, fit([r for r in runs if r.gamma != gamma]))
+                       for gamma in sorted(set(r.gamma for r in runs)))
+
+
 def leave_one_gamma_out(runs):
     """Hold each Gamma out, fit on the others, predict the held-out runs, and score it against a baseline.
 
@@ -318,10 +331,9 @@ def leave_one_gamma_out(runs):
     curves = cell_curves(runs)
     rows = []
     gammas = sorted(curves)
-    for gamma in gammas:
-        held = [r for r in runs if r.gamma == gamma]
-        trained = fit([r for r in runs if r.gamma != gamma])
+    for gamma, trained in held_out_fits(runs).items():
         k = trained["constants"]
+        held = [r for r in runs if r.gamma == gamma]
         longest = max(held, key=lambda r: r.mid.size)
         predicted = predict_cycles(longest, k)
         finals = np.array([final_depth(r) for r in held])
