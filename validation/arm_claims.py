@@ -33,12 +33,10 @@ from sinktilt.analysis import paired  # noqa: E402
 from results_schema.atomic import atomic_path  # noqa: E402
 from results_schema.run_file import validate_run_file  # noqa: E402
 from sinktilt.analysis.arms import Arm, same_value  # noqa: E402
-from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
+from sinktilt.analysis.regime import EXPERIMENT_UPRIGHT_DEG, TILT_DEG, TOPPLE_DEG  # noqa: E402
 
 ALPHA = 0.05
 INTRUDERS = (shapes.NORING, shapes.RING)
-#: the experiment's bound on the flat cylinder's tilt (deg), reported beside TILT_DEG
-EXPERIMENT_DEG = 5.0
 #: the events of the Kaplan-Meier curves: (summary variable, name, R's threshold in deg)
 EVENTS = (("tilt_passage_time", "tilt", TILT_DEG), ("topple_passage_time", "topple", TOPPLE_DEG))
 INTRUDER_NAMES = dict((name, shapes.label(name)) for name in INTRUDERS)
@@ -331,7 +329,7 @@ def count_lines(arms, gammas):
     Every analysed run counts here, complete seed or not: these are counts of runs, not tests.
     """
     lines = ["counts of analysed runs: upright R < %g deg (R < %g deg), toppled R > %g deg"
-             % (TILT_DEG, EXPERIMENT_DEG, TOPPLE_DEG)]
+             % (TILT_DEG, EXPERIMENT_UPRIGHT_DEG, TOPPLE_DEG)]
     for arm in arms:
         for intruder in INTRUDERS:
             r = arm.runs("max_rotation", intruder)
@@ -339,7 +337,7 @@ def count_lines(arms, gammas):
             for j, gamma in enumerate(gammas):
                 v = r[j][np.isfinite(r[j])]
                 cells.append("Gamma %g: %d (%d) upright, %d toppled of %d" % (
-                    gamma, np.sum(v < TILT_DEG), np.sum(v < EXPERIMENT_DEG), np.sum(v > TOPPLE_DEG), v.size))
+                    gamma, np.sum(v < TILT_DEG), np.sum(v < EXPERIMENT_UPRIGHT_DEG), np.sum(v > TOPPLE_DEG), v.size))
             lines.append("  %-16s %-8s %s" % (arm.name, INTRUDER_NAMES[intruder], "; ".join(cells)))
     return lines
 

@@ -29,7 +29,7 @@ REPO = os.path.dirname(HERE)
 sys.path.insert(0, REPO)
 
 from sinktilt.analysis import paired  # noqa: E402
-from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
+from sinktilt.analysis.regime import EXPERIMENT_UPRIGHT_DEG, TILT_DEG, TOPPLE_DEG  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 
 SWEEP = os.path.join(HERE, "base-roughness.toml")
@@ -38,8 +38,6 @@ STUDY = os.path.join(HERE, "base-roughness")
 DESIGN_SEEDS = 8
 SURFACES = ("smooth", "rough")
 INTRUDERS = ("noring", "ring")
-#: the experiment's bound on the flat cylinder's tilt (degree), reported beside TILT_DEG
-EXPERIMENT_DEG = 5.0
 #: the Gamma values of the experiment's criterion (upright in at least 7 of 8 seeds at each)
 CRITERION_GAMMAS = (0.3, 0.5, 0.75)
 ALPHA = 0.05
@@ -143,8 +141,8 @@ def claims(summary):
         for k, surface in enumerate(SURFACES):
             values = r[k, noring, j]
             say("  Gamma %-4g %-6s: upright %d of %d (below the experiment's %g deg: %d)\n"
-                % (gamma, surface, int(np.sum(values < TILT_DEG)), values.size, EXPERIMENT_DEG,
-                   int(np.sum(values < EXPERIMENT_DEG))))
+                % (gamma, surface, int(np.sum(values < TILT_DEG)), values.size, EXPERIMENT_UPRIGHT_DEG,
+                   int(np.sum(values < EXPERIMENT_UPRIGHT_DEG))))
     say("\nSecondary (labelled as such):\n")
     say(survival_lines(summary, seeds, gammas))
     say(fisher_lines(toppled, upright, gammas))

@@ -55,7 +55,7 @@ from results_schema import parameters as P  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 from sinktilt.analysis import paired  # noqa: E402
 from sinktilt.analysis.lean import cycle_leans, lean_trend  # noqa: E402
-from sinktilt.analysis.regime import TILT_DEG, TOPPLE_DEG  # noqa: E402
+from sinktilt.analysis.regime import EXPERIMENT_UPRIGHT_DEG, TILT_DEG, TOPPLE_DEG  # noqa: E402
 
 SWEEP = os.path.join(HERE, "side-walls.toml")
 STUDY = os.path.join(HERE, "side-walls")
@@ -71,7 +71,6 @@ GAMMAS = (0.3, 0.6)
 CRITERION_GAMMA = 0.6
 #: upright: L below this (deg, analysis/regime.py's tilt threshold); the experiment's own beside it
 UPRIGHT_DEG = TILT_DEG
-EXPERIMENT_UPRIGHT_DEG = 5.0
 #: the run's length and its last whole cycle, over which L is taken (s)
 DURATION = 3.0
 #: the window of the late trend of L (s)

@@ -32,6 +32,9 @@ import numpy as np
 TILT_DEG = 10.0
 #: Rotation since the start (degree) beyond which the body has left its face: it toppled.
 TOPPLE_DEG = 45.0
+#: The paper's experiment: its flat cylinder sinks "upright", within this many degrees of vertical; the
+#: campaigns that ask why the DEM does not report it beside :data:`TILT_DEG`.
+EXPERIMENT_UPRIGHT_DEG = 5.0
 #: The regimes' names, as the summary's ``regime`` stores them: the only place they are spelled
 #: (tests/test_one_owner.py); every other module compares with these.
 AT_REST = "at rest"
