@@ -939,6 +939,61 @@ def test_sink_prediction_claims_come_from_paper2d():
     assert "runs with a p: 40 of 40" in out.stdout
 
 
+def test_sink_prediction_reads_the_one_variant_it_is_told_and_refuses_to_guess():
+    """--variant picks a variant by its parameters; a study with variants and none named, a value no variant has,
+    and a variant named for a study without any are each refused with what there is (no fit is run)."""
+    sys.path.insert(0, VALIDATION)
+    import sink_prediction_claims as spc
+    study, summary = _open("base-roughness", "study"), _open("base-roughness")
+    one, its, why = spc.one_variant(study, summary, {"intruder_surface": "smooth"})
+    assert why == "" and "variant" not in its.dims and str(its["intruder_surface"].values) == "smooth"
+    assert str(one["intruder_surface"].values) == "smooth" and one.sizes["seed"] == 8
+    assert "2 variants (intruder_surface=rough, intruder_surface=smooth)" in spc.one_variant(study, summary, {})[2]
+    assert spc.one_variant(study, summary, {"intruder_surface": "glass"})[2] == \
+        "no variant of the study has intruder_surface=glass"
+    flat, flat_summary = _open("paper2d", "study"), _open("paper2d")
+    assert spc.one_variant(flat, flat_summary, {"intruder_surface": "smooth"})[2].startswith("the study has no variants")
+    assert spc.one_variant(flat, flat_summary, {})[2] == ""
+    script = os.path.join(VALIDATION, "sink_prediction_claims.py")
+    bad = subprocess.run([sys.executable, script, os.path.join(VALIDATION, "base-roughness"), "--variant", "smooth"],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "NAME=VALUE" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_sink_prediction_on_the_smooth_base_is_what_the_script_prints_and_the_docs_quote():
+    """validation/sink-prediction/base-roughness-smooth.txt is what the script prints from base-roughness's smooth
+    arm, and docs/validation.md's section 0.8 quotes it and the rough arm's file."""
+    script = os.path.join(VALIDATION, "sink_prediction_claims.py")
+    out = subprocess.run([sys.executable, script, os.path.join(VALIDATION, "base-roughness"), "--variant",
+                          "intruder_surface=smooth"], capture_output=True, text=True, check=True)
+    with open(os.path.join(VALIDATION, "sink-prediction", "base-roughness-smooth.txt"), encoding="utf-8") as f:
+        assert out.stdout == f.read()
+    with open(os.path.join(VALIDATION, "sink-prediction", "base-roughness-rough.txt"), encoding="utf-8") as f:
+        rough = f.read()
+    with open(os.path.join(REPO, "docs", "validation.md"), encoding="utf-8") as f:
+        docs = f.read()
+    section = docs.split("**On the smooth base, the same fits on `base-roughness`**", 1)[1].split("\n### ", 1)[0]
+    assert_quoted(out.stdout, section, [
+        ("alpha 46.0 mm per unit Gamma, Gamma* 0.000, h_max 25.7 mm, c 1.64 1/s, n 0.00; rms 2.83 mm",
+         ("α 46.0 mm", "h_max 25.7 mm", "c 1.64 /s", "rms 2.83")),
+        ("0.3  *    8/8               12.7          17.2        3.9    -4.5      -3.3", ("−4.5", "z −3.3")),
+        ("0.5       7/8               25.6          22.2        1.6    +3.4      +5.5", ("+3.4", "+5.5")),
+        ("0.75      7/8               23.4          25.7        2.5    -2.3      -2.4", ("−2.3", "−2.4")),
+        ("1    *    4/8               23.5          26.2        2.5    -2.7      -2.2", ("−2.7", "−2.2")),
+        ("final |error| below the baseline's in 0 of 2 (median 2.8 against 1.4 mm)", ("0 of 2 (median 2.8 against 1.4",)),
+    ])
+    assert_quoted(rough, section, [
+        ("alpha 45.9 mm per unit Gamma, Gamma* 0.000, h_max 25.1 mm, c 1.67 1/s, n 0.00; rms 1.84 mm",
+         ("α 45.9 mm", "h_max 25.1 mm", "c 1.67 /s", "1.84 mm")),
+        ("final |error| below the baseline's in 1 of 2 (median 1.9 against 2.1 mm)", ("1 of 2 (1.9 against 2.1",)),
+    ])
+    for gamma_line, error in (("0.3  *    8/8", "-2.6"), ("0.5       8/8", "+2.4"), ("0.75      4/8", "-1.5"),
+                              ("1    *    6/8", "-3.1")):
+        line = next(l for l in rough.splitlines() if l.strip().startswith(gamma_line.strip()) and "noring" not in l)
+        assert error in line and error.replace("-", "−") in section, (gamma_line, error)
+    assert out.stdout.count("|z| <= 2 in 0 of 2") >= 2 and rough.count("|z| <= 2 in 0 of 2") >= 2
+
+
 def test_yield_margin_claims_come_from_the_regime_map():
     """validation/yield-margin/claims.txt is what its script prints from the regime map's and paper2d's archives
     (issue 30)."""

@@ -2,11 +2,13 @@
 
 ::
 
-    .venv/bin/python validation/sink_prediction_claims.py [STUDY_DIR]
+    .venv/bin/python validation/sink_prediction_claims.py [STUDY_DIR] [--variant NAME=VALUE ...]
 
 reads a collected study on (intruder, gamma, seed, time) and its
 ``summary.nc`` (default ``validation/paper2d``; its output is kept as
-``validation/sink-prediction/claims.txt``) and prints:
+``validation/sink-prediction/claims.txt``; a study with variants takes
+the one that ``--variant`` names, e.g. ``validation/base-roughness
+--variant intruder_surface=smooth``) and prints:
 
 1. per intruder and Gamma, the seeds' median of Eq. 10 (p = 0) fitted from
    the start of the shaking on the shaking clock (:mod:`sinktilt.analysis.sink_fit`):
@@ -36,6 +38,7 @@ REPO = os.path.dirname(HERE)
 sys.path.insert(0, REPO)
 
 from sinktilt.analysis import sink_fit, sink_predictor  # noqa: E402
+from sinktilt.analysis.arms import variant_index  # noqa: E402
 from sinktilt.analysis.model import P_VALUES  # noqa: E402
 from results_schema.study_folder import Study  # noqa: E402
 
@@ -142,13 +145,53 @@ def print_predictor(intruder, runs):
                  _median([r["curve_rms"] / r["seed_scatter"] for r in part if r["seed_scatter"] > 0])))
 
 
+def _parameter_value(text):
+    """NAME=VALUE of ``--variant``: (name, value), the value a number where it reads as one."""
+    name, sep, value = text.partition("=")
+    if not sep or not name or not value:
+        raise argparse.ArgumentTypeError("NAME=VALUE, e.g. intruder_surface=smooth (not %r)" % text)
+    try:
+        return name, float(value)
+    except ValueError:
+        return name, value
+
+
+def one_variant(study, summary, where):
+    """``study`` and ``summary`` at the variant whose parameters are ``where``; a message instead if none is.
+
+    Returns
+    -------
+    (xarray.Dataset, xarray.Dataset, str)
+        The two datasets (unchanged without a ``variant`` dimension and an empty ``where``), and "" or why not.
+    """
+    if "variant" not in summary.dims:
+        return study, summary, ("the study has no variants; --variant names none" if where else "")
+    if not where:
+        return study, summary, ("the study has %d variants (%s): name one with --variant NAME=VALUE"
+                                % (summary.sizes["variant"], ", ".join(str(v) for v in summary["variant"].values)))
+    try:
+        index = variant_index(summary, where)
+    except ValueError as err:
+        return study, summary, str(err)
+    if index is None:
+        return study, summary, "no variant of the study has %s" % ", ".join("%s=%s" % kv for kv in where.items())
+    return study.isel(variant=index), summary.isel(variant=index), ""
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("study", nargs="?", default=STUDY, help="a collected study folder (default paper2d)")
+    parser.add_argument("--variant", nargs="+", type=_parameter_value, default=[], metavar="NAME=VALUE",
+                        help="the variant to read, by its parameters (a study with variants)")
     args = parser.parse_args(argv)
     folder = Study(args.study)
     study, summary = folder.open_study(), folder.open_summary()
-    name = os.path.basename(os.path.normpath(args.study))
+    where = dict(args.variant)
+    study, summary, why = one_variant(study, summary, where)
+    if why:
+        parser.error("--variant: " + why)
+    name = os.path.basename(os.path.normpath(args.study)) + "".join(
+        ", %s = %s" % (k, "%g" % v if isinstance(v, float) else v) for k, v in where.items())
     print("sink prediction on %s (issue 30): Eq. 9 from the start of the shaking (the ramp on the shaking clock), "
           "a toppled run cut at its topple" % name)
     intruders = [str(i) for i in study["intruder"].values]
