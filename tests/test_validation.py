@@ -961,14 +961,14 @@ def test_sink_prediction_reads_the_one_variant_it_is_told_and_refuses_to_guess()
 
 
 def test_sink_prediction_on_the_smooth_base_is_what_the_script_prints_and_the_docs_quote():
-    """validation/sink-prediction/base-roughness-smooth.txt is what the script prints from base-roughness's smooth
-    arm, and docs/validation.md's section 0.8 quotes it and the rough arm's file."""
+    """validation/sink-prediction/claims-base-roughness-smooth.txt is what the script prints from base-roughness's
+    smooth arm, and docs/validation.md's section 0.8 quotes it and the rough arm's file."""
     script = os.path.join(VALIDATION, "sink_prediction_claims.py")
     out = subprocess.run([sys.executable, script, os.path.join(VALIDATION, "base-roughness"), "--variant",
                           "intruder_surface=smooth"], capture_output=True, text=True, check=True)
-    with open(os.path.join(VALIDATION, "sink-prediction", "base-roughness-smooth.txt"), encoding="utf-8") as f:
+    with open(os.path.join(VALIDATION, "sink-prediction", "claims-base-roughness-smooth.txt"), encoding="utf-8") as f:
         assert out.stdout == f.read()
-    with open(os.path.join(VALIDATION, "sink-prediction", "base-roughness-rough.txt"), encoding="utf-8") as f:
+    with open(os.path.join(VALIDATION, "sink-prediction", "claims-base-roughness-rough.txt"), encoding="utf-8") as f:
         rough = f.read()
     with open(os.path.join(REPO, "docs", "validation.md"), encoding="utf-8") as f:
         docs = f.read()

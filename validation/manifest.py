@@ -42,6 +42,7 @@ def _campaign_files():
             out.append(item)
     out += ["runs/*.h5",  # never runs/*.json, logs/, beds/ or snapshots/: rebuilt from these
             "claims.txt", "table.txt",  # what the campaign's claims and table scripts print
+            "claims-*.txt",  # what a claims script prints on another study (its name after the dash)
             "hypotheses.md", "README.md",
             "drag-*.json"]  # base_friction.py's measurements: the drag experiment's run files
     return ["*/" + p for p in out]
