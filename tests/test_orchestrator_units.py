@@ -772,7 +772,9 @@ def test_verbose_says_what_collect_analyze_and_figures_read_and_why(tmp_path, fa
     """-v adds debug lines to the stages after the sweep too (issue 29): each run file read or left out, the
     analysis's inputs, options and thresholds; the default and -q print none (the figures': test_stage_stamps)."""
     store = tmp_path / "store"
-    ids = [fake_run(str(store / "runs"), dict(intruder=i, gamma=g), duration=1.0)[0]
+    # bodies that do not sink: the lines are the same, and the saturating fits stop at once instead of chasing
+    # a straight line's infinite plateau through 20000 evaluations each (150 of this test's 177 s)
+    ids = [fake_run(str(store / "runs"), dict(intruder=i, gamma=g), duration=1.0, depth_rate=0.0)[0]
            for i in ("noring", "ring") for g in (0.2, 0.6)]
     (store / "runs" / "0123456789abcdef.h5").write_bytes(b"not an HDF5 file")
     debug = ("collect: run ", "not a valid run file", "collect: inputs ", "analyze: reading ", " options: ",
