@@ -12,6 +12,7 @@ import textwrap
 from . import cost as costs
 from . import drain
 from .machine import speed_factor
+from .journal import measured_pace, read_journal
 from .executors.base import default_jobs, make_executor
 from . import stage_stamps
 from .lock import LockedError, StoreLock
@@ -320,6 +321,12 @@ def dry_run(sweep, store, only, args):
         result.core_seconds = estimate["core_seconds"]
         result.wall_seconds = costs.wall_estimate(estimate, jobs)
         say("  the cost model scaled to this machine: %s" % speed_factor()[1])
+        pace = measured_pace(read_journal(store.journal_path))
+        if pace:
+            say("  at this study's own pace, about %s: its latest sweep's %d finished runs took %.2fx their "
+                "estimates (%s, on %s, %s at a time)"
+                % (costs.format_seconds(result.wall_seconds * pace["ratio"]), pace["runs"], pace["ratio"],
+                   str(pace["since"])[:16].replace("T", " "), pace["host"], pace["jobs"]))
         say("  " + describe_timeouts(run_timeouts(records, args.timeout), args.timeout))
         for record in records:
             say("  %s  %s  ~%s" % (record.run_id, sweep.label(record),

@@ -9,7 +9,9 @@ journal survives a crash of the orchestrator.  Events:
 ``invalid``      a run file existed but did not validate (it is redone)
 ``start``        a run started (run_id, log, executor, host, threads: its
                  OpenMP threads, 1 unless ``--threads-when-idle`` gave it more;
-                 journals from before it was recorded have none: 1)
+                 journals from before it was recorded have none: 1;
+                 estimate_seconds: the cost model's core-seconds for it, its
+                 share of the preparation included, from session 23 on)
 ``end``          a run ended (run_id, outcome ok/failed/timeout, exit_status,
                  wall_time, log, message, threads; failures also log_tail,
                  params)
@@ -112,3 +114,39 @@ def run_factors(entries):
             else:
                 factors.pop(entry["run_id"], None)
     return factors
+
+
+def measured_pace(entries):
+    """How the study's latest measured sweep ran against its estimates, or None if no journalled estimate ended.
+
+    The runs that ended ``ok`` after a ``start`` that journalled ``estimate_seconds``, of the latest sweep that
+    has any: the ratio of their wall times to those estimates is what the machine and its load did to the
+    cost model's figures (the probe's factor included), which a part of a campaign can be planned by.
+
+    Returns
+    -------
+    dict or None
+        ``runs``, ``wall_seconds``, ``estimate_seconds`` (their sums), ``ratio``, ``since`` (the sweep's start
+        time), ``host`` and ``jobs`` (the sweep's).
+    """
+    sweeps, current, estimates = [], None, {}
+    for entry in entries:
+        event = entry.get("event")
+        if event == "sweep_start":
+            current = dict(since=entry.get("time"), host=entry.get("host"), jobs=entry.get("jobs"), ended=[])
+            sweeps.append(current)
+            estimates = {}
+        elif current is None:
+            continue
+        elif event == "start" and entry.get("estimate_seconds"):
+            estimates[entry.get("run_id")] = float(entry["estimate_seconds"])
+        elif event == "end" and entry.get("outcome") == "ok" and entry.get("run_id") in estimates \
+                and entry.get("wall_time"):
+            current["ended"].append((float(entry["wall_time"]), estimates.pop(entry["run_id"])))
+    for sweep in reversed(sweeps):
+        if sweep["ended"]:
+            wall = sum(w for w, _ in sweep["ended"])
+            estimate = sum(e for _, e in sweep["ended"])
+            return dict(runs=len(sweep["ended"]), wall_seconds=wall, estimate_seconds=estimate,
+                        ratio=wall / estimate, since=sweep["since"], host=sweep["host"], jobs=sweep["jobs"])
+    return None

@@ -227,8 +227,11 @@ class _Events(object):
     and a resume after making room completes it.
     """
 
-    def __init__(self, journal, progress, executor_name, result, store=None):
+    def __init__(self, journal, progress, executor_name, result, store=None, estimates=None):
         self.store = store
+        # run_id -> the cost model's core-seconds for it (its share of the preparation included), journalled
+        # at its start so that a later --dry-run can set the study's own pace against the model
+        self.estimates = dict(estimates or {})
         self.journal = journal
         self.progress = progress
         self.executor = executor_name
@@ -242,9 +245,10 @@ class _Events(object):
             if task.run_id in self.started_ids or task.run_id in self.ended_ids:
                 return
             self.started_ids.add(task.run_id)
+        extra = {"estimate_seconds": self.estimates[task.run_id]} if task.run_id in self.estimates else {}
         self.journal.write("start", run_id=task.run_id, label=task.label, log=task.log_path,
                            executor=self.executor, host=host or socket.gethostname(), threads=task.threads,
-                           time=time)
+                           time=time, **extra)
         self.progress.started(task.label)
 
     def finished(self, task, outcome):
@@ -393,7 +397,8 @@ def run_sweep(sweep, store, executor, timeout=None, only=None, progress_stream=N
         shares = cost.run_shares(records, cached=store)
         progress = Progress(len(tasks), progress_stream, bar,
                             estimates={task.label: share for task, share in zip(tasks, shares)})
-        events = _Events(journal, progress, executor.name, result, store)
+        events = _Events(journal, progress, executor.name, result, store,
+                         estimates=dict((task.run_id, share) for task, share in zip(tasks, shares)))
         try:
             with drain.for_a_sweep():
                 if executor.drains:

@@ -15,6 +15,7 @@ import subprocess
 import h5py
 import netCDF4
 import numpy as np
+import pytest
 import xarray as xr
 
 from orchestrator.presets import load_preset
@@ -36,6 +37,26 @@ def starts(out, after=0):
 
 def ends(out, after=0):
     return [e for e in journal(out)[after:] if e["event"] == "end"]
+
+
+def test_each_start_journals_its_estimate_and_a_dry_run_gives_the_study_s_own_pace(smoke_run, store_copy):
+    """The sweep journals each run's estimated core-seconds (their sum is the sweep's); --dry-run on a study with
+    runs left sets the cost model's wall time against the pace its last sweep measured."""
+    entries = journal(smoke_run["out"])
+    first = [e for e in entries if e["event"] == "sweep_start"][0]
+    estimated = dict((e["run_id"], e["estimate_seconds"]) for e in entries if e["event"] == "start")
+    assert sorted(estimated) == sorted(IDS) and all(v > 0 for v in estimated.values())
+    assert sum(estimated.values()) == pytest.approx(first["estimate_core_seconds"])
+    wall = sum(e["wall_time"] for e in ends(smoke_run["out"]) if e["outcome"] == "ok")
+    out = store_copy(drop=IDS[:1])
+    dry = run_py("sweep", "--preset", "smoke", "--out", out, "--dry-run")
+    assert dry.returncode == 0, dry
+    found = re.search(r"at this study's own pace, about (\S+ (?:s|min|h)): its latest sweep's 4 finished runs took "
+                      r"([0-9.]+)x their estimates", dry.output)
+    assert found, dry.output
+    assert float(found.group(2)) == pytest.approx(wall / sum(estimated.values()), rel=0.01)
+    fresh = run_py("sweep", "--preset", "smoke", "--out", str(smoke_run["out"]) + "-none", "--dry-run")
+    assert fresh.returncode == 0 and "own pace" not in fresh.output
 
 
 def test_smoke_sweep_collected_validated_and_selected_by_label(smoke_run):

@@ -7,7 +7,7 @@ import time
 import pytest
 
 from orchestrator import cost as costs
-from orchestrator.journal import Journal, last_ends, read_journal, run_factors, sweep_factors
+from orchestrator.journal import Journal, last_ends, measured_pace, read_journal, run_factors, sweep_factors
 from orchestrator.lock import LockedError, StoreLock
 from orchestrator.presets import load_preset, preset_names
 from orchestrator.progress import Progress
@@ -309,6 +309,27 @@ def test_journal_appends_and_survives_a_cut_line(tmp_path):
     entries = read_journal(path)
     assert [e["event"] for e in entries] == ["start", "end", "end"] and all("time" in e for e in entries)
     assert last_ends(entries)["a"]["outcome"] == "ok" and "b" not in last_ends(entries)
+
+
+def test_the_measured_pace_is_the_latest_sweep_whose_estimated_runs_ended_ok():
+    entries = [{"time": "t1", "event": "sweep_start", "host": "a", "jobs": 2},
+               {"event": "start", "run_id": "x", "estimate_seconds": 100.0},
+               {"event": "start", "run_id": "y", "estimate_seconds": 50.0},
+               {"event": "start", "run_id": "old"},  # journalled before estimates were: not counted
+               {"event": "end", "run_id": "x", "outcome": "ok", "wall_time": 250.0},
+               {"event": "end", "run_id": "y", "outcome": "failed", "wall_time": 10.0},
+               {"event": "end", "run_id": "old", "outcome": "ok", "wall_time": 999.0},
+               {"time": "t2", "event": "sweep_start", "host": "b", "jobs": 1},
+               {"event": "start", "run_id": "z", "estimate_seconds": 40.0}]  # stopped before it ended
+    pace = measured_pace(entries)
+    assert (pace["runs"], pace["wall_seconds"], pace["estimate_seconds"]) == (1, 250.0, 100.0)
+    assert (pace["ratio"], pace["since"], pace["host"], pace["jobs"]) == (2.5, "t1", "a", 2)
+    entries += [{"event": "end", "run_id": "z", "outcome": "ok", "wall_time": 60.0}]
+    assert (measured_pace(entries)["ratio"], measured_pace(entries)["host"]) == (1.5, "b")
+    # an end from an earlier sweep's start does not count in a later sweep
+    assert measured_pace(entries[:2] + [entries[7], {"event": "end", "run_id": "x", "outcome": "ok",
+                                                      "wall_time": 5.0}]) is None
+    assert measured_pace([]) is None
 
 
 def test_lock_refuses_a_second_holder(tmp_path):
