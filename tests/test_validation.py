@@ -994,6 +994,20 @@ def test_sink_prediction_on_the_smooth_base_is_what_the_script_prints_and_the_do
     assert out.stdout.count("|z| <= 2 in 0 of 2") >= 2 and rough.count("|z| <= 2 in 0 of 2") >= 2
 
 
+def test_the_post_ramp_fits_that_chase_a_straight_tail_are_as_the_docs_count_them():
+    """validation/post_ramp_fit_check.py on paper2d gives the count docs/validation.md 0.8 quotes (a real
+    re-analysis of the archive; nothing is written)."""
+    script = os.path.join(VALIDATION, "post_ramp_fit_check.py")
+    out = subprocess.run([sys.executable, script, "paper2d"], capture_output=True, text=True, check=True).stdout
+    line = "paper2d: 160 converged fits; H > 10 H0 in 9, > 100 H0 in 8; largest H / H0 1.5e+05"
+    assert line in out, out
+    with open(os.path.join(REPO, "docs", "validation.md"), encoding="utf-8") as f:
+        docs = f.read()
+    assert "In 9 of paper2d's 160" in docs and "up to 1.5 × 10⁵ times" in docs
+    bad = subprocess.run([sys.executable, script, "no-such-study"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "not a study folder" in bad.stderr and "Traceback" not in bad.stderr
+
+
 def test_yield_margin_claims_come_from_the_regime_map():
     """validation/yield-margin/claims.txt is what its script prints from the regime map's and paper2d's archives
     (issue 30)."""
