@@ -106,6 +106,13 @@ def start_spread(study, summary, shapes=None, near_best=NEAR_BEST):
     with other constants, and the held-out prediction is one of several equally good ones; where the cost
     is rugged, one start alone reaches the best, and another machine's rounding may find another minimum.
 
+    Parameters
+    ----------
+    study, summary, shapes
+        As for :func:`predicted_immersions`.
+    near_best : float
+        A start counts as fitting as well as the best if its cost is within this fraction of the best's.
+
     Returns
     -------
     OrderedDict
@@ -115,13 +122,12 @@ def start_spread(study, summary, shapes=None, near_best=NEAR_BEST):
     out = OrderedDict()
     for shape, pairs, runs in _predictable(study, summary, shapes):
         for gamma, fitted in sink_predictor.held_out_fits(runs).items():
-            best = min(cost for cost, _ in fitted["starts"])
-            near = [_predicted(study, pairs, gamma, k) for cost, k in fitted["starts"]
-                    if cost <= best * (1.0 + near_best)]
             costs = sorted(cost for cost, _ in fitted["starts"])
+            near = [_predicted(study, pairs, gamma, k) for cost, k in fitted["starts"]
+                    if cost <= costs[0] * (1.0 + near_best)]
             out[(shape[0], shape[1], gamma)] = dict(
                 best=_predicted(study, pairs, gamma, fitted["constants"]), low=min(near), high=max(near),
-                near=len(near), second=costs[1] / best if best > 0 else float("nan"))
+                near=len(near), second=costs[1] / costs[0] if costs[0] > 0 else float("nan"))
     return out
 
 
