@@ -23,6 +23,8 @@ import json
 import os
 import threading
 
+from results_schema import states
+
 
 def now_iso():
     """The current UTC time, ISO 8601 with seconds."""
@@ -140,7 +142,7 @@ def measured_pace(entries):
             continue
         elif event == "start" and entry.get("estimate_seconds"):
             estimates[entry.get("run_id")] = float(entry["estimate_seconds"])
-        elif event == "end" and entry.get("outcome") == "ok" and entry.get("run_id") in estimates \
+        elif event == "end" and entry.get("outcome") == states.OK and entry.get("run_id") in estimates \
                 and entry.get("wall_time"):
             current["ended"].append((float(entry["wall_time"]), estimates.pop(entry["run_id"])))
     for sweep in reversed(sweeps):
