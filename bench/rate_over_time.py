@@ -44,7 +44,7 @@ sys.path.insert(0, REPO)
 
 from orchestrator import cost, machine  # noqa: E402
 from orchestrator.journal import read_journal, sweep_factors  # noqa: E402
-from results_schema import parameters  # noqa: E402
+from results_schema import parameters, states  # noqa: E402
 
 #: the run-file attributes read (timing and counts only)
 ATTRS = ("shake_steps", "shake_cpu_time", "shake_wall_time", "wall_time", "n_grains", "n_intruder_members",
@@ -64,7 +64,7 @@ def read_runs(folder):
     """The study's runs, each a dict of its journal times and timing attributes, in the order they started."""
     entries = read_journal(os.path.join(folder, "journal.jsonl"))
     parts = sweep_factors(entries)
-    ends = dict((e["run_id"], e) for e in entries if e["event"] == "end" and e.get("outcome", "ok") == "ok")
+    ends = dict((e["run_id"], e) for e in entries if e["event"] == "end" and e.get("outcome", states.OK) == states.OK)
     runs = []
     for path in glob.glob(os.path.join(folder, "runs", "*.h5")):
         with h5py.File(path, "r") as h5:

@@ -1115,7 +1115,7 @@ def test_regime_prediction_scores_come_from_the_frozen_immersions():
     assert len(rows) == len(table) == 75
     for r in rows:
         frozen = table[(r["aspect"], r["feet"], r["gamma"])]
-        height = regime_map.blocks([r], rp.WIDTH, rp.MEMBER)[0].total_height
+        height = rp.body_height(r)
         assert (r["regime"] or "-") == frozen["regime"]
         assert round(r["onset_immersion"] / height, 2) == frozen["onset_immersion"]
         # the frozen prediction, to the table's precision, stands in for the 75 fits
@@ -1132,7 +1132,7 @@ def test_regime_prediction_scores_come_from_the_frozen_immersions():
     predicted = predicted_immersion.predicted_immersions(study, summary, shapes=[(1.0, (0, 0)), (2.0, (2, 2))])
     assert len(predicted) == 10
     for (aspect, feet, gamma), value in predicted.items():
-        height = regime_map.blocks([dict(aspect=aspect, feet=feet)], rp.WIDTH, rp.MEMBER)[0].total_height
+        height = rp.body_height(dict(aspect=aspect, feet=feet))
         assert round(value / height, 2) == table[(aspect, feet, gamma)]["predicted_immersion"], (aspect, feet, gamma)
 
 
@@ -1141,12 +1141,12 @@ def test_the_start_spread_of_a_prediction_the_data_fix_is_nil():
     (to 0.005), and the best is the frozen table's value; the spread the docs quote for H/W = 2 is not there."""
     sys.path.insert(0, VALIDATION)
     import regime_prediction_claims as rp
-    from sinktilt.analysis import predicted_immersion, regime_map
+    from sinktilt.analysis import predicted_immersion
     _, table = _regime_prediction_table()
     study, summary = _open("regime", "study"), _open("regime")
     spread = predicted_immersion.start_spread(study, summary, shapes=[(1.0, (0, 0))])
     assert len(spread) == 5
-    height = regime_map.blocks([dict(aspect=1.0, feet=(0, 0))], rp.WIDTH, rp.MEMBER)[0].total_height
+    height = rp.body_height(dict(aspect=1.0, feet=(0, 0)))
     for key, row in spread.items():
         assert row["low"] <= row["best"] <= row["high"] and row["near"] >= 1
         assert (row["high"] - row["low"]) / height < 0.005, key

@@ -55,6 +55,11 @@ WIDTH, MEMBER = 0.04, 0.004
 ROW = "  %-4g %-7s %-5g %-14s %5.2f %5.2f %5.2f"
 
 
+def body_height(cell):
+    """The total height (m) of the map's body of ``cell`` (a row, or any mapping with its aspect and feet)."""
+    return regime_map.blocks([cell], WIDTH, MEMBER)[0].total_height
+
+
 def feet_text(feet):
     return "%d,%d" % feet
 
@@ -64,7 +69,7 @@ def print_table(rows):
           "predicted")
     print("  H/W  feet    Gamma regime         onset final predicted")
     for r in rows:
-        height = regime_map.blocks([r], WIDTH, MEMBER)[0].total_height
+        height = body_height(r)
         print(ROW % (r["aspect"], feet_text(r["feet"]), r["gamma"], r["regime"] or "-", r["onset_immersion"] / height,
                      r["final_immersion"] / height, r["predicted_immersion"] / height))
 
@@ -107,7 +112,7 @@ def rows_of(folder):
     predicted_immersion.add_to_rows(rows, study, summary)
     # frozen as the table prints them (s / H to 2 decimals): the scores follow from the table alone
     for r in rows:
-        height = regime_map.blocks([r], WIDTH, MEMBER)[0].total_height
+        height = body_height(r)
         r["predicted_immersion"] = round(r["predicted_immersion"] / height, 2) * height
     return rows, gamma_slide_of(summary)
 
@@ -121,7 +126,7 @@ def print_start_spread(study_dir):
           % (100 * predicted_immersion.NEAR_BEST, os.path.basename(os.path.normpath(study_dir))))
     print("  H/W  feet    Gamma  best   low  high  near  next/best")
     for (aspect, feet, gamma), row in spread.items():
-        height = regime_map.blocks([dict(aspect=aspect, feet=feet)], WIDTH, MEMBER)[0].total_height
+        height = body_height(dict(aspect=aspect, feet=feet))
         print("  %-4g %-7s %-5g %5.2f %5.2f %5.2f  %4d  %9.3f" % (
             aspect, feet_text(feet), gamma, row["best"] / height, row["low"] / height, row["high"] / height,
             row["near"], row["second"]))
